@@ -1,0 +1,50 @@
+// Scratch workspace for the dynamics algorithms (Pinocchio's Model/Data split): sized once from a Model,
+// then reused so that no algorithm allocates per call. A Data is not shared between threads.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "ntvarm/model/model.hpp"
+
+namespace ntvarm {
+
+struct Data {
+  explicit Data(const Model& model);
+
+  // Kinematics, per link (index i is link i).
+  std::vector<Placement> parent_to_link;  // link i frame in link i-1 frame (base for i = 0), at current q
+  std::vector<Placement> base_to_link;    // link i frame in the base frame
+  std::vector<Vec6> joint_motion;         // motion subspace S_i of joint i, in link i frame
+  std::vector<Vec6> velocity;             // spatial velocity of link i, in link i frame
+  std::vector<Vec6> acceleration;         // spatial acceleration (gravity included where an algorithm says)
+  std::vector<Vec6> force;                // spatial force transmitted by joint i, in link i frame
+  std::vector<Mat6> composite_inertia;    // CRBA composite inertia, link i frame
+
+  // Results.
+  Eigen::VectorXd tau;      // rnea
+  Eigen::MatrixXd M;        // inertia_matrix (full symmetric)
+  Eigen::VectorXd G;        // gravity_torque
+  Eigen::MatrixXd V;        // coriolis_matrix (Christoffel form)
+  Eigen::MatrixXd Vm;       // coriolis_tensor_matrix, n x n^2
+  std::vector<Eigen::MatrixXd> dM;  // dM/dq_k, k = 0..n-1
+  Eigen::MatrixXd Y;        // regressor, n x 10n
+  Eigen::MatrixXd Y_momentum;   // momentum regressor: Y_momentum * params = M(q) qd
+  Eigen::MatrixXd Y_remainder;  // remainder regressor: Y_remainder * params = dK/dq - G(q)
+
+  Eigen::VectorXd qdd;      // forward_dynamics
+
+  // Internal scratch.
+  std::vector<Eigen::Matrix<double, 6, 10>> body_regressor;
+  std::vector<Eigen::Matrix<double, 6, 10>> body_regressor_aux;
+  std::vector<Vec6> reference_velocity;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  std::vector<Vec6> world_motion;   // S_i in the base frame
+  std::vector<Mat6> world_inertia;  // link inertia in the base frame
+  Eigen::MatrixXd jacobian;         // 6 x n scratch
+  Eigen::VectorXd scratch_n;
+};
+
+}  // namespace ntvarm
