@@ -15,7 +15,13 @@ function(ntvarm_add_test name label)
 endfunction()
 
 file(GLOB NTVARM_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+# NTVARM_TEST_ONLY (a ;-list of area folder names) restricts the build to some areas while working on them.
+set(NTVARM_TEST_ONLY "" CACHE STRING "Only build these test areas (empty: all)")
 foreach(area ${NTVARM_TEST_AREAS})
+  get_filename_component(area_name ${area} NAME)
+  if(NTVARM_TEST_ONLY AND NOT area_name IN_LIST NTVARM_TEST_ONLY)
+    continue()
+  endif()
   if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

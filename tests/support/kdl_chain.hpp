@@ -1,7 +1,7 @@
-// Builds an Orocos KDL chain from an ntvarm Model: KDL is the independent oracle for the dynamics tests and the
-// peer in bench_dynamics. Each link becomes one segment whose joint rotates (or slides) about the link axis
-// through the link-frame origin and whose tip frame is the link frame, so KDL's segment inertia (expressed in
-// the tip frame) is the link inertia as stored in the Model.
+// Builds an Orocos KDL chain from an ntvarm Model: KDL is the independent oracle for the dynamics tests and
+// the peer in bench_dynamics. Each link becomes one segment whose joint rotates (or slides) about the link
+// axis through the link-frame origin and whose tip frame is the link frame, so KDL's segment inertia
+// (expressed in the tip frame) is the link inertia as stored in the Model.
 #pragma once
 
 #include <kdl/chain.hpp>
@@ -21,9 +21,9 @@ inline KDL::Chain kdl_chain(const Model& model) {
   for (const Link& link : model.links) {
     const Placement& p = link.placement;
     const Mat3& r = p.rotation;
-    const KDL::Frame tip(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1),
-                                       r(2, 2)),
-                         to_kdl(p.translation));
+    const KDL::Frame tip(
+        KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+        to_kdl(p.translation));
     const KDL::Vector axis_in_parent = to_kdl(r * link.axis);
     const KDL::Joint joint =
         link.joint_type == JointType::Revolute

@@ -100,8 +100,8 @@ void inertia_matrix_derivatives(const Model& model, Data& data, const VectorRef&
 const Eigen::MatrixXd& coriolis_tensor_matrix(const Model& model, Data& data, const VectorRef& q) {
   inertia_matrix_derivatives(model, data, q);
   const auto n = static_cast<Eigen::Index>(model.dof());
-  // Christoffel symbols (Section 3.1): v_ijk = 1/2 (dm_kj/dq_i + dm_ki/dq_j - dm_ij/dq_k); V_kj = sum_i v_ijk qd_i.
-  // Property 6.3 arranges them as V_m(k, i n + j) = v_ijk so that V(qd, q) x = V_m [qd x].
+  // Christoffel symbols (Section 3.1): v_ijk = 1/2 (dm_kj/dq_i + dm_ki/dq_j - dm_ij/dq_k); V_kj = sum_i v_ijk
+  // qd_i. Property 6.3 arranges them as V_m(k, i n + j) = v_ijk so that V(qd, q) x = V_m [qd x].
   for (Eigen::Index k = 0; k < n; ++k) {
     for (Eigen::Index i = 0; i < n; ++i) {
       for (Eigen::Index j = 0; j < n; ++j) {
@@ -114,7 +114,8 @@ const Eigen::MatrixXd& coriolis_tensor_matrix(const Model& model, Data& data, co
   return data.Vm;
 }
 
-const Eigen::MatrixXd& coriolis_matrix(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd) {
+const Eigen::MatrixXd& coriolis_matrix(const Model& model, Data& data, const VectorRef& q,
+                                       const VectorRef& qd) {
   detail::check_size(model, qd, "qd");
   coriolis_tensor_matrix(model, data, q);
   const auto n = static_cast<Eigen::Index>(model.dof());

@@ -23,7 +23,8 @@ void forward_kinematics(const Model& model, Data& data, const VectorRef& q) {
     }
     data.joint_motion[i] = s;
     data.parent_to_link[i] = link.placement * joint;
-    data.base_to_link[i] = i == 0 ? data.parent_to_link[i] : data.base_to_link[i - 1] * data.parent_to_link[i];
+    data.base_to_link[i] =
+        i == 0 ? data.parent_to_link[i] : data.base_to_link[i - 1] * data.parent_to_link[i];
     data.world_motion[i] = data.base_to_link[i].act_motion(s);
   }
 }

@@ -13,7 +13,8 @@ BodyRegressor cross_force_columns(const Vec6& v, const BodyRegressor& y) {
   return r;
 }
 
-// Velocities of every link for joint velocities qd (and the spatial acceleration with gravity when qdd given).
+// Velocities of every link for joint velocities qd (and the spatial acceleration with gravity when qdd
+// given).
 void velocities(const Model& model, Data& data, const VectorRef& qd) {
   for (std::size_t i = 0; i < model.dof(); ++i) {
     const Vec6 v_parent = i == 0 ? Vec6::Zero() : data.parent_to_link[i].act_inv_motion(data.velocity[i - 1]);
@@ -24,8 +25,8 @@ void velocities(const Model& model, Data& data, const VectorRef& qd) {
 }  // namespace
 
 BodyRegressor body_regressor(const Vec6& m) {
-  // Columns follow inertial_parameters(): [m, hx, hy, hz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz], h = m c, inertia about
-  // the frame origin; I m = [I_o w + h x v ; m v - h x w].
+  // Columns follow inertial_parameters(): [m, hx, hy, hz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz], h = m c, inertia
+  // about the frame origin; I m = [I_o w + h x v ; m v - h x w].
   const Vec3 w = m.head<3>();
   const Vec3 v = m.tail<3>();
   BodyRegressor y = BodyRegressor::Zero();

@@ -33,7 +33,7 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const VectorRef& q, 
     const Vec6& s = data.joint_motion[i];
     const Vec6 v_parent = i == 0 ? Vec6::Zero() : x.act_inv_motion(data.velocity[i - 1]);
     const Vec6 a_parent = i == 0 ? x.act_inv_motion(a0) : x.act_inv_motion(data.acceleration[i - 1]);
-    data.velocity[i] = v_parent + s * qd(ii);                                               // (3.7)
+    data.velocity[i] = v_parent + s * qd(ii);                                                    // (3.7)
     data.acceleration[i] = a_parent + s * qdd(ii) + cross_motion(data.velocity[i], s * qd(ii));  // (3.8-3.9)
     const RigidBodyInertia& inertia = model.links[i].inertia;
     data.force[i] = inertia.apply(data.acceleration[i]) +
@@ -81,8 +81,8 @@ const Eigen::VectorXd& gravity_torque(const Model& model, Data& data, const Vect
   return data.G;
 }
 
-const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd,
-                                        const VectorRef& tau) {
+const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const VectorRef& q,
+                                        const VectorRef& qd, const VectorRef& tau) {
   detail::check_size(model, tau, "tau");
   data.scratch_n.setZero();
   rnea(model, data, q, qd, data.scratch_n);

@@ -41,7 +41,8 @@ Model with_inertial_parameters(Model model, const Eigen::VectorXd& parameters) {
                                 std::to_string(parameters.size()));
   }
   for (std::size_t i = 0; i < model.dof(); ++i) {
-    model.links[i].inertia = inertia_from_parameters(parameters.segment<10>(10 * static_cast<Eigen::Index>(i)));
+    model.links[i].inertia =
+        inertia_from_parameters(parameters.segment<10>(10 * static_cast<Eigen::Index>(i)));
   }
   return model;
 }
@@ -79,8 +80,8 @@ void validate(const Model& model, const std::string& source) {
     const Vec3 ev = eig.eigenvalues();
     const double scale = std::max(1.0, ev.cwiseAbs().maxCoeff());
     if (ev.minCoeff() < -1e-12 * scale) {
-      fail(source, link, "inertia", "not positive semi-definite (smallest principal moment " +
-                                        std::to_string(ev.minCoeff()) + ")");
+      fail(source, link, "inertia",
+           "not positive semi-definite (smallest principal moment " + std::to_string(ev.minCoeff()) + ")");
     }
     if (ev(0) + ev(1) < ev(2) - 1e-9 * scale) {
       fail(source, link, "inertia", "principal moments violate the triangle inequality");

@@ -40,7 +40,8 @@ void inertia_matrix_derivatives(const Model& model, Data& data, const VectorRef&
 
 /// Coriolis/centrifugal matrix V(qd, q) from the Christoffel symbols (Section 3.1), so that
 /// M' - 2V is skew-symmetric (3.16 / 6.8).
-const Eigen::MatrixXd& coriolis_matrix(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd);
+const Eigen::MatrixXd& coriolis_matrix(const Model& model, Data& data, const VectorRef& q,
+                                       const VectorRef& qd);
 
 /// V_m(q), n x n^2, with V(qd, q) x = V_m(q) [qd x] where [qd x]_(j n + k) = qd_j x_k (Property 6.3).
 const Eigen::MatrixXd& coriolis_tensor_matrix(const Model& model, Data& data, const VectorRef& q);
@@ -58,8 +59,8 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
 void momentum_regressors(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd);
 
 /// Forward dynamics q'' = M(q)^-1 (tau - V(qd, q) qd - G(q)).
-const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd,
-                                        const VectorRef& tau);
+const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const VectorRef& q,
+                                        const VectorRef& qd, const VectorRef& tau);
 
 /// Body regressor: RigidBodyInertia::apply(m) = body_regressor(m) * inertial_parameters(inertia).
 Eigen::Matrix<double, 6, 10> body_regressor(const Vec6& m);

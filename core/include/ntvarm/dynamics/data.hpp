@@ -2,10 +2,9 @@
 // then reused so that no algorithm allocates per call. A Data is not shared between threads.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <vector>
 
 #include "ntvarm/model/model.hpp"
 
@@ -24,17 +23,17 @@ struct Data {
   std::vector<Mat6> composite_inertia;    // CRBA composite inertia, link i frame
 
   // Results.
-  Eigen::VectorXd tau;      // rnea
-  Eigen::MatrixXd M;        // inertia_matrix (full symmetric)
-  Eigen::VectorXd G;        // gravity_torque
-  Eigen::MatrixXd V;        // coriolis_matrix (Christoffel form)
-  Eigen::MatrixXd Vm;       // coriolis_tensor_matrix, n x n^2
+  Eigen::VectorXd tau;              // rnea
+  Eigen::MatrixXd M;                // inertia_matrix (full symmetric)
+  Eigen::VectorXd G;                // gravity_torque
+  Eigen::MatrixXd V;                // coriolis_matrix (Christoffel form)
+  Eigen::MatrixXd Vm;               // coriolis_tensor_matrix, n x n^2
   std::vector<Eigen::MatrixXd> dM;  // dM/dq_k, k = 0..n-1
-  Eigen::MatrixXd Y;        // regressor, n x 10n
-  Eigen::MatrixXd Y_momentum;   // momentum regressor: Y_momentum * params = M(q) qd
-  Eigen::MatrixXd Y_remainder;  // remainder regressor: Y_remainder * params = dK/dq - G(q)
+  Eigen::MatrixXd Y;                // regressor, n x 10n
+  Eigen::MatrixXd Y_momentum;       // momentum regressor: Y_momentum * params = M(q) qd
+  Eigen::MatrixXd Y_remainder;      // remainder regressor: Y_remainder * params = dK/dq - G(q)
 
-  Eigen::VectorXd qdd;      // forward_dynamics
+  Eigen::VectorXd qdd;  // forward_dynamics
 
   // Internal scratch.
   std::vector<Eigen::Matrix<double, 6, 10>> body_regressor;

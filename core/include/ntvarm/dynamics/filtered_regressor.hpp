@@ -1,7 +1,8 @@
 // The thesis's acceleration-free linear parameterization (7.32-7.56) as a causal discrete filter.
 //
-// With the generalized momentum p = M(q) qd = Y_p(q, qd) zeta and the remainder b = dK/dq - G = Y_b(q, qd) zeta,
-// the dynamics read tau = d/dt p - b (7.32), so the low-pass filtered torque u = tau / (D + sigma) equals
+// With the generalized momentum p = M(q) qd = Y_p(q, qd) zeta and the remainder b = dK/dq - G = Y_b(q, qd)
+// zeta, the dynamics read tau = d/dt p - b (7.32), so the low-pass filtered torque u = tau / (D + sigma)
+// equals
 //   F = D/(D + sigma) p - 1/(D + sigma) b = W zeta + F_*                                     (7.33-7.36)
 // with the filtered regressor W = Y_p - sigma LP(Y_p) - LP(Y_b) restricted to the links whose parameters are
 // unknown (7.56), and F_* the same expression for the known links at their known parameters.
@@ -12,17 +13,16 @@
 // piecewise-linear input (first-order hold), whose error is O(h^2) per unit time.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
 
 struct FilteredRegressorOptions {
-  double sigma = 10.0;            // filter pole [1/s]
-  double dt = 1e-3;               // sample period [s]
+  double sigma = 10.0;             // filter pole [1/s]
+  double dt = 1e-3;                // sample period [s]
   std::vector<int> unknown_links;  // links whose parameters are estimated; empty = the last link
 };
 
