@@ -1,6 +1,5 @@
 #include "ntvarm/model/builtin_robots.hpp"
 
-#include <cmath>
 #include <numbers>
 #include <stdexcept>
 

@@ -30,7 +30,7 @@ struct Link {
   std::string name;
   std::string joint_name;
   JointType joint_type = JointType::Revolute;
-  Placement placement;     // joint frame in the parent link frame at q = 0
+  Placement placement;  // joint frame in the parent link frame at q = 0
   Vec3 axis = Vec3::UnitZ();
   RigidBodyInertia inertia;
   JointLimits limits;

@@ -88,8 +88,8 @@ struct Placement {
 /// Mass properties of one rigid body, expressed in its own (link) frame.
 struct RigidBodyInertia {
   double mass = 0.0;
-  Vec3 com = Vec3::Zero();               // centre of mass in the link frame
-  Mat3 inertia_com = Mat3::Zero();       // rotational inertia about the centre of mass, link-frame axes
+  Vec3 com = Vec3::Zero();          // centre of mass in the link frame
+  Mat3 inertia_com = Mat3::Zero();  // rotational inertia about the centre of mass, link-frame axes
 
   /// Rotational inertia about the link-frame origin (parallel-axis theorem; the thesis's T-tilde, 7.43).
   Mat3 inertia_origin() const {

@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+
+add_executable(bench_dynamics bench_dynamics.cpp)
+target_link_libraries(bench_dynamics PRIVATE ntvarm_io ntvarm_core benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
+find_package(nlohmann_json REQUIRED)
+add_executable(bench_loop bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
+# bench_loop starts these two programs from build/bin.
+add_dependencies(bench_loop plant_node ntvarm_pd_peer)

@@ -1,0 +1,70 @@
+// The plant process: a Bullet-simulated arm on the DDS bus. It publishes the joint state every step and applies
+// the latest valid joint command, in lockstep (deterministic: it steps only once it holds the command for the
+// current step) or in realtime (paced by the wall clock, zero-order hold on the latest command).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ntvarm/model/model.hpp"
+#include "ntvarm/plant/plant_events.hpp"
+#include "ntvarm/plant/safe_hold.hpp"
+
+namespace ntvarm::plant {
+
+enum class ClockMode { lockstep, realtime };
+
+ClockMode parse_clock_mode(const std::string& name);
+
+struct PlantOptions {
+  Model model;
+  std::uint32_t robot_id = 0;
+  std::uint32_t domain_id = 0;
+  bool loopback = true;          // loopback-only Cyclone configuration
+  std::string node_name = "plant";
+  ClockMode mode = ClockMode::lockstep;
+  double dt = 1e-3;
+  double duration = 10.0;       // simulated seconds
+  Eigen::VectorXd q0, qd0;      // empty: zeros
+  Eigen::VectorXd torque_limit; // empty: the model's effort limits
+  std::string source;           // accept commands only from this source (empty: any)
+  int hold_after = 20;          // consecutive periods without a valid command before the safe hold engages
+  HoldMode hold_mode = HoldMode::gravity_damping;
+  double hold_damping = 5.0;
+  double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
+  double start_timeout = 30.0;    // s to wait for a command writer before step 0
+  int status_every = 100;         // steps between PlantStatus samples
+  PlantEvents events;
+  std::string summary_path;       // write the run summary (JSON) here as well as to the log
+  std::string log_path;           // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
+};
+
+struct PlantSummary {
+  std::uint64_t steps = 0;
+  double wall_time_s = 0.0;  // from step 0 to the end of the run
+  std::uint64_t commands_applied = 0;
+  std::uint64_t rejected[6] = {};  // by Verdict (index 0 unused)
+  std::uint64_t late_commands = 0;
+  std::uint64_t missed_periods = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t hold_engagements = 0;
+  std::uint64_t saturated_commands = 0;
+  double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;  // state published -> command received
+  Eigen::VectorXd final_q, final_qd;
+  // Each safe-hold episode: the last step answered by a valid command before it, the step it engaged at, and the
+  // step it was released at (0 if still engaged at the end).
+  struct HoldEpisode {
+    std::uint64_t last_commanded_step = 0, engaged_step = 0, released_step = 0;
+  };
+  std::vector<HoldEpisode> hold_episodes;
+  std::string to_json() const;
+};
+
+/// Runs the plant until the duration is over or a SIM_STOP arrives. Throws on set-up errors (bad model, DDS);
+/// nothing that arrives on the wire makes it throw.
+PlantSummary run_plant(const PlantOptions& options);
+
+}  // namespace ntvarm::plant

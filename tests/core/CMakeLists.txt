@@ -1,0 +1,5 @@
+ntvarm_add_test(test_robot_models dynamics SOURCES test_robot_models.cpp LIBS ntvarm_io ntvarm_core)
+find_package(orocos_kdl REQUIRED)
+ntvarm_add_test(test_dynamics dynamics SOURCES test_dynamics.cpp LIBS ntvarm_io ntvarm_core ${orocos_kdl_LIBRARIES})
+target_include_directories(test_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+ntvarm_add_test(test_filtered_regressor dynamics SOURCES test_filtered_regressor.cpp LIBS ntvarm_core)

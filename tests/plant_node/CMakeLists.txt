@@ -1,0 +1,8 @@
+# The plant node over DDS, with a PD-plus-gravity controller peer in another process.
+find_package(nlohmann_json REQUIRED)
+
+ntvarm_add_test(test_plant_node plant SOURCES test_plant_node_dds.cpp
+                LIBS ntvarm_transport nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(test_plant_node plant_node ntvarm_pd_peer)
+
+ntvarm_add_test(test_plant_logic plant SOURCES test_plant_logic.cpp LIBS ntvarm_plant)

@@ -1,0 +1,110 @@
+// The plant node's pure pieces: command gate, measurement noise, events, safe hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/model/builtin_robots.hpp"
+#include "ntvarm/plant/command_gate.hpp"
+#include "ntvarm/plant/measurement_noise.hpp"
+#include "ntvarm/plant/plant_events.hpp"
+#include "ntvarm/plant/safe_hold.hpp"
+
+namespace ntvarm::plant {
+namespace {
+
+using Eigen::VectorXd;
+
+CommandGate make_gate(std::string source = "") {
+  return CommandGate({VectorXd::Constant(2, 100.0), 10.0, std::move(source)});
+}
+
+TEST(CommandGate, AcceptsSaturatesAndRejects) {
+  CommandGate gate = make_gate("ctrl");
+  VectorXd out;
+  EXPECT_EQ(gate.check("ctrl", 3, 3, true, VectorXd::Constant(2, 5.0), out), Verdict::accepted);
+  EXPECT_EQ(out, VectorXd::Constant(2, 5.0));
+  EXPECT_EQ(gate.check("ctrl", 4, 4, true, (VectorXd(2) << 150.0, -250.0).finished(), out), Verdict::accepted);
+  EXPECT_EQ(out, (VectorXd(2) << 100.0, -100.0).finished());
+  EXPECT_EQ(gate.saturated_count(), 1u);
+  EXPECT_EQ(gate.check("ctrl", 5, 5, true, VectorXd::Constant(3, 1.0), out), Verdict::bad_size);
+  EXPECT_EQ(gate.check("ctrl", 5, 5, true, VectorXd::Constant(2, NAN), out), Verdict::not_finite);
+  EXPECT_EQ(gate.check("ctrl", 5, 5, true, VectorXd::Constant(2, INFINITY), out), Verdict::not_finite);
+  EXPECT_EQ(gate.check("ctrl", 5, 5, true, VectorXd::Constant(2, 1001.0), out), Verdict::out_of_limits);
+  EXPECT_EQ(gate.check("rogue", 5, 5, true, VectorXd::Zero(2), out), Verdict::wrong_source);
+  EXPECT_EQ(gate.check("ctrl", 6, 5, true, VectorXd::Zero(2), out), Verdict::wrong_step);
+  // Realtime: older than the last accepted is stale, newer than the plant is impossible.
+  EXPECT_EQ(gate.check("ctrl", 3, 9, false, VectorXd::Zero(2), out), Verdict::wrong_step);
+  EXPECT_EQ(gate.check("ctrl", 10, 9, false, VectorXd::Zero(2), out), Verdict::wrong_step);
+  EXPECT_EQ(gate.check("ctrl", 8, 9, false, VectorXd::Zero(2), out), Verdict::accepted);
+}
+
+TEST(CommandGate, RejectsBadConfiguration) {
+  EXPECT_THROW(CommandGate({VectorXd::Constant(2, 0.0), 10.0, ""}), std::invalid_argument);
+  EXPECT_THROW(CommandGate({VectorXd(), 10.0, ""}), std::invalid_argument);
+}
+
+TEST(MeasurementNoise, SeededAndBounded) {
+  NoiseConfig c{NoiseDistribution::uniform, 0.1, 0.2, 42};
+  MeasurementNoise a(c), b(c), other({NoiseDistribution::uniform, 0.1, 0.2, 43});
+  for (int k = 0; k < 1000; ++k) {
+    VectorXd qa = VectorXd::Zero(2), va = VectorXd::Zero(2), qb = qa, vb = va, qo = qa, vo = va;
+    a.apply(qa, va);
+    b.apply(qb, vb);
+    other.apply(qo, vo);
+    EXPECT_EQ(qa, qb);
+    EXPECT_EQ(va, vb);
+    EXPECT_LE(qa.cwiseAbs().maxCoeff(), 0.1);
+    EXPECT_LE(va.cwiseAbs().maxCoeff(), 0.2);
+    if (k == 0) EXPECT_NE(qa, qo);
+  }
+  EXPECT_THROW(parse_noise_distribution("pink"), std::invalid_argument);
+}
+
+TEST(PlantEvents, LoadsYamlAndReportsErrorsWithLine) {
+  const std::string good = testing::TempDir() + "events_good.yaml";
+  std::ofstream(good) << "payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\n"
+                         "disturbances:\n  - {start: 1.0, stop: 2.0, amplitude: [1.5, 0.0]}\n"
+                         "noise: {distribution: uniform, position: 0.1, velocity: 0.1, seed: 9}\n";
+  const PlantEvents e = load_plant_events(good);
+  ASSERT_EQ(e.payload_changes.size(), 1u);
+  EXPECT_EQ(e.payload_changes[0].mass, 10.0);
+  EXPECT_NO_THROW(e.validate(2));
+  EXPECT_EQ(e.disturbance(1.5, 2)(0), 1.5);
+  EXPECT_EQ(e.disturbance(2.5, 2)(0), 0.0);
+  EXPECT_EQ(e.noise.seed, 9u);
+
+  const std::string bad = testing::TempDir() + "events_bad.yaml";
+  std::ofstream(bad) << "payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\nnoize: {}\n";
+  try {
+    load_plant_events(bad);
+    FAIL() << "unknown key accepted";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("events_bad.yaml:3"), std::string::npos) << ex.what();
+    EXPECT_NE(std::string(ex.what()).find("noize"), std::string::npos) << ex.what();
+  }
+  const std::string wrong_type = testing::TempDir() + "events_type.yaml";
+  std::ofstream(wrong_type) << "payload_changes:\n  - {time: soon, link: 1, mass: 10.0}\n";
+  EXPECT_THROW(load_plant_events(wrong_type), std::invalid_argument);
+  EXPECT_THROW(load_plant_events("/nonexistent/events.yaml"), std::invalid_argument);
+  PlantEvents out_of_range;
+  out_of_range.payload_changes.push_back({1.0, 5, 1.0});
+  EXPECT_THROW(out_of_range.validate(2), std::invalid_argument);
+  EXPECT_EQ(parse_payload_change("3:1:10").mass, 10.0);
+  EXPECT_THROW(parse_payload_change("3-1-10"), std::invalid_argument);
+}
+
+TEST(SafeHold, CompensatesGravityAndDamps) {
+  const Model model = builtin_robot("thesis2link");
+  Data data(model);
+  SafeHold hold(model, HoldMode::gravity_damping, 5.0);
+  const VectorXd q = (VectorXd(2) << 0.3, -0.4).finished(), qd = (VectorXd(2) << 1.0, -2.0).finished();
+  EXPECT_LT((hold.torque(q, qd) - (gravity_torque(model, data, q) - 5.0 * qd)).norm(), 1e-12);
+  SafeHold zero(model, HoldMode::zero_torque, 0.0);
+  EXPECT_EQ(zero.torque(q, qd), VectorXd::Zero(2));
+  EXPECT_THROW(parse_hold_mode("float"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ntvarm::plant

@@ -1,0 +1,170 @@
+// The plant node over DDS with a PD-plus-gravity controller in another process (loopback, private domain).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "../support/child_process.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm {
+namespace {
+
+using nlohmann::json;
+using testing::ChildProcess;
+namespace tp = transport;
+
+constexpr auto kRunTimeout = std::chrono::seconds(90);
+
+std::string domain_arg() { return std::to_string(tp::test_domain_id()); }
+
+json run_plant_with_peer(const std::vector<std::string>& plant_args, const std::vector<std::string>& peer_args,
+                         const std::string& name) {
+  const std::string dir = testing::scratch_dir(name);
+  const std::string domain = domain_arg();
+  std::vector<std::string> pa{"--domain", domain, "--summary", dir + "/summary.json", "--log-level", "warn"};
+  pa.insert(pa.end(), plant_args.begin(), plant_args.end());
+  std::vector<std::string> ca{"--domain", domain};
+  ca.insert(ca.end(), peer_args.begin(), peer_args.end());
+  ChildProcess plant("bin/plant_node", pa, dir + "/plant.out");
+  ChildProcess peer("bin/ntvarm_pd_peer", ca, dir + "/peer.out");
+  EXPECT_EQ(plant.wait_for(kRunTimeout), 0) << "plant_node failed, see " << dir;
+  peer.kill(SIGTERM);
+  peer.wait_for(std::chrono::seconds(5));
+  return json::parse(testing::read_file(dir + "/summary.json"));
+}
+
+TEST(PlantNode, PdGravityHoldsSetPoint) {
+  // Closed loop M e'' + kd e' + kp e = 0 (exact gravity compensation, the Coriolis term vanishes at rest):
+  // kp = 400, kd = 80 give a slowest decay rate of min(kd / 2 M11, kp / kd) ~ 4.4 1/s (M11 <= 9.1 kg m^2), so
+  // after 3 s the initial 0.5 rad error is below 0.5 e^-13 ~ 1e-6 rad; 1e-4 leaves room for the first-order
+  // integrator, nothing else.
+  const json s = run_plant_with_peer({"--duration", "3", "--q0", "0.2,-0.3"},
+                                     {"--setpoint", "0.7,0.4", "--kp", "400", "--kd", "80"}, "setpoint");
+  EXPECT_EQ(s["steps"], 3000);
+  EXPECT_EQ(s["commands_applied"], 3000);
+  EXPECT_EQ(s["missed_periods"], 0);
+  EXPECT_NEAR(s["final_q"][0].get<double>(), 0.7, 1e-4);
+  EXPECT_NEAR(s["final_q"][1].get<double>(), 0.4, 1e-4);
+  EXPECT_NEAR(s["final_qd"][0].get<double>(), 0.0, 1e-3);
+}
+
+// Hash of every joint state seen on the bus, bit for bit.
+class StateRecorder {
+ public:
+  explicit StateRecorder(std::uint32_t domain)
+      : participant_(domain, tp::loopback_config()),
+        topic_(participant_),
+        reader_(participant_, topic_, tp::QosProfile::keep_all()) {}
+  void drain() {
+    reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo&) {
+      mix(s.step);
+      for (double v : tp::view(s.q)) mix(bits(v));
+      for (double v : tp::view(s.qd)) mix(bits(v));
+      ++count_;
+    });
+  }
+  std::uint64_t hash() const { return hash_; }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  static std::uint64_t bits(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  }
+  void mix(std::uint64_t v) { hash_ = (hash_ ^ v) * 1099511628211ULL; }
+  tp::Participant participant_;
+  tp::Topic<msg::JointState> topic_;
+  tp::Reader<msg::JointState> reader_;
+  std::uint64_t hash_ = 1469598103934665603ULL, count_ = 0;
+};
+
+std::pair<std::uint64_t, std::uint64_t> recorded_run(const std::string& name, const std::string& seed) {
+  const std::string dir = testing::scratch_dir(name);
+  const std::uint32_t domain = tp::test_domain_id();
+  StateRecorder recorder(domain);
+  ChildProcess plant("bin/plant_node",
+                     {"--domain", std::to_string(domain), "--duration", "1", "--q0", "0.1,0.2", "--noise", "uniform",
+                      "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", seed, "--log-level", "warn"},
+                     dir + "/plant.out");
+  ChildProcess peer("bin/ntvarm_pd_peer", {"--domain", std::to_string(domain), "--setpoint", "1,1"},
+                    dir + "/peer.out");
+  const auto end = std::chrono::steady_clock::now() + kRunTimeout;
+  while (plant.running() && std::chrono::steady_clock::now() < end) {
+    recorder.drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(plant.wait_for(std::chrono::seconds(1)), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  recorder.drain();
+  return {recorder.hash(), recorder.count()};
+}
+
+TEST(PlantNode, LockstepRunsAreBitForBitRepeatable) {
+  const auto a = recorded_run("repeat_a", "7");
+  const auto b = recorded_run("repeat_b", "7");
+  const auto c = recorded_run("repeat_c", "8");
+  EXPECT_EQ(a.second, 1001u);  // states 0..1000
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_EQ(a.first, b.first) << "same seed, same streams";
+  EXPECT_NE(a.first, c.first) << "another noise seed must change the stream";
+}
+
+TEST(PlantNode, BadCommandsAreRejectedAndTheNodeCarriesOn) {
+  for (const std::string bad : {"nan", "size", "huge", "step", "source"}) {
+    SCOPED_TRACE(bad);
+    std::vector<std::string> plant_args{"--duration", "0.5", "--q0", "0.5,0.5"};
+    if (bad == "source") plant_args.insert(plant_args.end(), {"--source", "pd_peer"});
+    const json s = run_plant_with_peer(plant_args, {"--setpoint", "0.5,0.5", "--bad", bad}, "bad_" + bad);
+    EXPECT_EQ(s["steps"], 500);
+    EXPECT_EQ(s["commands_applied"], 500) << "every good command applied";
+    const json& r = s["rejected"];
+    const std::uint64_t rejected = r["bad_size"].get<std::uint64_t>() + r["not_finite"].get<std::uint64_t>() +
+                                   r["out_of_limits"].get<std::uint64_t>() + r["wrong_source"].get<std::uint64_t>() +
+                                   r["wrong_step"].get<std::uint64_t>();
+    EXPECT_EQ(rejected, 500u) << "every bad command rejected";
+    EXPECT_EQ(s["hold_engagements"], 0);
+    EXPECT_NEAR(s["final_q"][0].get<double>(), 0.5, 1e-6) << "the arm held its set point throughout";
+  }
+}
+
+TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
+  const std::string dir = testing::scratch_dir("hold");
+  const std::string domain = domain_arg();
+  const int hold_after = 5;
+  ChildProcess plant("bin/plant_node",
+                     {"--domain", domain, "--duration", "1.5", "--q0", "0.4,0.3", "--hold-after",
+                      std::to_string(hold_after), "--lockstep-timeout", "0.02", "--summary", dir + "/summary.json",
+                      "--log-level", "warn"},
+                     dir + "/plant.out");
+  {
+    // The first controller dies (SIGKILL) after it has answered some states.
+    ChildProcess first("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3"}, dir + "/first.out");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    first.kill(SIGKILL);
+    first.wait_for(std::chrono::seconds(5));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // 30 periods of 20 ms without a controller
+  ChildProcess second("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3"}, dir + "/second.out");
+  ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
+  second.kill(SIGTERM);
+  const json s = json::parse(testing::read_file(dir + "/summary.json"));
+  ASSERT_GE(s["hold_episodes"].size(), 1u) << s.dump();
+  const json& e = s["hold_episodes"][0];
+  EXPECT_EQ(e["engaged_step"].get<std::uint64_t>() - e["last_commanded_step"].get<std::uint64_t>(),
+            static_cast<std::uint64_t>(hold_after))
+      << "engaged exactly after the configured number of periods";
+  EXPECT_GT(e["released_step"].get<std::uint64_t>(), e["engaged_step"].get<std::uint64_t>())
+      << "released when a controller returned";
+  EXPECT_EQ(s["steps"], 1500);
+  // Gravity compensation + damping kept the arm near where it was; the second controller brought it back.
+  EXPECT_NEAR(s["final_q"][0].get<double>(), 0.4, 1e-2);
+  EXPECT_NEAR(s["final_q"][1].get<double>(), 0.3, 1e-2);
+}
+
+}  // namespace
+}  // namespace ntvarm

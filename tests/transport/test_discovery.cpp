@@ -1,0 +1,96 @@
+// Matched counts follow discovery, partitions and QoS compatibility; transient-local reaches late joiners.
+
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "test_support.hpp"
+
+namespace ntvarm::transport {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(Discovery, MatchedCountsFollowReaders) {
+  Participant participant = testing::make_participant();
+  Topic<msg::PlantStatus> topic(participant, testing::unique_topic("matched"));
+  Writer<msg::PlantStatus> writer(participant, topic);
+  EXPECT_EQ(writer.matched_readers(), 0);
+  EXPECT_FALSE(writer.wait_for_readers(1, milliseconds(50)));
+  {
+    Reader<msg::PlantStatus> a(participant, topic);
+    Reader<msg::PlantStatus> b(participant, topic);
+    EXPECT_TRUE(writer.wait_for_readers(2, std::chrono::seconds(2)));
+    EXPECT_EQ(writer.matched_readers(), 2);
+    EXPECT_TRUE(a.wait_for_writers(1, std::chrono::seconds(2)));
+    EXPECT_EQ(a.matched_writers(), 1);
+  }
+  // Deleting the readers unmatches them.
+  EXPECT_TRUE(testing::eventually([&] { return writer.matched_readers() == 0; }, std::chrono::seconds(2)));
+}
+
+TEST(Discovery, PartitionsSeparateTraffic) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("partitions"));
+  Writer<msg::JointState> writer(participant, topic, QosProfile::reliable().in_partitions({"robot0"}));
+  Reader<msg::JointState> other(participant, topic, QosProfile::reliable().in_partitions({"robot1"}));
+  Reader<msg::JointState> same(participant, topic,
+                               QosProfile::reliable().in_partitions({"robot1", "robot0"}));
+  Reader<msg::JointState> default_partition(participant, topic);
+  EXPECT_TRUE(same.wait_for_writers(1, std::chrono::seconds(2)));
+  // Matching happens together for all local readers; allow extra time before concluding "never".
+  EXPECT_FALSE(other.wait_for_writers(1, milliseconds(200)));
+  EXPECT_EQ(default_partition.matched_writers(), 0);
+  EXPECT_EQ(writer.matched_readers(), 1);
+
+  Sample<msg::JointState> s;
+  testing::fill(*s, 1);
+  writer.write(s);
+  WaitSet waitset(participant);
+  waitset.attach(same, 0);
+  EXPECT_EQ(testing::take_valid(same, waitset, 1, std::chrono::seconds(2)).size(), 1u);
+  EXPECT_TRUE(other.take().empty());
+}
+
+TEST(Discovery, IncompatibleReliabilityDoesNotMatch) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointCommand> topic(participant, testing::unique_topic("qos"));
+  Writer<msg::JointCommand> writer(participant, topic, QosProfile::best_effort());
+  Reader<msg::JointCommand> strict(participant, topic, QosProfile::reliable());
+  Reader<msg::JointCommand> lenient(participant, topic, QosProfile::best_effort());
+  EXPECT_TRUE(lenient.wait_for_writers(1, std::chrono::seconds(2)));
+  EXPECT_FALSE(strict.wait_for_writers(1, milliseconds(200)));
+}
+
+TEST(Discovery, LatchedSampleReachesALateReader) {
+  Participant participant = testing::make_participant();
+  Topic<msg::ControllerStatus> topic(participant, testing::unique_topic("latched"));
+  Writer<msg::ControllerStatus> writer(participant, topic, QosProfile::latched());
+  Sample<msg::ControllerStatus> status;
+  testing::fill(*status, 1);
+  status->switch_count = 1;
+  writer.write(status);
+  status->switch_count = 2;  // same instance: keep-last 1 retains only this one
+  writer.write(status);
+
+  Reader<msg::ControllerStatus> late(participant, topic, QosProfile::latched());
+  WaitSet waitset(participant);
+  waitset.attach(late, 0);
+  const auto got = testing::take_valid(late, waitset, 1, std::chrono::seconds(2));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].data->switch_count, 2u);
+  EXPECT_TRUE(late.take().empty());
+
+  Reader<msg::ControllerStatus> volatile_reader(participant, topic, QosProfile::reliable());
+  EXPECT_TRUE(volatile_reader.wait_for_writers(1, std::chrono::seconds(2)));
+  EXPECT_TRUE(volatile_reader.take().empty());
+}
+
+TEST(Discovery, InvalidQosIsRejected) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("bad_qos"));
+  EXPECT_THROW(Writer<msg::JointState>(participant, topic, QosProfile::reliable(0)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ntvarm::transport

@@ -1,0 +1,67 @@
+// The loopback configuration is accepted by Cyclone DDS, domain creation errors are reported, and the test
+// domain id follows NTVARM_DOMAIN_ID.
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include "test_support.hpp"
+
+namespace ntvarm::transport {
+namespace {
+
+TEST(LoopbackConfig, NamesLoopbackOnlySettings) {
+  const std::string xml = loopback_config(12);
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>11</MaxAutoParticipantIndex>"), std::string::npos);
+  EXPECT_THROW(loopback_config(0), std::invalid_argument);
+}
+
+TEST(LoopbackConfig, TwelveParticipantsFitOnOneDomain) {
+  // Twelve participants in one process take twelve participant indices, as twelve node processes would.
+  const Domain domain(static_cast<std::uint32_t>(test_domain_id()), loopback_config(12));
+  std::vector<Participant> participants;
+  for (int i = 0; i < 12; ++i) participants.emplace_back(domain);
+  Topic<msg::NodeStatus> topic(participants.front(), testing::unique_topic("twelve"));
+  Writer<msg::NodeStatus> writer(participants.front(), topic);
+  Topic<msg::NodeStatus> last_topic(participants.back(), testing::unique_topic("twelve"));
+  Reader<msg::NodeStatus> reader(participants.back(), last_topic);
+  EXPECT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(3)));
+}
+
+TEST(LoopbackConfig, DomainErrorsAreReported) {
+  const auto id = static_cast<std::uint32_t>(test_domain_id());
+  EXPECT_THROW(Participant(id,
+                           "<CycloneDDS><Domain><General><NoSuchSetting>1</NoSuchSetting></General>"
+                           "</Domain></CycloneDDS>"),
+               DdsError);
+  const Domain domain(id, loopback_config());
+  try {
+    Participant again(id, loopback_config());
+    FAIL() << "a second configuration of the same domain must be refused";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("create_domain"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Participant{domain});
+}
+
+TEST(TestDomainId, FollowsTheEnvironment) {
+  const char* saved = std::getenv("NTVARM_DOMAIN_ID");
+  const std::string restore = saved ? saved : "";
+  setenv("NTVARM_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(test_domain_id(), 17);
+  setenv("NTVARM_DOMAIN_ID", "231", 1);
+  EXPECT_THROW(test_domain_id(), std::invalid_argument);
+  setenv("NTVARM_DOMAIN_ID", "12x", 1);
+  EXPECT_THROW(test_domain_id(), std::invalid_argument);
+  unsetenv("NTVARM_DOMAIN_ID");
+  const int id = test_domain_id();
+  EXPECT_GE(id, 1);
+  EXPECT_LE(id, 230);
+  EXPECT_EQ(id, 1 + static_cast<int>(getpid() % 230));
+  if (saved) setenv("NTVARM_DOMAIN_ID", restore.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace ntvarm::transport

@@ -1,0 +1,126 @@
+// Every message type survives a write/read through DDS inside one process, unchanged in every member.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "test_support.hpp"
+
+namespace ntvarm::transport {
+namespace {
+
+using testing::fill;
+
+// Serialized sample as a string: sortable and comparable, and failure output shows the bytes.
+template <class T>
+std::string cdr_string(const T& sample) {
+  const std::vector<std::byte> bytes = serialize(sample);
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
+template <class T>
+class MessageRoundTrip : public ::testing::Test {};
+
+using AllMessages = ::testing::Types<msg::JointState, msg::JointCommand, msg::Reference,
+                                     msg::ParameterEstimate, msg::ControllerSelect, msg::ControllerStatus,
+                                     msg::PlantEvent, msg::PlantStatus, msg::NodeStatus, msg::SimControl>;
+TYPED_TEST_SUITE(MessageRoundTrip, AllMessages);
+
+TYPED_TEST(MessageRoundTrip, EveryMemberArrivesUnchanged) {
+  using T = TypeParam;
+  Participant participant = testing::make_participant();
+  Topic<T> topic(participant, testing::unique_topic("roundtrip"));
+  Writer<T> writer(participant, topic, QosProfile::keep_all());
+  Reader<T> reader(participant, topic, QosProfile::keep_all());
+  WaitSet waitset(participant);
+  waitset.attach(reader, 0);
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+
+  // Three instances (different keys), so keep-last semantics cannot drop any.
+  std::vector<std::string> sent;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    Sample<T> sample;
+    fill(*sample, seed);
+    writer.write(sample);
+    sent.push_back(cdr_string(*sample));
+  }
+  // The comparison below is meaningful only if fill() set members away from their zero defaults.
+  ASSERT_NE(sent.front(), cdr_string(T{}));
+
+  const std::vector<Received<T>> received = testing::take_valid(reader, waitset, 3, std::chrono::seconds(2));
+  ASSERT_EQ(received.size(), 3u);
+  std::vector<std::string> got;
+  for (const Received<T>& r : received) {
+    EXPECT_TRUE(r.info.instance_alive);
+    EXPECT_GT(r.info.source_timestamp_ns, 0);
+    got.push_back(cdr_string(*r.data));
+  }
+  // CDR covers every member, so equal bytes mean equal samples.
+  std::sort(sent.begin(), sent.end());
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(sent, got);
+}
+
+TEST(MessageRoundTrip, JointStateValuesAreBitExact) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("joint_state"));
+  Writer<msg::JointState> writer(participant, topic);
+  Reader<msg::JointState> reader(participant, topic);
+  WaitSet waitset(participant);
+  waitset.attach(reader, 7);
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+
+  Sample<msg::JointState> state;
+  fill(*state, 4);
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(16, -3.14159, 3.14159);
+  assign_joints(state->q, q, "q");
+  writer.write(state);
+
+  const auto received = testing::take_valid(reader, waitset, 1, std::chrono::seconds(2));
+  ASSERT_EQ(received.size(), 1u);
+  const msg::JointState& s = *received[0].data;
+  EXPECT_EQ(s.robot_id, 4u);
+  EXPECT_EQ(s.step, 1004u);
+  EXPECT_EQ(s.flags, ntvarm_msg_STATE_NOISY | ntvarm_msg_STATE_HOLD_ACTIVE);
+  // Doubles travel as their IEEE bits: exact equality is the right test.
+  EXPECT_EQ(joints_to_vector(s.q, "q", 16), q);
+  EXPECT_EQ(joints_to_vector(s.qd_true, "qd_true"), testing::pattern(6, 0.4 * 4));
+}
+
+TEST(MessageRoundTrip, TakeEachVisitsValidSamplesOnce) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointCommand> topic(participant, testing::unique_topic("take_each"));
+  Writer<msg::JointCommand> writer(participant, topic, QosProfile::keep_all());
+  Reader<msg::JointCommand> reader(participant, topic, QosProfile::keep_all());
+  WaitSet waitset(participant);
+  waitset.attach(reader, 0);
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+
+  constexpr int kCount = 20;
+  Sample<msg::JointCommand> command;
+  fill(*command, 1);
+  for (int k = 0; k < kCount; ++k) {
+    command->step = static_cast<std::uint64_t>(k);
+    writer.write(command);
+  }
+  std::vector<std::uint64_t> steps;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (steps.size() < kCount && std::chrono::steady_clock::now() < deadline) {
+    waitset.wait(std::chrono::milliseconds(100));
+    // A small batch exercises the reuse of the reader's buffers across calls.
+    reader.take_each(
+        [&](const msg::JointCommand& c, const SampleInfo& info) {
+          EXPECT_TRUE(info.valid_data);
+          EXPECT_EQ(view(c.tau), testing::pattern(16, 10.0));
+          steps.push_back(c.step);
+        },
+        3);
+  }
+  std::vector<std::uint64_t> expected(kCount);
+  for (int k = 0; k < kCount; ++k) expected[static_cast<std::size_t>(k)] = static_cast<std::uint64_t>(k);
+  // Reliable keep-all from one writer: every step, in order.
+  EXPECT_EQ(steps, expected);
+}
+
+}  // namespace
+}  // namespace ntvarm::transport

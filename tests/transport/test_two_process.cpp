@@ -1,0 +1,93 @@
+// Two processes on a private loopback domain: this one plays the plant (JointState(k)), an exec'd peer plays
+// the controller (JointCommand(k), tau = 2 q). Discovery, delivery, content and step pairing across
+// processes.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "test_support.hpp"
+
+namespace ntvarm::transport {
+namespace {
+
+using std::chrono::milliseconds;
+
+// Waits up to `timeout` for the child; kills it if it is still running. Returns its exit code, or -1.
+int reap(pid_t pid, milliseconds timeout) {
+  int status = 0;
+  const bool exited = testing::eventually([&] { return waitpid(pid, &status, WNOHANG) == pid; }, timeout);
+  if (!exited) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(TwoProcess, LockstepRoundTrip) {
+  constexpr int kSteps = 50;
+  const std::string domain = std::to_string(test_domain_id());
+  const std::string state_topic = testing::unique_topic("two_process_state");
+  const std::string command_topic = testing::unique_topic("two_process_command");
+  const std::string count = std::to_string(kSteps);
+
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> states(participant, state_topic);
+  Topic<msg::JointCommand> commands(participant, command_topic);
+  Writer<msg::JointState> state_writer(participant, states, QosProfile::keep_all());
+  Reader<msg::JointCommand> command_reader(participant, commands, QosProfile::keep_all());
+  WaitSet waitset(participant);
+  waitset.attach(command_reader, 0);
+
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // Only exec in the child: the parent's DDS threads do not exist here.
+    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
+          command_topic.c_str(), count.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+
+  const bool discovered = state_writer.wait_for_readers(1, std::chrono::seconds(4)) &&
+                          command_reader.wait_for_writers(1, std::chrono::seconds(4));
+  if (!discovered) {
+    reap(pid, milliseconds(0));
+    FAIL() << "the peer process was not discovered within 4 s";
+  }
+
+  std::vector<double> round_trip_us;
+  Sample<msg::JointState> state;
+  state->robot_id = 1;
+  for (int k = 0; k < kSteps; ++k) {
+    state->step = static_cast<std::uint64_t>(k);
+    const Eigen::VectorXd q = testing::pattern(7, 0.01 * k);
+    assign_joints(state->q, q, "q");
+    const auto sent = std::chrono::steady_clock::now();
+    state_writer.write(state);
+    const auto answer = testing::take_valid(command_reader, waitset, 1, std::chrono::seconds(2));
+    round_trip_us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - sent).count());
+    ASSERT_EQ(answer.size(), 1u) << "no answer to step " << k;
+    const msg::JointCommand& c = *answer[0].data;
+    EXPECT_EQ(c.step, static_cast<std::uint64_t>(k));
+    EXPECT_EQ(c.sequence_number, static_cast<std::uint64_t>(k));
+    EXPECT_EQ(to_string_view(c.source), "transport_echo_peer");
+    // 2 q is exact in binary floating point.
+    EXPECT_EQ(joints_to_vector(c.tau, "tau", 7), 2.0 * q);
+  }
+  EXPECT_EQ(reap(pid, milliseconds(4000)), 0);
+
+  // The first exchange also waits for the peer to learn of this writer (a reliable heartbeat period).
+  const double first = round_trip_us.front();
+  std::sort(round_trip_us.begin() + 1, round_trip_us.end());
+  std::printf("two-process round trip: first %.0f us; next %d: median %.0f us, max %.0f us\n", first,
+              kSteps - 1, round_trip_us[1 + (kSteps - 1) / 2], round_trip_us.back());
+}
+
+}  // namespace
+}  // namespace ntvarm::transport

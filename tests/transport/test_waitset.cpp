@@ -1,0 +1,82 @@
+// WaitSet: times out when nothing happens, wakes on data and on wake(), and names what triggered.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace ntvarm::transport {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+TEST(WaitSet, TimesOutWithoutData) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("waitset_timeout"));
+  Reader<msg::JointState> reader(participant, topic);
+  WaitSet waitset(participant);
+  waitset.attach(reader, 3);
+
+  const auto start = Clock::now();
+  const std::vector<std::int64_t> triggered = waitset.wait(milliseconds(100));
+  const auto elapsed = Clock::now() - start;
+  EXPECT_TRUE(triggered.empty());
+  // DDS sleeps on a condition variable with an absolute deadline: never early; the upper margin only has to
+  // absorb scheduling on a loaded 2-core machine.
+  EXPECT_GE(elapsed, milliseconds(100));
+  EXPECT_LT(elapsed, milliseconds(1000));
+}
+
+TEST(WaitSet, ReportsTheReaderWithData) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> states(participant, testing::unique_topic("waitset_states"));
+  Topic<msg::JointCommand> commands(participant, testing::unique_topic("waitset_commands"));
+  Reader<msg::JointState> state_reader(participant, states);
+  Reader<msg::JointCommand> command_reader(participant, commands);
+  Writer<msg::JointCommand> command_writer(participant, commands);
+  WaitSet waitset(participant);
+  waitset.attach(state_reader, 1);
+  waitset.attach(command_reader, 2);
+  EXPECT_THROW(waitset.attach(state_reader, 2), std::invalid_argument);
+  EXPECT_THROW(waitset.attach(state_reader, -4), std::invalid_argument);
+  ASSERT_TRUE(command_writer.wait_for_readers(1, std::chrono::seconds(2)));
+
+  Sample<msg::JointCommand> c;
+  testing::fill(*c, 1);
+  command_writer.write(c);
+  EXPECT_EQ(waitset.wait(std::chrono::seconds(2)), std::vector<std::int64_t>{2});
+  // Still unread: the condition stays triggered until the sample is read or taken.
+  EXPECT_EQ(waitset.wait(milliseconds(0)), std::vector<std::int64_t>{2});
+  EXPECT_EQ(command_reader.read().size(), 1u);
+  EXPECT_TRUE(waitset.wait(milliseconds(20)).empty());
+  EXPECT_EQ(command_reader.take().size(), 1u);  // read samples can still be taken
+  EXPECT_TRUE(command_reader.take().empty());
+
+  waitset.detach(2);
+  command_writer.write(c);
+  EXPECT_TRUE(waitset.wait(milliseconds(50)).empty());
+  EXPECT_THROW(waitset.detach(2), std::invalid_argument);
+}
+
+TEST(WaitSet, WakeFromAnotherThread) {
+  Participant participant = testing::make_participant();
+  WaitSet waitset(participant);
+  const auto start = Clock::now();
+  std::thread waker([&] {
+    std::this_thread::sleep_for(milliseconds(50));
+    waitset.wake();
+  });
+  const std::vector<std::int64_t> triggered = waitset.wait(std::chrono::seconds(5));
+  const auto elapsed = Clock::now() - start;
+  waker.join();
+  EXPECT_EQ(triggered, std::vector<std::int64_t>{WaitSet::kWakeToken});
+  EXPECT_GE(elapsed, milliseconds(50));
+  EXPECT_LT(elapsed, milliseconds(2000));
+  // wait() cleared the wake-up.
+  EXPECT_TRUE(waitset.wait(milliseconds(20)).empty());
+}
+
+}  // namespace
+}  // namespace ntvarm::transport

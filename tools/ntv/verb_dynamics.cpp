@@ -1,0 +1,93 @@
+// ntv dynamics --robot NAME --q v1,v2,.. [--qd ..] [--qdd ..] [--json]
+// Prints M(q), V(qd,q) qd, G(q) and the inverse-dynamics torque for a built-in robot or a URDF file.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "verbs.hpp"
+
+namespace ntvarm::cli {
+
+namespace {
+
+struct DynamicsOptions {
+  std::string robot = "thesis2link";
+  std::vector<double> q, qd, qdd;
+  bool json = false;
+};
+
+Eigen::VectorXd as_vector(const std::vector<double>& values, std::size_t n, const char* name) {
+  if (values.empty()) return Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  if (values.size() != n) {
+    throw std::invalid_argument(std::string("--") + name + " has " + std::to_string(values.size()) +
+                                " values, the robot has " + std::to_string(n) + " joints");
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) throw std::invalid_argument(std::string("--") + name + " is not finite");
+    v(static_cast<Eigen::Index>(i)) = values[i];
+  }
+  return v;
+}
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string json_vector(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v(i));
+  return s + "]";
+}
+
+std::string json_matrix(const Eigen::MatrixXd& m) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) s += (i ? ", " : "") + json_vector(m.row(i).transpose());
+  return s + "]";
+}
+
+int run_dynamics(const DynamicsOptions& o) {
+  const Model model = load_robot(o.robot);
+  Data data(model);
+  const Eigen::VectorXd q = as_vector(o.q, model.dof(), "q");
+  const Eigen::VectorXd qd = as_vector(o.qd, model.dof(), "qd");
+  const Eigen::VectorXd qdd = as_vector(o.qdd, model.dof(), "qdd");
+  const Eigen::MatrixXd m = inertia_matrix(model, data, q);
+  const Eigen::VectorXd v_qd = coriolis_matrix(model, data, q, qd) * qd;
+  const Eigen::VectorXd g = gravity_torque(model, data, q);
+  const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
+  if (o.json) {
+    std::printf("{\"M\": %s, \"Vqd\": %s, \"G\": %s, \"tau\": %s}\n", json_matrix(m).c_str(),
+                json_vector(v_qd).c_str(), json_vector(g).c_str(), json_vector(tau).c_str());
+  } else {
+    std::ostringstream os;
+    os << "robot " << model.name << " (" << model.dof() << " joints)\nM(q) =\n"
+       << m << "\nV(qd,q) qd = " << v_qd.transpose() << "\nG(q) = " << g.transpose()
+       << "\ntau = " << tau.transpose() << "\n";
+    std::fputs(os.str().c_str(), stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Run add_dynamics_verb(CLI::App& app) {
+  auto options = std::make_shared<DynamicsOptions>();
+  CLI::App* sub = app.add_subcommand("dynamics", "Inertia matrix, Coriolis, gravity and inverse dynamics at a state");
+  sub->add_option("--robot", options->robot, "built-in robot name or URDF path")->capture_default_str();
+  sub->add_option("--q", options->q, "joint positions, comma separated (default 0)")->delimiter(',');
+  sub->add_option("--qd", options->qd, "joint velocities (default 0)")->delimiter(',');
+  sub->add_option("--qdd", options->qdd, "joint accelerations (default 0)")->delimiter(',');
+  sub->add_flag("--json", options->json, "print one JSON object");
+  return [options] { return run_dynamics(*options); };
+}
+
+}  // namespace ntvarm::cli

@@ -1,0 +1,107 @@
+// ntv switch NAME [--robot-id N] [--domain D] [--at-step K] [--blend N] [--timeout S]
+// Asks the controller node of a robot to switch its active controller, then waits for the ControllerStatus
+// that resolves the request (its last_request_id). Exit code 0: accepted; 1: refused; 3: no answer.
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/transport/transport.hpp"
+#include "verbs.hpp"
+
+namespace ntvarm::cli {
+
+namespace {
+
+namespace tp = ntvarm::transport;
+
+struct SwitchOptions {
+  std::string controller;
+  std::uint32_t robot_id = 0;
+  int domain = -1;
+  std::uint64_t at_step = 0;
+  std::uint32_t blend = 0;
+  double timeout = 10.0;
+  std::uint64_t request_id = 0;
+  bool no_loopback = false;
+};
+
+std::uint64_t fresh_request_id() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+int run_switch(const SwitchOptions& o) {
+  const std::uint32_t domain =
+      o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
+  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
+  tp::Participant participant =
+      o.no_loopback ? tp::Participant(domain) : tp::Participant(domain, tp::loopback_config());
+  tp::Topic<msg::ControllerSelect> select_topic(participant);
+  tp::Topic<msg::ControllerStatus> status_topic(participant);
+  tp::Writer<msg::ControllerSelect> writer(participant, select_topic, tp::QosProfile::reliable());
+  tp::Reader<msg::ControllerStatus> reader(participant, status_topic, tp::QosProfile::latched());
+  tp::WaitSet waitset(participant);
+  waitset.attach(reader, 1);
+
+  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // Volatile request: it goes only to nodes running now, so a node started later never acts on it.
+  if (!writer.wait_for_readers(1, timeout)) {
+    std::fprintf(stderr, "ntv switch: no controller node is listening on domain %u\n", domain);
+    return 3;
+  }
+  tp::Sample<msg::ControllerSelect> s;
+  s->robot_id = o.robot_id;
+  tp::assign_string(s->controller, o.controller, "controller");
+  s->at_step = o.at_step;
+  s->blend_steps = o.blend;
+  s->request_id = id;
+  writer.write(s);
+
+  while (std::chrono::steady_clock::now() < deadline) {
+    bool answered = false, accepted = false;
+    std::string active, event;
+    reader.take_each([&](const msg::ControllerStatus& st, const tp::SampleInfo&) {
+      if (st.robot_id != o.robot_id || st.last_request_id != id) return;
+      answered = true;
+      accepted = st.last_request_accepted;
+      active = std::string(tp::to_string_view(st.active));
+      event = std::string(tp::to_string_view(st.last_event));
+    });
+    if (answered) {
+      std::printf("%s: request %llu for '%s' on robot %u; active '%s'; %s\n", accepted ? "accepted" : "refused",
+                  static_cast<unsigned long long>(id), o.controller.c_str(), o.robot_id, active.c_str(),
+                  event.c_str());
+      return accepted ? 0 : 1;
+    }
+    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now()));
+  }
+  std::fprintf(stderr, "ntv switch: no answer to request %llu within %g s\n", static_cast<unsigned long long>(id),
+               o.timeout);
+  return 3;
+}
+
+}  // namespace
+
+Run add_switch_verb(CLI::App& app) {
+  auto o = std::make_shared<SwitchOptions>();
+  CLI::App* sub = app.add_subcommand("switch", "switch the active controller of a robot (at a step boundary)");
+  sub->add_option("name", o->controller, "name of the hosted controller to activate")->required();
+  sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
+  sub->add_option("--domain", o->domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  sub->add_option("--at-step", o->at_step, "first step computed by the new controller (0: the next)")
+      ->capture_default_str();
+  sub->add_option("--blend", o->blend, "steps over which the torque blends into the new controller's")
+      ->capture_default_str();
+  sub->add_option("--timeout", o->timeout, "seconds to wait for a node and for its answer")->capture_default_str();
+  sub->add_option("--request-id", o->request_id, "request id (default: from the clock)");
+  sub->add_flag("--no-loopback", o->no_loopback, "use Cyclone's default network configuration");
+  return [o] { return run_switch(*o); };
+}
+
+}  // namespace ntvarm::cli

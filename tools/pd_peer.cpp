@@ -1,0 +1,99 @@
+// A minimal controller process for the plant's tests and bench_loop: PD plus gravity compensation on the
+// model, answering every JointState with a JointCommand for the same step. Test switches inject bad commands
+// and a crash.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace tp = ntvarm::transport;
+
+int main(int argc, char** argv) {
+  CLI::App app{"pd_peer: PD + gravity test controller over DDS"};
+  std::string robot = "thesis2link", source = "pd_peer";
+  unsigned domain = 0;
+  std::vector<double> setpoint;
+  double kp = 100.0, kd = 20.0, idle_exit = 5.0;
+  bool trivial = false;
+  std::string bad;
+  std::uint64_t exit_after = 0, start_at = 0;
+  app.add_option("--robot", robot);
+  app.add_option("--domain", domain)->required();
+  app.add_option("--source", source);
+  app.add_option("--setpoint", setpoint)->delimiter(',');
+  app.add_option("--kp", kp);
+  app.add_option("--kd", kd);
+  app.add_flag("--trivial", trivial, "answer with zero torque (bench_loop)");
+  app.add_option("--bad", bad, "before each good command send a bad one: nan, size, huge, step, source");
+  app.add_option("--exit-after", exit_after, "exit (as if killed) after answering this many states");
+  app.add_option("--start-at", start_at, "ignore states before this step");
+  app.add_option("--idle-exit", idle_exit, "exit after this many seconds without a state");
+  CLI11_PARSE(app, argc, argv);
+
+  const ntvarm::Model model = ntvarm::load_robot(robot);
+  ntvarm::Data data(model);
+  const auto n = static_cast<Eigen::Index>(model.dof());
+  const Eigen::VectorXd q_set =
+      setpoint.empty() ? Eigen::VectorXd::Zero(n)
+                       : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(setpoint.data(), n));
+  tp::Participant participant(domain, tp::loopback_config());
+  tp::Topic<ntvarm::msg::JointState> state_topic(participant);
+  tp::Topic<ntvarm::msg::JointCommand> command_topic(participant);
+  tp::Reader<ntvarm::msg::JointState> states(participant, state_topic, tp::QosProfile::keep_all());
+  tp::Writer<ntvarm::msg::JointCommand> commands(participant, command_topic, tp::QosProfile::keep_all());
+  tp::WaitSet waitset(participant);
+  waitset.attach(states, 1);
+  const ntvarm::StopFlag& stop = ntvarm::StopFlag::process();
+  std::uint64_t answered = 0, sequence = 0;
+  auto last_state = std::chrono::steady_clock::now();
+  bool seen_any = false;
+  while (!stop.requested()) {
+    waitset.wait(std::chrono::milliseconds(100));
+    states.take_each([&](const ntvarm::msg::JointState& s, const tp::SampleInfo&) {
+      last_state = std::chrono::steady_clock::now();
+      seen_any = true;
+      if (s.step < start_at || (exit_after && answered >= exit_after)) return;
+      const Eigen::Map<const Eigen::VectorXd> q = tp::view(s.q), qd = tp::view(s.qd);
+      if (q.size() != n || qd.size() != n) return;
+      const Eigen::VectorXd tau = trivial ? Eigen::VectorXd::Zero(n)
+                                          : Eigen::VectorXd(ntvarm::gravity_torque(model, data, q) +
+                                                            kp * (q_set - q) - kd * qd);
+      tp::Sample<ntvarm::msg::JointCommand> c;
+      c->robot_id = s.robot_id;
+      c->step = s.step;
+      tp::assign_string(c->source, source, "source");
+      tp::assign_string(c->controller, trivial ? "zero" : "pd_gravity", "controller");
+      c->source_wall_time_ns = 1;
+      if (!bad.empty()) {
+        tp::Sample<ntvarm::msg::JointCommand> b(*c);
+        Eigen::VectorXd bad_tau = tau;
+        if (bad == "nan") bad_tau(0) = std::numeric_limits<double>::quiet_NaN();
+        if (bad == "huge") bad_tau(0) = 1e12;
+        if (bad == "size") bad_tau = Eigen::VectorXd::Zero(n + 1);
+        if (bad == "step") b->step = s.step + 7;
+        if (bad == "source") tp::assign_string(b->source, "rogue", "source");
+        // assign_joints refuses NaN; write the buffer directly to put garbage on the wire.
+        tp::assign_joints(b->tau, Eigen::VectorXd::Zero(bad_tau.size()), "tau");
+        for (Eigen::Index i = 0; i < bad_tau.size(); ++i) b->tau._buffer[i] = bad_tau(i);
+        b->sequence_number = sequence++;
+        commands.write(b);
+      }
+      tp::assign_joints(c->tau, tau, "tau");
+      c->sequence_number = sequence++;
+      commands.write(c);
+      ++answered;
+    });
+    if (exit_after && answered >= exit_after) break;
+    if (seen_any && std::chrono::steady_clock::now() - last_state > std::chrono::duration<double>(idle_exit)) break;
+  }
+  commands.wait_for_acknowledgments(std::chrono::seconds(1));
+  std::printf("{\"answered\": %llu}\n", static_cast<unsigned long long>(answered));
+  return 0;
+}

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "ntvarm/transport/handle.hpp"
+
+namespace ntvarm::transport {
+
+// A DDS domain created in this process with an explicit XML configuration (dds_create_domain). Participants
+// made from it share that configuration. Deleting the domain deletes every participant in it, so keep it
+// alive while they are used (a Participant made from it does so).
+class Domain {
+ public:
+  // Throws DdsError when the configuration is invalid or the domain already exists in this process.
+  Domain(std::uint32_t domain_id, const std::string& config_xml);
+
+  Domain(const Domain&) = delete;
+  Domain& operator=(const Domain&) = delete;
+  Domain(Domain&&) noexcept = default;
+  Domain& operator=(Domain&&) noexcept = default;
+
+  std::uint32_t id() const noexcept { return id_; }
+  const detail::HandlePtr& handle() const noexcept { return handle_; }
+
+ private:
+  detail::HandlePtr handle_;
+  std::uint32_t id_;
+};
+
+// A domain participant; the parent of topics, writers, readers and waitsets (which keep it alive). Move-only;
+// the entity is deleted when the last object using it goes.
+class Participant {
+ public:
+  // Joins the domain with Cyclone's default configuration (CYCLONEDDS_URI), or with that of a Domain object
+  // already created in this process.
+  explicit Participant(std::uint32_t domain_id);
+  // Creates the domain with config_xml first (see Domain); throws if it already exists in this process.
+  Participant(std::uint32_t domain_id, const std::string& config_xml);
+  explicit Participant(const Domain& domain);
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+  Participant(Participant&&) noexcept = default;
+  Participant& operator=(Participant&&) noexcept = default;
+
+  std::uint32_t domain_id() const noexcept { return domain_id_; }
+  // For the library's own use (creating child entities).
+  const detail::HandlePtr& handle() const noexcept { return handle_; }
+
+ private:
+  detail::HandlePtr handle_;
+  std::uint32_t domain_id_;
+};
+
+}  // namespace ntvarm::transport

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ntvarm::transport {
+
+enum class Reliability { reliable, best_effort };
+enum class History { keep_last, keep_all };
+enum class Durability { volatile_data, transient_local };
+
+// The QoS of a writer or reader (and its publisher/subscriber partitions). A reader matches a writer when
+// both share a partition, the reader's reliability is not stricter than the writer's, and the reader's
+// durability is not stricter than the writer's.
+struct QosProfile {
+  Reliability reliability = Reliability::reliable;
+  History history = History::keep_last;
+  std::int32_t depth = 1;  // keep_last only; >= 1
+  Durability durability = Durability::volatile_data;
+  // How long a reliable write may block on a full history (keep_all) before it fails.
+  std::chrono::nanoseconds max_blocking_time = std::chrono::milliseconds(100);
+  std::vector<std::string> partitions;  // empty: the default partition
+
+  static QosProfile reliable(std::int32_t depth = 1);
+  static QosProfile best_effort(std::int32_t depth = 1);
+  // Reliable, every sample kept until delivered: lockstep traffic, recorder.
+  static QosProfile keep_all();
+  // Reliable, transient-local, last `depth` samples per instance delivered to late joiners: status/config.
+  static QosProfile latched(std::int32_t depth = 1);
+
+  QosProfile in_partitions(std::vector<std::string> names) const;
+};
+
+}  // namespace ntvarm::transport

@@ -1,0 +1,106 @@
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ntvarm/transport/handle.hpp"
+#include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/qos.hpp"
+#include "ntvarm/transport/sample.hpp"
+#include "ntvarm/transport/serialized_sample.hpp"
+#include "ntvarm/transport/topic.hpp"
+
+namespace ntvarm::transport {
+
+class WaitSet;
+
+// The type-independent part of a Reader. Each reader has its own subscriber (carrying the partitions) and a
+// condition, used by WaitSet, that is triggered while the reader holds samples not yet read or taken.
+class ReaderBase {
+ public:
+  ReaderBase(const Participant& participant, const detail::HandlePtr& topic, std::string topic_name,
+             const QosProfile& qos);
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+  ReaderBase(ReaderBase&&) noexcept = default;
+  ReaderBase& operator=(ReaderBase&&) noexcept = default;
+
+  // Writers currently matched (discovered, compatible QoS and partition).
+  std::int32_t matched_writers() const;
+  // Polls until at least `count` writers are matched; false on timeout.
+  bool wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  // Takes up to max samples as their serialized CDR (with the 4-byte encapsulation header), for a recorder.
+  std::vector<SerializedSample> take_serialized(std::size_t max = 256) const;
+  const std::string& topic_name() const noexcept { return topic_name_; }
+
+ protected:
+  ~ReaderBase() = default;
+  // Reads or takes into the caller's zeroed (or previously filled) samples; returns the count.
+  std::size_t fetch(void** samples, SampleInfo* infos, std::size_t max, bool take) const;
+
+ private:
+  friend class WaitSet;
+  std::string topic_name_;
+  detail::HandlePtr reader_;
+  detail::HandlePtr unread_condition_;
+};
+
+// Receives T from a topic. take() removes samples from the reader, read() leaves them (marked read). Both
+// return at most `max` samples, oldest first per instance, including invalid ones (info.valid_data == false)
+// that only report an instance state change. Move-only.
+template <msg::Message T>
+class Reader : public ReaderBase {
+ public:
+  static constexpr std::size_t kDefaultBatch = 256;
+
+  Reader(const Participant& participant, const Topic<T>& topic,
+         const QosProfile& qos = QosProfile::reliable())
+      : ReaderBase(participant, topic.handle(), topic.name(), qos) {}
+
+  std::vector<Received<T>> take(std::size_t max = kDefaultBatch) { return fetch_all(max, true); }
+  std::vector<Received<T>> read(std::size_t max = kDefaultBatch) { return fetch_all(max, false); }
+
+  // Takes up to max samples and calls fn(const T&, const SampleInfo&) for each one with valid data; returns
+  // how many it called fn for.
+  template <class Fn>
+  std::size_t take_each(Fn&& fn, std::size_t max = kDefaultBatch) {
+    const std::size_t n = fetch_into_buffer(max, true);
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!infos_[i].valid_data) continue;
+      fn(std::as_const(buffer_[i].get()), std::as_const(infos_[i]));
+      ++valid;
+    }
+    return valid;
+  }
+
+ private:
+  std::size_t fetch_into_buffer(std::size_t max, bool take) {
+    if (buffer_.size() < max) {
+      buffer_.resize(max);
+      infos_.resize(max);
+      pointers_.resize(max);
+    }
+    for (std::size_t i = 0; i < max; ++i) pointers_[i] = &buffer_[i].get();
+    return fetch(pointers_.data(), infos_.data(), max, take);
+  }
+
+  std::vector<Received<T>> fetch_all(std::size_t max, bool take) {
+    const std::size_t n = fetch_into_buffer(max, take);
+    std::vector<Received<T>> out;
+    out.reserve(n);
+    // Moving leaves the buffer slot zeroed, ready for the next fetch.
+    for (std::size_t i = 0; i < n; ++i) out.push_back(Received<T>{std::move(buffer_[i]), infos_[i]});
+    return out;
+  }
+
+  // Reused between calls; sequence buffers DDS allocated in a slot stay there for the next fetch.
+  std::vector<Sample<T>> buffer_;
+  std::vector<SampleInfo> infos_;
+  std::vector<void*> pointers_;
+};
+
+}  // namespace ntvarm::transport

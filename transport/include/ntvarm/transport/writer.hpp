@@ -1,0 +1,56 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "ntvarm/transport/handle.hpp"
+#include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/qos.hpp"
+#include "ntvarm/transport/sample.hpp"
+#include "ntvarm/transport/topic.hpp"
+
+namespace ntvarm::transport {
+
+// The type-independent part of a Writer. Each writer has its own publisher (carrying the partitions).
+class WriterBase {
+ public:
+  WriterBase(const Participant& participant, const detail::HandlePtr& topic, std::string topic_name,
+             const QosProfile& qos);
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
+  WriterBase(WriterBase&&) noexcept = default;
+  WriterBase& operator=(WriterBase&&) noexcept = default;
+
+  // Readers currently matched (discovered, compatible QoS and partition).
+  std::int32_t matched_readers() const;
+  // Polls until at least `count` readers are matched; false on timeout.
+  bool wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  // Blocks until every matched reliable reader acknowledged everything written (so a process can exit without
+  // losing its last samples); false on timeout.
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) const;
+  const std::string& topic_name() const noexcept { return topic_name_; }
+
+ protected:
+  ~WriterBase() = default;
+  void write_untyped(const void* sample) const;
+
+ private:
+  std::string topic_name_;
+  detail::HandlePtr writer_;
+};
+
+// Publishes T on a topic. write() throws DdsError when DDS refuses the sample (e.g. a sequence longer than
+// its bound, or a reliable keep-all history that stays full past max_blocking_time). Move-only.
+template <msg::Message T>
+class Writer : public WriterBase {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic,
+         const QosProfile& qos = QosProfile::reliable())
+      : WriterBase(participant, topic.handle(), topic.name(), qos) {}
+
+  void write(const T& sample) const { write_untyped(&sample); }
+  void write(const Sample<T>& sample) const { write_untyped(&sample.get()); }
+};
+
+}  // namespace ntvarm::transport

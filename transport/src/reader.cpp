@@ -1,0 +1,82 @@
+#include "ntvarm/transport/reader.hpp"
+
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "dds_qos.hpp"
+#include "ntvarm/transport/error.hpp"
+#include "poll_until.hpp"
+
+namespace ntvarm::transport {
+
+namespace {
+SampleInfo convert(const dds_sample_info_t& info) {
+  SampleInfo out;
+  out.valid_data = info.valid_data;
+  out.instance_alive = info.instance_state == DDS_IST_ALIVE;
+  out.source_timestamp_ns = info.source_timestamp;
+  out.publication_handle = info.publication_handle;
+  out.instance_handle = info.instance_handle;
+  return out;
+}
+}  // namespace
+
+ReaderBase::ReaderBase(const Participant& participant, const detail::HandlePtr& topic, std::string topic_name,
+                       const QosProfile& qos)
+    : topic_name_(std::move(topic_name)) {
+  const detail::QosPtr endpoint = detail::endpoint_qos(qos);
+  const detail::QosPtr group = detail::group_qos(qos);
+  const detail::HandlePtr subscriber =
+      detail::adopt(dds_create_subscriber(participant.handle()->entity(), group.get(), nullptr),
+                    "create_subscriber for '" + topic_name_ + "'", {participant.handle()});
+  reader_ = detail::adopt(dds_create_reader(subscriber->entity(), topic->entity(), endpoint.get(), nullptr),
+                          "create_reader for '" + topic_name_ + "'", {subscriber, topic});
+  unread_condition_ = detail::adopt(
+      dds_create_readcondition(reader_->entity(),
+                               DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE),
+      "create_readcondition for '" + topic_name_ + "'", {reader_});
+}
+
+std::size_t ReaderBase::fetch(void** samples, SampleInfo* infos, std::size_t max, bool take) const {
+  if (max == 0) return 0;
+  std::vector<dds_sample_info_t> dds_infos(max);
+  const auto n32 = static_cast<uint32_t>(max);
+  const dds_return_t n = take ? dds_take(reader_->entity(), samples, dds_infos.data(), max, n32)
+                              : dds_read(reader_->entity(), samples, dds_infos.data(), max, n32);
+  check_return(n, (take ? "take on '" : "read on '") + topic_name_ + "'");
+  for (dds_return_t i = 0; i < n; ++i) infos[i] = convert(dds_infos[static_cast<std::size_t>(i)]);
+  return static_cast<std::size_t>(n);
+}
+
+std::vector<SerializedSample> ReaderBase::take_serialized(std::size_t max) const {
+  if (max == 0) return {};
+  std::vector<ddsi_serdata*> data(max, nullptr);
+  std::vector<dds_sample_info_t> dds_infos(max);
+  const dds_return_t n = dds_takecdr(reader_->entity(), data.data(), static_cast<uint32_t>(max),
+                                     dds_infos.data(), DDS_ANY_STATE);
+  check_return(n, "takecdr on '" + topic_name_ + "'");
+  std::vector<SerializedSample> out(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].info = convert(dds_infos[i]);
+    // An invalid sample's serdata holds only the key; leave its bytes empty rather than pass it as a sample.
+    if (out[i].info.valid_data) {
+      out[i].cdr.resize(ddsi_serdata_size(data[i]));
+      ddsi_serdata_to_ser(data[i], 0, out[i].cdr.size(), out[i].cdr.data());
+    }
+    ddsi_serdata_unref(data[i]);
+  }
+  return out;
+}
+
+std::int32_t ReaderBase::matched_writers() const {
+  dds_subscription_matched_status_t status{};
+  check_return(dds_get_subscription_matched_status(reader_->entity(), &status),
+               "get_subscription_matched_status on '" + topic_name_ + "'");
+  return static_cast<std::int32_t>(status.current_count);
+}
+
+bool ReaderBase::wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const {
+  return detail::poll_until([&] { return matched_writers() >= count; }, timeout);
+}
+
+}  // namespace ntvarm::transport

@@ -1,0 +1,45 @@
+#include "ntvarm/transport/writer.hpp"
+
+#include <dds/dds.h>
+
+#include "dds_qos.hpp"
+#include "ntvarm/transport/error.hpp"
+#include "poll_until.hpp"
+
+namespace ntvarm::transport {
+
+WriterBase::WriterBase(const Participant& participant, const detail::HandlePtr& topic, std::string topic_name,
+                       const QosProfile& qos)
+    : topic_name_(std::move(topic_name)) {
+  const detail::QosPtr endpoint = detail::endpoint_qos(qos);
+  const detail::QosPtr group = detail::group_qos(qos);
+  const detail::HandlePtr publisher =
+      detail::adopt(dds_create_publisher(participant.handle()->entity(), group.get(), nullptr),
+                    "create_publisher for '" + topic_name_ + "'", {participant.handle()});
+  writer_ = detail::adopt(dds_create_writer(publisher->entity(), topic->entity(), endpoint.get(), nullptr),
+                          "create_writer for '" + topic_name_ + "'", {publisher, topic});
+}
+
+void WriterBase::write_untyped(const void* sample) const {
+  check_return(dds_write(writer_->entity(), sample), "write on '" + topic_name_ + "'");
+}
+
+std::int32_t WriterBase::matched_readers() const {
+  dds_publication_matched_status_t status{};
+  check_return(dds_get_publication_matched_status(writer_->entity(), &status),
+               "get_publication_matched_status on '" + topic_name_ + "'");
+  return static_cast<std::int32_t>(status.current_count);
+}
+
+bool WriterBase::wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const {
+  return detail::poll_until([&] { return matched_readers() >= count; }, timeout);
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::nanoseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(writer_->entity(), timeout.count() < 0 ? 0 : timeout.count());
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  check_return(rc, "wait_for_acks on '" + topic_name_ + "'");
+  return true;
+}
+
+}  // namespace ntvarm::transport
