@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -32,7 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--kd", kd);
   app.add_flag("--trivial", trivial, "answer with zero torque (bench_loop)");
   app.add_option("--bad", bad, "before each good command send a bad one: nan, size, huge, step, source");
-  app.add_option("--exit-after", exit_after, "exit (as if killed) after answering this many states");
+  app.add_option("--exit-after", exit_after, "stop answering after this many states and exit");
+  bool crash = false;
+  app.add_flag("--crash", crash, "with --exit-after: die by SIGKILL instead of exiting (no clean-up at all)");
   app.add_option("--start-at", start_at, "ignore states before this step");
   app.add_option("--idle-exit", idle_exit, "exit after this many seconds without a state");
   CLI11_PARSE(app, argc, argv);
@@ -90,7 +93,13 @@ int main(int argc, char** argv) {
       commands.write(c);
       ++answered;
     });
-    if (exit_after && answered >= exit_after) break;
+    if (exit_after && answered >= exit_after) {
+      if (crash) {
+        commands.wait_for_acknowledgments(std::chrono::seconds(1));
+        raise(SIGKILL);
+      }
+      break;
+    }
     if (seen_any && std::chrono::steady_clock::now() - last_state > std::chrono::duration<double>(idle_exit)) break;
   }
   commands.wait_for_acknowledgments(std::chrono::seconds(1));

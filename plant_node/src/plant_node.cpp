@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
@@ -102,11 +103,17 @@ class Plant {
 
   PlantSummary run(const StopFlag& stop) {
     publish_node(msg::NodeState{ntvarm_msg_NODE_READY}, "waiting for a controller");
-    if (!command_reader_.wait_for_writers(1, to_ns(o_.start_timeout))) {
-      spdlog::warn("{}: no command writer after {} s; starting anyway (safe hold)", o_.node_name, o_.start_timeout);
+    if (!command_reader_.wait_for_writers(std::max(1, o_.expect_controllers), to_ns(o_.start_timeout))) {
+      spdlog::warn("{}: fewer than {} command writers after {} s; starting anyway (safe hold)", o_.node_name,
+                   std::max(1, o_.expect_controllers), o_.start_timeout);
     } else {
-      // A matched writer may still lack a matched reader for our state; give discovery a moment to finish.
-      state_writer_.wait_for_readers(1, to_ns(o_.start_timeout));
+      // Discovery is per endpoint: a controller whose command writer we see may not see our state writer yet,
+      // and would miss state 0. Every command writer belongs to a process that also reads the state, so wait
+      // until there are at least as many state readers as command writers.
+      const auto until = Clock::now() + to_ns(o_.start_timeout);
+      while (state_writer_.matched_readers() < command_reader_.matched_writers() && Clock::now() < until) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
     }
     publish_node(msg::NodeState{ntvarm_msg_NODE_RUNNING}, "running");
     spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,

@@ -138,18 +138,16 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
   const int hold_after = 5;
   ChildProcess plant("bin/plant_node",
                      {"--domain", domain, "--duration", "1.5", "--q0", "0.4,0.3", "--hold-after",
-                      std::to_string(hold_after), "--lockstep-timeout", "0.02", "--summary", dir + "/summary.json",
+                      std::to_string(hold_after), "--lockstep-timeout", "0.02", "--expect-controllers", "2", "--summary", dir + "/summary.json",
                       "--log-level", "warn"},
                      dir + "/plant.out");
-  {
-    // The first controller dies (SIGKILL) after it has answered some states.
-    ChildProcess first("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3"}, dir + "/first.out");
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    first.kill(SIGKILL);
-    first.wait_for(std::chrono::seconds(5));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // 30 periods of 20 ms without a controller
-  ChildProcess second("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3"}, dir + "/second.out");
+  // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 600 on, so
+  // the plant runs 100 periods without a valid command in between.
+  ChildProcess first("bin/ntvarm_pd_peer",
+                     {"--domain", domain, "--setpoint", "0.4,0.3", "--exit-after", "500", "--crash"},
+                     dir + "/first.out");
+  ChildProcess second("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3", "--start-at", "600"},
+                      dir + "/second.out");
   ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
   second.kill(SIGTERM);
   const json s = json::parse(testing::read_file(dir + "/summary.json"));
@@ -158,8 +156,9 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
   EXPECT_EQ(e["engaged_step"].get<std::uint64_t>() - e["last_commanded_step"].get<std::uint64_t>(),
             static_cast<std::uint64_t>(hold_after))
       << "engaged exactly after the configured number of periods";
-  EXPECT_GT(e["released_step"].get<std::uint64_t>(), e["engaged_step"].get<std::uint64_t>())
-      << "released when a controller returned";
+  EXPECT_EQ(e["last_commanded_step"].get<std::uint64_t>(), 499u);
+  EXPECT_EQ(e["released_step"].get<std::uint64_t>(), 600u) << "released when a controller returned";
+  EXPECT_EQ(first.wait_for(std::chrono::seconds(5)), 128 + SIGKILL);
   EXPECT_EQ(s["steps"], 1500);
   // Gravity compensation + damping kept the arm near where it was; the second controller brought it back.
   EXPECT_NEAR(s["final_q"][0].get<double>(), 0.4, 1e-2);

@@ -5,15 +5,17 @@
 
 namespace ntvarm::mrac {
 
-FirstOrderLtiIdealParameters first_order_lti_ideal_parameters(double a_p, double b_p, double a_m, double b_m) {
+FirstOrderLtiIdealParameters first_order_lti_ideal_parameters(double a_p, double b_p, double a_m,
+                                                              double b_m) {
   if (!(b_p > 0.0) || !std::isfinite(b_p)) {
     throw std::invalid_argument("first_order_lti_ideal_parameters: b_p must be finite and > 0");
   }
   return {(a_m + a_p) / b_p, b_m / b_p};
 }
 
-double first_order_lti_lyapunov(double e, double theta_a, double theta_b, const FirstOrderLtiIdealParameters& ideal,
-                                double b_p, double adaptation_gain) {
+double first_order_lti_lyapunov(double e, double theta_a, double theta_b,
+                                const FirstOrderLtiIdealParameters& ideal, double b_p,
+                                double adaptation_gain) {
   const double phi_a = ideal.theta_a - theta_a;
   const double phi_b = theta_b - ideal.theta_b;
   return 0.5 * (e * e + (b_p / adaptation_gain) * (phi_a * phi_a + phi_b * phi_b));

@@ -25,7 +25,8 @@ FirstOrderNtvMrac::FirstOrderNtvMrac(const FirstOrderNtvMracParams& params, doub
       throw std::invalid_argument("ThetaBProjection.b_min must be in (0, 1]");
     }
     if (params.theta_initial(0) > theta_b_max()) {
-      throw std::invalid_argument("FirstOrderNtvMracParams.theta_initial: theta_b above the projection bound 1 - b_min");
+      throw std::invalid_argument(
+          "FirstOrderNtvMracParams.theta_initial: theta_b above the projection bound 1 - b_min");
     }
   } else if (params.theta_initial(0) == 1.0) {
     throw std::invalid_argument("FirstOrderNtvMracParams.theta_initial: theta_b = 1 makes (5.4) singular");

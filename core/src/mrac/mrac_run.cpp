@@ -25,6 +25,8 @@ void evaluate_summary(MracRun& run, const std::vector<std::string>& error_column
   s.max_abs_error = 0.0;
   s.max_abs_error_whole_run = 0.0;
   s.max_abs_model_output = 0.0;
+  double model_sum = 0.0;
+  std::size_t model_count = 0;
   for (const std::string& c : error_columns) {
     const std::vector<double>& e = run.column(c);
     for (std::size_t k = 0; k < e.size(); ++k) {
@@ -35,9 +37,14 @@ void evaluate_summary(MracRun& run, const std::vector<std::string>& error_column
   for (const std::string& c : model_columns) {
     const std::vector<double>& y = run.column(c);
     for (std::size_t k = 0; k < y.size(); ++k) {
-      if (time[k] >= s.transient_end) s.max_abs_model_output = std::max(s.max_abs_model_output, std::abs(y[k]));
+      if (time[k] >= s.transient_end) {
+        s.max_abs_model_output = std::max(s.max_abs_model_output, std::abs(y[k]));
+        model_sum += std::abs(y[k]);
+        ++model_count;
+      }
     }
   }
+  s.mean_abs_model_output = model_count > 0 ? model_sum / static_cast<double>(model_count) : 0.0;
   const bool reached_judged_window = !time.empty() && time.back() >= s.transient_end;
   s.claim_holds = !s.diverged && reached_judged_window && s.max_abs_error <= s.claimed_bound;
 }

@@ -12,7 +12,8 @@ RelativeDegreeOneMrac::RelativeDegreeOneMrac(const RelativeDegreeOneMracParams& 
   if (!(std::isfinite(params.sigma) && params.sigma >= 0.0)) {
     throw std::invalid_argument("RelativeDegreeOneMracParams.sigma must be finite and >= 0");
   }
-  if (!std::isfinite(params.m_b)) throw std::invalid_argument("RelativeDegreeOneMracParams.m_b must be finite");
+  if (!std::isfinite(params.m_b))
+    throw std::invalid_argument("RelativeDegreeOneMracParams.m_b must be finite");
   if (!params.inverse_alpha.allFinite() || (params.inverse_alpha.array() < 0.0).any()) {
     throw std::invalid_argument("RelativeDegreeOneMracParams.inverse_alpha must be finite and >= 0");
   }

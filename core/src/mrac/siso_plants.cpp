@@ -39,7 +39,8 @@ SisoPlant second_order_relative_degree_one_plant(const RelativeDegreeOneCoeffici
   if (!k.a1 || !k.a0 || !k.b1) {
     throw std::invalid_argument("second_order_relative_degree_one_plant: a1, a0 and b1 must be set");
   }
-  if (!std::isfinite(k.b0)) throw std::invalid_argument("second_order_relative_degree_one_plant: b0 not finite");
+  if (!std::isfinite(k.b0))
+    throw std::invalid_argument("second_order_relative_degree_one_plant: b0 not finite");
   SisoPlant plant;
   plant.name = "second_order_relative_degree_one";
   plant.initial_state = Eigen::VectorXd::Zero(2);

@@ -5,10 +5,9 @@
 // L = (e^2 + (b_p / gamma)(phi_a^2 + phi_b^2)) / 2 has L' = -a_m e^2 <= 0 (Theorem 2.1).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace ntvarm::mrac {
 
@@ -27,8 +26,9 @@ struct FirstOrderLtiIdealParameters {
 FirstOrderLtiIdealParameters first_order_lti_ideal_parameters(double a_p, double b_p, double a_m, double b_m);
 
 /// The Lyapunov function of Theorem 2.1 for the given state.
-double first_order_lti_lyapunov(double e, double theta_a, double theta_b, const FirstOrderLtiIdealParameters& ideal,
-                                double b_p, double adaptation_gain);
+double first_order_lti_lyapunov(double e, double theta_a, double theta_b,
+                                const FirstOrderLtiIdealParameters& ideal, double b_p,
+                                double adaptation_gain);
 
 /// Controller state: [theta_a, theta_b].
 class FirstOrderLtiMrac {
@@ -38,7 +38,8 @@ class FirstOrderLtiMrac {
 
   Eigen::VectorXd initial_state() const;
   double control(double t, double y, double r, const Eigen::VectorXd& state) const;
-  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r, const Eigen::VectorXd& state) const;
+  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r,
+                             const Eigen::VectorXd& state) const;
   std::vector<std::string> parameter_names() const { return {"theta_a", "theta_b"}; }
   Eigen::VectorXd parameters(double y, const Eigen::VectorXd& state) const;
 

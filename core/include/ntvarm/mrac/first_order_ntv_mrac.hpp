@@ -13,10 +13,9 @@
 // increase the Lyapunov-like function v of (5.11) (the standard property of projection onto a convex set).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace ntvarm::mrac {
 
@@ -39,12 +38,14 @@ double normalizing_function(double y);
 class FirstOrderNtvMrac {
  public:
   /// `initial_output` is y(0), used to normalize theta_initial. Throws std::invalid_argument for
-  /// sigma < 0, alpha <= 0, b_min outside (0, 1], non-finite values, or theta_initial violating the projection.
+  /// sigma < 0, alpha <= 0, b_min outside (0, 1], non-finite values, or theta_initial violating the
+  /// projection.
   explicit FirstOrderNtvMrac(const FirstOrderNtvMracParams& params, double initial_output = 0.0);
 
   Eigen::VectorXd initial_state() const;
   double control(double t, double y, double r, const Eigen::VectorXd& state) const;
-  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r, const Eigen::VectorXd& state) const;
+  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r,
+                             const Eigen::VectorXd& state) const;
   std::vector<std::string> parameter_names() const { return {"theta_b", "theta_a", "theta_g"}; }
   /// The applied (clamped, denormalized) parameters [theta_b, theta_a, theta_g].
   Eigen::VectorXd parameters(double y, const Eigen::VectorXd& state) const;

@@ -1,7 +1,8 @@
 // MRAC of a second-order LTV plant of relative degree 1, A(s,t) y = B(s,t) u with B of known positive sign
 // (Section 5.4, n = 2, filter F(s) = s + lambda):
 //   omega_1 = F^{-1} u,  omega_2 = F^{-1} y
-//   u = psi_1 u + theta_1 omega_1 + theta_2 omega_2 + psi_2 y + theta_g m_b + r         (5.39), (5.48), (5.49)
+//   u = psi_1 u + theta_1 omega_1 + theta_2 omega_2 + psi_2 y + theta_g m_b + r         (5.39), (5.48),
+//   (5.49)
 //     implemented as u = (theta_1 omega_1 + theta_2 omega_2 + psi_2 y + theta_g m_b + r) / (1 - psi_1)
 //   theta_bar' = -sigma theta_bar - (e / alpha_i) omega_bar,                              (5.51)
 //   theta_bar = [psi_1, theta_1, theta_2, psi_2, theta_g],  omega_bar = [u, omega_1, omega_2, y, m_b].
@@ -9,10 +10,9 @@
 // Without theta_g (with_theta_g = false) the last component is held at 0 and not adapted (Fig. 5.8).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace ntvarm::mrac {
 
@@ -21,7 +21,8 @@ struct RelativeDegreeOneMracParams {
   double sigma = 1.0;        // leakage, the same for every component
   double m_b = 1.0;          // normalizing signal of theta_g (1 in the thesis's experiment)
   // 1/alpha per component [psi_1, theta_1, theta_2, psi_2, theta_g] (Section 5.4 experiment).
-  Eigen::Matrix<double, 5, 1> inverse_alpha = (Eigen::Matrix<double, 5, 1>() << 0.01, 100, 100, 100, 500).finished();
+  Eigen::Matrix<double, 5, 1> inverse_alpha =
+      (Eigen::Matrix<double, 5, 1>() << 0.01, 100, 100, 100, 500).finished();
   // psi_1(0) = -100 so that 1/(1 - psi_1) is small at the start; the rest start at 0.
   Eigen::Matrix<double, 5, 1> theta_initial = (Eigen::Matrix<double, 5, 1>() << -100, 0, 0, 0, 0).finished();
   bool with_theta_g = true;
@@ -36,7 +37,8 @@ class RelativeDegreeOneMrac {
 
   Eigen::VectorXd initial_state() const;
   double control(double t, double y, double r, const Eigen::VectorXd& state) const;
-  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r, const Eigen::VectorXd& state) const;
+  Eigen::VectorXd state_rate(double t, double y, double e, double u, double r,
+                             const Eigen::VectorXd& state) const;
   std::vector<std::string> parameter_names() const {
     return {"psi_1", "theta_1", "theta_2", "psi_2", "theta_g", "omega_1", "omega_2"};
   }

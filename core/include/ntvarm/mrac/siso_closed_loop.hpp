@@ -4,18 +4,17 @@
 // The controller is any type with (s = controller state: adaptive parameters and filter states)
 //   Eigen::VectorXd initial_state() const;
 //   double control(double t, double y, double r, const Eigen::VectorXd& s) const;
-//   Eigen::VectorXd state_rate(double t, double y, double e, double u, double r, const Eigen::VectorXd& s) const;
-//   std::vector<std::string> parameter_names() const;
-//   Eigen::VectorXd parameters(double y, const Eigen::VectorXd& s) const;   // applied parameter values
+//   Eigen::VectorXd state_rate(double t, double y, double e, double u, double r, const Eigen::VectorXd& s)
+//   const; std::vector<std::string> parameter_names() const; Eigen::VectorXd parameters(double y, const
+//   Eigen::VectorXd& s) const;   // applied parameter values
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "ntvarm/mrac/mrac_run.hpp"
 #include "ntvarm/mrac/rk4.hpp"
@@ -42,7 +41,8 @@ struct SimulationOptions {
   double duration = 10.0;  // [s]
   double step = 1e-4;      // RK4 step [s]
   int record_every = 1;    // record one sample every this many steps
-  // The run stops and is flagged diverged when a state or the control exceeds this magnitude (or is not finite).
+  // The run stops and is flagged diverged when a state or the control exceeds this magnitude (or is not
+  // finite).
   double divergence_limit = 1e6;
 };
 
@@ -53,8 +53,8 @@ void validate(const SisoPlant& plant);
 void validate(const FirstOrderReferenceModel& model);
 
 template <class Controller>
-MracRun simulate_siso(const SisoPlant& plant, const FirstOrderReferenceModel& model, const Controller& controller,
-                      const SimulationOptions& options, std::string name) {
+MracRun simulate_siso(const SisoPlant& plant, const FirstOrderReferenceModel& model,
+                      const Controller& controller, const SimulationOptions& options, std::string name) {
   validate(options);
   validate(plant);
   validate(model);
@@ -103,8 +103,8 @@ MracRun simulate_siso(const SisoPlant& plant, const FirstOrderReferenceModel& mo
     return s.u;
   };
   auto out_of_bounds = [&](const Eigen::VectorXd& state, double u) {
-    return !state.allFinite() || !std::isfinite(u) || state.cwiseAbs().maxCoeff() > options.divergence_limit ||
-           std::abs(u) > options.divergence_limit;
+    return !state.allFinite() || !std::isfinite(u) ||
+           state.cwiseAbs().maxCoeff() > options.divergence_limit || std::abs(u) > options.divergence_limit;
   };
 
   const long steps = std::lround(options.duration / options.step);

@@ -10,8 +10,8 @@ namespace ntvarm::mrac {
 /// First-order LTI plant x' = a_p x + b_p u (2.1), state [x], output x.
 SisoPlant first_order_lti_plant(double a_p, double b_p, double initial_output = 0.0);
 
-/// Section 5.1, experiment 1: x'(2 + cos v) + 5x - (1 + cos v)(2 + cos v) = u, v' = x. State [x, v], output x.
-/// In the form (5.1): a_p = 5/(2 + cos v), g_p = 1 + cos v, b_p = 1/(2 + cos v) in [1/3, 1].
+/// Section 5.1, experiment 1: x'(2 + cos v) + 5x - (1 + cos v)(2 + cos v) = u, v' = x. State [x, v], output
+/// x. In the form (5.1): a_p = 5/(2 + cos v), g_p = 1 + cos v, b_p = 1/(2 + cos v) in [1/3, 1].
 SisoPlant experiment_5_1_plant_1();
 
 /// y'' + a1(y, t) y' + a0(y, t) y = d/dt[b1(t) u] + b0 u: a second-order plant of relative degree 1. In the

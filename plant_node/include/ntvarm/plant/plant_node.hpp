@@ -36,6 +36,7 @@ struct PlantOptions {
   double hold_damping = 5.0;
   double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
   double start_timeout = 30.0;    // s to wait for a command writer before step 0
+  int expect_controllers = 1;     // command writers to wait for before step 0
   int status_every = 100;         // steps between PlantStatus samples
   PlantEvents events;
   std::string summary_path;       // write the run summary (JSON) here as well as to the log
