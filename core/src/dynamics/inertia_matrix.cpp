@@ -15,7 +15,7 @@ Mat6 inertia_to_parent(const Placement& child_in_parent, const Mat6& inertia) {
 }  // namespace
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const VectorRef& q) {
-  forward_kinematics(model, data, q);
+  detail::joint_placements(model, data, q);
   const std::size_t n = model.dof();
   for (std::size_t i = 0; i < n; ++i) data.composite_inertia[i] = model.links[i].inertia.matrix();
   for (std::size_t i = n; i-- > 1;) {

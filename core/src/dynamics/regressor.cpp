@@ -49,7 +49,7 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
                                  const VectorRef& qdd) {
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
-  forward_kinematics(model, data, q);
+  detail::joint_placements(model, data, q);
   const std::size_t n = model.dof();
   Vec6 a0 = Vec6::Zero();
   a0.tail<3>() = -model.gravity;

@@ -25,7 +25,7 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const VectorRef& q, 
                             const VectorRef& qdd) {
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
-  forward_kinematics(model, data, q);
+  detail::joint_placements(model, data, q);
   const Vec6 a0 = base_acceleration(model);
   for (std::size_t i = 0; i < model.dof(); ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
@@ -48,7 +48,7 @@ const Eigen::VectorXd& passivity_rnea(const Model& model, Data& data, const Vect
   detail::check_size(model, qd, "qd");
   detail::check_size(model, v_r, "v_r");
   detail::check_size(model, a_r, "a_r");
-  forward_kinematics(model, data, q);
+  detail::joint_placements(model, data, q);
   const Vec6 a0 = base_acceleration(model);
   for (std::size_t i = 0; i < model.dof(); ++i) {
     const auto ii = static_cast<Eigen::Index>(i);

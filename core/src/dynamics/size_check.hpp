@@ -14,4 +14,8 @@ inline void check_size(const Model& model, const VectorRef& v, const char* what)
   }
 }
 
+/// Joint placements and motion subspaces only (parent_to_link, joint_motion): all the recursions in link
+/// frames need. forward_kinematics() adds the base-frame placements.
+void joint_placements(const Model& model, Data& data, const VectorRef& q);
+
 }  // namespace ntvarm::detail
