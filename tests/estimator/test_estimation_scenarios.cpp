@@ -1,0 +1,436 @@
+// The estimators on data of the thesis's two-link arm (Appendix A) integrated by RK4 at 1 ms: recovery of
+// zeta = [Izz, m, mcx, mcy] of link 2 (Section 7.5), rank detection, behaviour without excitation, payload
+// change and the self-tuning pipeline.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "arm_data.hpp"
+#include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/estimation/gradient_estimator.hpp"
+#include "ntvarm/estimation/recursive_least_squares.hpp"
+#include "ntvarm/estimation/recursive_qr_estimator.hpp"
+#include "ntvarm/estimation/self_tuning_estimator.hpp"
+#include "ntvarm/model/builtin_robots.hpp"
+
+namespace ntvarm {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using test::Sample;
+
+constexpr double kDt = 1e-3;
+constexpr double kSigma = 10.0;
+
+SelfTuningEstimatorOptions pipeline_options(int decimation = 1) {
+  SelfTuningEstimatorOptions o;
+  o.filter = {kSigma, kDt, {1}};
+  o.decimation = decimation;
+  return o;
+}
+
+// Feeds samples through a pipeline; records the identity error E = y - W zeta_true of every row (exact data
+// still carry the O(dt^2) discretization error of the filtered regressor) and the data information.
+struct FeedResult {
+  double identity_error_norm = 0.0;  // |E| over all rows
+  double lambda_min = 0.0;           // smallest eigenvalue of sum W^T W
+};
+
+FeedResult feed(SelfTuningEstimator& pipeline, const std::vector<Sample>& samples,
+                const VectorXd& zeta_true) {
+  const Model model = builtin_robot("thesis2link");
+  FilteredRegressor reference(model, pipeline_options().filter);
+  double e2 = 0.0;
+  MatrixXd info = MatrixXd::Zero(4, 4);
+  for (const Sample& s : samples) {
+    pipeline.add_sample(s.q, s.qd, s.tau);
+    reference.update(s.q, s.qd, s.tau);
+    const MatrixXd w = ParameterSelection::planar(1).select_columns(reference.regressor());
+    e2 += (reference.target() - w * zeta_true).squaredNorm();
+    info += w.transpose() * w;
+  }
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(info, Eigen::EigenvaluesOnly);
+  return {std::sqrt(e2), eig.eigenvalues().minCoeff()};
+}
+
+std::vector<Sample> exciting_run(const Model& plant, double duration) {
+  return test::simulate(plant, test::exciting_torque, duration, kDt, VectorXd::Zero(2), VectorXd::Zero(2));
+}
+
+TEST(ArmEstimation, LeastSquaresAndQrRecoverZeta) {
+  const Model model = builtin_robot("thesis2link");
+  const VectorXd zeta = test::planar_zeta(model);  // [m l2^2, m, m l2, 0] = [1.25, 5, 2.5, 0]
+  const auto samples = exciting_run(model, 10.0);
+  const double delta = 1e-6;
+  SelfTuningEstimator rls(
+      model, pipeline_options(), ParameterSelection::planar(1),
+      std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{1.0, delta}));
+  SelfTuningEstimator qr(model, pipeline_options(), ParameterSelection::planar(1),
+                         std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{1.0}));
+  const FeedResult data = feed(rls, samples, zeta);
+  feed(qr, samples, zeta);
+  // Least-squares perturbation: the solution differs from zeta by X^+ E, so |error| <= |E| / sigma_min(X);
+  // the RLS prior adds at most delta |zeta| / lambda_min.
+  const double bound =
+      data.identity_error_norm / std::sqrt(data.lambda_min) + delta * zeta.norm() / data.lambda_min;
+  const double rls_error = (rls.estimate() - zeta).norm() / zeta.norm();
+  const double qr_error = (qr.estimate() - zeta).norm() / zeta.norm();
+  std::printf("[measured] identity |E| = %.3e, lambda_min(X^T X) = %.3e, bound = %.3e (relative %.3e)\n",
+              data.identity_error_norm, data.lambda_min, bound, bound / zeta.norm());
+  std::printf("[measured] relative error RLS %.3e, QR %.3e; cond %.3e; rank RLS %d QR %d\n", rls_error,
+              qr_error, rls.estimator().condition(), rls.estimator().rank(), qr.estimator().rank());
+  EXPECT_LT(rls_error, 1e-6);
+  EXPECT_LT(qr_error, 1e-6);
+  EXPECT_LT(rls_error * zeta.norm(), bound);
+  EXPECT_LT(qr_error * zeta.norm(), bound);
+  EXPECT_EQ(rls.estimator().rank(), 4);
+  EXPECT_EQ(qr.estimator().rank(), 4);
+  // The controller's full vector: link 1 from the model, link 2 from the estimate.
+  const VectorXd full = rls.parameters();
+  EXPECT_EQ(full.head(10), inertial_parameters(model).head(10));
+  EXPECT_LT((full.segment(10, 10) - inertial_parameters(model).segment(10, 10)).norm(), 1e-6 * zeta.norm());
+}
+
+TEST(ArmEstimation, GradientLawConverges) {
+  const Model model = builtin_robot("thesis2link");
+  const VectorXd zeta = test::planar_zeta(model);
+  const auto samples = exciting_run(model, 20.0);
+  // Gain from the excitation: the averaged error dynamics of (7.60) are e' = -Gamma Rbar e with
+  // Rbar = dt/T sum W^T W, so |e(T)| <= exp(-Gamma dt lambda_min(sum W^T W)) |e(0)| when averaging holds.
+  // First pass: measure the excitation; discrete stability needs Gamma dt lambda_max(W_k^T W_k) < 2.
+  FilteredRegressor probe(model, pipeline_options().filter);
+  MatrixXd info = MatrixXd::Zero(4, 4);
+  double largest_row_block = 0.0;
+  for (const Sample& s : samples) {
+    probe.update(s.q, s.qd, s.tau);
+    const MatrixXd w = ParameterSelection::planar(1).select_columns(probe.regressor());
+    info += w.transpose() * w;
+    largest_row_block = std::max(largest_row_block, w.squaredNorm());
+  }
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(info, Eigen::EigenvaluesOnly);
+  const double lambda_min = eig.eigenvalues().minCoeff();
+  const double target_exponent = 12.0;  // aim: exp(-12) = 6e-6 from the averaged dynamics
+  const double gain = target_exponent / (kDt * lambda_min);
+  std::printf("[measured] gradient: lambda_min %.3e, max |W_k|^2 %.3e, gain %.3e, stability figure %.3e\n",
+              lambda_min, largest_row_block, gain, gain * kDt * largest_row_block);
+  ASSERT_LT(gain * kDt * largest_row_block, 2.0) << "the thesis's law would be unstable at this gain";
+  SelfTuningEstimator gradient(
+      model, pipeline_options(), ParameterSelection::planar(1),
+      std::make_unique<GradientEstimator>(VectorXd::Zero(4), GradientEstimatorOptions{gain, kDt}));
+  double max_increase = 0.0, previous = zeta.norm();
+  for (const Sample& s : samples) {
+    gradient.add_sample(s.q, s.qd, s.tau);
+    const double now = (gradient.estimate() - zeta).norm();
+    max_increase = std::max(max_increase, now - previous);
+    previous = now;
+  }
+  const double error = (gradient.estimate() - zeta).norm() / zeta.norm();
+  std::printf("[measured] gradient relative error after 20 s %.3e, largest step increase of |error| %.3e\n",
+              error, max_increase);
+  // The averaged rate is not exact for a time-varying W (the slowest direction rotates): allow half the
+  // exponent, exp(-6) = 2.5e-3. The O(dt^2) identity error only adds a bias of the order of the LS bound
+  // (1e-7).
+  EXPECT_LT(error, std::exp(-0.5 * target_exponent));
+  // (7.61): L is non-increasing up to the identity error, whose effect per step is ~ gain dt |W||E| << 1e-6.
+  EXPECT_LT(max_increase, 1e-6);
+}
+
+TEST(ArmEstimation, RankReflectsExcitation) {
+  const ParameterSelection planar = ParameterSelection::planar(1);
+  // (a) At rest under gravity at a fixed pose: W rows are [0, g l1 c1/sigma, g c12/sigma, -g s12/sigma] and
+  // [0, 0, g c12/sigma, -g s12/sigma] (7.83): rank 2 (m, and one combination of mcx, mcy).
+  {
+    const Model model = builtin_robot("thesis2link");
+    Data data(model);
+    const VectorXd q = (VectorXd(2) << 0.4, -0.7).finished();
+    const VectorXd qd = VectorXd::Zero(2);
+    const VectorXd hold = gravity_torque(model, data, q);
+    SelfTuningEstimator rls(
+        model, pipeline_options(), planar,
+        std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{}));
+    SelfTuningEstimator qr(model, pipeline_options(), planar,
+                           std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{}));
+    for (int k = 0; k < 3000; ++k) {
+      rls.add_sample(q, qd, hold);
+      qr.add_sample(q, qd, hold);
+    }
+    EXPECT_EQ(rls.estimator().rank(), 2);
+    EXPECT_EQ(qr.estimator().rank(), 2);
+    // The excited combinations are right: the gravity torque it predicts equals the true one.
+    const VectorXd zeta = test::planar_zeta(model);
+    EXPECT_NEAR(qr.estimate()(1), zeta(1), 1e-9 * zeta.norm());  // m
+    const double c12 = std::cos(q(0) + q(1)), s12 = std::sin(q(0) + q(1));
+    EXPECT_NEAR(qr.estimate()(2) * c12 - qr.estimate()(3) * s12, zeta(2) * c12 - zeta(3) * s12,
+                1e-9 * zeta.norm());
+  }
+  // (b) Horizontal arm (g = 0) with link 2 locked relative to link 1 (q2 held by computed torque): joint 1
+  // sees only Izz + l1^2 m + 2 l1 mcx' and joint 2 Izz + l1 mcx' (inertial) and mcy' (centrifugal), where '
+  // is the locked direction: rank 3.
+  {
+    const Model model = thesis_two_link(0.7, 0.5, 10.0, 5.0, 0.0);
+    const double locked = 0.6;
+    auto lock = [locked](const Model& m, double t, const VectorXd& q, const VectorXd& qd) {
+      Data data(m);
+      VectorXd qdd(2);
+      const double r = 0.8 * std::sin(1.3 * t) + 0.4 * std::sin(3.1 * t);
+      const double rd = 1.04 * std::cos(1.3 * t) + 1.24 * std::cos(3.1 * t);
+      const double rdd = -1.352 * std::sin(1.3 * t) - 3.844 * std::sin(3.1 * t);
+      qdd << rdd + 400.0 * (r - q(0)) + 40.0 * (rd - qd(0)), 1e4 * (locked - q(1)) - 200.0 * qd(1);
+      return VectorXd(rnea(m, data, q, qd, qdd));
+    };
+    const VectorXd q0 = (VectorXd(2) << 0.0, locked).finished();
+    const auto samples = test::simulate(model, lock, 6.0, kDt, q0, VectorXd::Zero(2));
+    double drift = 0.0;
+    for (const Sample& s : samples) drift = std::max(drift, std::abs(s.q(1) - locked));
+    SelfTuningEstimator qr(model, pipeline_options(), planar,
+                           std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{}));
+    SelfTuningEstimator rls(
+        model, pipeline_options(), planar,
+        std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{}));
+    for (const Sample& s : samples) {
+      qr.add_sample(s.q, s.qd, s.tau);
+      rls.add_sample(s.q, s.qd, s.tau);
+    }
+    std::printf("[measured] locked elbow: max |q2 - locked| %.3e rad, rank QR %d RLS %d\n", drift,
+                qr.estimator().rank(), rls.estimator().rank());
+    EXPECT_EQ(qr.estimator().rank(), 3);
+    EXPECT_EQ(rls.estimator().rank(), 3);
+  }
+  // (c) All 10 parameters of link 2 on the planar arm under exciting motion: only the planar four are seen.
+  {
+    const Model model = builtin_robot("thesis2link");
+    const auto samples = exciting_run(model, 6.0);
+    const VectorXd start = VectorXd::Constant(10, 0.1);
+    SelfTuningEstimator qr(model, pipeline_options(), ParameterSelection::all(1),
+                           std::make_unique<RecursiveQrEstimator>(start, RecursiveQrOptions{}));
+    for (const Sample& s : samples) qr.add_sample(s.q, s.qd, s.tau);
+    EXPECT_EQ(qr.estimator().rank(), 4);
+    const VectorXd truth = inertial_parameters(model).segment(10, 10);
+    for (int c : {0, 1, 2, 9})
+      EXPECT_NEAR(qr.estimate()(c), truth(c), 1e-6 * truth.norm()) << "parameter " << c;
+    for (int c : {3, 4, 5, 6, 7, 8})
+      EXPECT_NEAR(qr.estimate()(c), 0.1, 1e-12) << "unexcited parameter " << c << " moved";
+  }
+}
+
+// 5 s of exciting motion, then the arm brought to rest at a pose and held there for 60 s; the estimator sees
+// q and qd with uniform noise (+-1e-3 rad, +-1e-2 rad/s).
+std::vector<Sample> excite_then_rest(const Model& model) {
+  const VectorXd pose = (VectorXd(2) << 0.3, 0.5).finished();
+  auto law = [pose](const Model& m, double t, const VectorXd& q, const VectorXd& qd) {
+    if (t < 5.0) return test::exciting_torque(m, t, q, qd);
+    Data data(m);
+    VectorXd tau = gravity_torque(m, data, q);
+    tau += 200.0 * (pose - q) - 30.0 * qd;
+    return tau;
+  };
+  return test::with_noise(test::simulate(model, law, 65.0, kDt, VectorXd::Zero(2), VectorXd::Zero(2)), 1e-3,
+                          1e-2, 11);
+}
+
+struct RestRun {
+  double error_at_5s = 0.0;     // relative |zeta_hat - zeta| when the excitation stops
+  double max_error_rest = 0.0;  // max over the 60 s at rest
+  double final_error = 0.0;
+  double min_information = 0.0;  // smallest eigenvalue of the gain's information at the end (RLS)
+};
+
+RestRun run_rest(const std::vector<Sample>& samples, std::unique_ptr<ParameterEstimator> estimator) {
+  const Model model = builtin_robot("thesis2link");
+  const VectorXd zeta = test::planar_zeta(model);
+  SelfTuningEstimator pipeline(model, pipeline_options(), ParameterSelection::planar(1),
+                               std::move(estimator));
+  RestRun run;
+  for (const Sample& s : samples) {
+    pipeline.add_sample(s.q, s.qd, s.tau);
+    const double e = (pipeline.estimate() - zeta).norm() / zeta.norm();
+    if (std::abs(s.t - 5.0) < 0.5 * kDt) run.error_at_5s = e;
+    if (s.t > 5.0) run.max_error_rest = std::max(run.max_error_rest, e);
+    run.final_error = e;
+  }
+  if (const auto* rls = dynamic_cast<const RecursiveLeastSquares*>(&pipeline.estimator())) {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(rls->information(), Eigen::EigenvaluesOnly);
+    run.min_information = eig.eigenvalues().minCoeff();
+  }
+  return run;
+}
+
+TEST(ArmEstimation, BoundedWithoutExcitation) {
+  const Model model = builtin_robot("thesis2link");
+  const auto samples = excite_then_rest(model);
+  const double lambda = 0.999;  // a 1 s memory at 1 kHz
+  // At rest only m and one combination of mcx, mcy are excited (rank 2); the other two directions see noise
+  // only, and plain least squares there converges to an errors-in-variables answer (the noise of F_*, through
+  // link 1's inertia, correlates with the noise of W): the thesis's estimator drifts by several times |zeta|.
+  // Directional forgetting keeps the information A_kept of the exciting phase in those directions; noise adds
+  // N e (N updates, e per update), so the estimate moves at most the fraction N e / (A_kept + N e) of the way
+  // towards the plain estimator's answer: that is the derived bound below. Design goal: under 5 % of |zeta|.
+  RecursiveLeastSquaresOptions plain{lambda, 1e-6};
+  RecursiveLeastSquaresOptions floored{lambda, 1e-6, 1.0};
+  // Excitation threshold: calibrated, as one would on a robot, on a separate noise-only record (arm held at
+  // another pose for 5 s, other noise seed): the directions gravity does not excite show what noise alone
+  // gives over one memory length; the threshold is 10 times that.
+  const VectorXd other_pose = (VectorXd(2) << -0.4, 1.0).finished();
+  auto hold = [other_pose](const Model& m, double, const VectorXd& q, const VectorXd& qd) {
+    Data data(m);
+    VectorXd tau = gravity_torque(m, data, q);
+    tau += 200.0 * (other_pose - q) - 30.0 * qd;
+    return tau;
+  };
+  const auto quiet =
+      test::with_noise(test::simulate(model, hold, 5.0, kDt, other_pose, VectorXd::Zero(2)), 1e-3, 1e-2, 99);
+  RecursiveLeastSquaresOptions directional{lambda, 1e-6};
+  directional.mode = Forgetting::Directional;
+  double noise_per_update = 0.0;
+  {
+    SelfTuningEstimator pipeline(model, pipeline_options(), ParameterSelection::planar(1),
+                                 std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), directional));
+    for (const Sample& s : quiet) pipeline.add_sample(s.q, s.qd, s.tau);
+    const auto& rls = dynamic_cast<const RecursiveLeastSquares&>(pipeline.estimator());
+    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(rls.excitation(), Eigen::EigenvaluesOnly);
+    // Ascending: the two smallest are the directions only noise excites at rest (rank 2, test above).
+    directional.excitation_threshold = 10.0 * eig.eigenvalues()(1);
+    noise_per_update = (1.0 - directional.excitation_forgetting) * eig.eigenvalues()(1);
+    std::printf(
+        "[measured] noise-only excitation eigenvalues %.3e %.3e (gravity %.3e %.3e): threshold %.3e\n",
+        eig.eigenvalues()(0), eig.eigenvalues()(1), eig.eigenvalues()(2), eig.eigenvalues()(3),
+        directional.excitation_threshold);
+  }
+  const RestRun r_plain =
+      run_rest(samples, std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), plain));
+  const RestRun r_floor =
+      run_rest(samples, std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), floored));
+  const RestRun r_dir =
+      run_rest(samples, std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), directional));
+  const RestRun r_qr = run_rest(
+      samples, std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{lambda}));
+  for (const auto& [name, r] : {std::pair{"plain RLS", r_plain}, std::pair{"RLS floor 1", r_floor},
+                                std::pair{"RLS directional", r_dir}, std::pair{"QR", r_qr}}) {
+    std::printf("[measured] %s: error at 5 s %.3e, max at rest %.3e, final %.3e, min eig(A) %.3e\n", name,
+                r.error_at_5s, r.max_error_rest, r.final_error, r.min_information);
+  }
+  EXPECT_GE(r_floor.min_information, 1.0 * (1.0 - 1e-9));  // the floor holds
+  const double noise_total = 60000.0 * noise_per_update;
+  const double fraction = noise_total / (r_dir.min_information + noise_total);
+  std::printf("[measured] directional: noise information over 60 s %.3e, kept %.3e, derived bound %.3e\n",
+              noise_total, r_dir.min_information, fraction * r_plain.max_error_rest);
+  EXPECT_GT(r_dir.min_information, 1e2);  // no wind-up: what the exciting phase taught is kept
+  EXPECT_LT(r_dir.max_error_rest, fraction * r_plain.max_error_rest + r_dir.error_at_5s);
+  EXPECT_LT(r_dir.max_error_rest, 0.05);
+  EXPECT_LT(r_dir.max_error_rest, 0.1 * r_plain.max_error_rest);
+}
+
+TEST(ArmEstimation, PayloadChangeReconverges) {
+  const Model light = builtin_robot("thesis2link");
+  const Model heavy = thesis_two_link(0.7, 0.5, 10.0, 10.0);
+  const double switch_time = 3.0;
+  auto plant_at = [&](double t) -> const Model& { return t < switch_time ? light : heavy; };
+  const auto samples =
+      test::simulate(light, test::exciting_torque, 15.0, kDt, VectorXd::Zero(2), VectorXd::Zero(2), plant_at);
+  const VectorXd before = test::planar_zeta(light), after = test::planar_zeta(heavy);
+  const double lambda = 0.999;
+  // Under stationary excitation the weight of the data before the change decays like lambda^k, and the
+  // estimate's error like lambda^k |after - before|: within 1 % of |after| once lambda^k <= 0.01 |after| /
+  // |after - before| = 0.02, i.e. after ln(0.02)/ln(lambda) = 3.9 s. The filters' own transient (1/sigma =
+  // 0.1 s) and the non-stationary excitation are allowed for by a factor 2: 8 s.
+  const double predicted = std::log(0.01 * after.norm() / (after - before).norm()) / std::log(lambda) * kDt;
+  for (int method = 0; method < 3; ++method) {
+    std::unique_ptr<ParameterEstimator> estimator;
+    const char* name = "";
+    if (method == 0) {
+      name = "RLS exponential, floor 1, ceiling 1e7";
+      estimator = std::make_unique<RecursiveLeastSquares>(
+          VectorXd::Zero(4), RecursiveLeastSquaresOptions{lambda, 1e-6, 1.0, 1e7});
+    } else if (method == 1) {
+      name = "RLS directional";
+      RecursiveLeastSquaresOptions o{lambda, 1e-6};
+      o.mode = Forgetting::Directional;
+      estimator = std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), o);
+    } else {
+      name = "QR";
+      estimator = std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{lambda});
+    }
+    SelfTuningEstimator pipeline(light, pipeline_options(), ParameterSelection::planar(1),
+                                 std::move(estimator));
+    double error_before = 0.0, settled = -1.0;
+    for (const Sample& s : samples) {
+      pipeline.add_sample(s.q, s.qd, s.tau);
+      if (s.t < switch_time) {
+        error_before = (pipeline.estimate() - before).norm() / before.norm();
+        continue;
+      }
+      const double e = (pipeline.estimate() - after).norm() / after.norm();
+      if (e > 0.01)
+        settled = -1.0;
+      else if (settled < 0.0)
+        settled = s.t;
+    }
+    const double final_error = (pipeline.estimate() - after).norm() / after.norm();
+    std::printf(
+        "[measured] payload 5 -> 10 kg, %s: error before switch %.3e, within 1 %% from %.3f s after the "
+        "switch (prediction %.2f s), final error %.3e, m2 %.4f\n",
+        name, error_before, settled - switch_time, predicted, final_error, pipeline.estimate()(1));
+    EXPECT_LT(error_before, 1e-3);
+    ASSERT_GT(settled, 0.0) << "never re-converged";
+    EXPECT_LT(settled - switch_time, 2.0 * predicted);
+  }
+}
+
+TEST(SelfTuningEstimator, DecimationUsesEverySample) {
+  const Model model = builtin_robot("thesis2link");
+  const auto samples = exciting_run(model, 3.0);
+  auto make = [&](int decimation) {
+    return SelfTuningEstimator(
+        model, pipeline_options(decimation), ParameterSelection::planar(1),
+        std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{1.0, 1e-6}));
+  };
+  SelfTuningEstimator every = make(1), tenth = make(10);
+  int updates = 0;
+  for (const Sample& s : samples) {
+    every.add_sample(s.q, s.qd, s.tau);
+    updates += tenth.add_sample(s.q, s.qd, s.tau) ? 1 : 0;
+  }
+  tenth.flush();  // 3001 samples: one left over
+  EXPECT_EQ(updates, 300);
+  EXPECT_EQ(tenth.absorbed_samples(), samples.size());
+  // With lambda = 1 least squares does not depend on how the rows are grouped: equal up to rounding
+  // (condition ~1e3 times a few hundred ulps).
+  EXPECT_LT((every.estimate() - tenth.estimate()).norm(), 1e-9 * every.estimate().norm());
+}
+
+TEST(SelfTuningEstimator, RejectsBadInput) {
+  const Model model = builtin_robot("thesis2link");
+  auto rls = [] {
+    return std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{});
+  };
+  EXPECT_THROW(SelfTuningEstimator(model, pipeline_options(0), ParameterSelection::planar(1), rls()),
+               std::invalid_argument);
+  EXPECT_THROW(SelfTuningEstimator(model, pipeline_options(), ParameterSelection::planar(2), rls()),
+               std::invalid_argument);
+  EXPECT_THROW(SelfTuningEstimator(model, pipeline_options(), ParameterSelection::all(1), rls()),
+               std::invalid_argument);
+  EXPECT_THROW(SelfTuningEstimator(model, pipeline_options(), ParameterSelection::planar(1), nullptr),
+               std::invalid_argument);
+  SelfTuningEstimator pipeline(model, pipeline_options(), ParameterSelection::planar(1), rls());
+  const auto samples = exciting_run(model, 0.5);
+  for (const Sample& s : samples) pipeline.add_sample(s.q, s.qd, s.tau);
+  const VectorXd before = pipeline.estimate();
+  const std::size_t count = pipeline.samples();
+  const VectorXd z2 = VectorXd::Zero(2);
+  EXPECT_THROW(pipeline.add_sample(VectorXd::Zero(3), z2, z2), std::invalid_argument);
+  EXPECT_THROW(pipeline.add_sample(z2, z2, VectorXd::Zero(1)), std::invalid_argument);
+  EXPECT_THROW(pipeline.add_sample(VectorXd::Constant(2, NAN), z2, z2), std::invalid_argument);
+  EXPECT_THROW(pipeline.add_sample(z2, z2, VectorXd::Constant(2, INFINITY)), std::invalid_argument);
+  EXPECT_EQ(pipeline.samples(), count);
+  EXPECT_EQ(pipeline.estimate(), before);
+  pipeline.reset();
+  EXPECT_EQ(pipeline.samples(), 0u);
+  EXPECT_EQ(pipeline.estimate(), VectorXd::Zero(4));
+}
+
+}  // namespace
+}  // namespace ntvarm
