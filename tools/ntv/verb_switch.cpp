@@ -74,15 +74,16 @@ int run_switch(const SwitchOptions& o) {
       event = std::string(tp::to_string_view(st.last_event));
     });
     if (answered) {
-      std::printf("%s: request %llu for '%s' on robot %u; active '%s'; %s\n", accepted ? "accepted" : "refused",
-                  static_cast<unsigned long long>(id), o.controller.c_str(), o.robot_id, active.c_str(),
-                  event.c_str());
+      std::printf("%s: request %llu for '%s' on robot %u; active '%s'; %s\n",
+                  accepted ? "accepted" : "refused", static_cast<unsigned long long>(id),
+                  o.controller.c_str(), o.robot_id, active.c_str(), event.c_str());
       return accepted ? 0 : 1;
     }
-    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now()));
+    waitset.wait(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now()));
   }
-  std::fprintf(stderr, "ntv switch: no answer to request %llu within %g s\n", static_cast<unsigned long long>(id),
-               o.timeout);
+  std::fprintf(stderr, "ntv switch: no answer to request %llu within %g s\n",
+               static_cast<unsigned long long>(id), o.timeout);
   return 3;
 }
 
@@ -90,7 +91,8 @@ int run_switch(const SwitchOptions& o) {
 
 Run add_switch_verb(CLI::App& app) {
   auto o = std::make_shared<SwitchOptions>();
-  CLI::App* sub = app.add_subcommand("switch", "switch the active controller of a robot (at a step boundary)");
+  CLI::App* sub =
+      app.add_subcommand("switch", "switch the active controller of a robot (at a step boundary)");
   sub->add_option("name", o->controller, "name of the hosted controller to activate")->required();
   sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
   sub->add_option("--domain", o->domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
@@ -98,7 +100,8 @@ Run add_switch_verb(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--blend", o->blend, "steps over which the torque blends into the new controller's")
       ->capture_default_str();
-  sub->add_option("--timeout", o->timeout, "seconds to wait for a node and for its answer")->capture_default_str();
+  sub->add_option("--timeout", o->timeout, "seconds to wait for a node and for its answer")
+      ->capture_default_str();
   sub->add_option("--request-id", o->request_id, "request id (default: from the clock)");
   sub->add_flag("--no-loopback", o->no_loopback, "use Cyclone's default network configuration");
   return [o] { return run_switch(*o); };

@@ -1,0 +1,152 @@
+// controller_node: hosts controllers of one robot on the DDS bus. See ntvarm/controller/controller_node.hpp.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "ntvarm/controller/controller_node.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/node_logging.hpp"
+
+namespace {
+
+using ntvarm::controller::ControllerSpec;
+using ntvarm::controller::NodeConfig;
+
+// "NAME=TYPE" or "TYPE" (then the name is the type).
+ControllerSpec parse_controller_flag(const std::string& text) {
+  ControllerSpec spec;
+  const auto eq = text.find('=');
+  spec.name = eq == std::string::npos ? text : text.substr(0, eq);
+  spec.type = eq == std::string::npos ? text : text.substr(eq + 1);
+  if (spec.name.empty() || spec.type.empty())
+    throw std::invalid_argument("--controller '" + text + "': expected TYPE or NAME=TYPE");
+  return spec;
+}
+
+// "NAME.KEY=v1,v2,..."
+void apply_param_flag(const std::string& text, NodeConfig& config) {
+  const auto dot = text.find('.'), eq = text.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || dot > eq) {
+    throw std::invalid_argument("--param '" + text + "': expected NAME.KEY=v1,v2,...");
+  }
+  const std::string name = text.substr(0, dot), key = text.substr(dot + 1, eq - dot - 1);
+  std::vector<double> values;
+  std::string rest = text.substr(eq + 1);
+  std::size_t start = 0;
+  while (start <= rest.size()) {
+    const auto comma = rest.find(',', start);
+    const std::string item =
+        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size())
+      throw std::invalid_argument("--param '" + text + "': '" + item + "' is not a number");
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  for (ControllerSpec& spec : config.host.controllers) {
+    if (spec.name == name) {
+      spec.params[key] = values;
+      return;
+    }
+  }
+  throw std::invalid_argument("--param '" + text + "': no controller named '" + name + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"controller_node: hosts the controllers of one robot on the DDS bus"};
+  std::string robot = "thesis2link", config_file, log_level = "info", mode = "lockstep", active;
+  std::vector<std::string> controllers, params, shadow;
+  std::string trajectory;
+  std::map<std::string, double> profile_values;
+  double frequency = 1.0, amplitude = 1.0, offset = 0.0;
+  bool offset_given = false, no_loopback = false;
+  int blend = -1;
+  long long latency = -1, every = -1;
+  unsigned domain = 0;
+  ntvarm::controller::NodeOptions o;
+  app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
+  app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  app.add_flag("--no-loopback", no_loopback,
+               "use Cyclone's default network configuration instead of loopback");
+  app.add_option("--name", o.node_name, "node name, also the commands' source")->capture_default_str();
+  app.add_option("--config", config_file, "YAML configuration (see ntvarm/controller/node_config.hpp)");
+  app.add_option("--controller", controllers, "TYPE or NAME=TYPE (repeatable; added to the configuration)");
+  app.add_option("--param", params, "NAME.KEY=v1,v2,.. parameter of a configured controller (repeatable)");
+  app.add_option("--active", active, "controller active at the start (default: the first)");
+  app.add_option("--shadow", shadow, "controllers run in shadow (repeatable)");
+  app.add_option("--blend", blend, "default blend steps of a switch");
+  app.add_option("--trajectory", trajectory, "cosine, sine, step, minimum_jerk or hold, for every joint");
+  app.add_option("--frequency", frequency, "trajectory frequency (cosine, sine)");
+  app.add_option("--amplitude", amplitude, "trajectory amplitude (cosine, sine)");
+  app.add_option("--offset", offset, "trajectory offset (cosine, sine)")->each([&](const std::string&) {
+    offset_given = true;
+  });
+  app.add_option("--estimate-latency", latency, "L: an estimate stamped k_e is used from step k_e + L on");
+  app.add_option("--estimate-every", every, "the estimator's period in steps (0: do not wait for estimates)");
+  app.add_option("--estimate-timeout", o.estimate_timeout, "wall time to wait for one estimate [s]")
+      ->capture_default_str();
+  app.add_option("--mode", mode, "lockstep (wait for estimates) or realtime")->capture_default_str();
+  app.add_option("--duration", o.duration, "stop after the state at this simulated time [s] (0: no limit)")
+      ->capture_default_str();
+  app.add_option("--status-every", o.status_every, "steps between periodic status samples")
+      ->capture_default_str();
+  app.add_flag("--enable-test-controllers", o.allow_test_controllers, "allow the test-only type nan_after");
+  app.add_option("--log-commands", o.command_log,
+                 "write a CSV of (step, sim_time, controller, flags, tau) here");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    ntvarm::setup_node_logging(o.node_name, log_level);
+    o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
+    o.loopback = !no_loopback;
+    if (mode != "lockstep" && mode != "realtime")
+      throw std::invalid_argument("--mode must be lockstep or realtime");
+    o.lockstep = mode == "lockstep";
+    o.model = ntvarm::load_robot(robot);
+    NodeConfig& c = o.config;
+    if (!config_file.empty()) c = ntvarm::controller::load_node_config(config_file);
+    if (config_file.empty() && controllers.empty()) controllers = {"pd_gravity"};
+    for (const auto& text : controllers) c.host.controllers.push_back(parse_controller_flag(text));
+    for (const auto& text : params) apply_param_flag(text, c);
+    if (!active.empty()) {
+      c.host.active = active;
+    } else if (c.host.active.empty()) {
+      c.host.active = c.host.controllers.front().name;
+    }
+    for (const auto& name : shadow) c.host.shadow.push_back(name);
+    if (blend >= 0) c.host.blend_steps = static_cast<std::uint32_t>(blend);
+    if (latency >= 0) c.host.estimate_latency_steps = static_cast<std::uint64_t>(latency);
+    if (every >= 0) c.estimate_every = static_cast<std::uint64_t>(every);
+    if (!trajectory.empty()) {
+      std::map<std::string, double> values;
+      if (trajectory == "cosine" || trajectory == "sine") {
+        values = {{"frequency", frequency}, {"amplitude", amplitude}};
+        if (offset_given) values["offset"] = offset;
+      } else if (app.count("--frequency") || app.count("--amplitude") || offset_given) {
+        throw std::invalid_argument(
+            "--frequency/--amplitude/--offset apply to cosine and sine only (use --config)");
+      }
+      c.trajectory = {ntvarm::controller::make_profile(trajectory, values)};
+    }
+    const ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
+    std::printf("%s\n", summary.to_json().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

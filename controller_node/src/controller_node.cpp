@@ -1,0 +1,449 @@
+#include "ntvarm/controller/controller_node.hpp"
+
+#include <spdlog/spdlog.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "ntvarm/controller/command_log.hpp"
+#include "ntvarm/controller/controller_host.hpp"
+#include "ntvarm/controller/node_controllers.hpp"
+#include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm::controller {
+
+namespace tp = ntvarm::transport;
+using Clock = std::chrono::steady_clock;
+
+static_assert(kFallback == ntvarm_msg_COMMAND_FALLBACK && kBlending == ntvarm_msg_COMMAND_BLENDING &&
+              kStale == ntvarm_msg_COMMAND_STALE);
+
+namespace {
+
+constexpr std::string_view kShadowTopic = "ntvarm/shadow_command";
+
+std::int64_t wall_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::chrono::nanoseconds to_ns(double seconds) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
+}
+
+// Strings going into bounded message fields are cut to fit instead of failing the write.
+std::string fit(const std::string& s, std::size_t bound) {
+  return s.size() <= bound ? s : s.substr(0, bound);
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+
+class Node {
+ public:
+  explicit Node(const NodeOptions& o)
+      : o_(o),
+        host_(
+            o.config.host,
+            [&o](const std::string& type, const ControllerParams& params) {
+              return make_node_controller(type, o.model, params, o.allow_test_controllers);
+            },
+            o.model.dof()),
+        trajectory_(make_trajectory(o.config.trajectory, o.model.dof())),
+        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
+                                : tp::Participant(o.domain_id)),
+        state_topic_(participant_),
+        command_topic_(participant_),
+        shadow_topic_(participant_, kShadowTopic),
+        select_topic_(participant_),
+        status_topic_(participant_),
+        estimate_topic_(participant_),
+        node_topic_(participant_),
+        state_reader_(participant_, state_topic_, tp::QosProfile::keep_all()),
+        command_writer_(participant_, command_topic_, tp::QosProfile::keep_all()),
+        shadow_writer_(participant_, shadow_topic_, tp::QosProfile::keep_all()),
+        select_reader_(participant_, select_topic_, tp::QosProfile::keep_all()),
+        status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
+        estimate_reader_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        waitset_(participant_),
+        estimate_waitset_(participant_) {
+    if (o.node_name.empty() || o.node_name.size() > 31) {
+      throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
+    }
+    waitset_.attach(state_reader_, 1);
+    waitset_.attach(select_reader_, 2);
+    waitset_.attach(estimate_reader_, 3);
+    waitset_.attach(node_reader_, 4);
+    estimate_waitset_.attach(estimate_reader_, 3);
+    if (!o.command_log.empty()) log_ = std::make_unique<CommandLog>(o.command_log, o.model.dof());
+  }
+
+  NodeSummary run(const StopFlag& stop) {
+    publish_node(ntvarm_msg_NODE_READY, "waiting for the plant");
+    publish_status(0);
+    spdlog::info("{}: robot {} ({} joints), controllers [{}], active '{}'", o_.node_name, o_.robot_id,
+                 o_.model.dof(), join(host_.names()), host_.status().active);
+    const auto started = Clock::now();
+    bool warned = false;
+    while (!stop.requested() && !finished_) {
+      waitset_.wait(std::chrono::milliseconds(50));
+      handle_node_status();
+      handle_selects();
+      handle_estimates();
+      handle_states(stop);
+      if (!running_ && !warned && Clock::now() - started > to_ns(o_.start_timeout)) {
+        spdlog::warn("{}: no joint state after {} s; still waiting", o_.node_name, o_.start_timeout);
+        warned = true;
+      }
+      if (plant_finished_) {
+        handle_states(stop);  // whatever the plant sent before it finished
+        finished_ = true;
+      }
+    }
+    publish_status(last_step_.value_or(0));
+    publish_node(ntvarm_msg_NODE_FINISHED, "finished");
+    command_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
+    status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+    return summary();
+  }
+
+ private:
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  }
+
+  void publish_node(msg::NodeState state, const std::string& detail) {
+    tp::Sample<msg::NodeStatus> s;
+    tp::assign_string(s->node, o_.node_name, "node");
+    tp::assign_string(s->role, "controller", "role");
+    s->robot_id = o_.robot_id;
+    s->state = state;
+    s->step = last_step_.value_or(0);
+    tp::assign_string(s->detail, fit(detail, 128), "detail");
+    node_writer_.write(s);
+  }
+
+  void publish_status(std::uint64_t step) {
+    const HostStatus h = host_.status();
+    tp::Sample<msg::ControllerStatus> s;
+    s->robot_id = o_.robot_id;
+    s->step = step;
+    tp::assign_string(s->active, fit(h.active, 32), "active");
+    tp::assign_string(s->previous, fit(h.previous, 32), "previous");
+    s->switch_count = h.switch_count;
+    s->adaptive_state_norm = std::isfinite(h.adaptive_state_norm) ? h.adaptive_state_norm : -1.0;
+    tp::assign_string(s->last_event, fit(latest_event_, 128), "last_event");
+    s->fallback_active = h.fallback_active;
+    s->last_request_id = last_request_id_;
+    s->last_request_accepted = last_request_accepted_;
+    status_writer_.write(s);
+    published_switch_count_ = h.switch_count;
+    published_fallback_ = h.fallback_active;
+    published_events_ = host_.events().size();
+  }
+
+  void handle_node_status() {
+    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
+      if (s.robot_id == o_.robot_id && tp::to_string_view(s.role) == "plant" &&
+          s.state == ntvarm_msg_NODE_FINISHED) {
+        spdlog::info("{}: plant '{}' finished at step {}", o_.node_name, tp::to_string_view(s.node), s.step);
+        plant_finished_ = true;
+      }
+    });
+  }
+
+  void handle_selects() {
+    bool any = false;
+    select_reader_.take_each([&](const msg::ControllerSelect& s, const tp::SampleInfo&) {
+      if (s.robot_id != o_.robot_id) return;
+      ++selects_;
+      any = true;
+      const std::string name(tp::to_string_view(s.controller));
+      spdlog::info("{}: request {}: switch to '{}' at step {} (blend {})", o_.node_name, s.request_id, name,
+                   s.at_step, s.blend_steps);
+      host_.request_switch(name, s.at_step, s.blend_steps, s.request_id);
+    });
+    if (any) resolve_outcomes(last_step_.value_or(0));
+  }
+
+  void resolve_outcomes(std::uint64_t step) {
+    bool any = false;
+    for (const SwitchOutcome& r : host_.take_outcomes()) {
+      last_request_id_ = r.request_id;
+      last_request_accepted_ = r.accepted;
+      latest_event_ =
+          (r.accepted ? "request " : "request refused ") + std::to_string(r.request_id) + ": " + r.detail;
+      if (r.accepted) {
+        spdlog::info("{}: {}", o_.node_name, latest_event_);
+      } else {
+        spdlog::warn("{}: {}", o_.node_name, latest_event_);
+      }
+      any = true;
+    }
+    if (any) publish_status(step);
+  }
+
+  void handle_estimates() {
+    estimate_reader_.take_each([&](const msg::ParameterEstimate& e, const tp::SampleInfo&) {
+      if (e.robot_id != o_.robot_id) return;
+      ++estimates_;
+      const Eigen::VectorXd p = tp::view(e.parameters);
+      if (!e.valid) {
+        // Counted as arrived (so a lockstep run does not wait for it) but not used.
+        host_.offer_estimate(e.step, Eigen::VectorXd::Constant(p.size() ? p.size() : 1,
+                                                               std::numeric_limits<double>::quiet_NaN()));
+        return;
+      }
+      if (!host_.offer_estimate(e.step, p)) {
+        spdlog::warn("{}: ignored the estimate of step {} from '{}' ({} values)", o_.node_name, e.step,
+                     tp::to_string_view(e.estimator), p.size());
+      }
+    });
+  }
+
+  // The stamp the estimate for step k comes from: the newest multiple of E with k_e + L <= k.
+  std::optional<std::uint64_t> awaited_stamp(std::uint64_t k) const {
+    const std::uint64_t every = o_.config.estimate_every, latency = host_.estimate_latency_steps();
+    if (every == 0 || k < latency + every) return std::nullopt;
+    return (k - latency) / every * every;
+  }
+
+  // Lockstep: wait for the estimate step k needs; false when it did not come in time.
+  bool wait_for_estimate(std::uint64_t k, const StopFlag& stop) {
+    const auto stamp = awaited_stamp(k);
+    if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
+    const auto have = [&] {
+      const auto newest = host_.status().estimates.newest_stamp;
+      return newest && *newest >= *stamp;
+    };
+    const auto deadline = Clock::now() + to_ns(o_.estimate_timeout);
+    handle_estimates();
+    while (!have() && Clock::now() < deadline && !stop.requested()) {
+      estimate_waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
+      handle_estimates();
+    }
+    if (have()) return true;
+    ++estimate_timeouts_;
+    given_up_stamp_ = stamp;
+    spdlog::warn("{}: no estimate stamped {} within {} s for step {}; going on with the last one",
+                 o_.node_name, *stamp, o_.estimate_timeout, k);
+    return false;
+  }
+
+  void handle_states(const StopFlag& stop) {
+    // keep_all may hand over several states; answer them in step order.
+    std::vector<tp::Sample<msg::JointState>> states;
+    state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo& info) {
+      if (s.robot_id != o_.robot_id) {
+        ++other_robot_;
+        return;
+      }
+      // Follow the first writer of this robot's states: a stray writer with other step numbers must not
+      // derail the step sequence of the plant's.
+      if (!plant_writer_) plant_writer_ = info.publication_handle;
+      if (info.publication_handle != *plant_writer_) {
+        if (foreign_++ == 0)
+          spdlog::warn("{}: ignoring states of robot {} from a second writer", o_.node_name, o_.robot_id);
+        return;
+      }
+      states.emplace_back(s);
+    });
+    std::stable_sort(states.begin(), states.end(),
+                     [](const auto& a, const auto& b) { return a->step < b->step; });
+    for (const auto& s : states) {
+      if (stop.requested() || finished_) return;
+      handle_state(*s, stop);
+    }
+  }
+
+  void handle_state(const msg::JointState& s, const StopFlag& stop) {
+    ++states_;
+    if (!running_) {
+      // The state's writer can see us before our command writer has discovered the plant's reader; a
+      // command written before that would not reach it.
+      if (!command_writer_.wait_for_readers(1, std::chrono::seconds(2))) {
+        spdlog::warn("{}: no reader of the commands yet; sending anyway", o_.node_name);
+      }
+      running_ = true;
+      publish_node(ntvarm_msg_NODE_RUNNING, "running");
+    }
+    if (last_step_ && s.step <= *last_step_) {
+      if (duplicates_++ == 0 || duplicates_ % 1000 == 0) {
+        spdlog::warn("{}: ignored state of step {} (already at {}; {} so far)", o_.node_name, s.step,
+                     *last_step_, duplicates_);
+      }
+      return;
+    }
+    while (next_scheduled_ < o_.config.switches.size() &&
+           o_.config.switches[next_scheduled_].at_step <= s.step) {
+      const ScheduledSwitch& sw = o_.config.switches[next_scheduled_++];
+      host_.request_switch(sw.controller, sw.at_step, sw.blend_steps, 0);
+    }
+    const auto n = static_cast<std::uint32_t>(o_.model.dof());
+    HostOutput out;
+    ControlInput in;
+    const bool sizes_ok = s.q._length == n && s.qd._length == n && s.q._buffer && s.qd._buffer;
+    if (sizes_ok) {
+      in.q = tp::view(s.q);
+      in.qd = tp::view(s.qd);
+      in.time = s.sim_time;
+    }
+    if (!sizes_ok || !host_.valid_state(in)) {
+      if (bad_states_++ == 0 || bad_states_ % 1000 == 0) {
+        spdlog::warn(
+            "{}: unusable state of step {} ({} q, {} qd values for {} joints, or not finite; {} so far): "
+            "hold torque sent",
+            o_.node_name, s.step, s.q._length, s.qd._length, n, bad_states_);
+      }
+      out = host_.skip_step(s.step);
+    } else {
+      const bool estimate_ok = wait_for_estimate(s.step, stop);
+      const TrajectoryPoint d = trajectory_.at(s.sim_time);
+      in.q_desired = d.q;
+      in.qd_desired = d.qd;
+      in.qdd_desired = d.qdd;
+      out = host_.step(s.step, in);
+      if (!estimate_ok) out.flags |= kStale;
+    }
+    last_step_ = s.step;
+    publish_command(s, out);
+    const HostStatus h = host_.status();
+    if (host_.events().size() != published_events_ && h.last_event) latest_event_ = h.last_event->text;
+    resolve_outcomes(s.step);
+    const bool changed = h.switch_count != published_switch_count_ ||
+                         h.fallback_active != published_fallback_ ||
+                         host_.events().size() != published_events_;
+    if (changed) {
+      if (h.last_event) spdlog::info("{}: step {}: {}", o_.node_name, s.step, h.last_event->text);
+      publish_status(s.step);
+    } else if (o_.status_every > 0 && s.step % static_cast<std::uint64_t>(o_.status_every) == 0) {
+      publish_status(s.step);
+    }
+    if (o_.duration > 0.0 && s.sim_time >= o_.duration - 1e-12) finished_ = true;
+  }
+
+  void publish_command(const msg::JointState& s, const HostOutput& out) {
+    tp::Sample<msg::JointCommand> c;
+    c->robot_id = o_.robot_id;
+    c->step = s.step;
+    c->sequence_number = sequence_++;
+    tp::assign_string(c->source, o_.node_name, "source");
+    tp::assign_string(c->controller, fit(out.controller, 32), "controller");
+    c->source_wall_time_ns = wall_ns();
+    c->flags = out.flags;
+    tp::assign_joints(c->tau, out.tau, "tau");  // finite and of the robot's size: the host guarantees it
+    command_writer_.write(c);
+    ++commands_;
+    if (log_) log_->write(s.step, s.sim_time, out.controller, out.flags, out.tau, tp::view(s.q));
+    for (const ShadowOutput& shadow : out.shadows) {
+      if (shadow.tau.size() == 0) continue;
+      tp::Sample<msg::JointCommand> sc;
+      sc->robot_id = o_.robot_id;
+      sc->step = s.step;
+      sc->sequence_number = shadow_sequence_++;
+      tp::assign_string(sc->source, o_.node_name, "source");
+      tp::assign_string(sc->controller, fit(shadow.name, 32), "controller");
+      sc->source_wall_time_ns = c->source_wall_time_ns;
+      tp::assign_joints(sc->tau, shadow.tau, "tau");
+      shadow_writer_.write(sc);
+      ++shadow_commands_;
+    }
+  }
+
+  NodeSummary summary() const {
+    NodeSummary s;
+    s.states = states_;
+    s.commands = commands_;
+    s.shadow_commands = shadow_commands_;
+    s.bad_states = bad_states_;
+    s.duplicate_states = duplicates_;
+    s.other_robot_states = other_robot_;
+    s.foreign_states = foreign_;
+    s.selects = selects_;
+    s.estimates = estimates_;
+    s.estimate_timeouts = estimate_timeouts_;
+    const HostStatus h = host_.status();
+    s.switch_count = h.switch_count;
+    s.fallback_active = h.fallback_active;
+    s.active = h.active;
+    s.last_event = h.last_event ? h.last_event->text : "";
+    return s;
+  }
+
+  const NodeOptions& o_;
+  ControllerHost host_;
+  JointwiseTrajectory trajectory_;
+  tp::Participant participant_;
+  tp::Topic<msg::JointState> state_topic_;
+  tp::Topic<msg::JointCommand> command_topic_;
+  tp::Topic<msg::JointCommand> shadow_topic_;
+  tp::Topic<msg::ControllerSelect> select_topic_;
+  tp::Topic<msg::ControllerStatus> status_topic_;
+  tp::Topic<msg::ParameterEstimate> estimate_topic_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  tp::Reader<msg::JointState> state_reader_;
+  tp::Writer<msg::JointCommand> command_writer_;
+  tp::Writer<msg::JointCommand> shadow_writer_;
+  tp::Reader<msg::ControllerSelect> select_reader_;
+  tp::Writer<msg::ControllerStatus> status_writer_;
+  tp::Reader<msg::ParameterEstimate> estimate_reader_;
+  tp::Reader<msg::NodeStatus> node_reader_;
+  tp::Writer<msg::NodeStatus> node_writer_;
+  tp::WaitSet waitset_;
+  tp::WaitSet estimate_waitset_;
+  std::unique_ptr<CommandLog> log_;
+
+  std::optional<std::uint64_t> last_step_, given_up_stamp_;
+  std::size_t next_scheduled_ = 0;
+  std::optional<std::uint64_t> plant_writer_;  // publication handle of the state writer followed
+  std::uint64_t sequence_ = 0, shadow_sequence_ = 0;
+  std::uint64_t states_ = 0, commands_ = 0, shadow_commands_ = 0, bad_states_ = 0, duplicates_ = 0;
+  std::uint64_t foreign_ = 0, other_robot_ = 0, selects_ = 0, estimates_ = 0, estimate_timeouts_ = 0;
+  std::uint64_t last_request_id_ = 0;
+  bool last_request_accepted_ = false;
+  std::string latest_event_;  // the newest of the host's events and the request outcomes
+  std::uint32_t published_switch_count_ = 0;
+  bool published_fallback_ = false;
+  std::size_t published_events_ = 0;
+  bool running_ = false, plant_finished_ = false, finished_ = false;
+};
+
+}  // namespace
+
+std::string NodeSummary::to_json() const {
+  std::ostringstream os;
+  os << "{\"states\": " << states << ", \"commands\": " << commands
+     << ", \"shadow_commands\": " << shadow_commands << ", \"bad_states\": " << bad_states
+     << ", \"duplicate_states\": " << duplicate_states << ", \"other_robot_states\": " << other_robot_states
+     << ", \"foreign_states\": " << foreign_states << ", \"selects\": " << selects
+     << ", \"estimates\": " << estimates << ", \"estimate_timeouts\": " << estimate_timeouts
+     << ", \"switch_count\": " << switch_count
+     << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
+     << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event) << "}";
+  return os.str();
+}
+
+NodeSummary run_controller_node(const NodeOptions& options) {
+  Node node(options);
+  return node.run(StopFlag::process());
+}
+
+}  // namespace ntvarm::controller

@@ -1,0 +1,257 @@
+#include "ntvarm/controller/node_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace ntvarm::controller {
+
+namespace {
+
+// Error messages carry the file, the 1-based line of the offending node and the key path.
+class Context {
+ public:
+  explicit Context(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+    throw ConfigError(source_ + ":" + std::to_string(line) + ": " + key + ": " + what);
+  }
+
+  void only_keys(const YAML::Node& map, const std::string& where,
+                 const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(map, where, "expected a mapping");
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.contains(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, where.empty() ? key : where + "." + key, "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a number");
+    double v = 0.0;
+    if (!YAML::convert<double>::decode(node, v)) fail(node, key, "'" + node.Scalar() + "' is not a number");
+    if (!std::isfinite(v)) fail(node, key, "must be finite");
+    return v;
+  }
+
+  std::uint64_t count(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (v < 0.0 || v != std::floor(v) || v > 1e15) fail(node, key, "expected a non-negative whole number");
+    return static_cast<std::uint64_t>(v);
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a string");
+    return node.Scalar();
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, const std::string& key) const {
+    std::vector<double> out;
+    if (node.IsScalar()) {
+      out.push_back(number(node, key));
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        out.push_back(number(node[i], key + "[" + std::to_string(i) + "]"));
+      if (out.empty()) fail(node, key, "empty list");
+    } else {
+      fail(node, key, "expected a number or a list of numbers");
+    }
+    return out;
+  }
+
+  ControllerParams params(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsMap()) fail(node, where, "expected a mapping of key: number or list");
+    ControllerParams out;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      out[key] = numbers(kv.second, where + "." + key);
+    }
+    return out;
+  }
+
+  JointProfile profile(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsMap()) fail(node, where, "expected a mapping with a type");
+    if (!node["type"]) fail(node, where + ".type", "missing");
+    const std::string type = text(node["type"], where + ".type");
+    std::map<std::string, double> values;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "type") values[key] = number(kv.second, where + "." + key);
+    }
+    try {
+      return make_profile(type, values);
+    } catch (const std::invalid_argument& e) {
+      fail(node, where, e.what());
+    }
+  }
+
+ private:
+  std::string source_;
+};
+
+NodeConfig parse(const YAML::Node& root, const Context& c) {
+  NodeConfig config;
+  if (!root.IsDefined() || root.IsNull()) c.fail(root, "controllers", "the file is empty");
+  c.only_keys(root, "",
+              {"controllers", "active", "shadow", "blend_steps", "hold", "trajectory",
+               "estimate_latency_steps", "estimate_every", "switches"});
+  const YAML::Node list = root["controllers"];
+  if (!list) c.fail(root, "controllers", "missing");
+  if (!list.IsSequence() || list.size() == 0) c.fail(list, "controllers", "expected a non-empty list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node item = list[i];
+    const std::string where = "controllers[" + std::to_string(i) + "]";
+    c.only_keys(item, where, {"name", "type", "params"});
+    ControllerSpec spec;
+    if (!item["type"]) c.fail(item, where + ".type", "missing");
+    spec.type = c.text(item["type"], where + ".type");
+    spec.name = item["name"] ? c.text(item["name"], where + ".name") : spec.type;
+    if (item["params"]) spec.params = c.params(item["params"], where + ".params");
+    config.host.controllers.push_back(std::move(spec));
+  }
+  config.host.active =
+      root["active"] ? c.text(root["active"], "active") : config.host.controllers.front().name;
+  if (const YAML::Node shadow = root["shadow"]) {
+    if (shadow.IsScalar()) {
+      config.host.shadow.push_back(c.text(shadow, "shadow"));
+    } else if (shadow.IsSequence()) {
+      for (std::size_t i = 0; i < shadow.size(); ++i) {
+        config.host.shadow.push_back(c.text(shadow[i], "shadow[" + std::to_string(i) + "]"));
+      }
+    } else {
+      c.fail(shadow, "shadow", "expected a name or a list of names");
+    }
+  }
+  if (root["blend_steps"]) {
+    const std::uint64_t b = c.count(root["blend_steps"], "blend_steps");
+    if (b > 1000000) c.fail(root["blend_steps"], "blend_steps", "more than 10^6 steps");
+    config.host.blend_steps = static_cast<std::uint32_t>(b);
+  }
+  if (root["hold"]) config.host.hold_params = c.params(root["hold"], "hold");
+  if (root["estimate_latency_steps"]) {
+    config.host.estimate_latency_steps = c.count(root["estimate_latency_steps"], "estimate_latency_steps");
+  }
+  if (root["estimate_every"]) config.estimate_every = c.count(root["estimate_every"], "estimate_every");
+  if (const YAML::Node sw = root["switches"]) {
+    if (!sw.IsSequence()) c.fail(sw, "switches", "expected a list");
+    for (std::size_t i = 0; i < sw.size(); ++i) {
+      const std::string where = "switches[" + std::to_string(i) + "]";
+      c.only_keys(sw[i], where, {"controller", "at_step", "blend_steps"});
+      ScheduledSwitch s;
+      if (!sw[i]["controller"]) c.fail(sw[i], where + ".controller", "missing");
+      if (!sw[i]["at_step"]) c.fail(sw[i], where + ".at_step", "missing");
+      s.controller = c.text(sw[i]["controller"], where + ".controller");
+      s.at_step = c.count(sw[i]["at_step"], where + ".at_step");
+      if (sw[i]["blend_steps"]) {
+        const std::uint64_t b = c.count(sw[i]["blend_steps"], where + ".blend_steps");
+        if (b > 1000000) c.fail(sw[i]["blend_steps"], where + ".blend_steps", "more than 10^6 steps");
+        s.blend_steps = static_cast<std::uint32_t>(b);
+      }
+      if (!config.switches.empty() && s.at_step <= config.switches.back().at_step) {
+        c.fail(sw[i], where + ".at_step", "switches must be in increasing at_step order");
+      }
+      config.switches.push_back(s);
+    }
+  }
+  if (const YAML::Node t = root["trajectory"]) {
+    if (!t.IsMap()) c.fail(t, "trajectory", "expected a mapping (a profile, or joints: [profiles])");
+    if (t["joints"]) {
+      c.only_keys(t, "trajectory", {"joints"});
+      const YAML::Node joints = t["joints"];
+      if (!joints.IsSequence() || joints.size() == 0)
+        c.fail(joints, "trajectory.joints", "expected a non-empty list");
+      config.trajectory.clear();
+      for (std::size_t i = 0; i < joints.size(); ++i) {
+        config.trajectory.push_back(c.profile(joints[i], "trajectory.joints[" + std::to_string(i) + "]"));
+      }
+    } else {
+      config.trajectory = {c.profile(t, "trajectory")};
+    }
+  }
+  return config;
+}
+
+double take(std::map<std::string, double>& values, const std::string& key, double fallback) {
+  const auto it = values.find(key);
+  if (it == values.end()) return fallback;
+  const double v = it->second;
+  values.erase(it);
+  return v;
+}
+
+}  // namespace
+
+JointProfile make_profile(const std::string& type, const std::map<std::string, double>& given) {
+  std::map<std::string, double> v = given;
+  auto done = [&](JointProfile p) {
+    if (!v.empty()) {
+      throw std::invalid_argument("profile " + type + ": unknown parameter '" + v.begin()->first + "'");
+    }
+    return p;
+  };
+  if (type == "cosine") {
+    const double f = take(v, "frequency", 1.0), a = take(v, "amplitude", 1.0), o = take(v, "offset", 0.0);
+    return done(CosineProfile(f, a, o));
+  }
+  if (type == "sine") {
+    const double f = take(v, "frequency", 1.0), a = take(v, "amplitude", 1.0), o = take(v, "offset", 1.0);
+    return done(SineProfile(f, a, o));
+  }
+  if (type == "step") {
+    const double from = take(v, "from", 0.0), to = take(v, "to", 1.0), time = take(v, "time", 0.0),
+                 smoothing = take(v, "smoothing", 0.0);
+    return done(StepProfile(from, to, time, smoothing));
+  }
+  if (type == "minimum_jerk") {
+    const double from = take(v, "from", 0.0), to = take(v, "to", 1.0), start = take(v, "start", 0.0),
+                 duration = take(v, "duration", 1.0);
+    return done(MinimumJerkProfile(from, to, start, duration));
+  }
+  if (type == "hold") return done(HoldProfile(take(v, "value", 0.0)));
+  throw std::invalid_argument("unknown trajectory type '" + type +
+                              "' (cosine, sine, step, minimum_jerk, hold)");
+}
+
+JointwiseTrajectory make_trajectory(const std::vector<JointProfile>& profiles, std::size_t dof) {
+  if (profiles.size() == 1) return JointwiseTrajectory(profiles.front(), dof);
+  if (profiles.size() != dof) {
+    throw std::invalid_argument("trajectory has " + std::to_string(profiles.size()) +
+                                " joint profiles, the robot " + std::to_string(dof) + " joints");
+  }
+  return JointwiseTrajectory(profiles);
+}
+
+NodeConfig parse_node_config(const std::string& yaml_text, const std::string& source) {
+  const Context c(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  try {
+    return parse(root, c);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+NodeConfig load_node_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_node_config(text.str(), path);
+}
+
+}  // namespace ntvarm::controller

@@ -1,0 +1,506 @@
+// controller_node over DDS, as a child process, against plant_node (lockstep, thesis2link) or against this
+// test playing the plant. Each test has its own domain id (test_domain_id() + an offset).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "ntvarm/model/model.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm::test {
+namespace {
+
+namespace tp = ntvarm::transport;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+// Offsets from test_domain_id() so the tests of this file never share a domain (ids stay <= 230).
+int domain_for(int offset) { return (transport::test_domain_id() + offset * 37) % 231; }
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("ntvarm_ctrlnode_" + std::to_string(getpid()) + "_" + name))
+      .string();
+}
+
+struct CommandRow {
+  std::uint64_t step = 0;
+  std::string controller;
+  std::uint32_t flags = 0;
+  std::vector<double> tau, q;  // q: the measured position the command answered
+};
+
+std::vector<CommandRow> read_command_log(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<CommandRow> rows;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string field;
+    CommandRow r;
+    std::getline(s, field, ',');
+    r.step = std::stoull(field);
+    std::getline(s, field, ',');  // sim_time
+    std::getline(s, r.controller, ',');
+    std::getline(s, field, ',');
+    r.flags = static_cast<std::uint32_t>(std::stoul(field));
+    std::vector<double> values;
+    while (std::getline(s, field, ',')) values.push_back(field.empty() ? std::nan("") : std::stod(field));
+    const std::size_t n = values.size() / 2;  // tau0..tau{n-1}, q0..q{n-1}
+    r.tau.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n));
+    r.q.assign(values.begin() + static_cast<std::ptrdiff_t>(n), values.end());
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// A JSON number array field "key": [a, b] of the plant's summary.
+std::vector<double> json_array(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": \\[([^\\]]*)\\]");
+  std::smatch m;
+  std::vector<double> out;
+  if (!std::regex_search(json, m, re)) return out;
+  std::stringstream s(m[1].str());
+  std::string item;
+  while (std::getline(s, item, ',')) out.push_back(std::stod(item));
+  return out;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([-0-9.eE+]+)");
+  std::smatch m;
+  return std::regex_search(json, m, re) ? std::stod(m[1].str()) : std::nan("");
+}
+
+struct RunResult {
+  std::vector<CommandRow> commands;
+  std::string plant_summary, node_stdout, node_stderr, plant_stderr;
+  int plant_exit = -1, node_exit = -1;
+};
+
+// plant_node and controller_node in lockstep on thesis2link; the trajectory 1 + sin(pi t) (f = 0.5 of
+// Section 6.5), the arm starting on it (q = 1, q' = pi).
+RunResult run_lockstep(int domain, const std::string& name, const std::string& config_yaml, double duration,
+                       std::vector<std::string> extra_node_args = {}) {
+  const std::string config = temp_path(name + ".yaml"), log = temp_path(name + ".csv"),
+                    summary = temp_path(name + ".summary.json");
+  std::ofstream(config) << config_yaml;
+  std::vector<std::string> node_args = {
+      NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl",        "--config", config,
+      "--log-commands",           log,      "--log-level", "warn"};
+  node_args.insert(node_args.end(), extra_node_args.begin(), extra_node_args.end());
+  ChildProcess node(node_args, domain, temp_path(name + ".node"));
+  const std::string qd0 = std::to_string(std::numbers::pi);
+  ChildProcess plant({NTVARM_PLANT_NODE_BIN,
+                      "--robot",
+                      "thesis2link",
+                      "--mode",
+                      "lockstep",
+                      "--dt",
+                      "0.001",
+                      "--duration",
+                      std::to_string(duration),
+                      "--q0",
+                      "1,1",
+                      "--qd0",
+                      qd0 + "," + qd0,
+                      "--source",
+                      "ctrl",
+                      "--lockstep-timeout",
+                      "5",
+                      "--summary",
+                      summary,
+                      "--log-level",
+                      "warn"},
+                     domain, temp_path(name + ".plant"));
+  RunResult r;
+  r.plant_exit = plant.wait_for(seconds(90)).value_or(-1);
+  r.node_exit = node.wait_for(seconds(10)).value_or(-1);
+  r.plant_summary = read_text(summary);
+  r.node_stdout = node.out();
+  r.node_stderr = node.err();
+  r.plant_stderr = plant.err();
+  r.commands = read_command_log(log);
+  for (const auto& p : {config, log, summary}) std::filesystem::remove(p);
+  return r;
+}
+
+double torque_step(const CommandRow& a, const CommandRow& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.tau.size(); ++i) d = std::max(d, std::abs(b.tau[i] - a.tau[i]));
+  return d;
+}
+
+struct StepFigures {
+  double at_switch = 0.0, elsewhere = 0.0;
+};
+
+// Largest step-to-step torque change (max over joints) within [k_s, k_s + blend] of any switch, and over
+// every other step.
+StepFigures torque_steps(const std::vector<CommandRow>& rows, const std::vector<std::uint64_t>& switches,
+                         std::uint64_t blend) {
+  StepFigures f;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::uint64_t k = rows[i].step;
+    bool in_window = false;
+    for (std::uint64_t s : switches) in_window = in_window || (k >= s && k <= s + blend);
+    double& target = in_window ? f.at_switch : f.elsewhere;
+    target = std::max(target, torque_step(rows[i - 1], rows[i]));
+  }
+  return f;
+}
+
+std::string switching_config(std::uint32_t blend) {
+  return "controllers:\n"
+         "  - {name: pd, type: pd_gravity, params: {damp_velocity_error: 1}}\n"
+         "  - {name: adaptive, type: performance_adaptive}\n"
+         "  - {name: slotine, type: slotine_li}\n"
+         "active: pd\n"
+         "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n"
+         "switches:\n"
+         "  - {controller: adaptive, at_step: 1000, blend_steps: " +
+         std::to_string(blend) +
+         "}\n"
+         "  - {controller: slotine, at_step: 2000, blend_steps: " +
+         std::to_string(blend) + "}\n";
+}
+
+void expect_clean_run(const RunResult& r, std::uint64_t steps) {
+  EXPECT_EQ(r.plant_exit, 0) << r.plant_stderr;
+  EXPECT_EQ(r.node_exit, 0) << r.node_stderr;
+  // One command per plant step (plus the state after the last step), all applied: lockstep held.
+  ASSERT_GE(r.commands.size(), steps) << r.node_stderr;
+  EXPECT_EQ(json_number(r.plant_summary, "commands_applied"), static_cast<double>(steps)) << r.plant_summary;
+  EXPECT_EQ(json_number(r.plant_summary, "missed_periods"), 0.0) << r.plant_summary;
+  for (std::size_t i = 0; i < r.commands.size(); ++i) ASSERT_EQ(r.commands[i].step, i);
+}
+
+// pd_gravity -> the thesis's Chapter-6 law (its Section 6.5 setting, cold: A = 0) -> Slotine-Li in the
+// middle of 1 + sin(pi t), blended over 100 steps. Checked: the largest torque step within a switch window
+// [k_s, k_s + blend] is at most twice the largest step elsewhere (the laws on their own), and, stricter,
+// at most twice the largest step of pd_gravity alone before the first switch (the adaptive law's own
+// learning transient after its blend makes the first figure easy to meet). The unblended run below shows
+// the measure can fail.
+TEST(ControllerNodeDds, SwitchesAreBumplessInLockstep) {
+  const std::uint32_t blend = 100;
+  const RunResult r = run_lockstep(domain_for(1), "switch", switching_config(blend), 3.0);
+  expect_clean_run(r, 3000);
+  for (const CommandRow& c : r.commands) {
+    const std::string expected = c.step < 1000 ? "pd" : c.step < 2000 ? "adaptive" : "slotine";
+    ASSERT_EQ(c.controller, expected) << "step " << c.step;
+    const bool blending =
+        (c.step >= 1000 && c.step < 1000 + blend) || (c.step >= 2000 && c.step < 2000 + blend);
+    ASSERT_EQ((c.flags & 2u) != 0, blending) << "step " << c.step;
+    ASSERT_EQ(c.flags & 1u, 0u) << "step " << c.step;  // no fallback
+  }
+  const StepFigures f = torque_steps(r.commands, {1000, 2000}, blend);
+  double pd_alone = 0.0, adaptive_alone = 0.0;
+  for (std::size_t i = 1; i < r.commands.size(); ++i) {
+    const double d = torque_step(r.commands[i - 1], r.commands[i]);
+    if (r.commands[i].step < 1000) pd_alone = std::max(pd_alone, d);
+    if (r.commands[i].step > 1000 + blend && r.commands[i].step < 2000)
+      adaptive_alone = std::max(adaptive_alone, d);
+  }
+  std::cout << "blend " << blend << ": largest torque step at a switch " << f.at_switch << " N m; elsewhere "
+            << f.elsewhere << " N m (ratio " << f.at_switch / f.elsewhere << "); pd_gravity alone "
+            << pd_alone << " N m (ratio " << f.at_switch / pd_alone << "); adaptive law alone "
+            << adaptive_alone << " N m\n";
+  RecordProperty("torque_step_ratio", std::to_string(f.at_switch / f.elsewhere));
+  RecordProperty("torque_step_ratio_to_pd", std::to_string(f.at_switch / pd_alone));
+  EXPECT_LE(f.at_switch, 2.0 * f.elsewhere);
+  EXPECT_LE(f.at_switch, 2.0 * pd_alone);
+  // Tracking survived both switches: at t = 3 s q_d = 1 + sin(3 pi) = 1; Slotine-Li's error stays below
+  // 0.03 rad in the analytic model of this run.
+  const std::vector<double> q = json_array(r.plant_summary, "final_q");
+  ASSERT_EQ(q.size(), 2u) << r.plant_summary;
+  for (double qi : q) EXPECT_NEAR(qi, 1.0, 0.1);
+}
+
+TEST(ControllerNodeDds, UnblendedSwitchJumps) {
+  const RunResult r = run_lockstep(domain_for(2), "jump", switching_config(0), 1.2);
+  expect_clean_run(r, 1200);
+  double pd_alone = 0.0;
+  for (std::size_t i = 1; i < 1000; ++i)
+    pd_alone = std::max(pd_alone, torque_step(r.commands[i - 1], r.commands[i]));
+  const double jump = torque_step(r.commands[999], r.commands[1000]);
+  std::cout << "blend 0: torque step at the switch " << jump << " N m, pd_gravity alone " << pd_alone
+            << " N m\n";
+  EXPECT_GT(jump, 2.0 * pd_alone);
+}
+
+// A law (PD + gravity) that returns NaN from its 1001st update on: the node switches to hold at step 1000,
+// no NaN reaches the plant and the arm stays where it was caught. At t = 1 s the arm moves at about
+// -pi rad/s; the hold law (PD 400/40 + gravity; shoulder inertia ~12 kg m^2, omega_n = 5.8 rad/s, damping
+// 0.29) lets it swing about v/omega_n = 0.55 rad, decaying as exp(-1.7 t): 1.5 s later the swing is below
+// 0.55 exp(-2.5) = 0.05 rad and the speed below pi exp(-2.5) = 0.26 rad/s (bounds 0.1 rad, 0.5 rad/s).
+TEST(ControllerNodeDds, NanControllerIsReplacedByHold) {
+  const std::string config =
+      "controllers:\n"
+      "  - {name: bad, type: nan_after, params: {after: 1000, damp_velocity_error: 1}}\n"
+      "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n";
+  const RunResult r = run_lockstep(domain_for(3), "nan", config, 2.5, {"--enable-test-controllers"});
+  expect_clean_run(r, 2500);
+  for (const CommandRow& c : r.commands) {
+    ASSERT_EQ(c.controller, c.step < 1000 ? "bad" : "hold") << "step " << c.step;
+    ASSERT_EQ((c.flags & 1u) != 0, c.step >= 1000) << "step " << c.step;
+    for (double t : c.tau) ASSERT_TRUE(std::isfinite(t)) << "step " << c.step;
+  }
+  EXPECT_EQ(json_number(r.plant_summary, "not_finite"), 0.0);
+  const std::vector<double> q = json_array(r.plant_summary, "final_q"),
+                            qd = json_array(r.plant_summary, "final_qd");
+  ASSERT_EQ(q.size(), 2u) << r.plant_summary;
+  ASSERT_EQ(qd.size(), 2u) << r.plant_summary;
+  const std::vector<double>& caught = r.commands[1000].q;
+  ASSERT_EQ(caught.size(), 2u);
+  const Model model = load_robot("thesis2link");
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_GE(q[i], model.links[i].limits.lower);
+    EXPECT_LE(q[i], model.links[i].limits.upper);
+    EXPECT_NEAR(q[i], caught[i], 0.1) << "joint " << i;
+    EXPECT_LT(std::abs(qd[i]), 0.5) << "joint " << i;
+  }
+  EXPECT_NE(r.node_stdout.find("\"fallback_active\": true"), std::string::npos) << r.node_stdout;
+  EXPECT_NE(r.node_stdout.find("non-finite"), std::string::npos) << r.node_stdout;
+}
+
+// The test plays a lockstep plant: bad states are answered with the hold torque, a stray writer is
+// ignored, `ntv switch` switches at the next step and reports it, an unknown name is refused.
+class FakePlant {
+ public:
+  explicit FakePlant(int domain)
+      : participant_(static_cast<std::uint32_t>(domain), tp::loopback_config()),
+        state_topic_(participant_),
+        command_topic_(participant_),
+        node_topic_(participant_),
+        state_writer_(participant_, state_topic_, tp::QosProfile::keep_all()),
+        stray_writer_(participant_, state_topic_, tp::QosProfile::keep_all()),
+        command_reader_(participant_, command_topic_, tp::QosProfile::keep_all()),
+        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        estimate_topic_(participant_),
+        estimate_writer_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
+        waitset_(participant_) {
+    waitset_.attach(command_reader_, 1);
+  }
+
+  bool wait_for_node() {
+    return command_reader_.wait_for_writers(1, seconds(30)) && state_writer_.wait_for_readers(1, seconds(30));
+  }
+
+  void publish_state(const tp::Writer<msg::JointState>& w, std::uint64_t k, Eigen::VectorXd q,
+                     Eigen::VectorXd qd) {
+    tp::Sample<msg::JointState> s;
+    s->step = k;
+    s->sim_time = static_cast<double>(k) * 1e-3;
+    // assign_joints refuses NaN, so NaN goes in through the raw buffer.
+    const bool has_nan = !q.allFinite();
+    Eigen::VectorXd finite_q = q.unaryExpr([](double x) { return std::isfinite(x) ? x : 0.0; });
+    tp::assign_joints(s->q, finite_q, "q");
+    if (has_nan) {
+      for (Eigen::Index i = 0; i < q.size(); ++i) s->q._buffer[i] = q(i);
+    }
+    tp::assign_joints(s->qd, qd, "qd");
+    tp::assign_joints(s->q_true, finite_q, "q_true");
+    tp::assign_joints(s->qd_true, qd, "qd_true");
+    w.write(s);
+  }
+
+  // Publishes the state of step k and returns the command answering it (nothing after 10 s). The first
+  // state is sent again every 0.5 s until answered: a sample written while the node's reader has not yet
+  // discovered this writer (discovery is not symmetric) is lost; the node ignores the repeats.
+  std::optional<CommandRow> exchange(std::uint64_t k, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    publish_state(state_writer_, k, q, qd);
+    const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+    auto resend = std::chrono::steady_clock::now() + milliseconds(500);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (first_ && std::chrono::steady_clock::now() > resend) {
+        publish_state(state_writer_, k, q, qd);
+        resend += milliseconds(500);
+      }
+      std::optional<CommandRow> got;
+      command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo&) {
+        if (c.step != k) return;
+        CommandRow r;
+        r.step = c.step;
+        r.controller = std::string(tp::to_string_view(c.controller));
+        r.flags = c.flags;
+        for (double t : tp::view(c.tau)) r.tau.push_back(t);
+        got = r;
+      });
+      if (got) {
+        first_ = false;
+        return got;
+      }
+      waitset_.wait(milliseconds(100));
+    }
+    return std::nullopt;
+  }
+
+  void finish() {
+    tp::Sample<msg::NodeStatus> s;
+    tp::assign_string(s->node, "plant", "node");
+    tp::assign_string(s->role, "plant", "role");
+    s->state = ntvarm_msg_NODE_FINISHED;
+    node_writer_.write(s);
+  }
+
+  const tp::Writer<msg::JointState>& stray() const { return stray_writer_; }
+
+  void publish_estimate(std::uint64_t stamp, const Eigen::VectorXd& parameters) {
+    tp::Sample<msg::ParameterEstimate> e;
+    e->step = stamp;
+    tp::assign_string(e->estimator, "test", "estimator");
+    tp::assign_parameters(e->parameters, parameters, "parameters");
+    e->valid = true;
+    estimate_writer_.write(e);
+  }
+
+  // Publishes the state of step k and waits up to `wait` for its command.
+  std::optional<CommandRow> exchange_within(std::uint64_t k, const Eigen::VectorXd& q,
+                                            std::chrono::milliseconds wait) {
+    publish_state(state_writer_, k, q, Eigen::VectorXd::Zero(q.size()));
+    return receive(k, wait);
+  }
+
+  std::optional<CommandRow> receive(std::uint64_t k, std::chrono::milliseconds wait) {
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    do {
+      std::optional<CommandRow> got;
+      command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo&) {
+        if (c.step != k) return;
+        CommandRow r;
+        r.step = c.step;
+        r.controller = std::string(tp::to_string_view(c.controller));
+        r.flags = c.flags;
+        got = r;
+      });
+      if (got) return got;
+      waitset_.wait(milliseconds(20));
+    } while (std::chrono::steady_clock::now() < deadline);
+    return std::nullopt;
+  }
+
+ private:
+  tp::Participant participant_;
+  tp::Topic<msg::JointState> state_topic_;
+  tp::Topic<msg::JointCommand> command_topic_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  tp::Writer<msg::JointState> state_writer_, stray_writer_;
+  tp::Reader<msg::JointCommand> command_reader_;
+  tp::Writer<msg::NodeStatus> node_writer_;
+  tp::Topic<msg::ParameterEstimate> estimate_topic_;
+  tp::Writer<msg::ParameterEstimate> estimate_writer_;
+  tp::WaitSet waitset_;
+  bool first_ = true;
+};
+
+TEST(ControllerNodeDds, SurvivesBadInputAndSwitchesOnRequest) {
+  const int domain = domain_for(4);
+  ChildProcess node(
+      {NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl", "--controller", "pd=pd_gravity", "--controller",
+       "ct=computed_torque", "--active", "pd", "--trajectory", "hold", "--log-level", "warn"},
+      domain, temp_path("fake.node"));
+  FakePlant plant(domain);
+  ASSERT_TRUE(plant.wait_for_node()) << node.err();
+  const Eigen::Vector2d q(0.3, 0.2), qd = Eigen::Vector2d::Zero();
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) {
+    if (k == 10) plant.publish_state(plant.stray(), 1000000, q, qd);  // must not derail the step sequence
+    Eigen::VectorXd qk = q;
+    if (k == 50) qk = Eigen::VectorXd::Constant(1, 0.3);  // wrong size
+    if (k == 60) qk(1) = std::nan("");
+    auto c = plant.exchange(k, qk, qd);
+    ASSERT_TRUE(c) << "no command for step " << k << "\n" << node.err();
+    ASSERT_EQ(c->tau.size(), 2u);
+    for (double t : c->tau) ASSERT_TRUE(std::isfinite(t));
+    if (k == 50 || k == 60) {
+      EXPECT_EQ(c->controller, "hold");
+      EXPECT_EQ(c->flags, 1u | 4u);  // COMMAND_FALLBACK | COMMAND_STALE
+    } else {
+      EXPECT_EQ(c->controller, "pd") << "step " << k;
+      EXPECT_EQ(c->flags, 0u) << "step " << k;
+    }
+  }
+  // ntv switch: the node answers once the switch took effect at the next step, so keep stepping.
+  ChildProcess sw({NTVARM_NTV_BIN, "switch", "ct", "--timeout", "20"}, domain, temp_path("fake.switch"));
+  std::uint64_t first_ct = 0;
+  for (; sw.running() && k < 30000; ++k) {
+    const auto c = plant.exchange(k, q, qd);
+    ASSERT_TRUE(c) << "no command for step " << k << "\n" << node.err();
+    if (c->controller == "ct" && first_ct == 0) first_ct = k;
+    if (first_ct) {
+      EXPECT_EQ(c->controller, "ct") << "step " << k;
+    }
+    std::this_thread::sleep_for(milliseconds(2));
+  }
+  EXPECT_EQ(sw.wait_for(seconds(1)), 0) << sw.out() << sw.err();
+  EXPECT_GT(first_ct, 0u);
+  EXPECT_NE(sw.out().find("accepted"), std::string::npos) << sw.out();
+  ChildProcess refused({NTVARM_NTV_BIN, "switch", "nope", "--timeout", "20"}, domain,
+                       temp_path("fake.refused"));
+  EXPECT_EQ(refused.wait_for(seconds(25)), 1) << refused.out() << refused.err();
+  EXPECT_NE(refused.out().find("unknown controller 'nope'"), std::string::npos) << refused.out();
+  plant.finish();
+  EXPECT_EQ(node.wait_for(seconds(10)), 0) << node.err();
+  const std::string summary = node.out();
+  EXPECT_EQ(json_number(summary, "bad_states"), 2.0) << summary;
+  EXPECT_EQ(json_number(summary, "foreign_states"), 1.0) << summary;
+  EXPECT_EQ(json_number(summary, "switch_count"), 1.0) << summary;
+}
+
+// Lockstep with an estimator every 10 steps and L = 1: the command of step 11 waits for the estimate
+// stamped 10; when it does not come within the timeout the node goes on and flags the command stale.
+TEST(ControllerNodeDds, LockstepWaitsForTheEstimate) {
+  const int domain = domain_for(5);
+  ChildProcess node({NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl", "--controller",
+                     "stc=self_tuning_computed_torque", "--trajectory", "hold", "--estimate-every", "10",
+                     "--estimate-latency", "1", "--estimate-timeout", "1.5", "--log-level", "warn"},
+                    domain, temp_path("estimate.node"));
+  FakePlant plant(domain);
+  ASSERT_TRUE(plant.wait_for_node()) << node.err();
+  const Eigen::Vector2d q(0.3, 0.2);
+  for (std::uint64_t k = 0; k <= 10; ++k) {
+    const auto c = plant.exchange_within(k, q, seconds(10));
+    ASSERT_TRUE(c) << "step " << k << "\n" << node.err();
+    EXPECT_EQ(c->flags, 0u);
+  }
+  // Step 11 needs the estimate of step 10: no command while it is missing (0.5 s of the 1.5 s timeout).
+  EXPECT_FALSE(plant.exchange_within(11, q, milliseconds(500)));
+  plant.publish_estimate(10, inertial_parameters(load_robot("thesis2link")));
+  const auto c11 = plant.receive(11, seconds(10));
+  ASSERT_TRUE(c11) << node.err();
+  EXPECT_EQ(c11->flags, 0u);
+  for (std::uint64_t k = 12; k <= 20; ++k)
+    ASSERT_TRUE(plant.exchange_within(k, q, seconds(10))) << "step " << k;
+  // The estimate of step 20 never comes: step 21 is answered after the timeout, flagged stale.
+  const auto start = std::chrono::steady_clock::now();
+  const auto c21 = plant.exchange_within(21, q, seconds(10));
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(c21) << node.err();
+  EXPECT_EQ(c21->flags, 4u);  // COMMAND_STALE
+  EXPECT_GE(waited, 1.4);
+  // It does not wait again for the same stamp.
+  const auto c22 = plant.exchange_within(22, q, milliseconds(1000));
+  ASSERT_TRUE(c22);
+  EXPECT_EQ(c22->flags, 0u);
+  plant.finish();
+  EXPECT_EQ(node.wait_for(seconds(10)), 0) << node.err();
+  EXPECT_EQ(json_number(node.out(), "estimate_timeouts"), 1.0) << node.out();
+  EXPECT_EQ(json_number(node.out(), "estimates"), 1.0) << node.out();
+}
+
+}  // namespace
+}  // namespace ntvarm::test
