@@ -6,18 +6,17 @@
 // "training", Section 5.3).
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace ntvarm {
 
 /// What a controller sees in one control period.
 struct ControlInput {
-  double time = 0.0;     // simulation time of the sample [s]
-  double dt = 0.0;       // control period since the previous update [s] (0 on the first update after reset)
-  Eigen::VectorXd q;     // measured joint positions
-  Eigen::VectorXd qd;    // measured joint velocities
+  double time = 0.0;   // simulation time of the sample [s]
+  double dt = 0.0;     // control period since the previous update [s] (0 on the first update after reset)
+  Eigen::VectorXd q;   // measured joint positions
+  Eigen::VectorXd qd;  // measured joint velocities
   Eigen::VectorXd q_desired;
   Eigen::VectorXd qd_desired;
   Eigen::VectorXd qdd_desired;
@@ -31,7 +30,8 @@ class Controller {
   virtual std::string type() const = 0;
 
   /// Forget the time history (filters, integrators) and start from the measured state. Adaptive
-  /// parameters are kept unless `clear_adaptation` is true (then they return to their configured initial value).
+  /// parameters are kept unless `clear_adaptation` is true (then they return to their configured initial
+  /// value).
   virtual void reset(const ControlInput& measured, bool clear_adaptation) = 0;
 
   /// One control step; returns the joint torque. Throws std::invalid_argument on wrong sizes.

@@ -1,0 +1,23 @@
+#include "ntvarm/control/model_mismatch.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ntvarm {
+
+Model scale_inertial_parameters(const Model& model, const Eigen::VectorXd& scale) {
+  const auto n = static_cast<Eigen::Index>(model.dof());
+  if (scale.size() != 1 && scale.size() != n) {
+    throw std::invalid_argument("parameter_scale: expected 1 or " + std::to_string(n) + " factors, got " +
+                                std::to_string(scale.size()));
+  }
+  if (!scale.allFinite() || (scale.array() <= 0.0).any()) {
+    throw std::invalid_argument("parameter_scale: factors must be finite and positive");
+  }
+  Eigen::VectorXd p = inertial_parameters(model);
+  for (Eigen::Index i = 0; i < n; ++i)
+    p.segment<kParametersPerLink>(kParametersPerLink * i) *= scale(scale.size() == 1 ? 0 : i);
+  return with_inertial_parameters(model, p);
+}
+
+}  // namespace ntvarm
