@@ -9,6 +9,7 @@ RUN_DIR/run.png. Uses Debian's python3-matplotlib (no network, no pip).
 """
 import argparse
 import csv
+import math
 import os
 import sys
 
@@ -45,6 +46,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("run_dir")
     ap.add_argument("--title", default="")
+    ap.add_argument("--reference", default="", help="sine:F (q_d = 1 + sin 2 pi F t) or cosine:F (1 - cos F pi t)")
     args = ap.parse_args()
     plant = read_csv(os.path.join(args.run_dir, "plant.csv"))
     n = joints(plant, "q_true")
@@ -57,6 +59,11 @@ def main():
             by_step = {int(s): i for i, s in enumerate(c["step"])}
             idx = [by_step.get(int(s)) for s in plant["step"]]
             reference = [[c[f"q_d{j + 1}"][i] if i is not None else float("nan") for i in idx] for j in range(n)]
+    if args.reference:
+        kind, f = args.reference.split(":")
+        f = float(f)
+        qd = [1 + math.sin(2 * math.pi * f * x) if kind == "sine" else 1 - math.cos(f * math.pi * x) for x in t]
+        reference = [qd for _ in range(n)]
     rows = 3 if reference else 2
     fig, axes = plt.subplots(rows, 1, figsize=(9, 3.2 * rows), sharex=True)
     ax = axes[0]
