@@ -1,1 +1,10 @@
 add_subdirectory(mcap)
+
+# ntvarm_recorder: records the DDS bus into MCAP (raw CDR samples), plays recordings back, exports CSV.
+file(GLOB NTVARM_RECORDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(ntvarm_recorder STATIC ${NTVARM_RECORDER_SOURCES})
+target_include_directories(ntvarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntvarm_recorder PUBLIC ntvarm_mcap ntvarm_transport)
+
+add_executable(recorder main.cpp)
+target_link_libraries(recorder PRIVATE ntvarm_recorder ntvarm_node_common CLI11::CLI11)

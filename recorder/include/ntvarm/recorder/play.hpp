@@ -1,0 +1,46 @@
+#pragma once
+// `recorder play`: publishes the messages of an MCAP file on a DDS domain with their recorded types (by
+// schema name) and QoS (from the channel metadata), in log-time order.
+//
+// Timing: rate 1 reproduces the recorded log-time gaps, rate X divides them by X, rate 0 publishes as fast as
+// possible. Pause/resume/step come from a RunControl (signals, see run_control.hpp; keyboard on a TTY: space
+// = pause/resume, s = step one message while paused, q = quit). A channel that cannot be decoded (unknown
+// type, bad schema, other encoding) is reported and skipped; a message whose bytes are not a valid sample is
+// reported and skipped; everything else is still played.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ntvarm/recorder/run_control.hpp"
+
+namespace ntvarm::recorder {
+
+struct PlayOptions {
+  std::uint32_t domain_id = 0;
+  bool loopback = true;
+  std::string input;
+  double rate = 1.0;          // >= 0; 0: as fast as possible
+  bool loop = false;          // start over at the end until stopped
+  double start_offset_s = 0;  // skip the first S seconds of log time
+  std::string topics_regex;   // empty: every topic
+  bool start_paused = false;
+  double wait_for_readers_s =
+      1.0;  // before the first message: wait up to this for each writer to get a reader
+  std::function<void(const std::string&)> log;
+};
+
+struct PlaySummary {
+  std::uint64_t published = 0;
+  std::map<std::string, std::uint64_t> published_per_topic;
+  std::uint64_t passes = 0;         // complete passes over the file
+  std::vector<std::string> issues;  // skipped channels, undecodable messages, damage found in the file
+  double wall_time_s = 0.0;
+};
+
+// Throws std::runtime_error when the file cannot be opened or is not MCAP, std::invalid_argument for bad
+// options.
+PlaySummary play(const PlayOptions& options, RunControl& control);
+
+}  // namespace ntvarm::recorder

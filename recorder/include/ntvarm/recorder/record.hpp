@@ -1,0 +1,58 @@
+#pragma once
+// `recorder record`: subscribes to every topic of a DDS domain (or those matching a regex) and stores the raw
+// serialized samples in MCAP, without decoding them.
+//
+// Topics are found through discovery (the DCPSPublication built-in topic): its samples name the topic, the
+// type and the writer's QoS. For each topic and each QoS class of its writers (reliability, durability,
+// partitions) the recorder creates one reader of that class with history keep-all, so a reliable writer never
+// loses a sample to the recorder's history. Each writer is recorded through the reader of its own class only
+// (a reliable volatile reader also matches a transient-local writer; that would record the writer twice).
+// Readers for the default topics of the known types can be created before any writer appears (reliable,
+// volatile), so a node that starts publishing right after discovery loses nothing to the time it takes to
+// create a reader. A topic whose type is not an ntvarm::msg type is reported once and skipped.
+//
+// MCAP layout: one schema per type (name = DDS type name, encoding omgidl, data = the whole ntvarm.idl), one
+// channel per topic (message encoding cdr, metadata = the writer's QoS, see channel_qos.hpp), log time =
+// receive time (CLOCK_REALTIME ns), publish time = the writer's source timestamp, sequence = per-channel
+// count from 0. Chunks are closed at least every max_chunk_duration, so a kill -9 loses at most that much.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ntvarm/mcap/compression.hpp"
+#include "ntvarm/recorder/run_control.hpp"
+
+namespace ntvarm::recorder {
+
+struct RecordOptions {
+  std::uint32_t domain_id = 0;
+  bool loopback = true;      // transport::loopback_config(); false: Cyclone's defaults (CYCLONEDDS_URI)
+  std::string output;        // file path; with splitting, <stem>_001.mcap, <stem>_002.mcap, ...
+  std::string topics_regex;  // empty: every topic; else std::regex_match on the topic name
+  bool subscribe_default_topics = true;  // readers on the known types' default topics from the start
+  mcap::Compression compression = mcap::Compression::kZstd;
+  std::chrono::milliseconds max_chunk_duration{1000};
+  std::uint64_t split_bytes = 0;  // 0: no split by size
+  double split_duration_s = 0.0;  // 0: no split by duration (of log time)
+  double duration_s = 0.0;        // 0: until stopped
+  bool start_paused = false;
+  std::function<void(const std::string&)> log;  // progress and warnings (may be empty)
+};
+
+struct RecordSummary {
+  std::uint64_t messages = 0;
+  std::map<std::string, std::uint64_t> messages_per_topic;
+  std::uint64_t dropped_while_paused = 0;
+  std::vector<std::string> skipped_topics;  // "topic (type)": unknown types
+  std::vector<std::string> files;
+  double wall_time_s = 0.0;
+};
+
+// Runs until control.stop_requested() or the duration passed. Throws std::runtime_error / DdsError on set-up
+// or I/O failure (the file written so far is closed properly first when possible).
+RecordSummary record(const RecordOptions& options, RunControl& control);
+
+}  // namespace ntvarm::recorder

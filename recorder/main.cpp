@@ -1,0 +1,223 @@
+// recorder: record a DDS domain into MCAP, play it back, inspect, export and repair recordings.
+//   recorder record -o FILE [--domain D] [--topics REGEX] [--compression zstd|lz4|none] [--split-size BYTES]
+//                   [--split-duration S] [--duration S] [--paused]
+//   recorder play FILE [--rate X] [--loop] [--start-offset S] [--topics REGEX] [--paused]
+//   recorder play FILE --lockstep --output OUT.mcap|OUT.csv
+//   recorder info FILE
+//   recorder export FILE --csv DIR [--topics REGEX]
+//   recorder recover IN OUT
+// Run control: SIGINT/SIGTERM stop (the file is finished properly), SIGUSR1 pause, SIGUSR2 resume, SIGHUP
+// step one message while play is paused; on a terminal, play also reads space (pause/resume), s (step), q
+// (quit).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "ntvarm/mcap/info.hpp"
+#include "ntvarm/mcap/reader.hpp"
+#include "ntvarm/mcap/recover.hpp"
+#include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/recorder/channel_qos.hpp"
+#include "ntvarm/recorder/csv_export.hpp"
+#include "ntvarm/recorder/known_types.hpp"
+#include "ntvarm/recorder/lockstep_replay.hpp"
+#include "ntvarm/recorder/play.hpp"
+#include "ntvarm/recorder/record.hpp"
+
+namespace rec = ntvarm::recorder;
+
+namespace {
+
+void log_line(const std::string& line) {
+  std::fprintf(stderr, "recorder: %s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+ntvarm::mcap::Compression compression_from(const std::string& name) {
+  if (name == "none") return ntvarm::mcap::Compression::kNone;
+  const auto c = ntvarm::mcap::parse_compression(name);
+  if (!c || *c == ntvarm::mcap::Compression::kNone) {
+    throw std::invalid_argument("--compression: unknown compression '" + name + "' (zstd, lz4 or none)");
+  }
+  return *c;
+}
+
+int print_info(const std::string& path) {
+  ntvarm::mcap::Reader reader = ntvarm::mcap::Reader::open(path);
+  // A scan of every message finds damage an indexed summary alone would not show.
+  std::uint64_t scanned = 0;
+  reader.for_each_message({}, ntvarm::mcap::ReadOrder::kFile,
+                          [&](const ntvarm::mcap::MessageView&) { ++scanned; });
+  const ntvarm::mcap::FileInfo info = reader.info();
+  std::printf("%s", ntvarm::mcap::format_info(info).c_str());
+  std::printf("channels:\n");
+  bool problems = !info.issues.empty() || !reader.issues().empty();
+  for (const auto& [id, channel] : reader.channels()) {
+    const auto schema = reader.schemas().find(channel.schema_id);
+    std::string error;
+    const rec::KnownType* type =
+        rec::resolve_channel(channel, schema == reader.schemas().end() ? nullptr : &schema->second, error);
+    std::string qos;
+    for (const char* key : {"reliability", "history", "depth", "durability", "partitions"}) {
+      const auto it = channel.metadata.find(key);
+      if (it != channel.metadata.end() && !it->second.empty())
+        qos += std::string(qos.empty() ? "" : " ") + key + "=" + it->second;
+    }
+    std::printf("  %u %s  %s\n", id, channel.topic.c_str(), qos.c_str());
+    if (type == nullptr) {
+      std::printf("    cannot be decoded: %s\n", error.c_str());
+      problems = true;
+    }
+  }
+  std::printf("messages read: %llu\n", static_cast<unsigned long long>(scanned));
+  if (reader.issues().size() > info.issues.size()) {
+    std::printf("issues found while reading:\n");
+    for (const auto& i : reader.issues())
+      std::printf("  @%llu: %s\n", static_cast<unsigned long long>(i.offset), i.message.c_str());
+  }
+  return problems ? 3 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"recorder: record, play, inspect, export and recover MCAP recordings of the ntvarm DDS bus"};
+  app.require_subcommand(1);
+  unsigned domain = ntvarm::domain_from_environment(0);
+  bool no_loopback = false;
+  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  app.add_flag("--no-loopback", no_loopback, "Cyclone's default network configuration instead of loopback");
+
+  rec::RecordOptions ro;
+  std::string compression = "zstd";
+  bool no_default_topics = false;
+  CLI::App* record = app.add_subcommand("record", "record the domain's topics into MCAP");
+  record->add_option("-o,--output", ro.output, "output file (a stem when splitting)")->required();
+  record->add_option("--domain", domain, "DDS domain id");
+  record->add_option("--topics", ro.topics_regex, "record only topics matching this regex (whole name)");
+  record->add_option("--compression", compression, "zstd, lz4 or none")->capture_default_str();
+  record->add_option("--split-size", ro.split_bytes, "start a new file after this many bytes");
+  record->add_option("--split-duration", ro.split_duration_s, "start a new file after this many seconds");
+  record->add_option("--duration", ro.duration_s, "stop after this many seconds (0: on SIGINT/SIGTERM)");
+  record->add_flag("--paused", ro.start_paused, "start paused (SIGUSR2 resumes)");
+  record->add_flag(
+      "--no-default-topics", no_default_topics,
+      "subscribe only through discovery (no readers on the known types' default topics up front)");
+
+  rec::PlayOptions po;
+  rec::LockstepReplayOptions lo;
+  bool lockstep = false;
+  CLI::App* play = app.add_subcommand("play", "publish a recording");
+  play->add_option("file", po.input)->required();
+  play->add_option("--domain", domain, "DDS domain id");
+  play->add_option("--rate", po.rate, "1 = recorded timing, 0 = as fast as possible")->capture_default_str();
+  play->add_flag("--loop", po.loop, "start over at the end");
+  play->add_option("--start-offset", po.start_offset_s, "skip the first S seconds");
+  play->add_option("--topics", po.topics_regex, "play only topics matching this regex");
+  play->add_flag("--paused", po.start_paused, "start paused (SIGUSR2 / space resumes, SIGHUP / s steps)");
+  play->add_option("--wait-readers", po.wait_for_readers_s, "wait up to S seconds for subscribers first")
+      ->capture_default_str();
+  play->add_flag("--lockstep", lockstep, "replay JointStates one at a time to a live controller");
+  play->add_option("--output", lo.output, "--lockstep: commands received (.mcap or .csv)");
+  play->add_option("--state-topic", lo.state_topic, "--lockstep: JointState topic")->capture_default_str();
+  play->add_option("--command-topic", lo.command_topic, "--lockstep: JointCommand topic")
+      ->capture_default_str();
+  play->add_option("--step-timeout", lo.step_timeout_s, "--lockstep: wall seconds to wait per step")
+      ->capture_default_str();
+  play->add_option("--start-timeout", lo.start_timeout_s, "--lockstep: wall seconds to wait for a controller")
+      ->capture_default_str();
+
+  std::string info_file;
+  CLI::App* info = app.add_subcommand("info", "topics, types, counts, time span, compression");
+  info->add_option("file", info_file)->required();
+
+  std::string export_file, csv_dir, export_topics;
+  CLI::App* exp = app.add_subcommand("export", "one CSV per topic");
+  exp->add_option("file", export_file)->required();
+  exp->add_option("--csv", csv_dir, "output directory")->required();
+  exp->add_option("--topics", export_topics, "export only topics matching this regex");
+
+  std::string recover_in, recover_out;
+  CLI::App* recover = app.add_subcommand("recover", "rewrite a damaged or truncated file into a valid one");
+  recover->add_option("input", recover_in)->required();
+  recover->add_option("output", recover_out)->required();
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    rec::RunControl control;
+    rec::install_signal_handlers(control);
+    if (*record) {
+      ro.domain_id = domain;
+      ro.loopback = !no_loopback;
+      ro.compression = compression_from(compression);
+      ro.subscribe_default_topics = !no_default_topics;
+      ro.log = log_line;
+      const rec::RecordSummary s = rec::record(ro, control);
+      std::printf("{\"messages\": %llu, \"dropped_while_paused\": %llu, \"wall_time_s\": %.3f, \"topics\": {",
+                  static_cast<unsigned long long>(s.messages),
+                  static_cast<unsigned long long>(s.dropped_while_paused), s.wall_time_s);
+      const char* sep = "";
+      for (const auto& [topic, n] : s.messages_per_topic) {
+        std::printf("%s\"%s\": %llu", sep, topic.c_str(), static_cast<unsigned long long>(n));
+        sep = ", ";
+      }
+      std::printf("}, \"files\": [");
+      sep = "";
+      for (const auto& f : s.files) {
+        std::printf("%s\"%s\"", sep, f.c_str());
+        sep = ", ";
+      }
+      std::printf("]}\n");
+      return 0;
+    }
+    if (*play) {
+      if (lockstep) {
+        lo.domain_id = domain;
+        lo.loopback = !no_loopback;
+        lo.input = po.input;
+        lo.log = log_line;
+        const rec::LockstepReplaySummary s = rec::lockstep_replay(lo, control);
+        std::printf(
+            "{\"states_sent\": %llu, \"commands_received\": %llu, \"unanswered_steps\": %llu, "
+            "\"wall_time_s\": %.3f}\n",
+            static_cast<unsigned long long>(s.states_sent),
+            static_cast<unsigned long long>(s.commands_received),
+            static_cast<unsigned long long>(s.unanswered_steps), s.wall_time_s);
+        return s.unanswered_steps == 0 ? 0 : 1;
+      }
+      po.domain_id = domain;
+      po.loopback = !no_loopback;
+      po.log = log_line;
+      const rec::PlaySummary s = rec::play(po, control);
+      for (const auto& i : s.issues) log_line(i);
+      std::printf("{\"published\": %llu, \"passes\": %llu, \"issues\": %zu, \"wall_time_s\": %.3f}\n",
+                  static_cast<unsigned long long>(s.published), static_cast<unsigned long long>(s.passes),
+                  s.issues.size(), s.wall_time_s);
+      return s.issues.empty() ? 0 : 3;
+    }
+    if (*info) return print_info(info_file);
+    if (*exp) {
+      const rec::ExportSummary s = rec::export_csv(export_file, csv_dir, export_topics);
+      for (const auto& [topic, path] : s.files) {
+        std::printf("%s -> %s (%llu rows)\n", topic.c_str(), path.c_str(),
+                    static_cast<unsigned long long>(s.rows_per_topic.at(topic)));
+      }
+      for (const auto& i : s.issues) log_line(i);
+      return s.issues.empty() ? 0 : 3;
+    }
+    if (*recover) {
+      const ntvarm::mcap::RecoverReport r = ntvarm::mcap::recover(recover_in, recover_out);
+      std::printf("recovered %llu messages from %llu intact chunks into %s\n",
+                  static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.chunks),
+                  recover_out.c_str());
+      for (const auto& i : r.issues) log_line("input @" + std::to_string(i.offset) + ": " + i.message);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    log_line(std::string("error: ") + e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,342 @@
+#include "ntvarm/recorder/record.hpp"
+
+#include <algorithm>
+#include <ctime>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "ntvarm/mcap/rotating_writer.hpp"
+#include "ntvarm/mcap/writer.hpp"
+#include "ntvarm/recorder/channel_qos.hpp"
+#include "ntvarm/recorder/known_types.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
+#include "ntvarm/transport/publication_monitor.hpp"
+#include "ntvarm/transport/serialized_reader.hpp"
+#include "ntvarm/transport/waitset.hpp"
+
+namespace ntvarm::recorder {
+
+namespace tp = transport;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kTakeBatch = 256;
+// Samples of writers not yet seen by discovery wait for it (it normally follows within milliseconds); beyond
+// this many the oldest are dropped, with a warning.
+constexpr std::size_t kMaxPending = 200000;
+
+std::uint64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+std::span<const std::uint8_t> as_bytes(const std::vector<std::byte>& v) {
+  return {reinterpret_cast<const std::uint8_t*>(v.data()), v.size()};
+}
+
+// One file, or a series of files when splitting.
+class Sink {
+ public:
+  explicit Sink(const RecordOptions& o) {
+    mcap::WriterOptions w;
+    w.compression = o.compression;
+    w.max_chunk_duration = o.max_chunk_duration;
+    w.sync = mcap::SyncPolicy::kOnClose;
+    if (o.split_bytes > 0 || o.split_duration_s > 0.0) {
+      std::string stem = o.output;
+      if (stem.size() > 5 && stem.ends_with(".mcap")) stem.resize(stem.size() - 5);
+      mcap::RotationOptions r;
+      r.max_file_bytes = o.split_bytes;
+      r.max_file_duration = static_cast<mcap::Timestamp>(o.split_duration_s * 1e9);
+      rotating_ = std::make_unique<mcap::RotatingWriter>(stem, w, r);
+    } else {
+      file_ = std::make_unique<mcap::Writer>(o.output, w);
+    }
+  }
+  std::uint16_t add_schema(const std::string& name, std::span<const std::uint8_t> data) {
+    const std::string enc(kSchemaEncoding);
+    return file_ ? file_->add_schema(name, enc, data) : rotating_->add_schema(name, enc, data);
+  }
+  std::uint16_t add_channel(const std::string& topic, std::uint16_t schema, const mcap::KeyValueMap& meta) {
+    const std::string enc(kMessageEncoding);
+    return file_ ? file_->add_channel(topic, schema, enc, meta)
+                 : rotating_->add_channel(topic, schema, enc, meta);
+  }
+  void write(std::uint16_t channel, std::uint32_t seq, std::uint64_t log, std::uint64_t pub,
+             std::span<const std::uint8_t> data) {
+    if (file_) {
+      file_->write(channel, seq, log, pub, data);
+    } else {
+      rotating_->write(channel, seq, log, pub, data);
+    }
+  }
+  void add_metadata(const mcap::Metadata& m) {
+    if (file_) file_->add_metadata(m);  // a split series keeps its metadata out of the rotated files
+  }
+  void close() {
+    if (file_) file_->close();
+    if (rotating_) rotating_->close();
+  }
+  std::vector<std::string> files() const {
+    if (file_) return {file_->path()};
+    return rotating_->files();
+  }
+
+ private:
+  std::unique_ptr<mcap::Writer> file_;
+  std::unique_ptr<mcap::RotatingWriter> rotating_;
+};
+
+// What decides which reader a writer needs; history is always keep-all on the recorder's side.
+struct QosClass {
+  tp::Reliability reliability;
+  tp::Durability durability;
+  std::vector<std::string> partitions;
+  auto operator<=>(const QosClass&) const = default;
+};
+
+QosClass class_of(const tp::QosProfile& q) {
+  std::vector<std::string> partitions = q.partitions;
+  std::sort(partitions.begin(), partitions.end());
+  return {q.reliability, q.durability, partitions};
+}
+
+tp::QosProfile reader_qos(const QosClass& c) {
+  tp::QosProfile q = tp::QosProfile::keep_all();
+  q.reliability = c.reliability;
+  q.durability = c.durability;
+  q.partitions = c.partitions;
+  return q;
+}
+
+std::string describe(const tp::QosProfile& q) {
+  const mcap::KeyValueMap m = qos_to_metadata(q);
+  std::string s = m.at("reliability") + " " + m.at("history");
+  if (q.history == tp::History::keep_last) s += " " + m.at("depth");
+  s += " " + m.at("durability");
+  if (!q.partitions.empty()) s += " partitions " + m.at("partitions");
+  return s;
+}
+
+class Recorder {
+ public:
+  Recorder(const RecordOptions& o, RunControl& control)
+      : o_(o),
+        control_(control),
+        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
+                                : tp::Participant(o.domain_id)),
+        monitor_(participant_),
+        waitset_(participant_),
+        sink_(o) {
+    if (!o.topics_regex.empty()) {
+      try {
+        filter_ = std::regex(o.topics_regex);
+      } catch (const std::regex_error& e) {
+        throw std::invalid_argument("--topics: invalid regular expression '" + o.topics_regex +
+                                    "': " + e.what());
+      }
+    }
+    sink_.add_metadata({"ntvarm.recording",
+                        {{"domain_id", std::to_string(o.domain_id)},
+                         {"topics_regex", o.topics_regex},
+                         {"compression", std::string(mcap::compression_name(o.compression))}}});
+    if (o.subscribe_default_topics) {
+      const QosClass reliable_volatile{tp::Reliability::reliable, tp::Durability::volatile_data, {}};
+      for (const KnownType& t : known_types()) {
+        const std::string topic(t.default_topic);
+        if (wanted(topic)) ensure_reader(topic, &t, reliable_volatile);
+      }
+    }
+    if (o.start_paused) control_.pause();
+  }
+
+  RecordSummary run() {
+    const auto started = Clock::now();
+    const auto deadline = o_.duration_s > 0.0 ? started + std::chrono::duration_cast<Clock::duration>(
+                                                              std::chrono::duration<double>(o_.duration_s))
+                                              : Clock::time_point::max();
+    log("recording domain " + std::to_string(o_.domain_id) + " to " + o_.output);
+    bool was_paused = control_.paused();
+    while (!control_.stop_requested() && Clock::now() < deadline) {
+      if (control_.paused() != was_paused) {
+        was_paused = control_.paused();
+        log(was_paused ? "paused" : "resumed");
+      }
+      for (const tp::DiscoveredPublication& p : monitor_.take()) on_publication(p);
+      const auto timeout = std::min<Clock::duration>(std::chrono::milliseconds(20), deadline - Clock::now());
+      for (const std::int64_t token : waitset_.wait(timeout)) {
+        if (token >= 0) drain(static_cast<std::size_t>(token));
+      }
+    }
+    // Whatever arrived up to the stop is still recorded.
+    for (const tp::DiscoveredPublication& p : monitor_.take()) on_publication(p);
+    for (std::size_t i = 0; i < readers_.size(); ++i) drain(i);
+    sink_.close();
+    summary_.files = sink_.files();
+    summary_.skipped_topics.assign(skipped_.begin(), skipped_.end());
+    summary_.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+    return summary_;
+  }
+
+ private:
+  struct TopicEntry {
+    const KnownType* type = nullptr;
+    std::unique_ptr<tp::UntypedTopic> topic;
+    std::optional<std::uint16_t> channel;
+    std::uint32_t next_sequence = 0;
+  };
+  struct ReaderEntry {
+    std::string topic;
+    QosClass qos_class;
+    std::unique_ptr<tp::SerializedReader> reader;
+  };
+  struct Publication {
+    std::optional<std::size_t> reader;  // the reader that records it; nullopt: not recorded
+    tp::QosProfile qos;
+  };
+  struct Pending {
+    std::size_t reader;
+    tp::SerializedSample sample;
+    std::uint64_t receive_ns;
+  };
+
+  void log(const std::string& line) const {
+    if (o_.log) o_.log(line);
+  }
+
+  bool wanted(const std::string& topic) const { return !filter_ || std::regex_match(topic, *filter_); }
+
+  std::size_t ensure_reader(const std::string& topic, const KnownType* type, const QosClass& c) {
+    for (std::size_t i = 0; i < readers_.size(); ++i) {
+      if (readers_[i].topic == topic && readers_[i].qos_class == c) return i;
+    }
+    TopicEntry& t = topics_[topic];
+    if (!t.topic) {
+      t.type = type;
+      t.topic = std::make_unique<tp::UntypedTopic>(participant_, *type->descriptor, topic);
+    }
+    const tp::QosProfile q = reader_qos(c);
+    readers_.push_back({topic, c, std::make_unique<tp::SerializedReader>(participant_, *t.topic, q)});
+    const std::size_t index = readers_.size() - 1;
+    waitset_.attach(*readers_.back().reader, static_cast<std::int64_t>(index));
+    log("subscribed '" + topic + "' [" + std::string(type->name) + "] " + describe(q));
+    return index;
+  }
+
+  void on_publication(const tp::DiscoveredPublication& p) {
+    if (!p.alive) return;  // keep its owner: samples it wrote may still wait in a reader
+    Publication pub{std::nullopt, p.qos};
+    if (!p.local && wanted(p.topic_name)) {
+      const KnownType* type = find_type(p.type_name);
+      const auto existing = topics_.find(p.topic_name);
+      if (type == nullptr) {
+        if (skipped_.insert(p.topic_name + " (" + p.type_name + ")").second) {
+          log("skipping topic '" + p.topic_name + "': unknown type '" + p.type_name + "'");
+        }
+      } else if (existing != topics_.end() && existing->second.type != type) {
+        if (skipped_.insert(p.topic_name + " (" + p.type_name + ")").second) {
+          log("skipping a writer on '" + p.topic_name + "': type '" + p.type_name + "' differs from '" +
+              std::string(existing->second.type->name) + "'");
+        }
+      } else {
+        log("writer on '" + p.topic_name + "' [" + p.type_name + "] " + describe(p.qos));
+        pub.reader = ensure_reader(p.topic_name, type, class_of(p.qos));
+      }
+    }
+    publications_[p.publication_handle] = pub;
+    const auto pending = pending_.find(p.publication_handle);
+    if (pending == pending_.end()) return;
+    for (Pending& s : pending->second) {
+      if (pub.reader == s.reader) write(s.reader, p.publication_handle, s.sample, s.receive_ns);
+    }
+    pending_count_ -= pending->second.size();
+    pending_.erase(pending);
+  }
+
+  void drain(std::size_t index) {
+    for (;;) {
+      std::vector<tp::SerializedSample> batch = readers_[index].reader->take_serialized(kTakeBatch);
+      const std::uint64_t now = realtime_ns();
+      for (tp::SerializedSample& s : batch) {
+        if (!s.info.valid_data) continue;
+        const std::uint64_t writer = s.info.publication_handle;
+        const auto pub = publications_.find(writer);
+        if (pub == publications_.end()) {
+          if (control_.paused()) {
+            ++summary_.dropped_while_paused;  // may count a sample another reader records too (not yet known)
+            continue;
+          }
+          hold(Pending{index, std::move(s), now}, writer);
+        } else if (pub->second.reader == index) {
+          if (control_.paused()) {
+            ++summary_.dropped_while_paused;
+          } else {
+            write(index, writer, s, now);
+          }
+        }
+      }
+      if (batch.size() < kTakeBatch) return;
+    }
+  }
+
+  void hold(Pending p, std::uint64_t writer) {
+    if (pending_count_ >= kMaxPending) {
+      log("warning: " + std::to_string(kMaxPending) + " samples from writers not yet discovered; dropping");
+      return;
+    }
+    pending_[writer].push_back(std::move(p));
+    ++pending_count_;
+  }
+
+  void write(std::size_t index, std::uint64_t writer, const tp::SerializedSample& s,
+             std::uint64_t receive_ns) {
+    TopicEntry& t = topics_.at(readers_[index].topic);
+    if (!t.channel) {
+      const std::string type_name(t.type->name);
+      auto schema = schemas_.find(type_name);
+      if (schema == schemas_.end()) {
+        const mcap::Bytes data = schema_data();
+        schema = schemas_.emplace(type_name, sink_.add_schema(type_name, data)).first;
+      }
+      mcap::KeyValueMap meta = qos_to_metadata(publications_.at(writer).qos);
+      meta["type_name"] = type_name;
+      t.channel = sink_.add_channel(readers_[index].topic, schema->second, meta);
+    }
+    const auto publish_ns = static_cast<std::uint64_t>(std::max<std::int64_t>(s.info.source_timestamp_ns, 0));
+    sink_.write(*t.channel, t.next_sequence++, receive_ns, publish_ns, as_bytes(s.cdr));
+    ++summary_.messages;
+    ++summary_.messages_per_topic[readers_[index].topic];
+  }
+
+  const RecordOptions& o_;
+  RunControl& control_;
+  tp::Participant participant_;
+  tp::PublicationMonitor monitor_;
+  tp::WaitSet waitset_;
+  Sink sink_;
+  std::optional<std::regex> filter_;
+  std::map<std::string, TopicEntry> topics_;
+  std::vector<ReaderEntry> readers_;
+  std::map<std::uint64_t, Publication> publications_;
+  std::map<std::uint64_t, std::vector<Pending>> pending_;
+  std::size_t pending_count_ = 0;
+  std::map<std::string, std::uint16_t> schemas_;
+  std::set<std::string> skipped_;
+  RecordSummary summary_;
+};
+
+}  // namespace
+
+RecordSummary record(const RecordOptions& options, RunControl& control) {
+  if (options.output.empty()) throw std::invalid_argument("record: no output file given");
+  Recorder recorder(options, control);
+  return recorder.run();
+}
+
+}  // namespace ntvarm::recorder

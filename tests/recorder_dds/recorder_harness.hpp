@@ -1,0 +1,178 @@
+// Runs the recorder with plant_node and ntvarm_pd_peer as child processes on a private domain, and reads
+// recordings back, for the recorder's end-to-end tests.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/child_process.hpp"
+#include "ntvarm/mcap/reader.hpp"
+#include "ntvarm/transport/cdr.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
+#include "ntvarm/transport/sample.hpp"
+#include "ntvarm/transport/topic.hpp"
+#include "ntvarm/transport/writer.hpp"
+
+namespace ntvarm::testing {
+
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// `bin/recorder args...` with stdout and stderr (its log) in files; exec keeps the pid the recorder's.
+inline std::unique_ptr<ChildProcess> start_recorder(const std::vector<std::string>& args,
+                                                    const std::string& dir,
+                                                    const std::string& name = "recorder") {
+  std::string cmd = "exec bin/recorder";
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) about " " + std::string temporaries.
+  for (const std::string& a : args) {
+    cmd += ' ';
+    cmd += shell_quote(a);
+  }
+  cmd += " 2> ";
+  cmd += shell_quote(dir + "/" + name + ".log");
+  return std::make_unique<ChildProcess>("/bin/sh", std::vector<std::string>{"-c", cmd},
+                                        dir + "/" + name + ".out");
+}
+
+// Polls a log file until it holds `text`; false on timeout.
+inline bool wait_for_log(const std::string& path, const std::string& text,
+                         std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (read_file(path).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// Runs `bin/recorder args...` to completion; returns its exit code, stdout in `out`.
+inline int run_recorder(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
+                        std::string* out = nullptr,
+                        std::chrono::seconds timeout = std::chrono::seconds(120)) {
+  auto p = start_recorder(args, dir, name);
+  const int rc = p->wait_for(timeout);
+  if (out) *out = read_file(dir + "/" + name + ".out");
+  return rc;
+}
+
+struct LockstepRun {
+  std::string dir, recording;
+  std::string domain;
+  int plant_rc = -1, recorder_rc = -1;
+  std::string peer_out;
+  int attempts = 0;
+};
+
+struct RecordedMessage {
+  mcap::MessageHeader header;
+  std::vector<std::byte> cdr;
+};
+inline std::vector<RecordedMessage> read_topic(const std::string& path, const std::string& topic);
+
+inline std::uint64_t peer_answered(const std::string& peer_out) {
+  const auto at = peer_out.find("\"answered\": ");
+  return at == std::string::npos ? 0 : std::stoull(peer_out.substr(at + 12));
+}
+
+// Starts plant_node and the controller peer with the plant held before step 0 until all of them (and the
+// recorder already running) have discovered each other.
+//
+// plant_node starts step 0 as soon as it sees a JointCommand writer and its state writer has ONE matched
+// reader; with a recorder on the bus that reader can be the recorder's before the peer's is matched (the peer
+// misses state 0) or the peer's before the recorder's (the recorder misses the first states), and the peer's
+// first commands can go out before its writer matched the recorder. Unheld, one of these happened in about
+// half the runs here. The plant reads SimControl before publishing each state, so a SIM_PAUSE delivered while
+// it waits for a controller holds it before step 0, and SIM_RESUME, once everything is discovered, starts it.
+struct HeldLockstep {
+  std::unique_ptr<ChildProcess> plant, peer;
+};
+inline HeldLockstep start_held_lockstep(const transport::Participant& participant, const std::string& dir,
+                                        const std::string& domain, const std::vector<std::string>& plant_args,
+                                        const std::vector<std::string>& peer_args) {
+  namespace tp = transport;
+  const tp::Topic<msg::SimControl> topic(participant);
+  const tp::Writer<msg::SimControl> control(participant, topic, tp::QosProfile::keep_all());
+  auto send = [&](msg::SimCommandKind kind) {
+    tp::Sample<msg::SimControl> c;
+    c->command = kind;
+    control.write(c);
+    control.wait_for_acknowledgments(std::chrono::seconds(5));
+  };
+  HeldLockstep h;
+  std::vector<std::string> pa{"--domain", domain, "--log-level", "warn"};
+  pa.insert(pa.end(), plant_args.begin(), plant_args.end());
+  h.plant = std::make_unique<ChildProcess>("bin/plant_node", pa, dir + "/plant.out");
+  control.wait_for_readers(2, std::chrono::seconds(20));  // the plant's and the recorder's
+  send(ntvarm_msg_SIM_PAUSE);
+  std::vector<std::string> ca{"--domain", domain};
+  ca.insert(ca.end(), peer_args.begin(), peer_args.end());
+  h.peer = std::make_unique<ChildProcess>("bin/ntvarm_pd_peer", ca, dir + "/peer.out");
+  wait_for_log(dir + "/recorder.log", "writer on 'ntvarm/joint_command'", std::chrono::seconds(20));
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(500));  // discovery is symmetric: let the far sides match
+  send(ntvarm_msg_SIM_RESUME);
+  return h;
+}
+
+// A lockstep run recorded in full: recorder first, then the held plant and peer (start_held_lockstep).
+// With `require_complete`, a run whose recording lacks a prefix, or whose peer did not answer every state, is
+// repeated (up to 3 attempts, reported); a recording with a gap anywhere else is returned as is, for the test
+// to fail on.
+inline LockstepRun record_lockstep_run(const transport::Participant& participant, const std::string& name,
+                                       const std::string& duration, bool require_complete = true) {
+  LockstepRun r;
+  for (r.attempts = 1; r.attempts <= 3; ++r.attempts) {
+    r.dir = scratch_dir(name + "_" + std::to_string(r.attempts));
+    r.recording = r.dir + "/run.mcap";
+    r.domain = std::to_string(participant.domain_id());
+    auto recorder = start_recorder({"record", "--domain", r.domain, "-o", r.recording}, r.dir);
+    wait_for_log(r.dir + "/recorder.log", "recording domain", std::chrono::seconds(20));
+    HeldLockstep h =
+        start_held_lockstep(participant, r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},
+                            {"--setpoint", "0.7,0.4", "--idle-exit", "2"});
+    ChildProcess& plant = *h.plant;
+    ChildProcess& peer = *h.peer;
+    r.plant_rc = plant.wait_for(std::chrono::seconds(240));
+    peer.wait_for(std::chrono::seconds(10));
+    r.peer_out = read_file(r.dir + "/peer.out");
+    // The plant waited for its last samples to be acknowledged; the recorder has them.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    recorder->kill(SIGINT);
+    r.recorder_rc = recorder->wait_for(std::chrono::seconds(30));
+    if (!require_complete || r.plant_rc != 0 || r.recorder_rc != 0) break;
+    const auto states = read_topic(r.recording, "ntvarm/joint_state");
+    if (states.empty()) break;
+    const std::uint64_t first = transport::deserialize<msg::JointState>(states.front().cdr)->step;
+    bool contiguous = true;
+    for (std::size_t k = 0; k < states.size() && contiguous; ++k) {
+      contiguous = transport::deserialize<msg::JointState>(states[k].cdr)->step == first + k;
+    }
+    if (!contiguous) break;
+    if (first == 0 && peer_answered(r.peer_out) == states.size()) break;
+    std::printf(
+        "attempt %d: plant start-up race (recording starts at step %llu, peer answered %llu of %zu); again\n",
+        r.attempts, static_cast<unsigned long long>(first),
+        static_cast<unsigned long long>(peer_answered(r.peer_out)), states.size());
+  }
+  return r;
+}
+
+inline std::vector<RecordedMessage> read_topic(const std::string& path, const std::string& topic) {
+  mcap::Reader reader = mcap::Reader::open(path);
+  std::vector<RecordedMessage> out;
+  mcap::ReadFilter filter;
+  filter.topics = {topic};
+  reader.for_each_message(filter, mcap::ReadOrder::kFile, [&](const mcap::MessageView& m) {
+    const auto* p = reinterpret_cast<const std::byte*>(m.data.data());
+    out.push_back({m.header, std::vector<std::byte>(p, p + m.data.size())});
+  });
+  return out;
+}
+
+}  // namespace ntvarm::testing
