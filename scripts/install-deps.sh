@@ -8,8 +8,13 @@ PACKAGES=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev liblz4-dev liborocos-kdl-dev libssl-dev
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib python3-numpy
-  nodejs npm iproute2
+  iproute2
 )
+# Node.js and npm are only needed by the tests that check files with the official TypeScript readers; a machine
+# may have them from elsewhere than Debian (then Debian's npm package conflicts), so look for the commands.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
