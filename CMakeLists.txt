@@ -35,10 +35,7 @@ add_subdirectory(transport)
 add_subdirectory(node_common)
 add_subdirectory(plant_node)
 add_subdirectory(controller_node)
-# The estimator node is the newest folder; configure without it where it is not there yet.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_node/CMakeLists.txt)
-  add_subdirectory(estimator_node)
-endif()
+add_subdirectory(estimator_node)
 add_subdirectory(recorder)
 add_subdirectory(tools)
 

@@ -182,7 +182,15 @@ class Plant {
     last_state_wall_ns_ = s->source_wall_time_ns;
     last_state_q_ = q;
     last_state_qd_ = qd;
-    state_writer_.write(s);
+    // A reliable writer blocks (up to its max blocking time) while a reader that died has not been dropped by
+    // discovery yet; the write then fails. The plant must outlive any peer, so it counts and carries on.
+    try {
+      state_writer_.write(s);
+    } catch (const std::exception& e) {
+      if (failed_writes_++ % 100 == 0) {
+        spdlog::warn("{}: publishing state {} failed ({} so far): {}", o_.node_name, step_, failed_writes_, e.what());
+      }
+    }
   }
 
   void publish_status() {
@@ -200,7 +208,12 @@ class Plant {
     s->rejected_wrong_step = rejected_[static_cast<int>(Verdict::wrong_step)];
     s->late_commands = late_;
     s->deadline_misses = deadline_misses_;
-    status_writer_.write(s);
+    try {
+      status_writer_.write(s);
+    } catch (const std::exception& e) {
+      ++failed_writes_;
+      spdlog::warn("{}: publishing the plant status failed: {}", o_.node_name, e.what());
+    }
   }
 
   // Takes every command waiting; returns true when one answering `expected` was accepted into tau_.
@@ -457,6 +470,7 @@ class Plant {
   std::uint64_t rejected_[6] = {};
   std::int64_t last_state_wall_ns_ = 0;
   double wall_time_s_ = 0.0;
+  std::uint64_t failed_writes_ = 0;
   std::vector<double> latencies_us_;
   std::vector<PlantSummary::HoldEpisode> episodes_;
   std::uint64_t last_commanded_step_ = 0;

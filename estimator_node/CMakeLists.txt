@@ -1,0 +1,12 @@
+# ntvarm_estimator_pairing: the DDS-free part (pairing states with applied commands by step), testable
+# in-process. ntvarm_estimator_node: the DDS loop; the executable is a thin front.
+add_library(ntvarm_estimator_pairing STATIC src/sample_pairing.cpp)
+target_include_directories(ntvarm_estimator_pairing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntvarm_estimator_pairing PUBLIC ntvarm_core)
+
+add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp)
+target_link_libraries(ntvarm_estimator_node PUBLIC ntvarm_estimator_pairing ntvarm_transport ntvarm_node_common
+                                            PRIVATE spdlog::spdlog)
+
+add_executable(estimator_node main.cpp)
+target_link_libraries(estimator_node PRIVATE ntvarm_estimator_node ntvarm_io CLI11::CLI11 spdlog::spdlog)

@@ -1,0 +1,71 @@
+// estimator_node: the self-tuning estimator of one robot on the DDS bus. See
+// ntvarm/estimator/estimator_node.hpp.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "ntvarm/estimator/estimator_node.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/node_logging.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"estimator_node: estimates the inertial parameters of a robot's unknown links on the DDS bus"};
+  ntvarm::estimator::NodeOptions o;
+  std::string robot = "thesis2link", log_level = "info", forgetting = "directional";
+  unsigned domain = 0;
+  bool no_loopback = false, planar = false, no_planar = false;
+  app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
+  app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  app.add_flag("--no-loopback", no_loopback,
+               "use Cyclone's default network configuration instead of loopback");
+  app.add_option("--name", o.node_name, "node name, also the estimates' estimator field")
+      ->capture_default_str();
+  app.add_option("--source", o.source, "the command source whose torques the plant applies")
+      ->capture_default_str();
+  app.add_option("--dt", o.dt, "plant step [s]")->capture_default_str();
+  app.add_option("--sigma", o.sigma, "filter pole [1/s]")->capture_default_str();
+  app.add_option("--estimator", o.method, "rls, qr or gradient")->capture_default_str();
+  app.add_option("--lambda", o.lambda, "forgetting factor per step (applied as lambda^every per update)")
+      ->capture_default_str();
+  app.add_option("--forgetting", forgetting, "rls: directional or exponential")->capture_default_str();
+  app.add_option("--excitation-threshold", o.excitation_threshold,
+                 "rls directional: eigenvalue of the recent excitation that counts as excited")
+      ->capture_default_str();
+  app.add_option("--gain", o.gradient_gain, "gradient: adaptation gain")->capture_default_str();
+  app.add_option("--unknown-links", o.unknown_links, "0-based links to estimate (default: the last)")
+      ->delimiter(',');
+  app.add_flag("--planar", planar, "estimate [Izz, m, mcx, mcy] per link (default for thesis2link)");
+  app.add_flag("--no-planar", no_planar, "estimate all 10 parameters per link");
+  app.add_flag("--projection", o.projection, "project onto physically consistent parameters");
+  app.add_flag("--initial-from-model", o.initial_from_model, "start at the model's values instead of 0");
+  app.add_option("--every", o.every, "steps between estimates")->capture_default_str();
+  app.add_option("--warmup", o.warmup_samples, "samples that only fill the filters")->capture_default_str();
+  app.add_option("--duration", o.duration, "stop after the step at this simulated time [s] (0: no limit)")
+      ->capture_default_str();
+  app.add_flag("--best-effort", o.best_effort_inputs,
+               "read states and commands best-effort (a killed estimator cannot stall the plant)");
+  app.add_option("--log", o.log_path, "write a CSV of every published estimate here");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    ntvarm::setup_node_logging(o.node_name, log_level);
+    if (planar && no_planar) throw std::invalid_argument("--planar and --no-planar exclude each other");
+    if (forgetting != "directional" && forgetting != "exponential")
+      throw std::invalid_argument("--forgetting must be directional or exponential");
+    o.directional = forgetting == "directional";
+    o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
+    o.loopback = !no_loopback;
+    o.model = ntvarm::load_robot(robot);
+    o.planar = planar || (!no_planar && robot == "thesis2link");
+    const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);
+    std::printf("%s\n", summary.to_json().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

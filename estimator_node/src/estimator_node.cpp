@@ -1,0 +1,299 @@
+#include "ntvarm/estimator/estimator_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "ntvarm/estimation/gradient_estimator.hpp"
+#include "ntvarm/estimation/recursive_least_squares.hpp"
+#include "ntvarm/estimation/recursive_qr_estimator.hpp"
+#include "ntvarm/estimation/self_tuning_estimator.hpp"
+#include "ntvarm/estimator/sample_pairing.hpp"
+#include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm::estimator {
+
+namespace tp = ntvarm::transport;
+
+namespace {
+
+std::vector<int> unknown_links_of(const NodeOptions& o) {
+  if (!o.unknown_links.empty()) return o.unknown_links;
+  return {static_cast<int>(o.model.dof()) - 1};
+}
+
+std::unique_ptr<ParameterEstimator> make_estimator(const NodeOptions& o, Eigen::VectorXd initial) {
+  // Forgetting acts once per update, i.e. once every `every` samples.
+  const double per_update = std::pow(o.lambda, static_cast<double>(o.every));
+  if (o.method == "rls") {
+    RecursiveLeastSquaresOptions r;
+    r.forgetting = per_update;
+    r.mode = o.directional ? Forgetting::Directional : Forgetting::Exponential;
+    r.excitation_threshold = o.excitation_threshold;
+    return std::make_unique<RecursiveLeastSquares>(std::move(initial), r);
+  }
+  if (o.method == "qr") {
+    RecursiveQrOptions r;
+    r.forgetting = per_update;
+    return std::make_unique<RecursiveQrEstimator>(std::move(initial), r);
+  }
+  if (o.method == "gradient") {
+    GradientEstimatorOptions g;
+    g.gain = o.gradient_gain;
+    g.dt = o.dt;
+    return std::make_unique<GradientEstimator>(std::move(initial), g);
+  }
+  throw std::invalid_argument("estimator '" + o.method + "': expected rls, qr or gradient");
+}
+
+SelfTuningEstimator make_self_tuning(const NodeOptions& o) {
+  if (o.every < 1 || o.every > 100000) throw std::invalid_argument("--every must be in [1, 100000]");
+  if (!(o.dt > 0.0) || !(o.sigma > 0.0)) throw std::invalid_argument("--dt and --sigma must be positive");
+  if (!(o.lambda > 0.0 && o.lambda <= 1.0)) throw std::invalid_argument("--lambda must be in (0, 1]");
+  const std::vector<int> links = unknown_links_of(o);
+  for (int l : links) {
+    if (l < 0 || l >= static_cast<int>(o.model.dof()))
+      throw std::invalid_argument("unknown link " + std::to_string(l) + " out of range for " +
+                                  std::to_string(o.model.dof()) + " links");
+  }
+  const int m = static_cast<int>(links.size());
+  ParameterSelection selection = o.planar ? ParameterSelection::planar(m) : ParameterSelection::all(m);
+  Eigen::VectorXd initial = Eigen::VectorXd::Zero(selection.size());
+  if (o.initial_from_model) {
+    Eigen::VectorXd full(10 * m);
+    const Eigen::VectorXd all = inertial_parameters(o.model);
+    for (int i = 0; i < m; ++i) full.segment(10 * i, 10) = all.segment(10 * links[i], 10);
+    initial = selection.select(full);
+  }
+  SelfTuningEstimatorOptions s;
+  s.filter = {o.sigma, o.dt, links};
+  // The node flushes at every stamp; between two stamps there are at most `every` samples, so this
+  // decimation only sizes the row buffer.
+  s.decimation = static_cast<int>(o.every);
+  s.warmup_samples = o.warmup_samples;
+  auto estimator = make_estimator(o, std::move(initial));
+  if (o.projection) estimator->set_projection(PhysicalConsistencyProjection(selection));
+  return SelfTuningEstimator(o.model, s, std::move(selection), std::move(estimator));
+}
+
+tp::QosProfile input_qos(const NodeOptions& o) {
+  // Best effort keeps the last 4096 samples: far more than arrive between two takes (50 ms at most).
+  return o.best_effort_inputs ? tp::QosProfile::best_effort(4096) : tp::QosProfile::keep_all();
+}
+
+class Node {
+ public:
+  explicit Node(const NodeOptions& o)
+      : o_(o),
+        estimator_(make_self_tuning(o)),
+        pairing_(static_cast<Eigen::Index>(o.model.dof())),
+        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
+                                : tp::Participant(o.domain_id)),
+        state_topic_(participant_),
+        command_topic_(participant_),
+        estimate_topic_(participant_),
+        node_topic_(participant_),
+        state_reader_(participant_, state_topic_, input_qos(o)),
+        command_reader_(participant_, command_topic_, input_qos(o)),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        estimate_writer_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
+        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        waitset_(participant_) {
+    if (o.node_name.empty() || o.node_name.size() > 31)
+      throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
+    if (o.source.empty() || o.source.size() > 31)
+      throw std::invalid_argument("source '" + o.source + "' must have 1 to 31 characters");
+    waitset_.attach(state_reader_, 1);
+    waitset_.attach(command_reader_, 2);
+    waitset_.attach(node_reader_, 3);
+    if (!o.log_path.empty()) {
+      log_.open(o.log_path);
+      if (!log_) throw std::invalid_argument("cannot write the estimate log '" + o.log_path + "'");
+      log_ << "step,sim_time,valid,rank,residual,condition";
+      for (Eigen::Index i = 0; i < estimator_.selection().size(); ++i) log_ << ",zeta" << i + 1;
+      log_ << '\n';
+      log_.precision(12);
+    }
+  }
+
+  NodeSummary run(const StopFlag& stop) {
+    publish_node(ntvarm_msg_NODE_READY, "waiting for states");
+    spdlog::info("{}: {} estimator, {} parameters, an estimate every {} steps, commands of '{}'",
+                 o_.node_name, o_.method, estimator_.selection().size(), o_.every, o_.source);
+    while (!stop.requested() && !finished_) {
+      waitset_.wait(std::chrono::milliseconds(50));
+      handle_node_status();
+      take_samples();
+      process_ready();
+      if (plant_finished_) {
+        take_samples();
+        process_ready();
+        finished_ = true;
+      }
+    }
+    publish_node(ntvarm_msg_NODE_FINISHED, "finished");
+    estimate_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
+    node_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+    return summary();
+  }
+
+ private:
+  void publish_node(msg::NodeState state, const std::string& detail) {
+    tp::Sample<msg::NodeStatus> s;
+    tp::assign_string(s->node, o_.node_name, "node");
+    tp::assign_string(s->role, "estimator", "role");
+    s->robot_id = o_.robot_id;
+    s->state = state;
+    s->step = last_step_.value_or(0);
+    tp::assign_string(s->detail, detail.substr(0, 128), "detail");
+    node_writer_.write(s);
+  }
+
+  void handle_node_status() {
+    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
+      if (s.robot_id == o_.robot_id && tp::to_string_view(s.role) == "plant" &&
+          s.state == ntvarm_msg_NODE_FINISHED) {
+        spdlog::info("{}: plant '{}' finished at step {}", o_.node_name, tp::to_string_view(s.node), s.step);
+        plant_finished_ = true;
+      }
+    });
+  }
+
+  void take_samples() {
+    // States first: a command is sent only after its state, so taking commands second never sees a
+    // command whose state is still on its way while a later pair is complete.
+    state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo&) {
+      if (s.robot_id != o_.robot_id) return;
+      pairing_.offer_state(s.step, tp::view(s.q), tp::view(s.qd));
+    });
+    command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo&) {
+      if (c.robot_id != o_.robot_id) return;
+      if (tp::to_string_view(c.source) != o_.source) {
+        ++other_source_;
+        return;
+      }
+      pairing_.offer_command(c.step, tp::view(c.tau));
+    });
+  }
+
+  void process_ready() {
+    for (const SamplePair& p : pairing_.take_ready()) {
+      if (finished_) return;
+      if (!running_) {
+        running_ = true;
+        first_step_ = p.step;
+        // The first stamp: the first multiple of `every` at or after the first step seen.
+        next_stamp_ = (p.step + o_.every - 1) / o_.every * o_.every;
+        publish_node(ntvarm_msg_NODE_RUNNING, "running from step " + std::to_string(p.step));
+      }
+      // Stamps whose own pair never came are published with the data before them.
+      while (next_stamp_ < p.step) publish_estimate(next_stamp_);
+      try {
+        estimator_.add_sample(p.q, p.qd, p.tau);
+      } catch (const std::invalid_argument& e) {
+        if (rejected_++ == 0)
+          spdlog::warn("{}: sample of step {} rejected: {}", o_.node_name, p.step, e.what());
+      }
+      last_step_ = p.step;
+      if (p.step == next_stamp_) publish_estimate(p.step);
+      if (o_.duration > 0.0 && static_cast<double>(p.step) * o_.dt >= o_.duration - 1e-12) finished_ = true;
+    }
+  }
+
+  void publish_estimate(std::uint64_t stamp) {
+    estimator_.flush();
+    next_stamp_ = stamp + o_.every;
+    const ParameterEstimator& e = estimator_.estimator();
+    const int p = static_cast<int>(estimator_.selection().size());
+    const bool valid = e.updates() > 0 && e.rank() == p && estimator_.estimate().allFinite();
+    tp::Sample<msg::ParameterEstimate> s;
+    s->robot_id = o_.robot_id;
+    s->step = stamp;
+    s->sim_time = static_cast<double>(stamp) * o_.dt;
+    tp::assign_string(s->estimator, o_.node_name, "estimator");
+    const Eigen::VectorXd parameters = estimator_.parameters();
+    if (parameters.allFinite()) tp::assign_parameters(s->parameters, parameters, "parameters");
+    s->rank = static_cast<std::uint32_t>(std::max(0, e.rank()));
+    s->residual = e.residual();
+    s->condition_number = e.condition();
+    s->valid = valid && parameters.allFinite();
+    estimate_writer_.write(s);
+    ++estimates_;
+    if (s->valid) ++valid_estimates_;
+    if (log_.is_open()) {
+      log_ << stamp << ',' << s->sim_time << ',' << (s->valid ? 1 : 0) << ',' << s->rank << ',' << s->residual
+           << ',' << s->condition_number;
+      for (Eigen::Index i = 0; i < estimator_.estimate().size(); ++i) log_ << ',' << estimator_.estimate()(i);
+      log_ << '\n';
+    }
+  }
+
+  NodeSummary summary() const {
+    const PairingCounts& c = pairing_.counts();
+    NodeSummary s;
+    s.states = c.states;
+    s.commands = c.commands;
+    s.pairs = c.pairs;
+    s.other_source_commands = other_source_;
+    s.duplicates = c.duplicates;
+    s.old = c.old;
+    s.bad_size = c.bad_size;
+    s.not_finite = c.not_finite;
+    s.missing = c.missing;
+    s.estimates = estimates_;
+    s.valid_estimates = valid_estimates_;
+    s.rejected_samples = rejected_;
+    s.first_step = first_step_;
+    s.last_step = last_step_.value_or(0);
+    return s;
+  }
+
+  const NodeOptions& o_;
+  SelfTuningEstimator estimator_;
+  SamplePairing pairing_;
+  tp::Participant participant_;
+  tp::Topic<msg::JointState> state_topic_;
+  tp::Topic<msg::JointCommand> command_topic_;
+  tp::Topic<msg::ParameterEstimate> estimate_topic_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  tp::Reader<msg::JointState> state_reader_;
+  tp::Reader<msg::JointCommand> command_reader_;
+  tp::Reader<msg::NodeStatus> node_reader_;
+  tp::Writer<msg::ParameterEstimate> estimate_writer_;
+  tp::Writer<msg::NodeStatus> node_writer_;
+  tp::WaitSet waitset_;
+  std::ofstream log_;
+
+  std::optional<std::uint64_t> last_step_;
+  std::uint64_t next_stamp_ = 0, first_step_ = 0;
+  std::uint64_t other_source_ = 0, estimates_ = 0, valid_estimates_ = 0, rejected_ = 0;
+  bool running_ = false, plant_finished_ = false, finished_ = false;
+};
+
+}  // namespace
+
+std::string NodeSummary::to_json() const {
+  std::ostringstream os;
+  os << "{\"states\": " << states << ", \"commands\": " << commands << ", \"pairs\": " << pairs
+     << ", \"other_source_commands\": " << other_source_commands << ", \"duplicates\": " << duplicates
+     << ", \"old\": " << old << ", \"bad_size\": " << bad_size << ", \"not_finite\": " << not_finite
+     << ", \"missing\": " << missing << ", \"estimates\": " << estimates
+     << ", \"valid_estimates\": " << valid_estimates << ", \"rejected_samples\": " << rejected_samples
+     << ", \"first_step\": " << first_step << ", \"last_step\": " << last_step << "}";
+  return os.str();
+}
+
+NodeSummary run_estimator_node(const NodeOptions& options) {
+  Node node(options);
+  return node.run(StopFlag::process());
+}
+
+}  // namespace ntvarm::estimator
