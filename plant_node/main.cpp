@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", o.start_timeout, "wall time to wait for a controller [s]")->capture_default_str();
   app.add_option("--expect-controllers", o.expect_controllers, "command writers to wait for before step 0")
       ->capture_default_str();
+  app.add_option("--start-settle", o.start_settle, "wall time for discovery to settle before step 0 [s]")
+      ->capture_default_str();
   app.add_option("--status-every", o.status_every, "steps between status samples")->capture_default_str();
   app.add_option("--events", events_file, "YAML file of plant events");
   app.add_option("--payload-change", payload_changes, "TIME:LINK:MASS (repeatable)");

@@ -114,6 +114,9 @@ class Plant {
       while (state_writer_.matched_readers() < command_reader_.matched_writers() && Clock::now() < until) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
+      // Matching is seen first on one side: a reader we already count may not know our writer yet and would
+      // drop state 0. A short settle lets the other side finish (a launcher gating on NodeStatus is the real fix).
+      std::this_thread::sleep_for(to_ns(o_.start_settle));
     }
     publish_node(msg::NodeState{ntvarm_msg_NODE_RUNNING}, "running");
     spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,

@@ -37,6 +37,7 @@ struct PlantOptions {
   double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
   double start_timeout = 30.0;    // s to wait for a command writer before step 0
   int expect_controllers = 1;     // command writers to wait for before step 0
+  double start_settle = 0.3;      // s to let discovery settle on the peers' side before step 0
   int status_every = 100;         // steps between PlantStatus samples
   PlantEvents events;
   std::string summary_path;       // write the run summary (JSON) here as well as to the log
