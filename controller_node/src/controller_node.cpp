@@ -14,6 +14,7 @@
 #include "ntvarm/controller/controller_host.hpp"
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::controller {
@@ -27,12 +28,6 @@ static_assert(kFallback == ntvarm_msg_COMMAND_FALLBACK && kBlending == ntvarm_ms
 namespace {
 
 constexpr std::string_view kShadowTopic = "ntvarm/shadow_command";
-
-std::int64_t wall_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 
 std::chrono::nanoseconds to_ns(double seconds) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
@@ -347,7 +342,7 @@ class Node {
     c->sequence_number = sequence_++;
     tp::assign_string(c->source, o_.node_name, "source");
     tp::assign_string(c->controller, fit(out.controller, 32), "controller");
-    c->source_wall_time_ns = wall_ns();
+    c->source_wall_time_ns = wall_time_ns();
     c->flags = out.flags;
     tp::assign_joints(c->tau, out.tau, "tau");  // finite and of the robot's size: the host guarantees it
     command_writer_.write(c);

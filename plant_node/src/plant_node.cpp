@@ -15,6 +15,7 @@
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -30,12 +31,6 @@ ClockMode parse_clock_mode(const std::string& name) {
 }
 
 namespace {
-
-std::int64_t wall_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -176,7 +171,7 @@ class Plant {
     s->robot_id = o_.robot_id;
     s->step = step_;
     s->sim_time = static_cast<double>(step_) * o_.dt;
-    s->source_wall_time_ns = wall_ns();
+    s->source_wall_time_ns = wall_time_ns();
     tp::assign_joints(s->q, q, "q");
     tp::assign_joints(s->qd, qd, "qd");
     tp::assign_joints(s->q_true, truth.q, "q_true");
@@ -240,7 +235,7 @@ class Plant {
         return;
       }
       if (c.source_wall_time_ns > 0 && last_state_wall_ns_ > 0 && c.step == step_) {
-        latencies_us_.push_back(static_cast<double>(wall_ns() - last_state_wall_ns_) * 1e-3);
+        latencies_us_.push_back(static_cast<double>(wall_time_ns() - last_state_wall_ns_) * 1e-3);
       }
       if (!exact_step && c.step + 1 < step_) ++late_;
       tau_ = saturated;
