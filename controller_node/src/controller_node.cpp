@@ -59,8 +59,7 @@ class Node {
             },
             o.model.dof()),
         trajectory_(make_trajectory(o.config.trajectory, o.model.dof())),
-        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
-                                : tp::Participant(o.domain_id)),
+        participant_(tp::node_participant(o.domain_id, o.loopback)),
         state_topic_(participant_),
         command_topic_(participant_),
         shadow_topic_(participant_, kShadowTopic),

@@ -95,8 +95,7 @@ class Node {
       : o_(o),
         estimator_(make_self_tuning(o)),
         pairing_(static_cast<Eigen::Index>(o.model.dof())),
-        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
-                                : tp::Participant(o.domain_id)),
+        participant_(tp::node_participant(o.domain_id, o.loopback)),
         state_topic_(participant_),
         command_topic_(participant_),
         estimate_topic_(participant_),

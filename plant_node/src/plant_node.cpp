@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "ntvarm/plant/command_gate.hpp"
-#include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
+#include "ntvarm/plant/command_gate.hpp"
+#include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -34,7 +34,8 @@ namespace {
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
+  const auto k =
+      static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -57,8 +58,7 @@ class Plant {
         gate_(gate_config(o)),
         hold_(o.model, o.hold_mode, o.hold_damping),
         noise_(o.events.noise),
-        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
-                                : tp::Participant(o.domain_id)),
+        participant_(tp::node_participant(o.domain_id, o.loopback)),
         state_topic_(participant_),
         command_topic_(participant_),
         status_topic_(participant_),
@@ -110,7 +110,8 @@ class Plant {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
       // Matching is seen first on one side: a reader we already count may not know our writer yet and would
-      // drop state 0. A short settle lets the other side finish (a launcher gating on NodeStatus is the real fix).
+      // drop state 0. A short settle lets the other side finish (a launcher gating on NodeStatus is the real
+      // fix).
       std::this_thread::sleep_for(to_ns(o_.start_settle));
     }
     publish_node(msg::NodeState{ntvarm_msg_NODE_RUNNING}, "running");
@@ -139,8 +140,8 @@ class Plant {
     c.torque_limit = Eigen::VectorXd(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const double model_limit = o.model.links[static_cast<std::size_t>(i)].limits.effort;
-      c.torque_limit(i) = o.torque_limit.size() == n ? o.torque_limit(i)
-                          : o.torque_limit.size() == 1 ? o.torque_limit(0)
+      c.torque_limit(i) = o.torque_limit.size() == n                      ? o.torque_limit(i)
+                          : o.torque_limit.size() == 1                    ? o.torque_limit(0)
                           : std::isfinite(model_limit) && model_limit > 0 ? model_limit
                                                                           : 1e4;
     }
@@ -176,7 +177,8 @@ class Plant {
     tp::assign_joints(s->qd, qd, "qd");
     tp::assign_joints(s->q_true, truth.q, "q_true");
     tp::assign_joints(s->qd_true, truth.qd, "qd_true");
-    s->flags = (noise_.active() ? ntvarm_msg_STATE_NOISY : 0u) | (hold_active_ ? ntvarm_msg_STATE_HOLD_ACTIVE : 0u);
+    s->flags =
+        (noise_.active() ? ntvarm_msg_STATE_NOISY : 0u) | (hold_active_ ? ntvarm_msg_STATE_HOLD_ACTIVE : 0u);
     last_state_wall_ns_ = s->source_wall_time_ns;
     last_state_q_ = q;
     last_state_qd_ = qd;
@@ -186,7 +188,8 @@ class Plant {
       state_writer_.write(s);
     } catch (const std::exception& e) {
       if (failed_writes_++ % 100 == 0) {
-        spdlog::warn("{}: publishing state {} failed ({} so far): {}", o_.node_name, step_, failed_writes_, e.what());
+        spdlog::warn("{}: publishing state {} failed ({} so far): {}", o_.node_name, step_, failed_writes_,
+                     e.what());
       }
     }
   }
@@ -229,8 +232,8 @@ class Plant {
       const Verdict v = gate_.check(source, c.step, step_, exact_step, tau, saturated);
       if (v != Verdict::accepted) {
         if (rejected_[static_cast<int>(v)]++ == 0 || rejected_[static_cast<int>(v)] % 1000 == 0) {
-          spdlog::warn("{}: rejected command for step {} from '{}': {} ({} so far)", o_.node_name, c.step, source,
-                       describe(v), rejected_[static_cast<int>(v)]);
+          spdlog::warn("{}: rejected command for step {} from '{}': {} ({} so far)", o_.node_name, c.step,
+                       source, describe(v), rejected_[static_cast<int>(v)]);
         }
         return;
       }
@@ -288,7 +291,7 @@ class Plant {
         for (auto& d : runtime_disturbances_) d.stop = std::min(d.stop, e.at_time);
       } else if (e.kind == ntvarm_msg_NOISE_CHANGE && values.size() >= 3) {
         NoiseConfig c = o_.events.noise;
-        c.distribution = values(0) == 0 ? NoiseDistribution::none
+        c.distribution = values(0) == 0   ? NoiseDistribution::none
                          : values(0) == 1 ? NoiseDistribution::uniform
                                           : NoiseDistribution::gaussian;
         c.position = values(1);
@@ -331,7 +334,8 @@ class Plant {
       hold_active_ = true;
       ++hold_engagements_;
       episodes_.push_back({last_commanded_step_, step_, 0});
-      spdlog::warn("{}: no valid command for {} periods at step {}: safe hold engaged", o_.node_name, missed_, step_);
+      spdlog::warn("{}: no valid command for {} periods at step {}: safe hold engaged", o_.node_name, missed_,
+                   step_);
       publish_status();
     }
     if (hold_active_) {
@@ -431,7 +435,8 @@ class Plant {
     s.saturated_commands = gate_.saturated_count();
     s.latency_p50_us = percentile(latencies_us_, 0.5);
     s.latency_p99_us = percentile(latencies_us_, 0.99);
-    s.latency_max_us = latencies_us_.empty() ? 0.0 : *std::max_element(latencies_us_.begin(), latencies_us_.end());
+    s.latency_max_us =
+        latencies_us_.empty() ? 0.0 : *std::max_element(latencies_us_.begin(), latencies_us_.end());
     const sim::JointState st = arm_.state();
     s.final_q = st.q;
     s.final_qd = st.qd;
@@ -480,15 +485,16 @@ class Plant {
 std::string PlantSummary::to_json() const {
   std::ostringstream os;
   os.precision(10);
-  os << "{\"steps\": " << steps << ", \"wall_time_s\": " << wall_time_s << ", \"commands_applied\": " << commands_applied
-     << ", \"rejected\": {\"bad_size\": " << rejected[1] << ", \"not_finite\": " << rejected[2]
-     << ", \"out_of_limits\": " << rejected[3] << ", \"wrong_source\": " << rejected[4]
-     << ", \"wrong_step\": " << rejected[5] << "}, \"late_commands\": " << late_commands
-     << ", \"missed_periods\": " << missed_periods << ", \"deadline_misses\": " << deadline_misses
-     << ", \"hold_engagements\": " << hold_engagements << ", \"saturated_commands\": " << saturated_commands
-     << ", \"latency_p50_us\": " << latency_p50_us << ", \"latency_p99_us\": " << latency_p99_us
-     << ", \"latency_max_us\": " << latency_max_us << ", \"final_q\": " << json_vector(final_q)
-     << ", \"final_qd\": " << json_vector(final_qd) << ", \"hold_episodes\": [";
+  os << "{\"steps\": " << steps << ", \"wall_time_s\": " << wall_time_s
+     << ", \"commands_applied\": " << commands_applied << ", \"rejected\": {\"bad_size\": " << rejected[1]
+     << ", \"not_finite\": " << rejected[2] << ", \"out_of_limits\": " << rejected[3]
+     << ", \"wrong_source\": " << rejected[4] << ", \"wrong_step\": " << rejected[5]
+     << "}, \"late_commands\": " << late_commands << ", \"missed_periods\": " << missed_periods
+     << ", \"deadline_misses\": " << deadline_misses << ", \"hold_engagements\": " << hold_engagements
+     << ", \"saturated_commands\": " << saturated_commands << ", \"latency_p50_us\": " << latency_p50_us
+     << ", \"latency_p99_us\": " << latency_p99_us << ", \"latency_max_us\": " << latency_max_us
+     << ", \"final_q\": " << json_vector(final_q) << ", \"final_qd\": " << json_vector(final_qd)
+     << ", \"hold_episodes\": [";
   for (std::size_t i = 0; i < hold_episodes.size(); ++i) {
     os << (i ? ", " : "") << "{\"last_commanded_step\": " << hold_episodes[i].last_commanded_step
        << ", \"engaged_step\": " << hold_episodes[i].engaged_step

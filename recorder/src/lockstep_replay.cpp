@@ -136,8 +136,7 @@ LockstepReplaySummary lockstep_replay(const LockstepReplayOptions& o, RunControl
                              (why_not.empty() ? "" : " (" + why_not + ")"));
   }
 
-  tp::Participant participant =
-      o.loopback ? tp::Participant(o.domain_id, tp::loopback_config()) : tp::Participant(o.domain_id);
+  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback);
   const tp::UntypedTopic state_topic(participant, msg::MessageTraits<msg::JointState>::descriptor(),
                                      o.state_topic);
   const tp::UntypedTopic command_topic(participant, msg::MessageTraits<msg::JointCommand>::descriptor(),

@@ -94,8 +94,7 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   mcap::Reader reader = mcap::Reader::open(o.input);
   PlaySummary summary;
   const auto started = Clock::now();
-  tp::Participant participant =
-      o.loopback ? tp::Participant(o.domain_id, tp::loopback_config()) : tp::Participant(o.domain_id);
+  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback);
 
   // One writer per playable channel, created up front so discovery is done before the first message.
   std::map<std::uint16_t, Output> outputs;

@@ -129,8 +129,7 @@ class Recorder {
   Recorder(const RecordOptions& o, RunControl& control)
       : o_(o),
         control_(control),
-        participant_(o.loopback ? tp::Participant(o.domain_id, tp::loopback_config())
-                                : tp::Participant(o.domain_id)),
+        participant_(tp::node_participant(o.domain_id, o.loopback)),
         monitor_(participant_),
         waitset_(participant_),
         sink_(o) {

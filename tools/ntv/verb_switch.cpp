@@ -39,8 +39,7 @@ int run_switch(const SwitchOptions& o) {
   const std::uint32_t domain =
       o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
   const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
-  tp::Participant participant =
-      o.no_loopback ? tp::Participant(domain) : tp::Participant(domain, tp::loopback_config());
+  tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
   tp::Topic<msg::ControllerSelect> select_topic(participant);
   tp::Topic<msg::ControllerStatus> status_topic(participant);
   tp::Writer<msg::ControllerSelect> writer(participant, select_topic, tp::QosProfile::reliable());

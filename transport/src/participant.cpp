@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ntvarm/transport/error.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
 
 namespace ntvarm::transport {
 
@@ -27,5 +28,9 @@ Participant::Participant(const Domain& domain)
                             "create_participant on domain " + std::to_string(domain.id()),
                             {domain.handle()})),
       domain_id_(domain.id()) {}
+
+Participant node_participant(std::uint32_t domain_id, bool loopback) {
+  return loopback ? Participant(domain_id, loopback_config()) : Participant(domain_id);
+}
 
 }  // namespace ntvarm::transport

@@ -52,4 +52,8 @@ class Participant {
   std::uint32_t domain_id_;
 };
 
+/// The participant every node makes: on the loopback-only configuration (loopback_config()) or, for runs
+/// across hosts, on Cyclone's default one (CYCLONEDDS_URI).
+Participant node_participant(std::uint32_t domain_id, bool loopback);
+
 }  // namespace ntvarm::transport
