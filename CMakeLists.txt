@@ -37,6 +37,8 @@ add_subdirectory(plant_node)
 add_subdirectory(controller_node)
 add_subdirectory(estimator_node)
 add_subdirectory(recorder)
+add_subdirectory(wire_node)
+add_subdirectory(launch)
 add_subdirectory(tools)
 
 if(NTVARM_BUILD_BENCH)

@@ -6,7 +6,7 @@ target_link_libraries(ntvarm_controller_host PUBLIC ntvarm_core)
 # ntvarm_controller_node: configuration (YAML), command log and the DDS loop; the executable is a thin front.
 add_library(ntvarm_controller_node STATIC src/node_config.cpp src/command_log.cpp src/controller_node.cpp)
 target_link_libraries(ntvarm_controller_node PUBLIC ntvarm_controller_host ntvarm_transport ntvarm_node_common
-                                             PRIVATE yaml-cpp spdlog::spdlog)
+                                             PRIVATE spdlog::spdlog)
 
 add_executable(controller_node main.cpp)
 target_link_libraries(controller_node PRIVATE ntvarm_controller_node ntvarm_io CLI11::CLI11 spdlog::spdlog)

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   std::map<std::string, double> profile_values;
   double frequency = 1.0, amplitude = 1.0, offset = 0.0;
   bool offset_given = false, no_loopback = false;
+  std::vector<std::string> remap_rules;
   int blend = -1;
   long long latency = -1, every = -1;
   unsigned domain = 0;
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
   app.add_flag("--enable-test-controllers", o.allow_test_controllers, "allow the test-only type nan_after");
   app.add_option("--log-commands", o.command_log,
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
+  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -113,6 +115,7 @@ int main(int argc, char** argv) {
     ntvarm::setup_node_logging(o.node_name, log_level);
     o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
+    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode must be lockstep or realtime");
     o.lockstep = mode == "lockstep";

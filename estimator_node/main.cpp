@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   std::string robot = "thesis2link", log_level = "info", forgetting = "directional";
   unsigned domain = 0;
   bool no_loopback = false, planar = false, no_planar = false;
+  std::vector<std::string> remap_rules;
   app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
   app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   app.add_flag("--best-effort", o.best_effort_inputs,
                "read states and commands best-effort (a killed estimator cannot stall the plant)");
   app.add_option("--log", o.log_path, "write a CSV of every published estimate here");
+  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
     o.directional = forgetting == "directional";
     o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
+    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
     o.model = ntvarm::load_robot(robot);
     o.planar = planar || (!no_planar && robot == "thesis2link");
     const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   unsigned domain = ntvarm::domain_from_environment(0);
   bool no_loopback = false;
+  std::vector<std::string> remap_rules;
   ntvarm::plant::PlantOptions o;
   app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
   app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "noise seed")->capture_default_str();
   app.add_option("--summary", o.summary_path, "write the run summary JSON here");
   app.add_option("--log", o.log_path, "write a CSV of every step here");
+  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
     o.model = ntvarm::load_robot(robot);
     o.domain_id = domain;
     o.loopback = !no_loopback;
+    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
     o.mode = ntvarm::plant::parse_clock_mode(mode);
     o.hold_mode = ntvarm::plant::parse_hold_mode(hold_mode);
     o.q0 = to_vector(q0);

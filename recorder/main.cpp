@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   unsigned domain = ntvarm::domain_from_environment(0);
   bool no_loopback = false;
+  std::vector<std::string> remap_rules;
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback, "Cyclone's default network configuration instead of loopback");
 
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
   play->add_flag("--loop", po.loop, "start over at the end");
   play->add_option("--start-offset", po.start_offset_s, "skip the first S seconds");
   play->add_option("--topics", po.topics_regex, "play only topics matching this regex");
+  play->add_option("--remap", remap_rules, "FROM=TO: publish topic FROM as TO (repeatable)");
   play->add_flag("--paused", po.start_paused, "start paused (SIGUSR2 / space resumes, SIGHUP / s steps)");
   play->add_option("--wait-readers", po.wait_for_readers_s, "wait up to S seconds for subscribers first")
       ->capture_default_str();
@@ -189,6 +191,7 @@ int main(int argc, char** argv) {
       }
       po.domain_id = domain;
       po.loopback = !no_loopback;
+      po.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
       po.log = log_line;
       const rec::PlaySummary s = rec::play(po, control);
       for (const auto& i : s.issues) log_line(i);

@@ -59,7 +59,7 @@ class Node {
             },
             o.model.dof()),
         trajectory_(make_trajectory(o.config.trajectory, o.model.dof())),
-        participant_(tp::node_participant(o.domain_id, o.loopback)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap)),
         state_topic_(participant_),
         command_topic_(participant_),
         shadow_topic_(participant_, kShadowTopic),

@@ -3,101 +3,41 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
+
+#include "ntvarm/node/yaml_fields.hpp"
 
 namespace ntvarm::controller {
 
 namespace {
 
-// Error messages carry the file, the 1-based line of the offending node and the key path.
-class Context {
- public:
-  explicit Context(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
-    const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
-    throw ConfigError(source_ + ":" + std::to_string(line) + ": " + key + ": " + what);
+ControllerParams params(const YamlFields& c, const YAML::Node& node, const std::string& where) {
+  if (!node.IsMap()) c.fail(node, where, "expected a mapping of key: number or list");
+  ControllerParams out;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = c.numbers(kv.second, where + "." + key);
   }
+  return out;
+}
 
-  void only_keys(const YAML::Node& map, const std::string& where,
-                 const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, where, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (!allowed.contains(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, where.empty() ? key : where + "." + key, "unknown key (allowed: " + list + ")");
-      }
-    }
+JointProfile profile(const YamlFields& c, const YAML::Node& node, const std::string& where) {
+  if (!node.IsMap()) c.fail(node, where, "expected a mapping with a type");
+  if (!node["type"]) c.fail(node, where + ".type", "missing");
+  const std::string type = c.text(node["type"], where + ".type");
+  std::map<std::string, double> values;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "type") values[key] = c.number(kv.second, where + "." + key);
   }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(node, v)) fail(node, key, "'" + node.Scalar() + "' is not a number");
-    if (!std::isfinite(v)) fail(node, key, "must be finite");
-    return v;
+  try {
+    return make_profile(type, values);
+  } catch (const std::invalid_argument& e) {
+    c.fail(node, where, e.what());
   }
+}
 
-  std::uint64_t count(const YAML::Node& node, const std::string& key) const {
-    const double v = number(node, key);
-    if (v < 0.0 || v != std::floor(v) || v > 1e15) fail(node, key, "expected a non-negative whole number");
-    return static_cast<std::uint64_t>(v);
-  }
-
-  std::string text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a string");
-    return node.Scalar();
-  }
-
-  std::vector<double> numbers(const YAML::Node& node, const std::string& key) const {
-    std::vector<double> out;
-    if (node.IsScalar()) {
-      out.push_back(number(node, key));
-    } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i)
-        out.push_back(number(node[i], key + "[" + std::to_string(i) + "]"));
-      if (out.empty()) fail(node, key, "empty list");
-    } else {
-      fail(node, key, "expected a number or a list of numbers");
-    }
-    return out;
-  }
-
-  ControllerParams params(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsMap()) fail(node, where, "expected a mapping of key: number or list");
-    ControllerParams out;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      out[key] = numbers(kv.second, where + "." + key);
-    }
-    return out;
-  }
-
-  JointProfile profile(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsMap()) fail(node, where, "expected a mapping with a type");
-    if (!node["type"]) fail(node, where + ".type", "missing");
-    const std::string type = text(node["type"], where + ".type");
-    std::map<std::string, double> values;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (key != "type") values[key] = number(kv.second, where + "." + key);
-    }
-    try {
-      return make_profile(type, values);
-    } catch (const std::invalid_argument& e) {
-      fail(node, where, e.what());
-    }
-  }
-
- private:
-  std::string source_;
-};
-
-NodeConfig parse(const YAML::Node& root, const Context& c) {
+NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
   NodeConfig config;
   if (!root.IsDefined() || root.IsNull()) c.fail(root, "controllers", "the file is empty");
   c.only_keys(root, "",
@@ -114,7 +54,7 @@ NodeConfig parse(const YAML::Node& root, const Context& c) {
     if (!item["type"]) c.fail(item, where + ".type", "missing");
     spec.type = c.text(item["type"], where + ".type");
     spec.name = item["name"] ? c.text(item["name"], where + ".name") : spec.type;
-    if (item["params"]) spec.params = c.params(item["params"], where + ".params");
+    if (item["params"]) spec.params = params(c, item["params"], where + ".params");
     config.host.controllers.push_back(std::move(spec));
   }
   config.host.active =
@@ -135,7 +75,7 @@ NodeConfig parse(const YAML::Node& root, const Context& c) {
     if (b > 1000000) c.fail(root["blend_steps"], "blend_steps", "more than 10^6 steps");
     config.host.blend_steps = static_cast<std::uint32_t>(b);
   }
-  if (root["hold"]) config.host.hold_params = c.params(root["hold"], "hold");
+  if (root["hold"]) config.host.hold_params = params(c, root["hold"], "hold");
   if (root["estimate_latency_steps"]) {
     config.host.estimate_latency_steps = c.count(root["estimate_latency_steps"], "estimate_latency_steps");
   }
@@ -170,10 +110,10 @@ NodeConfig parse(const YAML::Node& root, const Context& c) {
         c.fail(joints, "trajectory.joints", "expected a non-empty list");
       config.trajectory.clear();
       for (std::size_t i = 0; i < joints.size(); ++i) {
-        config.trajectory.push_back(c.profile(joints[i], "trajectory.joints[" + std::to_string(i) + "]"));
+        config.trajectory.push_back(profile(c, joints[i], "trajectory.joints[" + std::to_string(i) + "]"));
       }
     } else {
-      config.trajectory = {c.profile(t, "trajectory")};
+      config.trajectory = {profile(c, t, "trajectory")};
     }
   }
   return config;
@@ -229,29 +169,24 @@ JointwiseTrajectory make_trajectory(const std::vector<JointProfile>& profiles, s
   return JointwiseTrajectory(profiles);
 }
 
-NodeConfig parse_node_config(const std::string& yaml_text, const std::string& source) {
-  const Context c(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+NodeConfig parse_node_config(const YAML::Node& root, const std::string& source,
+                             const std::string& key_prefix) {
+  const YamlFields c(source, key_prefix);
   try {
     return parse(root, c);
-  } catch (const ConfigError&) {
+  } catch (const YamlError&) {
     throw;
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + key_prefix + e.msg);
   }
 }
 
+NodeConfig parse_node_config(const std::string& yaml_text, const std::string& source) {
+  return parse_node_config(parse_yaml(yaml_text, source), source, "");
+}
+
 NodeConfig load_node_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_node_config(text.str(), path);
+  return parse_node_config(load_yaml_file(path), path, "");
 }
 
 }  // namespace ntvarm::controller

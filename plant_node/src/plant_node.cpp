@@ -58,7 +58,7 @@ class Plant {
         gate_(gate_config(o)),
         hold_(o.model, o.hold_mode, o.hold_damping),
         noise_(o.events.noise),
-        participant_(tp::node_participant(o.domain_id, o.loopback)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap)),
         state_topic_(participant_),
         command_topic_(participant_),
         status_topic_(participant_),

@@ -94,7 +94,7 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   mcap::Reader reader = mcap::Reader::open(o.input);
   PlaySummary summary;
   const auto started = Clock::now();
-  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback);
+  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback, o.topic_remap);
 
   // One writer per playable channel, created up front so discovery is done before the first message.
   std::map<std::uint16_t, Output> outputs;

@@ -5,7 +5,7 @@ set_target_properties(transport_echo_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 
 ntvarm_add_test(test_transport transport
   SOURCES test_messages_roundtrip.cpp test_idl_text.cpp test_conversions.cpp test_cdr.cpp test_waitset.cpp
-          test_discovery.cpp test_two_process.cpp test_loopback_config.cpp
+          test_discovery.cpp test_two_process.cpp test_loopback_config.cpp test_topic_remap.cpp
   LIBS ntvarm_transport
   TIMEOUT 30)
 target_compile_definitions(test_transport PRIVATE

@@ -3,6 +3,7 @@
 #include <dds/dds.h>
 
 #include <string>
+#include <utility>
 
 #include "ntvarm/transport/error.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
@@ -29,8 +30,10 @@ Participant::Participant(const Domain& domain)
                             {domain.handle()})),
       domain_id_(domain.id()) {}
 
-Participant node_participant(std::uint32_t domain_id, bool loopback) {
-  return loopback ? Participant(domain_id, loopback_config()) : Participant(domain_id);
+Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap) {
+  Participant participant = loopback ? Participant(domain_id, loopback_config()) : Participant(domain_id);
+  participant.set_topic_remap(std::move(remap));
+  return participant;
 }
 
 }  // namespace ntvarm::transport

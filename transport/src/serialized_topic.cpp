@@ -12,7 +12,7 @@ namespace ntvarm::transport {
 
 UntypedTopic::UntypedTopic(const Participant& participant, const dds_topic_descriptor_t& descriptor,
                            std::string name)
-    : name_(std::move(name)),
+    : name_(participant.topic_remap().resolve(name)),
       descriptor_(&descriptor),
       handle_(detail::create_topic(participant, descriptor, name_)) {}
 

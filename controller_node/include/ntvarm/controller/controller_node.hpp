@@ -20,6 +20,7 @@
 
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/model/model.hpp"
+#include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::controller {
 
@@ -29,6 +30,7 @@ struct NodeOptions {
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
   bool loopback = true;
+  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
   std::string node_name = "controller";  // also the commands' source (at most 31 characters)
   bool lockstep = true;                  // wait for estimates (see above)
   double estimate_timeout = 0.1;         // s of wall time per awaited estimate

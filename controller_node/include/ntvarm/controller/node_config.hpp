@@ -30,15 +30,13 @@
 #include <vector>
 
 #include "ntvarm/controller/controller_host.hpp"
+#include "ntvarm/node/yaml_fields.hpp"
 #include "ntvarm/trajectory/joint_profiles.hpp"
 #include "ntvarm/trajectory/trajectory.hpp"
 
 namespace ntvarm::controller {
 
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+using ConfigError = YamlError;
 
 struct ScheduledSwitch {
   std::string controller;
@@ -58,6 +56,10 @@ struct NodeConfig {
 NodeConfig load_node_config(const std::string& path);
 /// The same from text; `source` names it in messages.
 NodeConfig parse_node_config(const std::string& yaml_text, const std::string& source);
+/// The same from an already parsed mapping, e.g. the `controller:` section of a scenario file: messages name
+/// `source` and the node's line in it, with `key_prefix` before the key path.
+NodeConfig parse_node_config(const YAML::Node& root, const std::string& source,
+                             const std::string& key_prefix);
 
 /// A profile from its type name and key values (missing keys take the defaults above); throws
 /// std::invalid_argument naming an unknown type or key, or a bad value.

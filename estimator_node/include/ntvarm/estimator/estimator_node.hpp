@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ntvarm/model/model.hpp"
+#include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::estimator {
 
@@ -25,6 +26,7 @@ struct NodeOptions {
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
   bool loopback = true;
+  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
   std::string node_name = "estimator";  // at most 31 characters; also ParameterEstimate.estimator
   std::string source = "controller";    // the command source the plant applies
   double dt = 1e-3;                     // plant step [s]

@@ -12,6 +12,7 @@
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
+#include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::plant {
 
@@ -24,6 +25,7 @@ struct PlantOptions {
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
   bool loopback = true;          // loopback-only Cyclone configuration
+  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
   std::string node_name = "plant";
   ClockMode mode = ClockMode::lockstep;
   double dt = 1e-3;

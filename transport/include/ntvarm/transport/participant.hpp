@@ -2,8 +2,10 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "ntvarm/transport/handle.hpp"
+#include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::transport {
 
@@ -44,16 +46,20 @@ class Participant {
   Participant& operator=(Participant&&) noexcept = default;
 
   std::uint32_t domain_id() const noexcept { return domain_id_; }
+  // Topics made from this participant afterwards resolve their names through `remap` (see TopicRemap).
+  void set_topic_remap(TopicRemap remap) { remap_ = std::move(remap); }
+  const TopicRemap& topic_remap() const noexcept { return remap_; }
   // For the library's own use (creating child entities).
   const detail::HandlePtr& handle() const noexcept { return handle_; }
 
  private:
   detail::HandlePtr handle_;
   std::uint32_t domain_id_;
+  TopicRemap remap_;
 };
 
 /// The participant every node makes: on the loopback-only configuration (loopback_config()) or, for runs
-/// across hosts, on Cyclone's default one (CYCLONEDDS_URI).
-Participant node_participant(std::uint32_t domain_id, bool loopback);
+/// across hosts, on Cyclone's default one (CYCLONEDDS_URI); its topics renamed by `remap`.
+Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap = {});
 
 }  // namespace ntvarm::transport

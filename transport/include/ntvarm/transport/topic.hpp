@@ -14,12 +14,12 @@ HandlePtr create_topic(const Participant& participant, const dds_topic_descripto
                        const std::string& name);
 }
 
-// A named topic carrying message type T. Move-only.
+// A named topic carrying message type T; the name goes through the participant's TopicRemap. Move-only.
 template <msg::Message T>
 class Topic {
  public:
   explicit Topic(const Participant& participant, std::string_view name = msg::MessageTraits<T>::default_topic)
-      : name_(name), handle_(detail::create_topic(participant, msg::MessageTraits<T>::descriptor(), name_)) {}
+      : name_(participant.topic_remap().resolve(name)), handle_(detail::create_topic(participant, msg::MessageTraits<T>::descriptor(), name_)) {}
   Topic(const Topic&) = delete;
   Topic& operator=(const Topic&) = delete;
   Topic(Topic&&) noexcept = default;

@@ -1,0 +1,40 @@
+// Runs a scenario's node set: starts the nodes in order, waits until they are ready, follows the run, stops
+// everything at the end, on a stop request or as soon as one node fails, and writes the run folder.
+//
+// Run folder: scenario.yaml (as run: the file plus the domain and paths chosen), controller.yaml (and
+// wire.yaml, plant_events.yaml), logs/<node>.log, plant.csv, plant_summary.json, commands.csv, estimates.csv,
+// recording.mcap, wire_summary.json, summary.json.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "ntvarm/launch/scenario.hpp"
+
+namespace ntvarm::launch {
+
+struct LaunchOptions {
+  std::string bin_dir;                            // where plant_node & co. are
+  std::string runs_dir = "runs";                  // the run folder is runs_dir/<name>-<date>-<time>
+  std::string run_dir;                            // or exactly this folder (created; must be empty or new)
+  std::optional<std::uint32_t> domain;            // overrides the scenario's
+  double ready_timeout_s = 30.0;                  // wall time for every node to report ready
+  double stop_timeout_s = 10.0;                   // wall time for a node to stop after SIGINT before SIGKILL
+  bool progress = true;                           // progress lines on long runs
+  std::function<void(const std::string&)> print;  // log lines (default: stderr)
+  std::function<bool()> stop_requested;           // polled; true stops the run (default: never)
+};
+
+struct LaunchResult {
+  bool success = false;
+  std::string run_dir;
+  std::string failure;       // empty on success: "node 'controller' failed (exit status 1)", ...
+  std::string summary_path;  // run_dir/summary.json (written also after a failure, as far as known)
+};
+
+/// Throws for what stops the run before anything starts (bad bin_dir, run folder exists, ...).
+LaunchResult launch(const Scenario& scenario, const LaunchOptions& options);
+
+}  // namespace ntvarm::launch

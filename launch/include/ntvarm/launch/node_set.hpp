@@ -1,0 +1,45 @@
+// The processes a scenario runs and their command lines: pure, so the command lines are testable without
+// starting anything.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ntvarm/launch/scenario.hpp"
+
+namespace ntvarm::launch {
+
+enum class NodeRole { recorder, wire, estimator, controller, plant };
+
+struct NodeSpec {
+  std::string name;  // also the log prefix and the DDS node name
+  NodeRole role;
+  std::string program;  // absolute path
+  std::vector<std::string> args;
+  // The run ends when the plant finishes; nodes that stop by themselves at the duration (controller,
+  // estimator) are waited for, the others (recorder, wire) are stopped with SIGINT.
+  bool stops_by_itself = false;
+};
+
+// Where a run's files go (all inside one folder).
+struct RunFiles {
+  std::string dir;
+  std::string path(const std::string& file) const { return dir + "/" + file; }
+};
+
+// Topic names of the side behind the wire (controller, estimator) when a wire is configured.
+inline constexpr const char* kWirePrefix = "wire/";
+
+/// The nodes in start order: recorder, wire, estimator, controller, plant. `bin_dir` holds the executables.
+/// Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written, here.
+std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, const std::string& bin_dir,
+                               std::uint32_t domain);
+
+/// The controller's configuration, the plant's events and the wire's configuration as files in the run
+/// folder.
+void write_node_files(const Scenario& scenario, const RunFiles& files);
+
+const char* role_name(NodeRole role);
+
+}  // namespace ntvarm::launch

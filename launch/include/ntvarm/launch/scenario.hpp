@@ -1,0 +1,121 @@
+// A scenario: one run of the node set, described in YAML and checked in full before anything starts.
+//
+//   name: slow_tracking            # run folder stem (default: the file's stem)
+//   description: "..."             # free text, copied to the summary
+//   robot: thesis2link             # built-in name or URDF path (relative to the scenario file)
+//   dt: 0.002                      # plant step [s]
+//   duration: 10                   # simulated time [s]
+//   mode: lockstep                 # lockstep | realtime
+//   seed: 1                        # noise and wire seeds derive from it
+//   domain: 42                     # DDS domain id (default: chosen by the launcher)
+//   loopback: true                 # loopback-only DDS (false: Cyclone's defaults, for runs across hosts)
+//   transient: 2.0                 # the metrics skip t < transient [s]
+//   plant:                         # all optional
+//     q0: [0, 0]                   # initial positions [rad]
+//     qd0: [0, 0]
+//     torque_limit: 1000           # one value or one per joint [N m]
+//     hold_after: 5                # periods without a valid command before the safe hold
+//     hold_mode: gravity           # gravity | zero
+//     noise: {type: uniform, q: 0.01, qd: 0.01}      # type none | uniform | gaussian
+//     payload_changes: [{time: 5.0, link: 1, mass: 7.5}]
+//     disturbances: [{start: 1.0, stop: 2.0, frequency: 0.0, amplitude: [1.0, 0.0]}]
+//   controller:                    # the controller node's configuration
+//   (controller_node/.../node_config.hpp)
+//     controllers: [{name: adaptive, type: performance_adaptive, params: {alpha_inv: 1}}]
+//     trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}
+//   estimator:                     # optional: runs estimator_node
+//     every: 10                    # steps between estimates
+//     method: rls                  # rls | qr | gradient
+//     lambda: 0.9999, forgetting: directional, excitation_threshold: 100, gain: 1, sigma: 10, warmup: 0,
+//     unknown_links: [1], planar: true, projection: false, initial_from_model: false
+//   recorder:                      # optional: records the run to recording.mcap
+//     topics: "ntvarm/.*|wire/.*"  # regex of topic names
+//     compression: zstd            # zstd | lz4 | none
+//   wire:                          # optional: wire_node between the plant and the nodes behind it
+//     ...                          # wire_node's configuration (see wire_node --help)
+//
+// Unknown keys, wrong types, values out of range and a missing robot file are ScenarioError
+// "file:line: key: what".
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ntvarm/controller/node_config.hpp"
+#include "ntvarm/model/model.hpp"
+#include "ntvarm/node/yaml_fields.hpp"
+
+namespace ntvarm::launch {
+
+using ScenarioError = YamlError;
+
+struct PayloadChangeSpec {
+  double time = 0.0;
+  int link = 0;
+  double mass = 0.0;
+};
+
+struct DisturbanceSpec {
+  double start = 0.0;
+  double stop = 1e300;
+  double frequency = 0.0;
+  std::vector<double> amplitude;
+};
+
+struct PlantSpec {
+  std::vector<double> q0, qd0, torque_limit;
+  std::optional<std::uint64_t> hold_after;
+  std::string hold_mode;                 // empty: the plant's default
+  std::string noise = "none";            // none | uniform | gaussian
+  double noise_q = 0.0, noise_qd = 0.0;  // half-width (uniform) or standard deviation (gaussian)
+  std::vector<PayloadChangeSpec> payload_changes;
+  std::vector<DisturbanceSpec> disturbances;
+};
+
+struct EstimatorSpec {
+  std::uint64_t every = 10;
+  std::vector<std::string> args;  // estimator_node options from the section's keys
+};
+
+struct RecorderSpec {
+  std::string topics = "ntvarm/.*|wire/.*";
+  std::string compression = "zstd";
+};
+
+struct WireSpec {
+  YAML::Node config;  // passed to wire_node as its configuration file
+};
+
+struct Scenario {
+  std::string source;  // the file it came from ("<text>" when parsed from a string)
+  std::string name;
+  std::string description;
+  std::string robot;  // built-in name or absolute URDF path
+  Model model;
+  double dt = 0.002;
+  double duration = 10.0;
+  bool lockstep = true;
+  std::uint64_t seed = 1;
+  std::optional<std::uint32_t> domain;
+  bool loopback = true;
+  double transient = 0.0;
+  PlantSpec plant;
+  controller::NodeConfig controller;
+  YAML::Node controller_yaml;  // the section as given, written to the run folder for controller_node
+  std::optional<EstimatorSpec> estimator;
+  std::optional<RecorderSpec> recorder;
+  std::optional<WireSpec> wire;
+  YAML::Node document;  // the whole scenario as given, for the run folder
+
+  std::uint64_t steps() const;
+};
+
+/// Parses and checks a scenario; `base_dir` resolves relative robot paths.
+Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir);
+Scenario load_scenario(const std::string& path);
+
+}  // namespace ntvarm::launch

@@ -1,0 +1,429 @@
+#include "ntvarm/launch/launcher.hpp"
+
+#include <poll.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "ntvarm/controller/node_config.hpp"
+#include "ntvarm/launch/child_process.hpp"
+#include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/launch/run_metrics.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm::launch {
+namespace {
+
+namespace fs = std::filesystem;
+namespace tp = transport;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &tm);
+  return buffer;
+}
+
+std::string make_run_dir(const Scenario& s, const LaunchOptions& o) {
+  fs::path dir =
+      o.run_dir.empty() ? fs::path(o.runs_dir) / (s.name + "-" + timestamp()) : fs::path(o.run_dir);
+  if (o.run_dir.empty()) {
+    // Two runs of one scenario in the same second get distinct folders.
+    for (int i = 2; fs::exists(dir); ++i)
+      dir = fs::path(o.runs_dir) / (s.name + "-" + timestamp() + "-" + std::to_string(i));
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw std::runtime_error("the run folder " + dir.string() + " exists and is not empty");
+  }
+  fs::create_directories(dir / "logs");
+  return fs::absolute(dir).lexically_normal().string();
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+// Non-finite values are not JSON: a diverged run reports null.
+json finite_or_null(const std::vector<double>& v) {
+  json out = json::array();
+  for (double x : v) out.push_back(std::isfinite(x) ? json(x) : json(nullptr));
+  return out;
+}
+
+json final_estimate(const std::string& path) {
+  std::ifstream in(path);
+  std::string header, line, last;
+  if (!in || !std::getline(in, header)) return nullptr;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  if (last.empty()) return nullptr;
+  std::vector<std::string> names, cells;
+  std::stringstream h(header), l(last);
+  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+  json out = json::object();
+  json values = json::array();
+  for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i) {
+    double v = NAN;
+    try {
+      v = std::stod(cells[i]);
+    } catch (const std::exception&) {
+    }
+    if (names[i].rfind("zeta", 0) == 0) {
+      values.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+    } else {
+      out[names[i]] = std::isfinite(v) ? json(v) : json(nullptr);
+    }
+  }
+  out["parameters"] = values;
+  return out;
+}
+
+struct RunningNode {
+  NodeSpec spec;
+  ChildProcess process;
+  std::ofstream log;
+  std::optional<ExitStatus> exit;
+  bool stop_sent = false;
+};
+
+class NodeSetRun {
+ public:
+  NodeSetRun(const Scenario& s, const LaunchOptions& o, std::string run_dir, std::uint32_t domain)
+      : s_(s),
+        o_(o),
+        files_{std::move(run_dir)},
+        domain_(domain),
+        participant_(tp::node_participant(domain, s.loopback)),
+        node_topic_(participant_),
+        status_topic_(participant_),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        status_reader_(participant_, status_topic_, tp::QosProfile::latched()) {}
+
+  LaunchResult run() {
+    const auto started = Clock::now();
+    write_node_files(s_, files_);
+    write_scenario_as_run();
+    std::vector<NodeSpec> nodes = node_set(s_, files_, o_.bin_dir, domain_);
+    print("launch: " + s_.name + " -> " + files_.dir + " (domain " + std::to_string(domain_) + ", " +
+          (s_.lockstep ? "lockstep" : "realtime") + ", " + std::to_string(s_.steps()) + " steps of " +
+          number(s_.dt) + " s)");
+    std::string failure = start_and_run(nodes);
+    stop_all();
+    if (failure.empty()) failure = failures_after_the_end();
+    const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+    LaunchResult r;
+    r.run_dir = files_.dir;
+    r.failure = failure;
+    r.success = failure.empty();
+    r.summary_path = files_.path("summary.json");
+    write_summary(r, wall);
+    print(r.success ? "launch: finished in " + number(wall) + " s; summary " + r.summary_path
+                    : "launch: FAILED: " + failure);
+    return r;
+  }
+
+ private:
+  static std::string number(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  void print(const std::string& line) const {
+    if (o_.print) {
+      o_.print(line);
+    } else {
+      std::cerr << line << std::endl;
+    }
+  }
+
+  void write_scenario_as_run() const {
+    YAML::Node doc = YAML::Clone(s_.document);
+    doc["robot"] = s_.robot;
+    doc["domain"] = domain_;
+    doc["name"] = s_.name;
+    std::ofstream out(files_.path("scenario.yaml"));
+    out << "# as run by ntv launch from " << s_.source << "\n" << doc << "\n";
+  }
+
+  // Starts the nodes in order, each once the ones before it are ready; then follows the run until the plant
+  // ends. Returns the failure, empty when the run completed.
+  std::string start_and_run(std::vector<NodeSpec>& specs) {
+    for (NodeSpec& spec : specs) {
+      const bool is_plant = spec.role == NodeRole::plant;
+      try {
+        running_.push_back(
+            RunningNode{spec, ChildProcess(spec.program, spec.args), std::ofstream(), std::nullopt});
+      } catch (const std::exception& e) {
+        return "node '" + spec.name + "' could not start: " + e.what();
+      }
+      running_.back().log.open(files_.path("logs/" + spec.name + ".log"));
+      if (is_plant) break;
+      if (std::string f = wait_ready(running_.back()); !f.empty()) return f;
+    }
+    return follow_plant();
+  }
+
+  // Nodes that publish NodeStatus are ready when they say so; the recorder and the wire when they printed
+  // their first line (they subscribe as topics appear, before the plant's first step).
+  std::string wait_ready(RunningNode& node) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(o_.ready_timeout_s);
+    const bool by_status = node.spec.role == NodeRole::controller || node.spec.role == NodeRole::estimator;
+    const std::size_t lines_before = lines_seen_[node.spec.name];
+    while (Clock::now() < deadline) {
+      pump(std::chrono::milliseconds(20));
+      if (std::string f = check_exits(); !f.empty()) return f;
+      if (stop_requested()) return "stopped on request";
+      if (by_status ? ready_.count(node.spec.name) != 0 : lines_seen_[node.spec.name] > lines_before)
+        return "";
+    }
+    return "node '" + node.spec.name + "' was not ready after " + number(o_.ready_timeout_s) + " s";
+  }
+
+  std::string follow_plant() {
+    double next_report = 0.1;
+    const auto start = Clock::now();
+    double last_line = 0.0;
+    for (;;) {
+      pump(std::chrono::milliseconds(50));
+      if (std::string f = check_exits(); !f.empty()) return f;
+      RunningNode& plant = running_.back();
+      if (plant.exit) return "";  // check_exits reported a failed plant already
+      if (stop_requested()) return "stopped on request";
+      if (o_.progress && s_.duration > 0.0) {
+        const double fraction = sim_time_ / s_.duration;
+        const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+        if (fraction >= next_report && wall - last_line >= 2.0) {
+          print("launch: t = " + number(std::round(sim_time_ * 100) / 100) + " / " + number(s_.duration) +
+                " s (" + std::to_string(static_cast<int>(fraction * 100)) + " %), " +
+                number(std::round(wall * 10) / 10) + " s wall");
+          last_line = wall;
+          next_report = std::floor(fraction * 10 + 1) / 10;
+        }
+      }
+    }
+  }
+
+  bool stop_requested() const { return o_.stop_requested && o_.stop_requested(); }
+
+  // A node that ends before the plant finished is a failure unless it stops by itself at the duration and
+  // ended well; the plant ending with an error is one too.
+  std::string check_exits() {
+    const bool plant_done =
+        !running_.empty() && running_.back().spec.role == NodeRole::plant && running_.back().exit;
+    for (RunningNode& n : running_) {
+      if (n.exit) continue;
+      n.exit = n.process.poll_exit();
+      if (!n.exit) continue;
+      drain(n);
+      print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
+      if (n.stop_sent) continue;
+      if (!n.exit->success()) return "node '" + n.spec.name + "' failed (" + n.exit->describe() + ")";
+      if (!n.spec.stops_by_itself && !plant_done) return "node '" + n.spec.name + "' ended before the plant";
+    }
+    return "";
+  }
+
+  void drain(RunningNode& n) {
+    for (;;) {
+      const std::vector<std::string> lines = n.process.read_lines();
+      if (lines.empty()) break;
+      for (const std::string& l : lines) emit(n, l);
+    }
+  }
+
+  void emit(RunningNode& n, const std::string& line) {
+    ++lines_seen_[n.spec.name];
+    n.log << line << std::endl;  // flushed: the log shows a live run
+    // spdlog lines already carry "[name]"; others (JSON summaries, tools) get it here.
+    print(line.find("[" + n.spec.name + "]") != std::string::npos ? line : "[" + n.spec.name + "] " + line);
+  }
+
+  void pump(std::chrono::milliseconds timeout) {
+    std::vector<pollfd> fds;
+    std::vector<RunningNode*> owners;
+    for (RunningNode& n : running_) {
+      if (n.process.output_fd() >= 0) {
+        fds.push_back(pollfd{n.process.output_fd(), POLLIN, 0});
+        owners.push_back(&n);
+      }
+    }
+    if (!fds.empty()) {
+      ::poll(fds.data(), fds.size(), static_cast<int>(timeout.count()));
+    } else {
+      std::this_thread::sleep_for(timeout);
+    }
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (fds[i].revents != 0) {
+        for (const std::string& l : owners[i]->process.read_lines()) emit(*owners[i], l);
+      }
+    }
+    node_reader_.take_each([&](const msg::NodeStatus& st, const tp::SampleInfo&) {
+      const std::string name = st.node;
+      if (st.state == ntvarm_msg_NODE_READY || st.state == ntvarm_msg_NODE_RUNNING) ready_.insert(name);
+      if (st.state == ntvarm_msg_NODE_FAILED)
+        print("launch: node '" + name + "' reports failure: " + st.detail);
+    });
+    status_reader_.take_each(
+        [&](const msg::PlantStatus& st, const tp::SampleInfo&) { sim_time_ = st.sim_time; });
+  }
+
+  // After the plant: the controller and estimator end by themselves at the duration; then the wire and, last,
+  // the recorder (so it records the end of the traffic) are stopped with SIGINT; SIGKILL after the timeout.
+  void stop_all() {
+    const auto wait_for = [&](RunningNode& n, double seconds) {
+      const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+      while (!n.exit && Clock::now() < deadline) {
+        pump(std::chrono::milliseconds(20));
+        n.exit = n.process.poll_exit();
+        if (n.exit) {
+          drain(n);
+          print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
+        }
+      }
+    };
+    const bool completed = !running_.empty() && running_.back().spec.role == NodeRole::plant &&
+                           running_.back().exit && running_.back().exit->success();
+    for (auto it = running_.rbegin(); it != running_.rend(); ++it) {
+      RunningNode& n = *it;
+      if (n.exit) continue;
+      if (completed && n.spec.stops_by_itself) {
+        wait_for(n, o_.stop_timeout_s);
+        if (n.exit) continue;
+        print("launch: node '" + n.spec.name + "' did not end by itself; stopping it");
+      }
+      if (n.spec.role == NodeRole::recorder) wait_for(n, 0.3);  // the last samples reach it
+      n.stop_sent = true;
+      n.process.send(SIGINT);
+      wait_for(n, o_.stop_timeout_s);
+      if (!n.exit) {
+        print("launch: node '" + n.spec.name + "' ignored SIGINT for " + number(o_.stop_timeout_s) +
+              " s; killing it");
+        n.process.send(SIGKILL);
+        wait_for(n, 2.0);
+        killed_.push_back(n.spec.name);
+      }
+    }
+  }
+
+  std::string failures_after_the_end() const {
+    for (const RunningNode& n : running_) {
+      if (n.exit && !n.exit->success() && !(n.stop_sent && n.exit->signal == SIGINT)) {
+        return "node '" + n.spec.name + "' failed at the end (" + n.exit->describe() + ")";
+      }
+    }
+    if (!killed_.empty()) return "node '" + killed_.front() + "' had to be killed at the end";
+    return "";
+  }
+
+  void write_summary(LaunchResult& r, double wall) const {
+    json j;
+    j["scenario"] = s_.name;
+    j["description"] = s_.description;
+    j["source"] = s_.source;
+    j["robot"] = s_.robot;
+    j["mode"] = s_.lockstep ? "lockstep" : "realtime";
+    j["dt"] = s_.dt;
+    j["duration"] = s_.duration;
+    j["seed"] = s_.seed;
+    j["domain"] = domain_;
+    j["success"] = r.success;
+    j["failure"] = r.failure;
+    j["wall_time_s"] = wall;
+    json nodes = json::object();
+    for (const RunningNode& n : running_) {
+      nodes[n.spec.name] = {{"role", role_name(n.spec.role)},
+                            {"exit", n.exit ? n.exit->describe() : "not ended"},
+                            {"log", "logs/" + n.spec.name + ".log"}};
+    }
+    j["nodes"] = nodes;
+    try {
+      const JointwiseTrajectory reference =
+          controller::make_trajectory(s_.controller.trajectory, s_.model.dof());
+      const TrackingMetrics m = tracking_metrics(files_.path("plant.csv"), reference, s_.transient);
+      write_reference_csv(m, reference, files_.path("reference.csv"));
+      j["tracking"] = {{"transient_s", m.transient},
+                       {"max_abs_error", finite_or_null(m.max_abs_error)},
+                       {"rms_error", finite_or_null(m.rms_error)},
+                       {"torque_rms", finite_or_null(m.torque_rms)},
+                       {"max_abs_torque", finite_or_null(m.max_abs_torque)},
+                       {"finite", m.finite},
+                       {"hold_steps", m.hold_steps},
+                       {"samples", m.samples},
+                       {"final_time", m.final_time}};
+    } catch (const std::exception& e) {
+      j["tracking"] = {{"error", e.what()}};
+    }
+    const json plant = read_json(files_.path("plant_summary.json"));
+    j["plant"] = plant;
+    if (plant.is_object()) {
+      std::uint64_t rejected = 0;
+      if (const auto it = plant.find("rejected"); it != plant.end() && it->is_object()) {
+        for (const auto& [reason, count] : it->items()) {
+          if (count.is_number_unsigned()) rejected += count.get<std::uint64_t>();
+        }
+      }
+      j["rejected_commands"] = rejected;
+      j["deadline_misses"] = plant.value("deadline_misses", 0);
+    }
+    if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
+    if (s_.wire) j["wire"] = read_json(files_.path("wire_summary.json"));
+    if (s_.recorder) j["recording"] = "recording.mcap";
+    std::ofstream out(r.summary_path);
+    out << j.dump(1) << "\n";
+  }
+
+  const Scenario& s_;
+  const LaunchOptions& o_;
+  RunFiles files_;
+  std::uint32_t domain_;
+  tp::Participant participant_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  tp::Topic<msg::PlantStatus> status_topic_;
+  tp::Reader<msg::NodeStatus> node_reader_;
+  tp::Reader<msg::PlantStatus> status_reader_;
+  std::vector<RunningNode> running_;
+  std::map<std::string, std::size_t> lines_seen_;
+  std::set<std::string> ready_;
+  std::vector<std::string> killed_;
+  double sim_time_ = 0.0;
+};
+
+}  // namespace
+
+LaunchResult launch(const Scenario& scenario, const LaunchOptions& options) {
+  for (const char* program : {"plant_node", "controller_node"}) {
+    if (!fs::exists(fs::path(options.bin_dir) / program)) {
+      throw std::runtime_error("no " + std::string(program) + " in " + options.bin_dir + " (build first)");
+    }
+  }
+  const std::uint32_t domain = options.domain    ? *options.domain
+                               : scenario.domain ? *scenario.domain
+                                                 : static_cast<std::uint32_t>(tp::test_domain_id());
+  NodeSetRun run(scenario, options, make_run_dir(scenario, options), domain);
+  return run.run();
+}
+
+}  // namespace ntvarm::launch

@@ -1,0 +1,162 @@
+#include "ntvarm/launch/node_set.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace ntvarm::launch {
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+std::string joined(const std::vector<double>& v) {
+  std::string out;
+  for (double x : v) {
+    if (!out.empty()) out += ',';
+    out += number(x);
+  }
+  return out;
+}
+
+void write_yaml(const YAML::Node& node, const std::string& path) {
+  std::ofstream out(path);
+  out << node << "\n";
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+// Nodes behind the wire use the wire's side of the relayed topics.
+void add_wire_remaps(const Scenario& s, std::vector<std::string>& args) {
+  if (!s.wire) return;
+  for (const char* topic : {"ntvarm/joint_state", "ntvarm/joint_command"}) {
+    args.insert(args.end(), {"--remap", std::string(topic) + "=" + kWirePrefix + topic});
+  }
+}
+
+}  // namespace
+
+const char* role_name(NodeRole role) {
+  switch (role) {
+    case NodeRole::recorder:
+      return "recorder";
+    case NodeRole::wire:
+      return "wire";
+    case NodeRole::estimator:
+      return "estimator";
+    case NodeRole::controller:
+      return "controller";
+    case NodeRole::plant:
+      return "plant";
+  }
+  return "?";
+}
+
+std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const std::string& bin_dir,
+                               std::uint32_t domain) {
+  std::vector<NodeSpec> nodes;
+  const std::string dom = std::to_string(domain);
+  const std::string mode = s.lockstep ? "lockstep" : "realtime";
+  const auto common = [&](std::vector<std::string>& a) {
+    a.insert(a.end(), {"--domain", dom});
+    if (!s.loopback) a.push_back("--no-loopback");
+  };
+  if (s.recorder) {
+    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false};
+    n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
+                                 "--compression", s.recorder->compression, "--domain", dom});
+    if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
+    nodes.push_back(std::move(n));
+  }
+  if (s.wire) {
+    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, false};
+    common(n.args);
+    n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--config", files.path("wire.yaml"),
+                                 "--seed", std::to_string(s.seed + 1000), "--prefix", kWirePrefix,
+                                 "--summary", files.path("wire_summary.json")});
+    nodes.push_back(std::move(n));
+  }
+  if (s.estimator) {
+    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true};
+    common(n.args);
+    n.args.insert(n.args.end(),
+                  {"--name", "estimator", "--robot", s.robot, "--source", "controller", "--dt", number(s.dt),
+                   "--duration", number(s.duration), "--log", files.path("estimates.csv")});
+    n.args.insert(n.args.end(), s.estimator->args.begin(), s.estimator->args.end());
+    add_wire_remaps(s, n.args);
+    nodes.push_back(std::move(n));
+  }
+  {
+    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true};
+    common(n.args);
+    n.args.insert(n.args.end(), {"--name", "controller", "--robot", s.robot, "--config",
+                                 files.path("controller.yaml"), "--mode", mode, "--duration",
+                                 number(s.duration), "--log-commands", files.path("commands.csv")});
+    if (s.estimator) n.args.insert(n.args.end(), {"--estimate-every", std::to_string(s.estimator->every)});
+    add_wire_remaps(s, n.args);
+    nodes.push_back(std::move(n));
+  }
+  {
+    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true};
+    common(n.args);
+    const PlantSpec& p = s.plant;
+    n.args.insert(n.args.end(), {"--name",
+                                 "plant",
+                                 "--robot",
+                                 s.robot,
+                                 "--mode",
+                                 mode,
+                                 "--dt",
+                                 number(s.dt),
+                                 "--duration",
+                                 number(s.duration),
+                                 "--source",
+                                 "controller",
+                                 "--seed",
+                                 std::to_string(s.seed),
+                                 "--log",
+                                 files.path("plant.csv"),
+                                 "--summary",
+                                 files.path("plant_summary.json"),
+                                 "--expect-controllers",
+                                 "1"});
+    if (!p.q0.empty()) n.args.insert(n.args.end(), {"--q0", joined(p.q0)});
+    if (!p.qd0.empty()) n.args.insert(n.args.end(), {"--qd0", joined(p.qd0)});
+    if (!p.torque_limit.empty()) n.args.insert(n.args.end(), {"--torque-limit", joined(p.torque_limit)});
+    if (p.hold_after) n.args.insert(n.args.end(), {"--hold-after", std::to_string(*p.hold_after)});
+    if (!p.hold_mode.empty()) n.args.insert(n.args.end(), {"--hold-mode", p.hold_mode});
+    if (p.noise != "none") {
+      n.args.insert(n.args.end(),
+                    {"--noise", p.noise, "--noise-q", number(p.noise_q), "--noise-qd", number(p.noise_qd)});
+    }
+    for (const PayloadChangeSpec& c : p.payload_changes) {
+      n.args.insert(n.args.end(), {"--payload-change",
+                                   number(c.time) + ":" + std::to_string(c.link) + ":" + number(c.mass)});
+    }
+    if (!p.disturbances.empty()) n.args.insert(n.args.end(), {"--events", files.path("plant_events.yaml")});
+    nodes.push_back(std::move(n));
+  }
+  return nodes;
+}
+
+void write_node_files(const Scenario& s, const RunFiles& files) {
+  write_yaml(s.controller_yaml, files.path("controller.yaml"));
+  if (s.wire) write_yaml(s.wire->config, files.path("wire.yaml"));
+  if (!s.plant.disturbances.empty()) {
+    YAML::Node events;
+    for (const DisturbanceSpec& d : s.plant.disturbances) {
+      YAML::Node item;
+      item["start"] = d.start;
+      item["stop"] = d.stop;
+      item["frequency"] = d.frequency;
+      for (double a : d.amplitude) item["amplitude"].push_back(a);
+      events["disturbances"].push_back(item);
+    }
+    write_yaml(events, files.path("plant_events.yaml"));
+  }
+}
+
+}  // namespace ntvarm::launch

@@ -1,0 +1,272 @@
+#include "ntvarm/launch/scenario.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "ntvarm/controller/node_controllers.hpp"
+#include "ntvarm/io/robots.hpp"
+
+namespace ntvarm::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve_robot(const YamlFields& f, const YAML::Node& node, const std::string& base_dir,
+                          Model& model) {
+  std::string robot = f.text(node, "robot");
+  const auto names = robot_names();
+  if (std::find(names.begin(), names.end(), robot) == names.end()) {
+    fs::path path(robot);
+    if (path.is_relative()) path = fs::path(base_dir) / path;
+    if (!fs::exists(path))
+      f.fail(node, "robot", "no built-in robot of that name and no file " + path.string());
+    robot = fs::absolute(path).lexically_normal().string();
+  }
+  try {
+    model = load_robot(robot);
+  } catch (const std::exception& e) {
+    f.fail(node, "robot", e.what());
+  }
+  return robot;
+}
+
+double positive(const YamlFields& f, const YAML::Node& node, const std::string& key) {
+  const double v = f.number(node, key);
+  if (v <= 0.0) f.fail(node, key, "must be positive");
+  return v;
+}
+
+std::vector<double> joint_values(const YamlFields& f, const YAML::Node& node, const std::string& key,
+                                 std::size_t dof, bool one_allowed) {
+  std::vector<double> v = f.numbers(node, key);
+  if (v.size() != dof && !(one_allowed && v.size() == 1)) {
+    f.fail(node, key,
+           "expected " + std::string(one_allowed ? "one value or " : "") + std::to_string(dof) +
+               " values (one per joint), got " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+PlantSpec parse_plant(const YamlFields& f, const YAML::Node& node, std::size_t dof) {
+  PlantSpec p;
+  f.only_keys(
+      node, "plant",
+      {"q0", "qd0", "torque_limit", "hold_after", "hold_mode", "noise", "payload_changes", "disturbances"});
+  if (node["q0"]) p.q0 = joint_values(f, node["q0"], "plant.q0", dof, false);
+  if (node["qd0"]) p.qd0 = joint_values(f, node["qd0"], "plant.qd0", dof, false);
+  if (node["torque_limit"]) {
+    p.torque_limit = joint_values(f, node["torque_limit"], "plant.torque_limit", dof, true);
+    for (double t : p.torque_limit) {
+      if (t <= 0.0) f.fail(node["torque_limit"], "plant.torque_limit", "must be positive");
+    }
+  }
+  if (node["hold_after"]) p.hold_after = f.count(node["hold_after"], "plant.hold_after");
+  if (node["hold_mode"]) {
+    p.hold_mode = f.text(node["hold_mode"], "plant.hold_mode");
+    if (p.hold_mode != "gravity" && p.hold_mode != "zero")
+      f.fail(node["hold_mode"], "plant.hold_mode", "expected gravity or zero");
+  }
+  if (const YAML::Node n = node["noise"]) {
+    f.only_keys(n, "plant.noise", {"type", "q", "qd"});
+    p.noise = f.text(f.required(n, "plant.noise", "type"), "plant.noise.type");
+    if (p.noise != "none" && p.noise != "uniform" && p.noise != "gaussian")
+      f.fail(n["type"], "plant.noise.type", "expected none, uniform or gaussian");
+    if (n["q"]) p.noise_q = f.number(n["q"], "plant.noise.q");
+    if (n["qd"]) p.noise_qd = f.number(n["qd"], "plant.noise.qd");
+    if (p.noise_q < 0.0) f.fail(n["q"], "plant.noise.q", "must not be negative");
+    if (p.noise_qd < 0.0) f.fail(n["qd"], "plant.noise.qd", "must not be negative");
+  }
+  if (const YAML::Node list = node["payload_changes"]) {
+    if (!list.IsSequence()) f.fail(list, "plant.payload_changes", "expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "plant.payload_changes[" + std::to_string(i) + "]";
+      f.only_keys(list[i], where, {"time", "link", "mass"});
+      PayloadChangeSpec c;
+      c.time = f.number(f.required(list[i], where, "time"), where + ".time");
+      const std::uint64_t link = f.count(f.required(list[i], where, "link"), where + ".link");
+      if (link >= dof)
+        f.fail(list[i]["link"], where + ".link", "the robot has links 0.." + std::to_string(dof - 1));
+      c.link = static_cast<int>(link);
+      c.mass = positive(f, f.required(list[i], where, "mass"), where + ".mass");
+      p.payload_changes.push_back(c);
+    }
+  }
+  if (const YAML::Node list = node["disturbances"]) {
+    if (!list.IsSequence()) f.fail(list, "plant.disturbances", "expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "plant.disturbances[" + std::to_string(i) + "]";
+      f.only_keys(list[i], where, {"start", "stop", "frequency", "amplitude"});
+      DisturbanceSpec d;
+      if (list[i]["start"]) d.start = f.number(list[i]["start"], where + ".start");
+      if (list[i]["stop"]) d.stop = f.number(list[i]["stop"], where + ".stop");
+      if (list[i]["frequency"]) d.frequency = f.number(list[i]["frequency"], where + ".frequency");
+      d.amplitude =
+          joint_values(f, f.required(list[i], where, "amplitude"), where + ".amplitude", dof, false);
+      if (d.stop <= d.start) f.fail(list[i], where, "stop must come after start");
+      p.disturbances.push_back(std::move(d));
+    }
+  }
+  return p;
+}
+
+EstimatorSpec parse_estimator(const YamlFields& f, const YAML::Node& node, std::size_t dof) {
+  EstimatorSpec e;
+  if (node.IsNull()) return e;
+  f.only_keys(node, "estimator",
+              {"every", "method", "lambda", "forgetting", "excitation_threshold", "gain", "sigma", "warmup",
+               "unknown_links", "planar", "projection", "initial_from_model"});
+  auto& a = e.args;
+  if (node["every"]) {
+    e.every = f.count(node["every"], "estimator.every");
+    if (e.every == 0) f.fail(node["every"], "estimator.every", "must be at least 1");
+  }
+  a.insert(a.end(), {"--every", std::to_string(e.every)});
+  if (node["method"]) {
+    const std::string m = f.text(node["method"], "estimator.method");
+    if (m != "rls" && m != "qr" && m != "gradient")
+      f.fail(node["method"], "estimator.method", "expected rls, qr or gradient");
+    a.insert(a.end(), {"--estimator", m});
+  }
+  if (node["forgetting"]) {
+    const std::string m = f.text(node["forgetting"], "estimator.forgetting");
+    if (m != "directional" && m != "exponential")
+      f.fail(node["forgetting"], "estimator.forgetting", "expected directional or exponential");
+    a.insert(a.end(), {"--forgetting", m});
+  }
+  const auto number_option = [&](const char* key, const char* flag, bool must_be_positive) {
+    if (!node[key]) return;
+    const std::string k = std::string("estimator.") + key;
+    const double v = must_be_positive ? positive(f, node[key], k) : f.number(node[key], k);
+    if (v < 0.0) f.fail(node[key], k, "must not be negative");
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    a.insert(a.end(), {flag, s.str()});
+  };
+  number_option("lambda", "--lambda", true);
+  if (node["lambda"] && f.number(node["lambda"], "estimator.lambda") > 1.0)
+    f.fail(node["lambda"], "estimator.lambda", "a forgetting factor is at most 1");
+  number_option("excitation_threshold", "--excitation-threshold", false);
+  number_option("gain", "--gain", true);
+  number_option("sigma", "--sigma", true);
+  if (node["warmup"])
+    a.insert(a.end(), {"--warmup", std::to_string(f.count(node["warmup"], "estimator.warmup"))});
+  if (const YAML::Node links = node["unknown_links"]) {
+    if (!links.IsSequence() || links.size() == 0)
+      f.fail(links, "estimator.unknown_links", "expected a non-empty list");
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const std::string k = "estimator.unknown_links[" + std::to_string(i) + "]";
+      const std::uint64_t l = f.count(links[i], k);
+      if (l >= dof) f.fail(links[i], k, "the robot has links 0.." + std::to_string(dof - 1));
+      a.insert(a.end(), {"--unknown-links", std::to_string(l)});
+    }
+  }
+  if (node["planar"]) a.push_back(f.boolean(node["planar"], "estimator.planar") ? "--planar" : "--no-planar");
+  if (node["projection"] && f.boolean(node["projection"], "estimator.projection"))
+    a.push_back("--projection");
+  if (node["initial_from_model"] && f.boolean(node["initial_from_model"], "estimator.initial_from_model"))
+    a.push_back("--initial-from-model");
+  return e;
+}
+
+RecorderSpec parse_recorder(const YamlFields& f, const YAML::Node& node) {
+  RecorderSpec r;
+  if (node.IsNull()) return r;
+  f.only_keys(node, "recorder", {"topics", "compression"});
+  if (node["topics"]) r.topics = f.text(node["topics"], "recorder.topics");
+  if (node["compression"]) {
+    r.compression = f.text(node["compression"], "recorder.compression");
+    if (r.compression != "zstd" && r.compression != "lz4" && r.compression != "none")
+      f.fail(node["compression"], "recorder.compression", "expected zstd, lz4 or none");
+  }
+  return r;
+}
+
+}  // namespace
+
+std::uint64_t Scenario::steps() const { return static_cast<std::uint64_t>(std::llround(duration / dt)); }
+
+Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
+  const YamlFields f(source);
+  Scenario s;
+  s.source = source;
+  s.document = YAML::Clone(root);
+  if (!root.IsDefined() || root.IsNull()) f.fail(root, "robot", "the scenario is empty");
+  f.only_keys(root, "",
+              {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback",
+               "transient", "plant", "controller", "estimator", "recorder", "wire"});
+  s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
+  for (const char c : s.name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      f.fail(root["name"], "name", "use letters, digits, '_', '-' and '.' only (it names the run folder)");
+  }
+  if (root["description"]) s.description = f.text(root["description"], "description");
+  s.robot = resolve_robot(f, f.required(root, "", "robot"), base_dir, s.model);
+  if (root["dt"]) s.dt = positive(f, root["dt"], "dt");
+  if (root["duration"]) s.duration = positive(f, root["duration"], "duration");
+  if (s.duration / s.dt > 1e9) f.fail(root["duration"], "duration", "more than 10^9 steps");
+  if (root["mode"]) {
+    const std::string mode = f.text(root["mode"], "mode");
+    if (mode != "lockstep" && mode != "realtime")
+      f.fail(root["mode"], "mode", "expected lockstep or realtime");
+    s.lockstep = mode == "lockstep";
+  }
+  if (root["seed"]) s.seed = f.count(root["seed"], "seed");
+  if (root["domain"]) {
+    const std::uint64_t d = f.count(root["domain"], "domain");
+    if (d > 232) f.fail(root["domain"], "domain", "a DDS domain id is 0..232");
+    s.domain = static_cast<std::uint32_t>(d);
+  }
+  if (root["loopback"]) s.loopback = f.boolean(root["loopback"], "loopback");
+  if (root["transient"]) {
+    s.transient = f.number(root["transient"], "transient");
+    if (s.transient < 0.0 || s.transient >= s.duration)
+      f.fail(root["transient"], "transient", "must be in [0, duration)");
+  }
+  const std::size_t dof = s.model.dof();
+  if (root["plant"]) s.plant = parse_plant(f, root["plant"], dof);
+  s.controller_yaml = YAML::Clone(f.required(root, "", "controller"));
+  s.controller = controller::parse_node_config(root["controller"], source, "controller.");
+  // The controller node would refuse these too, but only once started: build each law here to refuse first.
+  const YAML::Node list = root["controller"]["controllers"];
+  for (std::size_t i = 0; i < s.controller.host.controllers.size(); ++i) {
+    const controller::ControllerSpec& spec = s.controller.host.controllers[i];
+    try {
+      (void)controller::make_node_controller(spec.type, s.model, spec.params, false);
+    } catch (const std::exception& e) {
+      f.fail(list[i], "controller.controllers[" + std::to_string(i) + "]", e.what());
+    }
+  }
+  const auto known = [&](const std::string& name) {
+    for (const auto& spec : s.controller.host.controllers) {
+      if (spec.name == name) return true;
+    }
+    return false;
+  };
+  if (!known(s.controller.host.active)) f.fail(root["controller"], "controller.active", "no controller of that name");
+  for (const std::string& name : s.controller.host.shadow) {
+    if (!known(name)) f.fail(root["controller"], "controller.shadow", "no controller named " + name);
+  }
+  try {
+    (void)controller::make_trajectory(s.controller.trajectory, dof);
+  } catch (const std::invalid_argument& e) {
+    f.fail(root["controller"], "controller.trajectory", e.what());
+  }
+  if (root["estimator"]) s.estimator = parse_estimator(f, root["estimator"], dof);
+  if (root["recorder"]) s.recorder = parse_recorder(f, root["recorder"]);
+  if (root["wire"]) {
+    if (!root["wire"].IsMap()) f.fail(root["wire"], "wire", "expected a mapping (wire_node's configuration)");
+    s.wire = WireSpec{YAML::Clone(root["wire"])};
+  }
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  return parse_scenario(root, path, fs::path(path).parent_path().string());
+}
+
+}  // namespace ntvarm::launch

@@ -1,0 +1,16 @@
+find_package(nlohmann_json REQUIRED)
+
+ntvarm_add_test(test_launch_config launch
+  SOURCES test_scenario.cpp test_scenario_overrides.cpp test_node_set.cpp test_run_metrics.cpp
+  LIBS ntvarm_launch
+  TIMEOUT 60)
+target_compile_definitions(test_launch_config PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+
+# Runs `ntv launch` on short scenarios: the run folder, a node killed mid-run, Ctrl-C.
+ntvarm_add_test(test_launch_run launch
+  SOURCES test_launch_run.cpp
+  LIBS ntvarm_transport nlohmann_json::nlohmann_json
+  TIMEOUT 180)
+target_compile_definitions(test_launch_run PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+target_include_directories(test_launch_run PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+add_dependencies(test_launch_run ntv plant_node controller_node estimator_node recorder)

@@ -1,0 +1,128 @@
+// `ntv launch` end to end on the default scenario, shortened: the run folder and its summary; a node killed
+// mid-run is named with its exit status and nothing is left running; Ctrl-C stops every node.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "child_process.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ntvarm::testing::ChildProcess;
+using nlohmann::json;
+
+const std::string kScenario = std::string(NTVARM_SCENARIOS_DIR) + "/default.yaml";
+
+std::string run_dir(const std::string& name) {
+  const std::string dir = "test_scratch/launch_" + name + "_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string domain(int offset) { return std::to_string((ntvarm::transport::test_domain_id() + offset) % 231); }
+
+// Processes whose command line names this domain (the nodes a launcher started on it).
+int processes_on_domain(const std::string& d) {
+  const std::string cmd = "pgrep -c -f -- '--domain " + d + "( |$)' > pgrep.out; cat pgrep.out";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  int count = 0;
+  if (p != nullptr) {
+    if (std::fscanf(p, "%d", &count) != 1) count = 0;
+    ::pclose(p);
+  }
+  return count;
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+bool wait_for_file_text(const std::string& path, const std::string& text, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream in(path);
+    std::string all((std::istreambuf_iterator<char>(in)), {});
+    if (all.find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+TEST(Launch, DefaultScenarioWritesTheRunFolder) {
+  const std::string dir = run_dir("default"), d = domain(40);
+  ChildProcess launch("bin/ntv",
+                      {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5", "--run-dir", dir,
+                       "--domain", d, "--no-plot", "--quiet"});
+  ASSERT_EQ(launch.wait_for(std::chrono::seconds(60)), 0);
+  for (const char* f : {"scenario.yaml", "controller.yaml", "plant.csv", "plant_summary.json", "commands.csv",
+                        "recording.mcap", "summary.json", "logs/plant.log", "logs/controller.log",
+                        "logs/recorder.log"}) {
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  }
+  const json s = read_json(dir + "/summary.json");
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  EXPECT_EQ(s["domain"].get<int>(), std::stoi(d));
+  // 1 s at 500 Hz: steps 0..499 logged with the command each applied; none rejected.
+  EXPECT_EQ(s["tracking"]["samples"].get<int>(), 500) << s.dump(1);
+  EXPECT_EQ(s["plant"]["commands_applied"].get<int>(), 500);
+  EXPECT_EQ(s["rejected_commands"].get<int>(), 0);
+  ASSERT_EQ(s["tracking"]["max_abs_error"].size(), 2u);
+  for (const auto& e : s["tracking"]["max_abs_error"]) EXPECT_TRUE(e.is_number()) << s.dump(1);
+  EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
+  EXPECT_GT(fs::file_size(dir + "/recording.mcap"), 1000u);
+  std::ifstream scenario(dir + "/scenario.yaml");
+  const std::string as_run((std::istreambuf_iterator<char>(scenario)), {});
+  EXPECT_NE(as_run.find("domain: " + d), std::string::npos) << as_run;
+  EXPECT_EQ(processes_on_domain(d), 0);
+}
+
+TEST(Launch, RefusesAMalformedScenarioBeforeStartingAnything) {
+  const std::string dir = run_dir("refused"), d = domain(41);
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "controller.trajectory.typo=1", "--run-dir", dir,
+                                  "--domain", d, "--no-plot"});
+  EXPECT_EQ(launch.wait_for(std::chrono::seconds(20)), 2);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(processes_on_domain(d), 0);
+}
+
+TEST(Launch, KilledNodeIsNamedAndTheOthersStop) {
+  const std::string dir = run_dir("killed"), d = domain(42);
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain", d,
+                                  "--no-plot", "--quiet"});
+  ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(std::system(("pkill -KILL -f -- 'controller_node.*--domain " + d + "( |$)'").c_str()), 0);
+  EXPECT_EQ(launch.wait_for(std::chrono::seconds(30)), 1);
+  const json s = read_json(dir + "/summary.json");
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_EQ(s["failure"].get<std::string>(), "node 'controller' failed (killed by signal 9 (SIGKILL))");
+  EXPECT_EQ(processes_on_domain(d), 0);
+}
+
+TEST(Launch, InterruptStopsEveryNode) {
+  const std::string dir = run_dir("interrupt"), d = domain(43);
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain", d,
+                                  "--no-plot", "--quiet"});
+  ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
+  launch.kill(SIGINT);
+  EXPECT_EQ(launch.wait_for(std::chrono::seconds(30)), 1);
+  const json s = read_json(dir + "/summary.json");
+  EXPECT_EQ(s["failure"].get<std::string>(), "stopped on request");
+  EXPECT_EQ(processes_on_domain(d), 0);
+  // The recorder was stopped, not killed: its file is complete and readable.
+  EXPECT_NE(s["nodes"]["recorder"]["exit"].get<std::string>().find("exit status 0"), std::string::npos)
+      << s.dump(1);
+}
+
+}  // namespace

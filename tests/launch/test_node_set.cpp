@@ -1,0 +1,69 @@
+// The command lines of a scenario's nodes: start order, what each node is told, and the wire's remaps.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ntvarm/launch/node_set.hpp"
+
+namespace ntvarm::launch {
+namespace {
+
+Scenario parse(const std::string& extra) {
+  return parse_scenario(YAML::Load(R"(name: t
+robot: thesis2link
+dt: 0.001
+duration: 2
+seed: 7
+controller: {controllers: [{type: pd_gravity}]}
+)" + extra),
+                        "s.yaml", ".");
+}
+
+bool has_pair(const std::vector<std::string>& args, const std::string& flag, const std::string& value) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == flag && args[i + 1] == value) return true;
+  }
+  return false;
+}
+
+TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
+  const auto nodes = node_set(parse(""), RunFiles{"/r"}, "/b", 17);
+  ASSERT_EQ(nodes.size(), 2u);
+  EXPECT_EQ(nodes[0].role, NodeRole::controller);
+  EXPECT_EQ(nodes[1].role, NodeRole::plant);
+  EXPECT_EQ(nodes[1].program, "/b/plant_node");
+  for (const auto& n : nodes) {
+    EXPECT_TRUE(has_pair(n.args, "--domain", "17")) << n.name;
+    EXPECT_TRUE(has_pair(n.args, "--mode", "lockstep")) << n.name;
+    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--remap"), 0) << n.name;
+  }
+  EXPECT_TRUE(has_pair(nodes[1].args, "--dt", "0.001"));
+  EXPECT_TRUE(has_pair(nodes[1].args, "--seed", "7"));
+  EXPECT_TRUE(has_pair(nodes[1].args, "--source", "controller"));
+  EXPECT_TRUE(has_pair(nodes[0].args, "--config", "/r/controller.yaml"));
+}
+
+TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
+  const auto nodes = node_set(
+      parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\nplant: {noise: {type: uniform, q: 0.01}}\n"),
+      RunFiles{"/r"}, "/b", 3);
+  ASSERT_EQ(nodes.size(), 5u);
+  const std::vector<NodeRole> order{NodeRole::recorder, NodeRole::wire, NodeRole::estimator, NodeRole::controller,
+                                    NodeRole::plant};
+  for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(nodes[i].role, order[i]) << i;
+  for (const auto* n : {&nodes[2], &nodes[3]}) {
+    EXPECT_TRUE(has_pair(n->args, "--remap", "ntvarm/joint_state=wire/ntvarm/joint_state")) << n->name;
+    EXPECT_TRUE(has_pair(n->args, "--remap", "ntvarm/joint_command=wire/ntvarm/joint_command")) << n->name;
+  }
+  EXPECT_EQ(std::count(nodes[4].args.begin(), nodes[4].args.end(), "--remap"), 0);
+  EXPECT_TRUE(has_pair(nodes[2].args, "--every", "5"));
+  EXPECT_TRUE(has_pair(nodes[2].args, "--estimator", "qr"));
+  EXPECT_TRUE(has_pair(nodes[3].args, "--estimate-every", "5"));
+  EXPECT_TRUE(has_pair(nodes[4].args, "--noise", "uniform"));
+  EXPECT_TRUE(has_pair(nodes[4].args, "--noise-q", "0.01"));
+  EXPECT_TRUE(has_pair(nodes[0].args, "-o", "/r/recording.mcap"));
+}
+
+}  // namespace
+}  // namespace ntvarm::launch

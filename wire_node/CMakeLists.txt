@@ -1,0 +1,1 @@
+# wire_node: the impairing relay (being written).
