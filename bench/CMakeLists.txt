@@ -10,3 +10,8 @@ add_executable(bench_loop bench_loop.cpp)
 target_link_libraries(bench_loop PRIVATE ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bench_loop starts these two programs from build/bin.
 add_dependencies(bench_loop plant_node ntvarm_pd_peer)
+
+# bench_recorder: record rate of `recorder record` against a null subscriber, replay timing of `recorder play`.
+add_executable(bench_recorder bench_recorder.cpp)
+target_link_libraries(bench_recorder PRIVATE ntvarm_recorder CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(bench_recorder recorder)

@@ -1,7 +1,9 @@
 // recorder: record a DDS domain into MCAP, play it back, inspect, export and repair recordings.
 //   recorder record -o FILE [--domain D] [--topics REGEX] [--compression zstd|lz4|none] [--split-size BYTES]
 //                   [--split-duration S] [--duration S] [--paused]
-//   recorder play FILE [--rate X] [--loop] [--start-offset S] [--topics REGEX] [--paused]
+//   recorder play FILE [--rate X] [--loop] [--start-offset S] [--topics REGEX] [--remap FROM=TO]...
+//   [--paused]
+//                 [--realtime-priority P] [--spin-us U]
 //   recorder play FILE --lockstep --output OUT.mcap|OUT.csv
 //   recorder info FILE
 //   recorder export FILE --csv DIR [--topics REGEX]
@@ -118,6 +120,13 @@ int main(int argc, char** argv) {
   play->add_option("--topics", po.topics_regex, "play only topics matching this regex");
   play->add_option("--remap", remap_rules, "FROM=TO: publish topic FROM as TO (repeatable)");
   play->add_flag("--paused", po.start_paused, "start paused (SIGUSR2 / space resumes, SIGHUP / s steps)");
+  play->add_option("--realtime-priority", po.realtime_priority,
+                   "run under SCHED_FIFO at this priority (1..99; 0: normal scheduling)")
+      ->capture_default_str();
+  std::int64_t spin_us = 0;
+  play->add_option("--spin-us", spin_us, "busy-wait this many µs before each message's time (precise timing)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   play->add_option("--wait-readers", po.wait_for_readers_s, "wait up to S seconds for subscribers first")
       ->capture_default_str();
   play->add_flag("--lockstep", lockstep, "replay JointStates one at a time to a live controller");
@@ -192,6 +201,7 @@ int main(int argc, char** argv) {
       po.domain_id = domain;
       po.loopback = !no_loopback;
       po.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
+      po.spin = std::chrono::microseconds(spin_us);
       po.log = log_line;
       const rec::PlaySummary s = rec::play(po, control);
       for (const auto& i : s.issues) log_line(i);

@@ -1,12 +1,16 @@
 #include "ntvarm/recorder/play.hpp"
 
 #include <poll.h>
+#include <sched.h>
+#include <sys/prctl.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -16,8 +20,10 @@
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
+#include "ntvarm/recorder/replay_pacer.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
 #include "ntvarm/transport/serialized_writer.hpp"
+#include "read_ahead.hpp"
 
 namespace ntvarm::recorder {
 
@@ -68,6 +74,57 @@ class Keyboard {
   std::thread thread_;
 };
 
+// SCHED_FIFO for the calling thread while it lives (the previous policy is restored). Made before the
+// participant, so the DDS threads it starts inherit the policy.
+class RealtimeScope {
+ public:
+  explicit RealtimeScope(int priority) {
+    if (priority == 0) return;
+    const int lo = sched_get_priority_min(SCHED_FIFO), hi = sched_get_priority_max(SCHED_FIFO);
+    if (priority < lo || priority > hi) {
+      throw std::invalid_argument("play: --realtime-priority must be in " + std::to_string(lo) + ".." +
+                                  std::to_string(hi) + " (0: off)");
+    }
+    saved_policy_ = sched_getscheduler(0);
+    sched_getparam(0, &saved_param_);
+    sched_param p{};
+    p.sched_priority = priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+      throw std::runtime_error(std::string("play: --realtime-priority: SCHED_FIFO refused (") +
+                               std::strerror(errno) + "; it needs CAP_SYS_NICE or an rtprio limit)");
+    }
+    active_ = true;
+  }
+  ~RealtimeScope() {
+    if (active_) sched_setscheduler(0, saved_policy_, &saved_param_);
+  }
+  RealtimeScope(const RealtimeScope&) = delete;
+  RealtimeScope& operator=(const RealtimeScope&) = delete;
+
+ private:
+  bool active_ = false;
+  int saved_policy_ = SCHED_OTHER;
+  sched_param saved_param_{};
+};
+
+// Timer slack for the calling thread while it lives: the default 50 µs is added to every timed wake-up.
+class TimerSlackScope {
+ public:
+  explicit TimerSlackScope(unsigned long slack_ns) {
+    saved_ = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+    active_ = saved_ > 0 && prctl(PR_SET_TIMERSLACK, slack_ns, 0, 0, 0) == 0;
+  }
+  ~TimerSlackScope() {
+    if (active_) prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(saved_), 0, 0, 0);
+  }
+  TimerSlackScope(const TimerSlackScope&) = delete;
+  TimerSlackScope& operator=(const TimerSlackScope&) = delete;
+
+ private:
+  int saved_ = 0;
+  bool active_ = false;
+};
+
 struct Output {
   std::string topic;
   std::unique_ptr<tp::UntypedTopic> topic_entity;
@@ -77,8 +134,8 @@ struct Output {
 }  // namespace
 
 PlaySummary play(const PlayOptions& o, RunControl& control) {
-  if (!(o.rate >= 0.0)) throw std::invalid_argument("play: --rate must be >= 0");
   if (!(o.start_offset_s >= 0.0)) throw std::invalid_argument("play: --start-offset must be >= 0");
+  ReplayPacer pacer(o.rate, o.spin);
   std::optional<std::regex> filter;
   if (!o.topics_regex.empty()) {
     try {
@@ -94,6 +151,8 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   mcap::Reader reader = mcap::Reader::open(o.input);
   PlaySummary summary;
   const auto started = Clock::now();
+  const RealtimeScope realtime(o.realtime_priority);
+  const TimerSlackScope slack(1);
   tp::Participant participant = tp::node_participant(o.domain_id, o.loopback, o.topic_remap);
 
   // One writer per playable channel, created up front so discovery is done before the first message.
@@ -136,69 +195,38 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   if (o.start_paused) control.pause();
   mcap::ReadFilter read_filter;
   const mcap::Statistics& stats = reader.statistics();
-  const mcap::Timestamp file_start = stats.message_count > 0 ? stats.message_start_time : 0;
+  // The statistics' start time; a file without a Statistics record still has it from its chunk indexes.
+  const bool has_start = stats.message_count > 0 || !reader.chunk_indexes().empty();
+  const mcap::Timestamp file_start = has_start ? stats.message_start_time : 0;
   read_filter.start_time = file_start + static_cast<mcap::Timestamp>(o.start_offset_s * 1e9);
   std::uint64_t bad_messages = 0;
   bool stop = false;
+  for (const auto& [id, out] : outputs) read_filter.topics.push_back(out.topic);
   do {
-    std::optional<mcap::Timestamp> first_log;
-    Clock::time_point base = Clock::now();
-    reader.for_each_message(read_filter, mcap::ReadOrder::kLogTime, [&](const mcap::MessageView& m) {
-      if (stop) return;
-      const auto out = outputs.find(m.channel.id);
-      if (out == outputs.end()) return;
-      if (!first_log) {
-        first_log = m.header.log_time;
-        base = Clock::now();
-      }
-      const double offset_s =
-          static_cast<double>(m.header.log_time - std::min(m.header.log_time, *first_log)) * 1e-9;
-      auto due = [&] {
-        return o.rate > 0.0 ? base + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>(offset_s / o.rate))
-                            : Clock::now();
-      };
-      // Wait for the message's time, holding while paused; a step publishes it at once.
-      bool stepped = false;
-      while (!control.stop_requested()) {
-        if (control.paused()) {
-          if (control.take_step()) {
-            stepped = true;
-            break;
-          }
-          std::this_thread::sleep_for(std::chrono::milliseconds(5));
-          continue;
-        }
-        if (o.rate == 0.0) break;
-        const auto now = Clock::now();
-        const auto when = due();
-        if (now >= when) break;
-        std::this_thread::sleep_for(std::min<Clock::duration>(when - now, std::chrono::milliseconds(20)));
-      }
-      if (control.stop_requested()) {
+    if (outputs.empty()) break;
+    pacer.restart();
+    ReadAhead messages(reader, read_filter);
+    // A head start of a few chunks (record closes one at least every second, at most 1 MB).
+    messages.wait_until_filled(4u << 20);
+    while (const std::optional<ReadAhead::Message> m = messages.next()) {
+      const auto out = outputs.find(m->channel_id);
+      if (out == outputs.end()) continue;
+      if (pacer.wait(m->header.log_time, control) == ReplayPacer::Outcome::kStopped) {
         stop = true;
-        return;
-      }
-      if (stepped || o.rate > 0.0) {
-        // After a pause or a step, keep the recorded gaps from this message on rather than catch up.
-        const auto now = Clock::now();
-        if (now > due() + std::chrono::milliseconds(50) || stepped) {
-          base = now - std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(o.rate > 0.0 ? offset_s / o.rate : 0.0));
-        }
+        break;
       }
       try {
-        out->second.writer->write_cdr({reinterpret_cast<const std::byte*>(m.data.data()), m.data.size()});
+        out->second.writer->write_cdr({reinterpret_cast<const std::byte*>(m->data.data()), m->data.size()});
         ++summary.published;
         ++summary.published_per_topic[out->second.topic];
       } catch (const std::invalid_argument& e) {
         if (++bad_messages <= 10) {
-          summary.issues.push_back("message " + std::to_string(m.header.sequence) + " on '" +
-                                   m.channel.topic + "' not played: " + e.what());
+          summary.issues.push_back("message " + std::to_string(m->header.sequence) + " on '" +
+                                   out->second.topic + "' not played: " + e.what());
           log(summary.issues.back());
         }
       }
-    });
+    }
     if (!stop) ++summary.passes;
   } while (o.loop && !stop && !control.stop_requested() && summary.published > 0);
 

@@ -25,7 +25,11 @@ namespace tp = transport;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::size_t kTakeBatch = 256;
+// Samples asked for per take. A take costs in proportion to what it asks for (buffers for that many), while
+// a recorder that keeps up usually finds a few samples per wake-up: start small and grow while takes come
+// back full.
+constexpr std::size_t kMinTakeBatch = 8;
+constexpr std::size_t kMaxTakeBatch = 256;
 // Samples of writers not yet seen by discovery wait for it (it normally follows within milliseconds); beyond
 // this many the oldest are dropped, with a warning.
 constexpr std::size_t kMaxPending = 200000;
@@ -194,6 +198,7 @@ class Recorder {
     std::string topic;
     QosClass qos_class;
     std::unique_ptr<tp::SerializedReader> reader;
+    std::size_t take_batch = kMinTakeBatch;
   };
   struct Publication {
     std::optional<std::size_t> reader;  // the reader that records it; nullopt: not recorded
@@ -260,7 +265,8 @@ class Recorder {
 
   void drain(std::size_t index) {
     for (;;) {
-      std::vector<tp::SerializedSample> batch = readers_[index].reader->take_serialized(kTakeBatch);
+      std::size_t& ask = readers_[index].take_batch;
+      std::vector<tp::SerializedSample> batch = readers_[index].reader->take_serialized(ask);
       const std::uint64_t now = realtime_ns();
       for (tp::SerializedSample& s : batch) {
         if (!s.info.valid_data) continue;
@@ -280,7 +286,11 @@ class Recorder {
           }
         }
       }
-      if (batch.size() < kTakeBatch) return;
+      if (batch.size() < ask) {
+        if (batch.size() < ask / 4) ask = std::max(kMinTakeBatch, ask / 2);
+        return;
+      }
+      ask = std::min(kMaxTakeBatch, ask * 2);
     }
   }
 

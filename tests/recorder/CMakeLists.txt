@@ -25,6 +25,8 @@ add_test(NAME mcap_reference_reader_js
 set_tests_properties(mcap_reference_reader_js PROPERTIES LABELS recorder SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # libFuzzer target: configure with CXX=clang++ -DNTVARM_FUZZ=ON. The library is rebuilt with the sanitizers.
+# Run it on a copy of the corpus (libFuzzer adds the inputs it finds to the first directory it is given):
+#   cp -r tests/recorder/fuzz_corpus /tmp/corpus && bin/mcap_reader_fuzz -max_total_time=60 /tmp/corpus
 option(NTVARM_FUZZ "Build the libFuzzer target over the MCAP reader (clang only)" OFF)
 if(NTVARM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -14,3 +14,14 @@ add_test(NAME recorder_omgidl_reader_js
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_omgidl_js.mjs ${CMAKE_BINARY_DIR}/npm
                  ${CMAKE_CURRENT_BINARY_DIR}/omgidl_check "${NTVARM_NODE}" "${NTVARM_NPM}")
 set_tests_properties(recorder_omgidl_reader_js PROPERTIES LABELS recorder SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The player's schedule (pause, step, rate, catch-up) without DDS.
+ntvarm_add_test(test_replay_pacer recorder SOURCES test_replay_pacer.cpp LIBS ntvarm_recorder)
+
+# play --loop / --start-offset / --paused + steps / --topics / --remap, through the CLI.
+ntvarm_add_test(test_recorder_play recorder SOURCES test_recorder_play.cpp LIBS ntvarm_recorder TIMEOUT 120)
+add_dependencies(test_recorder_play recorder)
+
+# record --split-duration from the bus.
+ntvarm_add_test(test_recorder_split recorder SOURCES test_recorder_split.cpp LIBS ntvarm_recorder TIMEOUT 120)
+add_dependencies(test_recorder_split recorder)

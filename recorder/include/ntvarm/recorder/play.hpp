@@ -2,11 +2,15 @@
 // `recorder play`: publishes the messages of an MCAP file on a DDS domain with their recorded types (by
 // schema name) and QoS (from the channel metadata), in log-time order.
 //
-// Timing: rate 1 reproduces the recorded log-time gaps, rate X divides them by X, rate 0 publishes as fast as
-// possible. Pause/resume/step come from a RunControl (signals, see run_control.hpp; keyboard on a TTY: space
-// = pause/resume, s = step one message while paused, q = quit). A channel that cannot be decoded (unknown
-// type, bad schema, other encoding) is reported and skipped; a message whose bytes are not a valid sample is
+// Timing (replay_pacer.hpp): rate 1 reproduces the recorded log-time gaps, rate X divides them by X, rate 0
+// publishes as fast as possible. On a loaded machine the player is an ordinary time-shared process woken by a
+// timer; realtime_priority (SCHED_FIFO) and spin (busy-wait before each deadline) make it wake on time. The
+// messages are read and decompressed ahead on a background thread, so loading a chunk never delays one.
+// Pause/resume/step come from a RunControl (signals, see run_control.hpp; keyboard on a TTY: space =
+// pause/resume, s = step one message while paused, q = quit). A channel that cannot be decoded (unknown type,
+// bad schema, other encoding) is reported and skipped; a message whose bytes are not a valid sample is
 // reported and skipped; everything else is still played.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -30,6 +34,9 @@ struct PlayOptions {
   bool start_paused = false;
   double wait_for_readers_s =
       1.0;  // before the first message: wait up to this for each writer to get a reader
+  // 1..99: run the player (and the DDS threads it starts) under SCHED_FIFO at this priority; 0: normal.
+  int realtime_priority = 0;
+  std::chrono::microseconds spin{0};  // busy-wait this long before each message's time (see ReplayPacer)
   std::function<void(const std::string&)> log;
 };
 
@@ -41,8 +48,8 @@ struct PlaySummary {
   double wall_time_s = 0.0;
 };
 
-// Throws std::runtime_error when the file cannot be opened or is not MCAP, std::invalid_argument for bad
-// options.
+// Throws std::runtime_error when the file cannot be opened or is not MCAP or SCHED_FIFO is not permitted,
+// std::invalid_argument for bad options.
 PlaySummary play(const PlayOptions& options, RunControl& control);
 
 }  // namespace ntvarm::recorder

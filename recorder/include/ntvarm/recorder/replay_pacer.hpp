@@ -1,0 +1,48 @@
+#pragma once
+// The wall-clock schedule of `recorder play`: the first message of a pass is published at once, every later
+// one (log_time - first_log_time) / rate after it; rate 0 publishes as fast as possible. While the run is
+// paused the pacer holds, a step request releases one message at once. When a message was held by a pause
+// (stepped, or resumed after its time), the schedule restarts from it, so the recorded gaps are kept from
+// there on. A message late for any other reason (the player was not scheduled in time) is published at
+// once and the schedule kept, so the recorded timeline is kept too.
+//
+// Waiting sleeps on an absolute CLOCK_MONOTONIC deadline (clock_nanosleep, no drift); with `spin` > 0 the
+// last `spin` before a deadline is a busy wait, which avoids the timer wake-up latency (tens of µs idle,
+// up to milliseconds on a loaded machine) at the cost of that much CPU per message.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+
+#include "ntvarm/recorder/run_control.hpp"
+
+namespace ntvarm::recorder {
+
+class ReplayPacer {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  enum class Outcome {
+    kDue,      // publish now (on schedule, or late)
+    kStepped,  // publish now: a step released it while paused
+    kStopped,  // stop requested: do not publish
+  };
+
+  // Throws std::invalid_argument for a negative or NaN rate or a negative spin.
+  explicit ReplayPacer(double rate, std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero());
+
+  // Blocks until the message logged at `log_time_ns` is due (see above).
+  Outcome wait(std::uint64_t log_time_ns, RunControl& control);
+  // The next message starts a new schedule (a new pass over the file).
+  void restart() { first_log_.reset(); }
+
+ private:
+  Clock::time_point due(std::uint64_t log_time_ns) const;
+  void sleep_until(Clock::time_point t) const;
+
+  double rate_;
+  std::chrono::nanoseconds spin_;
+  std::optional<std::uint64_t> first_log_;
+  Clock::time_point base_;
+};
+
+}  // namespace ntvarm::recorder
