@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--status-every", o.status_every, "steps between periodic status samples")
       ->capture_default_str();
   app.add_flag("--enable-test-controllers", o.allow_test_controllers, "allow the test-only type nan_after");
+  app.add_option("--load-state", o.load_state, "start the active controller from this saved adaptive state");
+  app.add_option("--save-state", o.save_state, "save the active controller's adaptive state here at the end");
   app.add_option("--log-commands", o.command_log,
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
   app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");

@@ -79,6 +79,16 @@ const Controller* ControllerHost::find(const std::string& name) const {
   return nullptr;
 }
 
+void ControllerHost::restore_adaptive_state(const std::string& name, const Eigen::VectorXd& state) {
+  for (Slot& s : slots_) {
+    if (s.name == name) {
+      s.controller->restore_adaptive_state(state);
+      return;
+    }
+  }
+  throw std::invalid_argument("no controller named '" + name + "' to restore an adaptive state into");
+}
+
 std::vector<std::string> ControllerHost::names() const {
   std::vector<std::string> out;
   for (const Slot& s : slots_) out.push_back(s.name);

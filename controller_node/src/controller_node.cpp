@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -86,6 +87,7 @@ class Node {
     waitset_.attach(node_reader_, 4);
     estimate_waitset_.attach(estimate_reader_, 3);
     if (!o.command_log.empty()) log_ = std::make_unique<CommandLog>(o.command_log, o.model.dof());
+    if (!o.load_state.empty()) host_.restore_adaptive_state(o.config.host.active, read_state(o.load_state));
   }
 
   NodeSummary run(const StopFlag& stop) {
@@ -114,6 +116,7 @@ class Node {
     publish_node(ntvarm_msg_NODE_FINISHED, "finished");
     command_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
     status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+    if (!o_.save_state.empty()) save_state();
     return summary();
   }
 
@@ -360,6 +363,40 @@ class Node {
       shadow_writer_.write(sc);
       ++shadow_commands_;
     }
+  }
+
+  static Eigen::VectorXd read_state(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("cannot read the adaptive state file " + path);
+    std::vector<double> values;
+    std::string line;
+    for (int row = 1; std::getline(in, line); ++row) {
+      if (line.empty()) continue;
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(line, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || !std::isfinite(v)) {
+        throw std::invalid_argument(path + ":" + std::to_string(row) + ": not a finite number: '" + line +
+                                    "'");
+      }
+      values.push_back(v);
+    }
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  }
+
+  void save_state() const {
+    const Controller* active = host_.find(host_.status().active);
+    std::ofstream out(o_.save_state);
+    out.precision(17);
+    if (active != nullptr) {
+      const Eigen::VectorXd state = active->adaptive_state();
+      for (Eigen::Index i = 0; i < state.size(); ++i) out << state(i) << '\n';
+    }
+    if (!out) spdlog::error("{}: cannot write the adaptive state to {}", o_.node_name, o_.save_state);
   }
 
   NodeSummary summary() const {

@@ -92,9 +92,12 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   {
     NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true};
     common(n.args);
-    n.args.insert(n.args.end(), {"--name", "controller", "--robot", s.robot, "--config",
-                                 files.path("controller.yaml"), "--mode", mode, "--duration",
-                                 number(s.duration), "--log-commands", files.path("commands.csv")});
+    n.args.insert(n.args.end(),
+                  {"--name", "controller", "--robot", s.robot, "--config", files.path("controller.yaml"),
+                   "--mode", mode, "--duration", number(s.duration), "--log-commands",
+                   files.path("commands.csv"), "--save-state", files.path("controller_state.txt")});
+    if (!s.initial_controller_state.empty())
+      n.args.insert(n.args.end(), {"--load-state", s.initial_controller_state});
     if (s.estimator) n.args.insert(n.args.end(), {"--estimate-every", std::to_string(s.estimator->every)});
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));

@@ -195,9 +195,10 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   s.source = source;
   s.document = YAML::Clone(root);
   if (!root.IsDefined() || root.IsNull()) f.fail(root, "robot", "the scenario is empty");
-  f.only_keys(root, "",
-              {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback",
-               "transient", "plant", "controller", "estimator", "recorder", "wire"});
+  f.only_keys(
+      root, "",
+      {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback", "transient",
+       "initial_controller_state", "plant", "controller", "estimator", "recorder", "wire"});
   s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
   for (const char c : s.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
@@ -226,6 +227,12 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     if (s.transient < 0.0 || s.transient >= s.duration)
       f.fail(root["transient"], "transient", "must be in [0, duration)");
   }
+  if (const YAML::Node state = root["initial_controller_state"]) {
+    fs::path path(f.text(state, "initial_controller_state"));
+    if (path.is_relative()) path = fs::path(base_dir) / path;
+    if (!fs::exists(path)) f.fail(state, "initial_controller_state", "no file " + path.string());
+    s.initial_controller_state = fs::absolute(path).lexically_normal().string();
+  }
   const std::size_t dof = s.model.dof();
   if (root["plant"]) s.plant = parse_plant(f, root["plant"], dof);
   s.controller_yaml = YAML::Clone(f.required(root, "", "controller"));
@@ -246,7 +253,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     }
     return false;
   };
-  if (!known(s.controller.host.active)) f.fail(root["controller"], "controller.active", "no controller of that name");
+  if (!known(s.controller.host.active))
+    f.fail(root["controller"], "controller.active", "no controller of that name");
   for (const std::string& name : s.controller.host.shadow) {
     if (!known(name)) f.fail(root["controller"], "controller.shadow", "no controller named " + name);
   }

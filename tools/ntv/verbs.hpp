@@ -12,5 +12,6 @@ using Run = std::function<int()>;
 Run add_dynamics_verb(CLI::App& app);
 Run add_switch_verb(CLI::App& app);
 Run add_launch_verb(CLI::App& app);
+Run add_experiment_verb(CLI::App& app);
 
 }  // namespace ntvarm::cli

@@ -144,6 +144,9 @@ class ControllerHost {
   std::optional<std::uint64_t> last_step() const { return last_step_; }
   /// The hosted controller of that name (nullptr if none), for inspection.
   const Controller* find(const std::string& name) const;
+  /// Sets the adaptive state of the named controller (Controller::restore_adaptive_state: a "trained"
+  /// start, Section 5.3). Throws std::invalid_argument for an unknown name or a state it refuses.
+  void restore_adaptive_state(const std::string& name, const Eigen::VectorXd& state);
 
  private:
   struct Slot {

@@ -39,6 +39,10 @@ struct NodeOptions {
   int status_every = 100;                // steps between periodic ControllerStatus samples
   bool allow_test_controllers = false;   // nan_after
   std::string command_log;               // CSV of step, sim_time, controller, flags, tau... (empty: none)
+  // The active controller's adaptive state (Controller::adaptive_state) as one number per line: loaded
+  // before the first step, saved at the end ("training", Section 5.3). Empty: neither.
+  std::string load_state;
+  std::string save_state;
 };
 
 struct NodeSummary {

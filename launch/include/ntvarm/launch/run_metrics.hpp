@@ -29,6 +29,7 @@ struct TrackingMetrics {
 TrackingMetrics tracking_metrics(const std::string& plant_csv, const Trajectory& reference, double transient);
 
 /// reference.csv (step, t, q_d1.., qd_d1..) at the logged steps, so plots need not know the trajectory.
-void write_reference_csv(const TrackingMetrics& metrics, const Trajectory& reference, const std::string& path);
+void write_reference_csv(const TrackingMetrics& metrics, const Trajectory& reference,
+                         const std::string& path);
 
 }  // namespace ntvarm::launch

@@ -10,6 +10,8 @@
 //   domain: 42                     # DDS domain id (default: chosen by the launcher)
 //   loopback: true                 # loopback-only DDS (false: Cyclone's defaults, for runs across hosts)
 //   transient: 2.0                 # the metrics skip t < transient [s]
+//   initial_controller_state: FILE # start the active controller from a saved adaptive state (the
+//                                  # controller_state.txt of an earlier run: "training", Section 5.3)
 //   plant:                         # all optional
 //     q0: [0, 0]                   # initial positions [rad]
 //     qd0: [0, 0]
@@ -103,6 +105,7 @@ struct Scenario {
   std::optional<std::uint32_t> domain;
   bool loopback = true;
   double transient = 0.0;
+  std::string initial_controller_state;  // absolute path, empty: none
   PlantSpec plant;
   controller::NodeConfig controller;
   YAML::Node controller_yaml;  // the section as given, written to the run folder for controller_node

@@ -1,0 +1,81 @@
+// Every thesis experiment in one command: `ntv experiment all` completes, each claim comes out as documented
+// in its experiment file (holds, or the documented non-reproduction), the summaries say so, and every
+// experiment drew figures that decode and are not blank.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "child_process.hpp"
+#include "ntvarm/launch/experiment.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kExperiments = std::string(NTVARM_SOURCE_DIR) + "/experiments";
+
+class Experiments : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    output_ = "test_scratch/experiments_" + std::to_string(::getpid());
+    fs::remove_all(output_);
+    const auto started = std::chrono::steady_clock::now();
+    ntvarm::testing::ChildProcess run(
+        "bin/ntv", {"experiment", "all", "--output", output_}, output_ + ".out",
+        {"NTVARM_DOMAIN_ID=" + std::to_string(ntvarm::transport::test_domain_id())});
+    exit_code_ = run.wait_for(std::chrono::minutes(14));
+    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
+  static std::string output_;
+  static int exit_code_;
+  static double wall_s_;
+};
+std::string Experiments::output_;
+int Experiments::exit_code_ = -1;
+double Experiments::wall_s_ = 0.0;
+
+TEST_F(Experiments, AllCompleteInUnderTenMinutesAsDocumented) {
+  std::printf("ntv experiment all: %.1f s\n", wall_s_);
+  EXPECT_EQ(exit_code_, 0) << std::ifstream(output_ + ".out").rdbuf();
+  EXPECT_LT(wall_s_, 600.0);
+}
+
+TEST_F(Experiments, EveryExperimentHasItsSummaryAndFigures) {
+  int experiments = 0;
+  for (const auto& entry : fs::directory_iterator(kExperiments)) {
+    if (!fs::exists(entry.path() / "experiment.yaml")) continue;
+    ++experiments;
+    const ntvarm::launch::Experiment e =
+        ntvarm::launch::load_experiment((entry.path() / "experiment.yaml").string());
+    const fs::path dir = fs::path(output_) / e.id;
+    std::ifstream in(dir / "summary.json");
+    ASSERT_TRUE(in) << e.id;
+    const json s = json::parse(in);
+    EXPECT_TRUE(s["runs_completed"].get<bool>()) << e.id;
+    ASSERT_EQ(s["claims"].size(), e.claims.size()) << e.id;
+    for (std::size_t i = 0; i < e.claims.size(); ++i) {
+      const json& c = s["claims"][i];
+      EXPECT_EQ(c["holds"].get<bool>(), e.claims[i].expected_to_hold)
+          << e.id << ": " << c["text"].get<std::string>() << " -- " << c["measured"].get<std::string>();
+    }
+    std::vector<std::string> pngs;
+    for (const auto& f : fs::directory_iterator(dir)) {
+      if (f.path().extension() == ".png") pngs.push_back(f.path().string());
+    }
+    ASSERT_FALSE(pngs.empty()) << e.id << ": no figure";
+    std::string cmd =
+        "/usr/bin/python3 '" + std::string(NTVARM_SOURCE_DIR) + "/scripts/plot_experiment.py' --check";
+    for (const auto& p : pngs) cmd += " '" + p + "'";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << e.id;
+  }
+  EXPECT_EQ(experiments, 9);  // 5.1, 5.3, 5.4, 6.5.1 - 6.5.5, 7.5
+}
+
+}  // namespace
