@@ -79,3 +79,40 @@ TEST_F(Experiments, EveryExperimentHasItsSummaryAndFigures) {
 }
 
 }  // namespace
+
+namespace {
+
+// The short league (slow and fast, 3 s): every controller runs on both conditions and the table is complete.
+TEST(League, ShortVersionWritesTheCompleteTable) {
+  const std::string out = "test_scratch/league_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  ntvarm::testing::ChildProcess run(
+      "bin/ntv", {"compare", "--short", "--no-plot", "--output", out}, out + ".out",
+      {"NTVARM_DOMAIN_ID=" + std::to_string((ntvarm::transport::test_domain_id() + 7) % 231)});
+  ASSERT_EQ(run.wait_for(std::chrono::minutes(5)), 0) << std::ifstream(out + ".out").rdbuf();
+  std::ifstream md(out + "/league/league.md");
+  std::string line;
+  int rows = 0, stable = 0, tables = 0;
+  while (std::getline(md, line)) {
+    if (line.rfind("## ", 0) == 0) ++tables;
+    if (line.rfind("| ", 0) == 0 && line.find("| controller |") == std::string::npos) {
+      ++rows;
+      if (line.size() > 6 && line.substr(line.size() - 6) == "| yes |") ++stable;
+    }
+  }
+  EXPECT_EQ(tables, 2);
+  EXPECT_EQ(rows, 14);  // 7 controllers x 2 conditions
+  // Computed torque with a 20 % wrong model and Kp = 400, Kv = 40 stays stable on both paths: the mismatch
+  // only adds a bounded disturbance to e'' + Kv e' + Kp e = 0 (Section 4.3).
+  std::ifstream again(out + "/league/league.md");
+  int ct_stable = 0;
+  while (std::getline(again, line)) {
+    if (line.find("computed torque, 20 %") != std::string::npos && line.find("| yes |") != std::string::npos)
+      ++ct_stable;
+  }
+  EXPECT_EQ(ct_stable, 2);
+  EXPECT_GT(stable, 0);
+  EXPECT_TRUE(fs::exists(out + "/league/league.html"));
+}
+
+}  // namespace

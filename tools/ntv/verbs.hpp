@@ -13,5 +13,6 @@ Run add_dynamics_verb(CLI::App& app);
 Run add_switch_verb(CLI::App& app);
 Run add_launch_verb(CLI::App& app);
 Run add_experiment_verb(CLI::App& app);
+Run add_compare_verb(CLI::App& app);
 
 }  // namespace ntvarm::cli
