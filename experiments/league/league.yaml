@@ -11,6 +11,9 @@ settings:
   - {name: fast, label: "fast f = 2", set: ["controller.trajectory.frequency=2"]}
   - {name: payload, label: "payload m2 5 -> 10 kg at 3 s", set: ["plant.payload_changes=[{time: 3.0, link: 1, mass: 10.0}]"]}
   - {name: noise, label: "noise +-0.01 rad, +-0.1 rad/s", set: ["plant.noise={type: uniform, q: 0.01, qd: 0.1}"]}
+  # Through wire_node between the plant and the controller (lockstep: the delay is 5 steps of 1 ms).
+  - {name: delay, label: "5 ms delay on the state", set: ["wire={relays: [{topic: ntvarm/joint_state, direction: state, impair: {delay: 5ms}}, {topic: ntvarm/joint_command, direction: command}]}"]}
+  - {name: loss, label: "5 % loss both ways", set: ["wire={relays: [{topic: ntvarm/joint_state, direction: state, impair: {loss: 5%}}, {topic: ntvarm/joint_command, direction: command, impair: {loss: 5%}}]}"]}
 runs:
   - label: "PD + gravity (4.1)"
     set: ["controller.controllers=[{name: c, type: pd_gravity, params: {kp: 400, kv: 40}}]"]

@@ -190,7 +190,8 @@ class NodeSetRun {
   // their first line (they subscribe as topics appear, before the plant's first step).
   std::string wait_ready(RunningNode& node) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(o_.ready_timeout_s);
-    const bool by_status = node.spec.role == NodeRole::controller || node.spec.role == NodeRole::estimator;
+    const bool by_status = node.spec.role == NodeRole::controller || node.spec.role == NodeRole::estimator ||
+                           node.spec.role == NodeRole::wire;
     const std::size_t lines_before = lines_seen_[node.spec.name];
     while (Clock::now() < deadline) {
       pump(std::chrono::milliseconds(20));

@@ -72,11 +72,11 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.wire) {
-    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, false};
+    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true};  // ends when the plant finishes
     common(n.args);
-    n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--config", files.path("wire.yaml"),
-                                 "--seed", std::to_string(s.seed + 1000), "--prefix", kWirePrefix,
-                                 "--summary", files.path("wire_summary.json")});
+    n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--dt", number(s.dt), "--config",
+                                 files.path("wire.yaml"), "--seed", std::to_string(s.seed + 1000), "--prefix",
+                                 kWirePrefix, "--summary", files.path("wire_summary.json")});
     nodes.push_back(std::move(n));
   }
   if (s.estimator) {

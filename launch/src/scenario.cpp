@@ -8,6 +8,7 @@
 
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -268,6 +269,15 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   if (root["wire"]) {
     if (!root["wire"].IsMap()) f.fail(root["wire"], "wire", "expected a mapping (wire_node's configuration)");
     s.wire = WireSpec{YAML::Clone(root["wire"])};
+    // wire_node would refuse a bad section too, but only once started: check it here with its own parser.
+    try {
+      wire::WireConfig config = wire::parse_wire_config(root["wire"], YamlFields(source, "wire."), s.dt);
+      config.resolve();
+    } catch (const YamlError&) {
+      throw;
+    } catch (const std::exception& e) {
+      f.fail(root["wire"], "wire", e.what());
+    }
   }
   return s;
 }

@@ -80,6 +80,17 @@ void visit(const msg::SimControl& m, Fields& f) {
   F(robot_id), F(command), F(until_step), F(realtime_factor), F(request_id);
 }
 
+void visit(const msg::WireControl& m, Fields& f) {
+  F(node), F(request_id), F(topic), F(direction), F(reset), F(settings), F(at_step);
+}
+// The nested active impairments are left out of the CSV: last_change says the same in words.
+void visit(const msg::WireStatus& m, Fields& f) {
+  F(node), F(topic), F(direction), F(relaying), F(input_topic), F(output_topic), F(type_name), F(mode),
+      F(step), F(wall_time_ns), F(received), F(forwarded), F(dropped), F(duplicated), F(reordered),
+      F(delayed), F(noised), F(rate_limited), F(held), F(superseded), F(change_count), F(last_request_id),
+      F(last_request_accepted), F(last_change);
+}
+
 #undef F
 
 template <msg::Message T>
@@ -99,7 +110,8 @@ std::vector<Field> decode_fields(const KnownType& type, std::span<const std::byt
       try_decode<msg::Reference>(type, cdr, f) || try_decode<msg::ParameterEstimate>(type, cdr, f) ||
       try_decode<msg::ControllerSelect>(type, cdr, f) || try_decode<msg::ControllerStatus>(type, cdr, f) ||
       try_decode<msg::PlantEvent>(type, cdr, f) || try_decode<msg::PlantStatus>(type, cdr, f) ||
-      try_decode<msg::NodeStatus>(type, cdr, f) || try_decode<msg::SimControl>(type, cdr, f);
+      try_decode<msg::NodeStatus>(type, cdr, f) || try_decode<msg::SimControl>(type, cdr, f) ||
+      try_decode<msg::WireControl>(type, cdr, f) || try_decode<msg::WireStatus>(type, cdr, f);
   if (!known)
     throw std::invalid_argument("decode_fields: no field list for type '" + std::string(type.name) + "'");
   return std::move(f.out);

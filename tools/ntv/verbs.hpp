@@ -11,6 +11,7 @@ using Run = std::function<int()>;
 
 Run add_dynamics_verb(CLI::App& app);
 Run add_switch_verb(CLI::App& app);
+Run add_wire_verb(CLI::App& app);
 Run add_launch_verb(CLI::App& app);
 Run add_experiment_verb(CLI::App& app);
 Run add_compare_verb(CLI::App& app);

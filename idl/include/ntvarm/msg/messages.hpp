@@ -21,11 +21,16 @@ using PlantEvent = ::ntvarm_msg_PlantEvent;
 using PlantStatus = ::ntvarm_msg_PlantStatus;
 using NodeStatus = ::ntvarm_msg_NodeStatus;
 using SimControl = ::ntvarm_msg_SimControl;
+using WireImpairment = ::ntvarm_msg_WireImpairment;  // a field type, not sent on its own
+using WireControl = ::ntvarm_msg_WireControl;
+using WireStatus = ::ntvarm_msg_WireStatus;
 
 using PlantEventKind = ::ntvarm_msg_PlantEventKind;
 using PlantMode = ::ntvarm_msg_PlantMode;
 using NodeState = ::ntvarm_msg_NodeState;
 using SimCommandKind = ::ntvarm_msg_SimCommandKind;
+using WireDirection = ::ntvarm_msg_WireDirection;
+using WireDistribution = ::ntvarm_msg_WireDistribution;
 
 inline constexpr std::uint32_t kMaxJoints = ntvarm_msg_MAX_JOINTS;
 inline constexpr std::uint32_t kMaxParameters = ntvarm_msg_MAX_PARAMETERS;
@@ -59,6 +64,8 @@ NTVARM_MSG_TRAITS(PlantEvent, "ntvarm/plant_event");
 NTVARM_MSG_TRAITS(PlantStatus, "ntvarm/plant_status");
 NTVARM_MSG_TRAITS(NodeStatus, "ntvarm/node_status");
 NTVARM_MSG_TRAITS(SimControl, "ntvarm/sim_control");
+NTVARM_MSG_TRAITS(WireControl, "ntvarm/wire_control");
+NTVARM_MSG_TRAITS(WireStatus, "ntvarm/wire_status");
 
 #undef NTVARM_MSG_TRAITS
 

@@ -1,0 +1,151 @@
+// The lockstep link's map from the input history to the output of each step, and the realtime release queue.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ntvarm/wire/lockstep_link.hpp"
+#include "ntvarm/wire/release_queue.hpp"
+
+namespace ntvarm::wire {
+namespace {
+
+InputFate arrives(double delay, int copies = 1) {
+  InputFate f;
+  f.delay = delay;
+  f.copies = copies;
+  return f;
+}
+
+InputFate lost() {
+  InputFate f;
+  f.lost = true;
+  f.copies = 0;
+  return f;
+}
+
+TEST(LockstepLink, ConstantDelayGivesTheContentOfStepKMinusD) {
+  const double dt = 1e-3;
+  LockstepLink<int> link(dt);
+  EXPECT_EQ(link.delay_steps(0.005), 5u);
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    const auto d = link.step(k, static_cast<int>(100 + k), arrives(0.005));
+    if (k < 5) {
+      EXPECT_TRUE(d.initial) << k;
+      EXPECT_EQ(*d.content, 100) << k;  // the first input stands in
+      EXPECT_EQ(d.delayed, k > 0);
+    } else {
+      EXPECT_FALSE(d.initial || d.stale) << k;
+      EXPECT_EQ(d.content_step, k - 5);
+      EXPECT_EQ(*d.content, static_cast<int>(100 + k - 5));
+      EXPECT_TRUE(d.delayed);
+    }
+    EXPECT_FALSE(d.reordered);
+    EXPECT_EQ(d.copies, 1);
+  }
+  EXPECT_EQ(link.pending(), 5u);
+}
+
+TEST(LockstepLink, ZeroDelayPassesEachStepThrough) {
+  LockstepLink<int> link(1e-3);
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    const auto d = link.step(k, static_cast<int>(k), arrives(0.0));
+    EXPECT_EQ(*d.content, static_cast<int>(k));
+    EXPECT_FALSE(d.delayed || d.stale || d.initial);
+  }
+}
+
+TEST(LockstepLink, ALostSampleIsReplacedByTheLastDeliveredOne) {
+  LockstepLink<int> link(1e-3);
+  link.step(0, 0, arrives(0.002));
+  link.step(1, 1, arrives(0.002));
+  link.step(2, 2, lost());  // would arrive at 4
+  link.step(3, 3, arrives(0.002));
+  const auto at2 = link.step(4, 4, arrives(0.002));  // step 4: content 2 was lost -> hold content 1
+  EXPECT_TRUE(at2.stale);
+  EXPECT_EQ(*at2.content, 1);
+  EXPECT_TRUE(at2.delayed);
+  const auto at5 = link.step(5, 5, arrives(0.002));
+  EXPECT_FALSE(at5.stale);
+  EXPECT_EQ(*at5.content, 3);
+}
+
+TEST(LockstepLink, LostFirstSamplesFallBackToTheFirstInput) {
+  LockstepLink<int> link(1e-3);
+  const auto d0 = link.step(0, 10, lost());
+  EXPECT_TRUE(d0.initial);
+  EXPECT_EQ(*d0.content, 10);
+  EXPECT_FALSE(d0.delayed);
+  const auto d1 = link.step(1, 11, lost());
+  EXPECT_TRUE(d1.initial);
+  EXPECT_TRUE(d1.delayed);
+  const auto d2 = link.step(2, 12, arrives(0.0));
+  EXPECT_FALSE(d2.initial);
+  EXPECT_EQ(*d2.content, 12);
+}
+
+TEST(LockstepLink, ALateSampleAfterANewerOneIsReordered) {
+  // Input 1 is held back 3 steps (arrives at 4), input 2..3 have no delay: step 2 delivers 2, step 3
+  // delivers 3, step 4 delivers 1 (older than 3: reordered), as a receiver keeping the latest sample would.
+  LockstepLink<int> link(1e-3);
+  link.step(0, 0, arrives(0.0));
+  const auto d1 = link.step(1, 1, arrives(0.003));
+  EXPECT_TRUE(d1.stale);
+  EXPECT_EQ(*d1.content, 0);
+  EXPECT_EQ(*link.step(2, 2, arrives(0.0)).content, 2);
+  EXPECT_EQ(*link.step(3, 3, arrives(0.0)).content, 3);
+  const auto d4 = link.step(4, 4, arrives(0.001));  // arrives at 5
+  EXPECT_EQ(*d4.content, 1);
+  EXPECT_TRUE(d4.reordered);
+  const auto d5 = link.step(5, 5, arrives(0.0));  // 4 (arrival 5) and 5 (arrival 5): the newer wins
+  EXPECT_EQ(*d5.content, 5);
+  EXPECT_EQ(d5.superseded, 1u);
+  EXPECT_FALSE(d5.reordered);
+}
+
+TEST(LockstepLink, DuplicatesAreWrittenTwiceOnlyWhenDelivered) {
+  LockstepLink<int> link(1e-3);
+  EXPECT_EQ(link.step(0, 0, arrives(0.0, 2)).copies, 2);
+  EXPECT_EQ(link.step(1, 1, arrives(0.002, 2)).copies, 1);  // held (stale): once
+  EXPECT_EQ(link.step(2, 2, arrives(0.0)).copies, 1);
+  EXPECT_EQ(link.step(3, 3, arrives(0.0, 2)).copies,
+            2);  // input 1 arrives at 3 together with 3: 3 wins, 1 superseded
+}
+
+TEST(LockstepLink, DelaysRoundToWholeStepsAndStepsMustIncrease) {
+  LockstepLink<int> link(2e-4);
+  EXPECT_EQ(link.delay_steps(0.005), 25u);
+  EXPECT_EQ(link.delay_steps(0.00029), 1u);
+  EXPECT_EQ(link.delay_steps(0.00031), 2u);
+  link.step(3, 3, arrives(0.0));
+  EXPECT_THROW(link.step(3, 3, arrives(0.0)), std::invalid_argument);
+  EXPECT_THROW(LockstepLink<int>(0.0), std::invalid_argument);
+}
+
+TEST(LockstepLink, JumpsInTheInputStepsDeliverTheLastArrival) {
+  LockstepLink<int> link(1e-3);
+  link.step(0, 0, arrives(0.002));                 // arrives at 2
+  link.step(1, 1, arrives(0.002));                 // arrives at 3
+  const auto d = link.step(5, 5, arrives(0.002));  // at 5: 0 and 1 have arrived; 1 arrived last
+  EXPECT_EQ(*d.content, 1);
+  EXPECT_EQ(d.superseded, 1u);
+}
+
+TEST(ReleaseQueue, ReleasesInDueOrderTiesInArrivalOrder) {
+  ReleaseQueue<int> q;
+  q.push(300, 1);
+  q.push(100, 2);
+  q.push(300, 3);
+  q.push(200, 4);
+  EXPECT_EQ(*q.next_due(), 100);
+  EXPECT_FALSE(q.pop_due(99));
+  EXPECT_EQ(*q.pop_due(100), 2);
+  EXPECT_FALSE(q.pop_due(150));
+  EXPECT_EQ(*q.pop_due(1000), 4);
+  EXPECT_EQ(*q.pop_due(1000), 1);
+  EXPECT_EQ(*q.pop_due(1000), 3);
+  EXPECT_TRUE(q.empty());
+  EXPECT_FALSE(q.next_due());
+}
+
+}  // namespace
+}  // namespace ntvarm::wire

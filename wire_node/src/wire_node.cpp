@@ -1,0 +1,375 @@
+#include "ntvarm/wire/wire_node.hpp"
+
+#include <sched.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/wall_clock.hpp"
+#include "ntvarm/transport/transport.hpp"
+
+namespace ntvarm::wire {
+
+namespace tp = ntvarm::transport;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+std::chrono::nanoseconds seconds_ns(double s) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
+}
+
+std::string fit(const std::string& s, std::size_t bound) {
+  return s.size() <= bound ? s : s.substr(0, bound);
+}
+
+msg::WireDirection to_message(Direction d) {
+  return d == Direction::state ? ntvarm_msg_WIRE_STATE : ntvarm_msg_WIRE_COMMAND;
+}
+
+msg::WireDistribution to_message(Distribution d) {
+  return d == Distribution::uniform ? ntvarm_msg_WIRE_UNIFORM : ntvarm_msg_WIRE_NORMAL;
+}
+
+void fill(msg::WireImpairment& m, const ImpairmentSettings& s) {
+  m.delay = s.delay.delay;
+  m.jitter = s.delay.jitter;
+  m.delay_distribution = to_message(s.delay.distribution);
+  m.loss = s.loss;
+  m.burst_enter = s.burst.enter;
+  m.burst_exit = s.burst.exit;
+  m.burst_loss_good = s.burst.loss_good;
+  m.burst_loss_bad = s.burst.loss_bad;
+  m.duplicate = s.duplicate;
+  m.reorder = s.reorder.probability;
+  m.reorder_gap = s.reorder.gap;
+  m.noise_q = s.noise.q;
+  m.noise_qd = s.noise.qd;
+  m.noise_distribution = to_message(s.noise.distribution);
+  m.rate = s.rate.rate;
+  m.rate_burst = s.rate.burst;
+}
+
+nlohmann::json counts_json(const RelayCounters& c) {
+  return {{"received", c.received},     {"forwarded", c.forwarded},       {"dropped", c.dropped},
+          {"duplicated", c.duplicated}, {"reordered", c.reordered},       {"delayed", c.delayed},
+          {"noised", c.noised},         {"rate_limited", c.rate_limited}, {"held", c.held},
+          {"superseded", c.superseded}, {"ignored", c.ignored},           {"pending", c.pending}};
+}
+
+nlohmann::json late_json(const std::vector<RelayStatus::LateRelease>& late) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& l : late) j.push_back({{"step", l.step}, {"late_ms", l.late_us * 1e-3}});
+  return j;
+}
+
+// The longest a sample can wait in a realtime relay (for the grace period at the end).
+double longest_hold(const WireConfig& c, const std::vector<std::unique_ptr<Relay>>& relays) {
+  double longest = 0.0;
+  for (const auto& r : relays) {
+    const ImpairmentSettings& s = r->active();
+    longest = std::max(
+        longest, s.delay.delay + 4.0 * s.delay.jitter + (s.reorder.probability > 0 ? s.reorder.gap : 0.0));
+  }
+  return c.mode == Mode::realtime ? longest : 0.0;
+}
+
+class WireNode {
+ public:
+  explicit WireNode(const WireNodeOptions& o)
+      : o_(o),
+        c_(o.config),
+        participant_(tp::node_participant(o.domain_id, o.loopback)),
+        control_topic_(participant_),
+        status_topic_(participant_),
+        node_topic_(participant_),
+        control_reader_(participant_, control_topic_, tp::QosProfile::keep_all()),
+        status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        waitset_(participant_) {
+    for (const RelaySpec& spec : c_.relays) relays_.push_back(make_relay(participant_, c_, spec));
+    for (std::size_t i = 0; i < relays_.size(); ++i) {
+      relays_[i]->set_status_hook([this](const Relay& r) { publish_status(r); });
+      waitset_.attach(relays_[i]->input(), static_cast<std::int64_t>(i));
+    }
+    waitset_.attach(control_reader_, kControlToken);
+    waitset_.attach(node_reader_, kNodeToken);
+  }
+
+  WireSummary run(const StopFlag& stop) {
+    const auto started = Clock::now();
+    publish_node(ntvarm_msg_NODE_READY, "waiting for the nodes behind the wire");
+    for (const auto& r : relays_) publish_status(*r);
+    for (const auto& r : relays_) {
+      spdlog::info("{}: {} {} -> {} ({}, {}): {}", c_.name, to_string(r->spec().direction), r->input_topic(),
+                   r->output_topic(), r->spec().type, to_string(c_.mode), r->active().to_text());
+    }
+    far_side_ready_ = wait_for_far_side(stop);
+    for (const auto& r : relays_) r->open_plant_side();
+    publish_node(ntvarm_msg_NODE_RUNNING, "relaying");
+    std::optional<Clock::time_point> finish_at;
+    const std::optional<Clock::time_point> end_of_duration =
+        c_.duration > 0.0 ? std::optional(started + seconds_ns(c_.duration)) : std::nullopt;
+    auto next_status = Clock::now() + seconds_ns(c_.status_period);
+    while (!stop.requested()) {
+      const auto now = Clock::now();
+      if ((finish_at && now >= *finish_at) || (end_of_duration && now >= *end_of_duration)) break;
+      auto wake = std::min(now + std::chrono::milliseconds(100), next_status);
+      if (finish_at) wake = std::min(wake, *finish_at);
+      if (end_of_duration) wake = std::min(wake, *end_of_duration);
+      for (const auto& r : relays_) {
+        if (const auto due = r->next_due()) {
+          wake = std::min(
+              wake,
+              Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(*due))));
+        }
+      }
+      if (wake > now) waitset_.wait(wake - now);
+      handle_controls();
+      if (!finish_at && plant_finished()) {
+        finish_at = Clock::now() + seconds_ns(0.3 + longest_hold(c_, relays_));
+        spdlog::info("{}: the plant finished; relaying what is still on the way", c_.name);
+      }
+      const std::int64_t t = steady_ns();
+      for (const auto& r : relays_) r->take(t);
+      const std::int64_t t_release = steady_ns();
+      for (const auto& r : relays_) r->release(t_release);
+      if (c_.mode == Mode::realtime && Clock::now() >= next_status) {
+        for (const auto& r : relays_) publish_status(*r);
+        next_status += seconds_ns(c_.status_period);
+        if (next_status < Clock::now()) next_status = Clock::now() + seconds_ns(c_.status_period);
+      }
+    }
+    for (const auto& r : relays_) publish_status(*r);
+    publish_node(ntvarm_msg_NODE_FINISHED, "finished");
+    status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+    WireSummary s;
+    s.node = c_.name;
+    s.mode = c_.mode;
+    s.seed = c_.seed;
+    s.dt = c_.dt;
+    s.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+    s.far_side_ready = far_side_ready_;
+    for (const auto& r : relays_)
+      s.relays.push_back({r->spec(), r->input_topic(), r->output_topic(), r->status()});
+    return s;
+  }
+
+ private:
+  static constexpr std::int64_t kControlToken = 1000000;
+  static constexpr std::int64_t kNodeToken = 1000001;
+
+  bool wait_for_far_side(const StopFlag& stop) {
+    const auto deadline = Clock::now() + seconds_ns(c_.start_timeout);
+    const auto ready = [&] {
+      return std::all_of(relays_.begin(), relays_.end(), [&](const auto& r) {
+        return !r->spec().is_required() || r->far_side_ready(c_.expect_far);
+      });
+    };
+    while (!ready() && Clock::now() < deadline && !stop.requested()) {
+      handle_controls();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (!ready()) {
+      spdlog::warn(
+          "{}: the nodes behind the wire are not all there after {} s; opening the plant side anyway",
+          c_.name, c_.start_timeout);
+      return false;
+    }
+    // Matching is seen on one side first: give the far side's readers time to know our writers before the
+    // plant can start (the same settle the plant allows its peers).
+    std::this_thread::sleep_for(seconds_ns(c_.start_settle));
+    return true;
+  }
+
+  bool plant_finished() {
+    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
+      if (tp::to_string_view(s.role) == "plant" && s.state == ntvarm_msg_NODE_FINISHED)
+        plant_finished_ = true;
+    });
+    return plant_finished_;
+  }
+
+  void handle_controls() {
+    control_reader_.take_each([&](const msg::WireControl& m, const tp::SampleInfo&) {
+      const std::string_view node = tp::to_string_view(m.node);
+      if (!node.empty() && node != c_.name) return;
+      const std::string topic(tp::to_string_view(m.topic));
+      const Direction direction =
+          m.direction == ntvarm_msg_WIRE_STATE ? Direction::state : Direction::command;
+      ChangeRequest request;
+      request.request_id = m.request_id;
+      request.reset = m.reset;
+      request.settings = std::string(tp::to_string_view(m.settings));
+      request.at_step = m.at_step;
+      for (const auto& r : relays_) {
+        if (r->spec().topic == topic && r->spec().direction == direction) {
+          spdlog::info("{}: request {} for {}@{}: {}{}{}", c_.name, m.request_id, topic, to_string(direction),
+                       m.reset ? "reset, " : "", request.settings,
+                       m.at_step ? " at step " + std::to_string(m.at_step) : std::string());
+          r->request_change(request);
+          return;
+        }
+      }
+      std::string relays;
+      for (const auto& r : relays_)
+        relays += (relays.empty() ? "" : ", ") + r->spec().topic + "@" + to_string(r->spec().direction);
+      spdlog::warn("{}: request {}: no relay for {}@{}", c_.name, m.request_id, topic, to_string(direction));
+      publish_refusal(
+          topic, direction, m.request_id,
+          "refused: no relay for " + topic + "@" + to_string(direction) + " (relays: " + relays + ")");
+    });
+  }
+
+  void publish_status(const Relay& r) {
+    const RelayStatus st = r.status();
+    tp::Sample<msg::WireStatus> s;
+    tp::assign_string(s->node, c_.name, "node");
+    tp::assign_string(s->topic, r.spec().topic, "topic");
+    s->direction = to_message(r.spec().direction);
+    s->relaying = true;
+    tp::assign_string(s->input_topic, r.input_topic(), "input_topic");
+    tp::assign_string(s->output_topic, r.output_topic(), "output_topic");
+    tp::assign_string(s->type_name, r.spec().type, "type_name");
+    s->mode = c_.mode == Mode::lockstep ? ntvarm_msg_LOCKSTEP : ntvarm_msg_REALTIME;
+    s->step = st.newest_step;
+    s->wall_time_ns = wall_time_ns();
+    s->received = st.counters.received;
+    s->forwarded = st.counters.forwarded;
+    s->dropped = st.counters.dropped;
+    s->duplicated = st.counters.duplicated;
+    s->reordered = st.counters.reordered;
+    s->delayed = st.counters.delayed;
+    s->noised = st.counters.noised;
+    s->rate_limited = st.counters.rate_limited;
+    s->held = st.counters.held;
+    s->superseded = st.counters.superseded;
+    fill(s->active, st.active);
+    s->change_count = st.change_count;
+    s->last_request_id = st.last_request_id;
+    s->last_request_accepted = st.last_request_accepted;
+    tp::assign_string(s->last_change, fit(st.last_change, 160), "last_change");
+    write_status(s);
+  }
+
+  void publish_refusal(const std::string& topic, Direction direction, std::uint64_t request_id,
+                       const std::string& why) {
+    tp::Sample<msg::WireStatus> s;
+    tp::assign_string(s->node, c_.name, "node");
+    tp::assign_string(s->topic, fit(topic, 64), "topic");
+    s->direction = to_message(direction);
+    s->relaying = false;
+    s->mode = c_.mode == Mode::lockstep ? ntvarm_msg_LOCKSTEP : ntvarm_msg_REALTIME;
+    s->wall_time_ns = wall_time_ns();
+    fill(s->active, ImpairmentSettings{});
+    s->last_request_id = request_id;
+    s->last_request_accepted = false;
+    tp::assign_string(s->last_change, fit(why, 160), "last_change");
+    write_status(s);
+  }
+
+  void write_status(const tp::Sample<msg::WireStatus>& s) {
+    try {
+      status_writer_.write(s);
+    } catch (const std::exception& e) {
+      spdlog::warn("{}: publishing the wire status failed: {}", c_.name, e.what());
+    }
+  }
+
+  void publish_node(msg::NodeState state, const std::string& detail) {
+    tp::Sample<msg::NodeStatus> s;
+    tp::assign_string(s->node, c_.name, "node");
+    tp::assign_string(s->role, "wire", "role");
+    s->state = state;
+    std::uint64_t step = 0;
+    for (const auto& r : relays_) step = std::max(step, r->status().newest_step);
+    s->step = step;
+    tp::assign_string(s->detail, fit(detail, 128), "detail");
+    node_writer_.write(s);
+  }
+
+  const WireNodeOptions& o_;
+  const WireConfig& c_;
+  tp::Participant participant_;
+  tp::Topic<msg::WireControl> control_topic_;
+  tp::Topic<msg::WireStatus> status_topic_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  tp::Reader<msg::WireControl> control_reader_;
+  tp::Writer<msg::WireStatus> status_writer_;
+  tp::Reader<msg::NodeStatus> node_reader_;
+  tp::Writer<msg::NodeStatus> node_writer_;
+  tp::WaitSet waitset_;
+  std::vector<std::unique_ptr<Relay>> relays_;
+  bool far_side_ready_ = false, plant_finished_ = false;
+};
+
+}  // namespace
+
+std::string WireSummary::to_json() const {
+  nlohmann::json relays_json = nlohmann::json::array();
+  for (const RelayReport& r : relays) {
+    relays_json.push_back({{"topic", r.spec.topic},
+                           {"direction", to_string(r.spec.direction)},
+                           {"type", r.spec.type},
+                           {"input", r.input_topic},
+                           {"output", r.output_topic},
+                           {"counts", counts_json(r.status.counters)},
+                           {"impairments", r.status.active.to_text()},
+                           {"changes", r.status.change_count},
+                           {"release_lateness_us",
+                            {{"samples", r.status.lateness.samples},
+                             {"mean", r.status.lateness.mean_us},
+                             {"stddev", r.status.lateness.stddev_us},
+                             {"p50", r.status.lateness.p50_us},
+                             {"p99", r.status.lateness.p99_us},
+                             {"max", r.status.lateness.max_us}}},
+                           {"late_releases", late_json(r.status.late_releases)},
+                           {"last_change", r.status.last_change}});
+  }
+  const nlohmann::json j = {{"node", node},
+                            {"mode", to_string(mode)},
+                            {"seed", seed},
+                            {"dt", dt},
+                            {"wall_time_s", wall_time_s},
+                            {"far_side_ready", far_side_ready},
+                            {"relays", relays_json}};
+  return j.dump();
+}
+
+WireSummary run_wire_node(const WireNodeOptions& options) {
+  // Realtime samples leave at their due time from this thread's timed waits; the default 50 us timer slack
+  // of a normal thread would make every release that much later.
+  if (options.config.mode == Mode::realtime) prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  // Before the participant exists, so DDS's receive threads inherit the policy too.
+  if (options.config.mode == Mode::realtime && options.config.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = options.config.realtime_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      spdlog::warn("{}: cannot run at SCHED_FIFO priority {} ({}); normal scheduling", options.config.name,
+                   options.config.realtime_priority, std::strerror(errno));
+    }
+  }
+  WireNode node(options);
+  WireSummary summary = node.run(StopFlag::process());
+  if (!options.summary_path.empty()) {
+    std::ofstream out(options.summary_path);
+    if (!out) throw std::runtime_error("cannot write the summary " + options.summary_path);
+    out << summary.to_json() << "\n";
+  }
+  return summary;
+}
+
+}  // namespace ntvarm::wire
