@@ -26,6 +26,7 @@ class Experiments : public ::testing::Test {
   static void SetUpTestSuite() {
     output_ = "test_scratch/experiments_" + std::to_string(::getpid());
     fs::remove_all(output_);
+    fs::create_directories("test_scratch");
     const auto started = std::chrono::steady_clock::now();
     ntvarm::testing::ChildProcess run(
         "bin/ntv", {"experiment", "all", "--output", output_}, output_ + ".out",
@@ -86,6 +87,7 @@ namespace {
 TEST(League, ShortVersionWritesTheCompleteTable) {
   const std::string out = "test_scratch/league_" + std::to_string(::getpid());
   fs::remove_all(out);
+  fs::create_directories(out);
   ntvarm::testing::ChildProcess run(
       "bin/ntv", {"compare", "--short", "--no-plot", "--output", out}, out + ".out",
       {"NTVARM_DOMAIN_ID=" + std::to_string((ntvarm::transport::test_domain_id() + 7) % 231)});
@@ -95,9 +97,10 @@ TEST(League, ShortVersionWritesTheCompleteTable) {
   int rows = 0, stable = 0, tables = 0;
   while (std::getline(md, line)) {
     if (line.rfind("## ", 0) == 0) ++tables;
-    if (line.rfind("| ", 0) == 0 && line.find("| controller |") == std::string::npos) {
+    if (line.rfind("| ", 0) == 0 && line.find("| controller |") == std::string::npos &&
+        line.rfind("| ---", 0) != 0) {
       ++rows;
-      if (line.size() > 6 && line.substr(line.size() - 6) == "| yes |") ++stable;
+      if (line.ends_with("| yes |")) ++stable;
     }
   }
   EXPECT_EQ(tables, 2);
