@@ -88,7 +88,7 @@ int run_compare(const CompareOptions& o) {
   }
   launch::ExperimentOptions eo;
   eo.output_dir = o.output;
-  eo.launch.bin_dir = fs::read_symlink("/proc/self/exe").parent_path().string();
+  eo.launch.bin_dir = executable_dir();
   eo.launch.print = [](const std::string& line) {
     if (line.rfind("experiment ", 0) == 0 && line.find(": claim") == std::string::npos)
       std::cerr << line << "\n";

@@ -28,12 +28,6 @@ struct ExperimentVerbOptions {
   bool list = false;
 };
 
-std::string bin_dir() {
-  std::error_code ec;
-  const auto exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("build/bin") : exe.parent_path().string();
-}
-
 std::vector<std::string> experiment_files(const ExperimentVerbOptions& o) {
   std::vector<std::string> files;
   if (fs::is_regular_file(o.which)) return {o.which};
@@ -62,7 +56,7 @@ int run_experiments(const ExperimentVerbOptions& o) {
   }
   launch::ExperimentOptions eo;
   eo.output_dir = o.output;
-  eo.launch.bin_dir = bin_dir();
+  eo.launch.bin_dir = executable_dir();
   eo.launch.print = [](const std::string& line) {
     // The nodes' own lines go to the run folders' logs; here only the runner's and the launcher's.
     if (line.rfind("experiment ", 0) == 0 || line.rfind("launch: FAILED", 0) == 0)

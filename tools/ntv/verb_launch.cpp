@@ -28,12 +28,6 @@ struct LaunchVerbOptions {
   bool quiet = false;
 };
 
-std::string own_bin_dir() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("build/bin") : exe.parent_path().string();
-}
-
 int run_launch(const LaunchVerbOptions& o) {
   launch::Scenario scenario;
   try {
@@ -46,7 +40,7 @@ int run_launch(const LaunchVerbOptions& o) {
     return 2;
   }
   launch::LaunchOptions lo;
-  lo.bin_dir = own_bin_dir();
+  lo.bin_dir = executable_dir();
   lo.runs_dir = o.runs_dir;
   lo.run_dir = o.run_dir;
   if (o.domain >= 0) lo.domain = static_cast<std::uint32_t>(o.domain);

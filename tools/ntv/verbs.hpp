@@ -1,13 +1,16 @@
 // Each verb of `ntv` adds a CLI11 subcommand and returns the function that runs it.
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
 
 namespace ntvarm::cli {
 
 using Run = std::function<int()>;
+
+/// The folder of the running ntv binary (build/bin): where the node executables are.
+std::string executable_dir();
 
 Run add_dynamics_verb(CLI::App& app);
 Run add_switch_verb(CLI::App& app);
