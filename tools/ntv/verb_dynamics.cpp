@@ -81,7 +81,8 @@ int run_dynamics(const DynamicsOptions& o) {
 
 Run add_dynamics_verb(CLI::App& app) {
   auto options = std::make_shared<DynamicsOptions>();
-  CLI::App* sub = app.add_subcommand("dynamics", "Inertia matrix, Coriolis, gravity and inverse dynamics at a state");
+  CLI::App* sub =
+      app.add_subcommand("dynamics", "Inertia matrix, Coriolis, gravity and inverse dynamics at a state");
   sub->add_option("--robot", options->robot, "built-in robot name or URDF path")->capture_default_str();
   sub->add_option("--q", options->q, "joint positions, comma separated (default 0)")->delimiter(',');
   sub->add_option("--qd", options->qd, "joint velocities (default 0)")->delimiter(',');
