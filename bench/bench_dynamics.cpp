@@ -1,5 +1,8 @@
 // Dynamics benchmarks against Orocos KDL in the same run:
 //   build/bin/bench_dynamics --benchmark_format=json
+// Like for like: each KDL solver and its joint arrays are built once outside the timed loop, as ntvarm's
+// Data is; both sides get the same state (random_state, fixed seed) in every iteration, recompute
+// everything from it (neither caches results between calls), and pass their outputs through DoNotOptimize.
 #include <benchmark/benchmark.h>
 
 #include <kdl/chaindynparam.hpp>

@@ -3,3 +3,8 @@ find_package(orocos_kdl REQUIRED)
 ntvarm_add_test(test_dynamics dynamics SOURCES test_dynamics.cpp LIBS ntvarm_io ntvarm_core ${orocos_kdl_LIBRARIES})
 target_include_directories(test_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 ntvarm_add_test(test_filtered_regressor dynamics SOURCES test_filtered_regressor.cpp LIBS ntvarm_core)
+ntvarm_add_test(test_dynamics_fast_paths dynamics SOURCES test_dynamics_fast_paths.cpp LIBS ntvarm_core ${orocos_kdl_LIBRARIES})
+target_include_directories(test_dynamics_fast_paths PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+ntvarm_add_test(test_sin_cos dynamics SOURCES test_sin_cos.cpp)
+# Interposes malloc to count allocations: its own executable so nothing else is affected.
+ntvarm_add_test(test_no_allocation dynamics SOURCES test_no_allocation.cpp LIBS ntvarm_core)

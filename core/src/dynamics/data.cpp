@@ -11,7 +11,16 @@ Data::Data(const Model& model) {
   velocity.assign(n, Vec6::Zero());
   acceleration.assign(n, Vec6::Zero());
   force.assign(n, Vec6::Zero());
-  composite_inertia.assign(n, Mat6::Zero());
+  angular_velocity.assign(n, Vec3::Zero());
+  angular_acceleration.assign(n, Vec3::Zero());
+  origin_acceleration.assign(n, Vec3::Zero());
+  origin_velocity.assign(n, Vec3::Zero());
+  composite_mass.assign(n, 0.0);
+  composite_first_moment.assign(n, Vec3::Zero());
+  composite_rotational_inertia.assign(n, Mat3::Zero());
+  joint_sin = Eigen::VectorXd::Zero(ni);
+  joint_cos = Eigen::VectorXd::Ones(ni);
+  axis_scratch = Eigen::MatrixXd::Zero(ni, 12);
   tau = Eigen::VectorXd::Zero(ni);
   M = Eigen::MatrixXd::Zero(ni, ni);
   G = Eigen::VectorXd::Zero(ni);
@@ -21,8 +30,6 @@ Data::Data(const Model& model) {
   Y = Eigen::MatrixXd::Zero(ni, 10 * ni);
   Y_momentum = Eigen::MatrixXd::Zero(ni, 10 * ni);
   Y_remainder = Eigen::MatrixXd::Zero(ni, 10 * ni);
-  body_regressor.assign(n, Eigen::Matrix<double, 6, 10>::Zero());
-  body_regressor_aux.assign(n, Eigen::Matrix<double, 6, 10>::Zero());
   world_motion.assign(n, Vec6::Zero());
   world_inertia.assign(n, Mat6::Zero());
   reference_velocity.assign(n, Vec6::Zero());

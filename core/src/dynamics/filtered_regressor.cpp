@@ -28,12 +28,7 @@ FilteredRegressor::FilteredRegressor(const Model& model, FilteredRegressorOption
   const Eigen::Index np = 10 * n;
   const auto m = static_cast<Eigen::Index>(unknown_.size());
   known_parameters_ = inertial_parameters(model);
-  selection_ = Eigen::MatrixXd::Zero(np, 10 * m);
-  for (Eigen::Index c = 0; c < m; ++c) {
-    const Eigen::Index link = unknown_[static_cast<std::size_t>(c)];
-    selection_.block(10 * link, 10 * c, 10, 10).setIdentity();
-    known_parameters_.segment(10 * link, 10).setZero();
-  }
+  for (int link : unknown_) known_parameters_.segment(10 * link, 10).setZero();
   // Exact discretization of x' = -sigma x + s over one period h:
   //   ZOH input:     x+ = e x + (1 - e)/sigma s_prev
   //   linear input:  x+ = e x + b0 s_prev + b1 s_now,
@@ -43,7 +38,7 @@ FilteredRegressor::FilteredRegressor(const Model& model, FilteredRegressorOption
   hold_gain_ = -std::expm1(-sh) / options_.sigma;
   ramp_now_ = (sh + std::expm1(-sh)) / (options_.sigma * options_.sigma * options_.dt);
   ramp_previous_ = hold_gain_ - ramp_now_;
-  yp_now_ = yb_now_ = yp_prev_ = yb_prev_ = lp_yp_ = lp_yb_ = Eigen::MatrixXd::Zero(n, np);
+  yp_prev_ = yb_prev_ = lp_yp_ = lp_yb_ = full_ = Eigen::MatrixXd::Zero(n, np);
   tau_prev_ = u_ = known_ = Eigen::VectorXd::Zero(n);
   w_ = Eigen::MatrixXd::Zero(n, 10 * m);
 }
@@ -73,21 +68,23 @@ void FilteredRegressor::update(const VectorRef& q, const VectorRef& qd, const Ve
     throw std::invalid_argument("FilteredRegressor::update: non-finite input");
   }
   momentum_regressors(model_, data_, q, qd);
-  yp_now_ = data_.Y_momentum;
-  yb_now_ = data_.Y_remainder;
+  const Eigen::MatrixXd& yp_now = data_.Y_momentum;
+  const Eigen::MatrixXd& yb_now = data_.Y_remainder;
   if (samples_ > 0) {
-    advance(lp_yp_, yp_prev_, yp_now_);
-    advance(lp_yb_, yb_prev_, yb_now_);
+    advance(lp_yp_, yp_prev_, yp_now);
+    advance(lp_yb_, yb_prev_, yb_now);
     u_ = decay_ * u_ + hold_gain_ * tau_prev_;
   }
-  yp_prev_ = yp_now_;
-  yb_prev_ = yb_now_;
+  yp_prev_ = yp_now;
+  yb_prev_ = yb_now;
   tau_prev_ = tau_applied;
   ++samples_;
 
-  const Eigen::MatrixXd full = yp_now_ - options_.sigma * lp_yp_ - lp_yb_;  // (7.56) for every parameter
-  w_.noalias() = full * selection_;
-  known_.noalias() = full * known_parameters_;
+  full_ = yp_now - options_.sigma * lp_yp_ - lp_yb_;  // (7.56) for every parameter
+  for (std::size_t c = 0; c < unknown_.size(); ++c) {
+    w_.middleCols(10 * static_cast<Eigen::Index>(c), 10) = full_.middleCols(10 * unknown_[c], 10);
+  }
+  known_.noalias() = full_ * known_parameters_;
 }
 
 }  // namespace ntvarm

@@ -1,3 +1,4 @@
+#include "joint_step.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "size_check.hpp"
 
@@ -5,31 +6,115 @@ namespace ntvarm {
 
 namespace {
 
-// Congruence X^-T I X^-1 that carries a child-frame inertia into the parent frame, for the placement of the
-// child in the parent.
-Mat6 inertia_to_parent(const Placement& child_in_parent, const Mat6& inertia) {
-  const Mat6 x_inv = child_in_parent.inverse().motion_matrix();
-  return x_inv.transpose() * inertia * x_inv;
+// Spatial forces F_i (i < count), stored as six arrays over i (moment x, y, z, force x, y, z), carried from
+// a link's frame into its parent's, the link placed at (r, t): F <- X* F. A loop over i that vectorizes.
+void forces_to_parent(const Mat3& r, const Vec3& t, Eigen::Index count, double* __restrict nx_,
+                      double* __restrict ny_, double* __restrict nz_, double* __restrict fx_,
+                      double* __restrict fy_, double* __restrict fz_) {
+  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2),
+               r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2), tx = t.x(), ty = t.y(), tz = t.z();
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const double nx = nx_[i], ny = ny_[i], nz = nz_[i], fx = fx_[i], fy = fy_[i], fz = fz_[i];
+    const double gx = r00 * fx + r01 * fy + r02 * fz;
+    const double gy = r10 * fx + r11 * fy + r12 * fz;
+    const double gz = r20 * fx + r21 * fy + r22 * fz;
+    fx_[i] = gx;
+    fy_[i] = gy;
+    fz_[i] = gz;
+    nx_[i] = r00 * nx + r01 * ny + r02 * nz + (ty * gz - tz * gy);
+    ny_[i] = r10 * nx + r11 * ny + r12 * nz + (tz * gx - tx * gz);
+    nz_[i] = r20 * nx + r21 * ny + r22 * nz + (tx * gy - ty * gx);
+  }
+}
+
+// m_i = s_w . n_i + s_v . f_i for i < count: the joint's share S^T F of each force.
+void project_forces(const Vec3& s_w, const Vec3& s_v, Eigen::Index count, const double* __restrict nx,
+                    const double* __restrict ny, const double* __restrict nz, const double* __restrict fx,
+                    const double* __restrict fy, const double* __restrict fz, double* __restrict m) {
+  const double a0 = s_w.x(), a1 = s_w.y(), a2 = s_w.z(), b0 = s_v.x(), b1 = s_v.y(), b2 = s_v.z();
+  for (Eigen::Index i = 0; i < count; ++i) {
+    m[i] = (a0 * nx[i] + a1 * ny[i] + a2 * nz[i]) + (b0 * fx[i] + b1 * fy[i] + b2 * fz[i]);
+  }
 }
 
 }  // namespace
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const VectorRef& q) {
-  detail::joint_placements(model, data, q);
+  // Composite-rigid-body algorithm (Featherstone) with the composite bodies kept as inertial parameters
+  // about the link origin (mass m, first moment h = m c, rotational inertia I): they add linearly, and
+  // moving one into the parent frame (child placed at rotation R, translation t) is, with g = R h,
+  //   h' = g + m t,   I' = R I R^T + m (|t|^2 1 - t t^T) - (g t^T + t g^T) + 2 (t . g) 1
+  // (the parallel-axis theorem for a shifted, rotated body), with no 6 x 6 products.
+  detail::check_size(model, q, "q");
+  detail::joint_sin_cos(model, data, q);
   const std::size_t n = model.dof();
-  for (std::size_t i = 0; i < n; ++i) data.composite_inertia[i] = model.links[i].inertia.matrix();
-  for (std::size_t i = n; i-- > 1;) {
-    data.composite_inertia[i - 1] += inertia_to_parent(data.parent_to_link[i], data.composite_inertia[i]);
-  }
   for (std::size_t i = 0; i < n; ++i) {
-    Vec6 f = data.composite_inertia[i] * data.joint_motion[i];
     const auto ii = static_cast<Eigen::Index>(i);
-    data.M(ii, ii) = data.joint_motion[i].dot(f);
-    for (std::size_t j = i; j-- > 0;) {
-      f = data.parent_to_link[j + 1].act_force(f);
-      const auto jj = static_cast<Eigen::Index>(j);
-      data.M(ii, jj) = data.M(jj, ii) = data.joint_motion[j].dot(f);
+    const Link& link = model.links[i];
+    detail::joint_placement(link, detail::joint_kind(link), q(ii), data.joint_sin(ii), data.joint_cos(ii),
+                            data.parent_to_link[i]);
+    data.composite_mass[i] = link.inertia.mass;
+    data.composite_first_moment[i] = link.inertia.mass * link.inertia.com;
+    data.composite_rotational_inertia[i] = link.inertia.inertia_origin();
+  }
+  for (std::size_t i = n; i-- > 1;) {
+    const Placement& x = data.parent_to_link[i];
+    const double m = data.composite_mass[i];
+    const Vec3& t = x.translation;
+    const Vec3 g = x.rotation * data.composite_first_moment[i];
+    Mat3 inertia = x.rotation * data.composite_rotational_inertia[i] * x.rotation.transpose();
+    inertia.noalias() -= m * (t * t.transpose()) + g * t.transpose() + t * g.transpose();
+    inertia.diagonal().array() += m * t.squaredNorm() + 2.0 * t.dot(g);
+    data.composite_mass[i - 1] += m;
+    data.composite_first_moment[i - 1] += g + m * t;
+    data.composite_rotational_inertia[i - 1] += inertia;
+  }
+  // Column i of M: the force F_i = Ic_i S_i that accelerating joint i alone needs, carried down the chain;
+  // M_ji = S_j^T F_i in frame j. For a body (m, h, I) and motion [w; v], I [w; v] = [I w + h x v; m v - h x
+  // w]. Going down from the tip, the forces of all columns i > j are carried into frame j together.
+  const Eigen::Index ld = data.axis_scratch.rows();
+  double* const f = data.axis_scratch.data();
+  double* const nx = f;
+  double* const ny = f + ld;
+  double* const nz = f + 2 * ld;
+  double* const fx = f + 3 * ld;
+  double* const fy = f + 4 * ld;
+  double* const fz = f + 5 * ld;
+  for (std::size_t j = n; j-- > 0;) {
+    const auto jj = static_cast<Eigen::Index>(j);
+    const Link& link = model.links[j];
+    const Eigen::Index outboard = static_cast<Eigen::Index>(n) - jj - 1;  // columns i = j + 1 .. n - 1
+    if (outboard > 0) {
+      const Placement& x = data.parent_to_link[j + 1];
+      const Eigen::Index i0 = jj + 1;
+      forces_to_parent(x.rotation, x.translation, outboard, nx + i0, ny + i0, nz + i0, fx + i0, fy + i0,
+                       fz + i0);
+      double* const column = data.M.col(jj).data() + i0;
+      if (detail::joint_kind(link) == detail::JointKind::RevoluteZ) {
+        for (Eigen::Index i = 0; i < outboard; ++i) column[i] = nz[i0 + i];
+      } else {
+        const Vec6 s = detail::joint_motion_subspace(link);
+        project_forces(s.head<3>(), s.tail<3>(), outboard, nx + i0, ny + i0, nz + i0, fx + i0, fy + i0,
+                       fz + i0, column);
+      }
+      for (Eigen::Index i = i0; i < static_cast<Eigen::Index>(n); ++i) data.M(jj, i) = data.M(i, jj);
     }
+    const Vec3& h = data.composite_first_moment[j];
+    Vec3 moment, force;
+    if (link.joint_type == JointType::Revolute) {
+      moment = data.composite_rotational_inertia[j] * link.axis;
+      force = -h.cross(link.axis);
+    } else {
+      moment = h.cross(link.axis);
+      force = data.composite_mass[j] * link.axis;
+    }
+    nx[jj] = moment.x();
+    ny[jj] = moment.y();
+    nz[jj] = moment.z();
+    fx[jj] = force.x();
+    fy[jj] = force.y();
+    fz[jj] = force.z();
+    data.M(jj, jj) = link.joint_type == JointType::Revolute ? link.axis.dot(moment) : link.axis.dot(force);
   }
   return data.M;
 }
@@ -56,10 +141,11 @@ const Eigen::MatrixXd& inertia_matrix_jacobian_sum(const Model& model, Data& dat
         data.jacobian.block<3, 1>(0, jj) = z;
       }
     }
-    const auto lin = data.jacobian.topRows<3>();
+    auto lin = data.jacobian.topRows<3>();
     const auto ang = data.jacobian.bottomRows<3>();
     data.M.noalias() += in.mass * lin.transpose() * lin;
-    data.M.noalias() += ang.transpose() * inertia_world * ang;
+    lin.noalias() = inertia_world * ang;  // reuses the linear rows: no temporary for the triple product
+    data.M.noalias() += ang.transpose() * lin;
   }
   return data.M;
 }

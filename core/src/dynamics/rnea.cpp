@@ -1,3 +1,4 @@
+#include "joint_step.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "size_check.hpp"
 
@@ -12,6 +13,42 @@ Vec6 base_acceleration(const Model& model) {
   return a;
 }
 
+// Newton-Euler (3.6-3.15) in the link frames with 3-vectors; see detail::link_accelerations for the form.
+// kMoving = false is the static case qd = qdd = 0 (gravity_torque).
+template <bool kMoving>
+void newton_euler(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd,
+                  const VectorRef& qdd) {
+  const std::size_t n = model.dof();
+  detail::joint_sin_cos(model, data, q);
+  detail::link_accelerations<kMoving>(model, data, q, qd, qdd);
+  // Force and moment about the link origin that keep each link on its motion (3.10-3.12):
+  //   F = m (a + dw x c + w x (w x c)),  N = Ic dw + w x (Ic w) + c x F.
+  for (std::size_t i = 0; i < n; ++i) {
+    const RigidBodyInertia& in = model.links[i].inertia;
+    const Vec3& a = data.origin_acceleration[i];
+    Vec6& f = data.force[i];
+    if (kMoving) {
+      const Vec3& w = data.angular_velocity[i];
+      const Vec3& dw = data.angular_acceleration[i];
+      const Vec3 force = in.mass * (a + dw.cross(in.com) + w.cross(w.cross(in.com)));
+      f.tail<3>() = force;
+      f.head<3>() = in.inertia_com * dw + w.cross(in.inertia_com * w) + in.com.cross(force);
+    } else {
+      const Vec3 force = in.mass * a;
+      f.tail<3>() = force;
+      f.head<3>() = in.com.cross(force);
+    }
+  }
+  // Backward: each joint carries its link's force plus what the child's joint transmits (3.13-3.14), and
+  // tau_i = S_i^T f_i.
+  for (std::size_t k = n; k-- > 0;) {
+    const Link& link = model.links[k];
+    data.tau(static_cast<Eigen::Index>(k)) =
+        detail::project_force(link, detail::joint_kind(link), data.force[k]);
+    if (k > 0) detail::add_force_to_parent(data.parent_to_link[k], data.force[k], data.force[k - 1]);
+  }
+}
+
 void backward_pass(const Model& model, Data& data) {
   for (std::size_t k = model.dof(); k-- > 0;) {
     data.tau(static_cast<Eigen::Index>(k)) = data.joint_motion[k].dot(data.force[k]);
@@ -23,23 +60,10 @@ void backward_pass(const Model& model, Data& data) {
 
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd,
                             const VectorRef& qdd) {
+  detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
-  detail::joint_placements(model, data, q);
-  const Vec6 a0 = base_acceleration(model);
-  for (std::size_t i = 0; i < model.dof(); ++i) {
-    const auto ii = static_cast<Eigen::Index>(i);
-    const Placement& x = data.parent_to_link[i];
-    const Vec6& s = data.joint_motion[i];
-    const Vec6 v_parent = i == 0 ? Vec6::Zero() : x.act_inv_motion(data.velocity[i - 1]);
-    const Vec6 a_parent = i == 0 ? x.act_inv_motion(a0) : x.act_inv_motion(data.acceleration[i - 1]);
-    data.velocity[i] = v_parent + s * qd(ii);                                                    // (3.7)
-    data.acceleration[i] = a_parent + s * qdd(ii) + cross_motion(data.velocity[i], s * qd(ii));  // (3.8-3.9)
-    const RigidBodyInertia& inertia = model.links[i].inertia;
-    data.force[i] = inertia.apply(data.acceleration[i]) +
-                    cross_force(data.velocity[i], inertia.apply(data.velocity[i]));  // (3.10-3.12)
-  }
-  backward_pass(model, data);
+  newton_euler<true>(model, data, q, qd, qdd);
   return data.tau;
 }
 
@@ -75,8 +99,7 @@ const Eigen::VectorXd& passivity_rnea(const Model& model, Data& data, const Vect
 
 const Eigen::VectorXd& gravity_torque(const Model& model, Data& data, const VectorRef& q) {
   detail::check_size(model, q, "q");
-  data.scratch_n.setZero();
-  rnea(model, data, q, data.scratch_n, data.scratch_n);
+  newton_euler<false>(model, data, q, q, q);
   data.G = data.tau;
   return data.G;
 }
@@ -96,7 +119,8 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const Ve
 double kinetic_energy(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd) {
   detail::check_size(model, qd, "qd");
   inertia_matrix(model, data, q);
-  return 0.5 * qd.dot(data.M * qd);
+  data.scratch_n.noalias() = data.M * qd;
+  return 0.5 * qd.dot(data.scratch_n);
 }
 
 double potential_energy(const Model& model, Data& data, const VectorRef& q) {

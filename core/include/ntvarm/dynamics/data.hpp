@@ -17,10 +17,23 @@ struct Data {
   std::vector<Placement> parent_to_link;  // link i frame in link i-1 frame (base for i = 0), at current q
   std::vector<Placement> base_to_link;    // link i frame in the base frame
   std::vector<Vec6> joint_motion;         // motion subspace S_i of joint i, in link i frame
-  std::vector<Vec6> velocity;             // spatial velocity of link i, in link i frame
-  std::vector<Vec6> acceleration;         // spatial acceleration (gravity included where an algorithm says)
+  std::vector<Vec6> velocity;             // spatial velocity of link i, in link i frame (passivity_rnea)
+  std::vector<Vec6> acceleration;         // spatial acceleration (passivity_rnea; gravity included)
   std::vector<Vec6> force;                // spatial force transmitted by joint i, in link i frame
-  std::vector<Mat6> composite_inertia;    // CRBA composite inertia, link i frame
+
+  // Newton-Euler forward pass in 3-vectors (rnea, gravity_torque, regressor), link i frame: angular
+  // velocity, angular acceleration, and the acceleration of the frame origin with gravity as an upward
+  // acceleration of the base.
+  std::vector<Vec3> angular_velocity;
+  std::vector<Vec3> angular_acceleration;
+  std::vector<Vec3> origin_acceleration;  // (momentum_regressors: gravity in link i frame)
+  std::vector<Vec3> origin_velocity;      // momentum_regressors: linear velocity of the frame origin
+
+  // CRBA composite bodies (links i..n-1) in link i frame, as inertial parameters about the frame origin:
+  // mass, first moment m c and rotational inertia (the regressor's parametrization, which adds linearly).
+  std::vector<double> composite_mass;
+  std::vector<Vec3> composite_first_moment;
+  std::vector<Mat3> composite_rotational_inertia;
 
   // Results.
   Eigen::VectorXd tau;              // rnea
@@ -36,8 +49,8 @@ struct Data {
   Eigen::VectorXd qdd;  // forward_dynamics
 
   // Internal scratch.
-  std::vector<Eigen::Matrix<double, 6, 10>> body_regressor;
-  std::vector<Eigen::Matrix<double, 6, 10>> body_regressor_aux;
+  Eigen::VectorXd joint_sin, joint_cos;  // sin q_i, cos q_i of the last call
+  Eigen::MatrixXd axis_scratch;  // n x 12: joint axes (regressors) or forces (CRBA) as arrays over links
   std::vector<Vec6> reference_velocity;
   Eigen::LLT<Eigen::MatrixXd> llt;
   std::vector<Vec6> world_motion;   // S_i in the base frame

@@ -59,13 +59,12 @@ class FilteredRegressor {
   FilteredRegressorOptions options_;
   std::vector<int> unknown_;
   Eigen::VectorXd known_parameters_;  // all 10 n parameters, unknown links' entries zero
-  Eigen::MatrixXd selection_;         // 10 n x 10 m, picks the unknown links' columns
 
   double decay_ = 0.0, hold_gain_ = 0.0, ramp_previous_ = 0.0, ramp_now_ = 0.0;
 
-  // Full-parameter signals (n x 10 n): momentum and remainder regressors now and at the previous sample, and
-  // their filter states LP(Y_p), LP(Y_b).
-  Eigen::MatrixXd yp_now_, yb_now_, yp_prev_, yb_prev_, lp_yp_, lp_yb_;
+  // Full-parameter signals (n x 10 n): momentum and remainder regressors at the previous sample, their
+  // filter states LP(Y_p), LP(Y_b), and W for every parameter (7.56).
+  Eigen::MatrixXd yp_prev_, yb_prev_, lp_yp_, lp_yb_, full_;
   Eigen::VectorXd tau_prev_, u_, known_;
   Eigen::MatrixXd w_;
   std::size_t samples_ = 0;

@@ -1,0 +1,354 @@
+// The dynamics recursions take shortcuts: revolute joints about the link's own z axis skip the general axis
+// algebra, exactly-zero joint offsets skip their lever-arm terms, and Newton-Euler runs in 3-vectors. This
+// checks them against a plain 6-D spatial-algebra implementation (Featherstone's form with the primitives of
+// ntvarm/model/spatial.hpp, no shortcuts) and against Orocos KDL on random chains that mix every joint kind:
+// revolute about z, x, -y, a skew axis and an axis a rounding error away from z, prismatic along z and along
+// a skew axis, with zero and non-zero offsets.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <random>
+#include <vector>
+
+#include "../support/kdl_chain.hpp"
+#include "ntvarm/dynamics/algorithms.hpp"
+
+namespace ntvarm {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// ---------------------------------------------------------------------------------------------------------
+// Reference: the textbook 6-D recursions.
+
+Placement joint_transform(const Link& link, double q) {
+  Placement j;
+  if (link.joint_type == JointType::Revolute) {
+    j.rotation = Eigen::AngleAxisd(q, link.axis).toRotationMatrix();
+  } else {
+    j.translation = link.axis * q;
+  }
+  return link.placement * j;
+}
+
+Vec6 motion_subspace(const Link& link) {
+  Vec6 s = Vec6::Zero();
+  if (link.joint_type == JointType::Revolute) {
+    s.head<3>() = link.axis;
+  } else {
+    s.tail<3>() = link.axis;
+  }
+  return s;
+}
+
+struct Reference {
+  const Model& model;
+  std::vector<Placement> x;  // link i in its parent
+  std::vector<Vec6> s, v, a;
+
+  Reference(const Model& m, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) : model(m) {
+    Vec6 a0 = Vec6::Zero();
+    a0.tail<3>() = -model.gravity;
+    for (std::size_t i = 0; i < model.dof(); ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      x.push_back(joint_transform(model.links[i], q(ii)));
+      s.push_back(motion_subspace(model.links[i]));
+      const Vec6 vp = i == 0 ? Vec6::Zero() : x[i].act_inv_motion(v[i - 1]);
+      const Vec6 ap = x[i].act_inv_motion(i == 0 ? a0 : a[i - 1]);
+      v.push_back(vp + s[i] * qd(ii));
+      a.push_back(ap + s[i] * qdd(ii) + cross_motion(v[i], s[i] * qd(ii)));
+    }
+  }
+
+  VectorXd rnea() const {
+    const std::size_t n = model.dof();
+    std::vector<Vec6> f(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const RigidBodyInertia& in = model.links[i].inertia;
+      f[i] = in.apply(a[i]) + cross_force(v[i], in.apply(v[i]));
+    }
+    VectorXd tau(static_cast<Eigen::Index>(n));
+    for (std::size_t k = n; k-- > 0;) {
+      tau(static_cast<Eigen::Index>(k)) = s[k].dot(f[k]);
+      if (k > 0) f[k - 1] += x[k].act_force(f[k]);
+    }
+    return tau;
+  }
+
+  MatrixXd inertia_matrix() const {
+    const std::size_t n = model.dof();
+    std::vector<Mat6> ic(n);
+    for (std::size_t i = 0; i < n; ++i) ic[i] = model.links[i].inertia.matrix();
+    for (std::size_t i = n; i-- > 1;) {
+      const Mat6 x_inv = x[i].inverse().motion_matrix();
+      ic[i - 1] += x_inv.transpose() * ic[i] * x_inv;
+    }
+    MatrixXd m(n, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec6 f = ic[i] * s[i];
+      for (std::size_t j = i + 1; j-- > 0;) {
+        if (j < i) f = x[j + 1].act_force(f);
+        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = s[j].dot(f);
+        m(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = s[j].dot(f);
+      }
+    }
+    return m;
+  }
+
+  // Y(j, block k) = (X_(k<-j) S_j)^T Yb_k, Yb_k the body regressor of f = I a + v x* I v.
+  MatrixXd regressor() const {
+    const std::size_t n = model.dof();
+    MatrixXd y = MatrixXd::Zero(n, 10 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      Eigen::Matrix<double, 6, 10> yb = body_regressor(a[k]);
+      const Eigen::Matrix<double, 6, 10> yv = body_regressor(v[k]);
+      for (int c = 0; c < 10; ++c) yb.col(c) += cross_force(v[k], yv.col(c));
+      for (std::size_t j = 0; j <= k; ++j) {
+        y.block<1, 10>(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(10 * k)) =
+            axis_in(j, k, s[j]).transpose() * yb;
+      }
+    }
+    return y;
+  }
+
+  // Y_p(j, k) = s^T Yb(v_k), Y_b(j, k) = r^T Yb(v_k) - s^T Yb([0; -g_k]) with s = X_(k<-j) S_j,
+  // r = X_(k<-j) (v_j x S_j).
+  void momentum_regressors(MatrixXd& yp, MatrixXd& yb) const {
+    const std::size_t n = model.dof();
+    yp = yb = MatrixXd::Zero(n, 10 * n);
+    Vec6 g = Vec6::Zero();
+    g.tail<3>() = -model.gravity;
+    for (std::size_t k = 0; k < n; ++k) {
+      g = x[k].act_inv_motion(g);
+      const Eigen::Matrix<double, 6, 10> bv = body_regressor(v[k]), bg = body_regressor(g);
+      for (std::size_t j = 0; j <= k; ++j) {
+        const Vec6 sk = axis_in(j, k, s[j]);
+        const Vec6 rk = axis_in(j, k, cross_motion(v[j], s[j]));
+        const auto jj = static_cast<Eigen::Index>(j);
+        const auto block = static_cast<Eigen::Index>(10 * k);
+        yp.block<1, 10>(jj, block) = sk.transpose() * bv;
+        yb.block<1, 10>(jj, block) = rk.transpose() * bv - sk.transpose() * bg;
+      }
+    }
+  }
+
+  // A motion vector of frame j expressed in frame k >= j.
+  Vec6 axis_in(std::size_t j, std::size_t k, Vec6 m) const {
+    for (std::size_t l = j + 1; l <= k; ++l) m = x[l].act_inv_motion(m);
+    return m;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// Random chains.
+
+Mat3 random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+}
+
+Vec3 random_vector3(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return {u(rng), u(rng), u(rng)};
+}
+
+VectorXd random_vector(std::mt19937& rng, Eigen::Index n, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) v(i) = u(rng);
+  return v;
+}
+
+enum class Kind {
+  RevoluteZ,
+  RevoluteX,
+  RevoluteMinusY,
+  RevoluteSkew,
+  RevoluteNearlyZ,
+  PrismaticZ,
+  PrismaticSkew
+};
+constexpr Kind kKinds[] = {Kind::RevoluteZ,       Kind::RevoluteX,  Kind::RevoluteMinusY, Kind::RevoluteSkew,
+                           Kind::RevoluteNearlyZ, Kind::PrismaticZ, Kind::PrismaticSkew};
+
+// Chain of `kinds`; every third joint has a zero offset and every fourth an identity rotation.
+Model random_chain(std::mt19937& rng, const std::vector<Kind>& kinds) {
+  Model model;
+  model.name = "random_chain";
+  model.gravity = random_vector3(rng, 1.0).normalized() * 9.81;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    Link link;
+    link.name = "link" + std::to_string(i);
+    link.joint_name = "joint" + std::to_string(i);
+    link.joint_type = JointType::Revolute;
+    switch (kinds[i]) {
+      case Kind::RevoluteZ:
+        link.axis = Vec3::UnitZ();
+        break;
+      case Kind::RevoluteX:
+        link.axis = Vec3::UnitX();
+        break;
+      case Kind::RevoluteMinusY:
+        link.axis = -Vec3::UnitY();
+        break;
+      case Kind::RevoluteSkew:
+        link.axis = random_vector3(rng, 1.0).normalized();
+        break;
+      case Kind::RevoluteNearlyZ:  // not exactly e_z, so it takes the general path
+        link.axis = Vec3(1e-9, 0.0, 1.0).normalized();
+        break;
+      case Kind::PrismaticZ:
+        link.joint_type = JointType::Prismatic;
+        link.axis = Vec3::UnitZ();
+        break;
+      case Kind::PrismaticSkew:
+        link.joint_type = JointType::Prismatic;
+        link.axis = random_vector3(rng, 1.0).normalized();
+        break;
+    }
+    link.placement.rotation = i % 4 == 3 ? Mat3::Identity() : random_rotation(rng);
+    link.placement.translation = i % 3 == 2 ? Vec3::Zero() : random_vector3(rng, 0.5);
+    link.inertia.mass = 0.5 + 4.5 * u(rng);
+    link.inertia.com = random_vector3(rng, 0.3);
+    // Principal moments satisfying the triangle inequality: c between |a - b| and a + b.
+    const double a = 0.01 + 0.1 * u(rng), b = 0.01 + 0.1 * u(rng);
+    const double c = std::abs(a - b) + (a + b - std::abs(a - b)) * (0.1 + 0.8 * u(rng));
+    const Mat3 r = random_rotation(rng);
+    link.inertia.inertia_com = r * Vec3(a, b, c).asDiagonal() * r.transpose();
+    link.inertia.inertia_com = 0.5 * (link.inertia.inertia_com + link.inertia.inertia_com.transpose()).eval();
+    model.links.push_back(link);
+  }
+  validate(model, "random chain");
+  return model;
+}
+
+std::vector<Model> test_chains() {
+  std::mt19937 rng(11);
+  std::vector<Model> chains;
+  // Each kind first in the chain (the base link is a special case of the recursions), then all mixed.
+  for (Kind first : kKinds)
+    chains.push_back(random_chain(rng, {first, Kind::RevoluteZ, Kind::PrismaticSkew}));
+  std::vector<Kind> all(std::begin(kKinds), std::end(kKinds));
+  chains.push_back(random_chain(rng, all));
+  std::reverse(all.begin(), all.end());
+  chains.push_back(random_chain(rng, all));
+  std::vector<Kind> long_chain;
+  for (int i = 0; i < 12; ++i) long_chain.push_back(kKinds[(5 * i + 1) % 7]);
+  chains.push_back(random_chain(rng, long_chain));
+  return chains;
+}
+
+double scale_of(const MatrixXd& m) { return std::max(1.0, m.cwiseAbs().maxCoeff()); }
+
+// Both sides evaluate the same physics through O(n) recursions of a few dozen operations per link on
+// numbers of order one (lengths <= 1 m, masses <= 5 kg, speeds <= 2 rad/s): rounding accumulates to a few
+// hundred ulps of the largest entry at most, ~1e-13 relative; 1e-12 keeps a margin and still catches any
+// wrong term (a wrong axis, sign or frame changes entries by O(1)).
+constexpr double kTol = 1e-12;
+
+TEST(DynamicsFastPaths, AgreeWithSpatialReferenceOnMixedChains) {
+  std::mt19937 rng(12);
+  for (const Model& model : test_chains()) {
+    Data data(model);
+    const auto n = static_cast<Eigen::Index>(model.dof());
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                     qdd = random_vector(rng, n, 5.0);
+      const Reference ref(model, q, qd, qdd);
+      const VectorXd tau = ref.rnea();
+      EXPECT_LT((rnea(model, data, q, qd, qdd) - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
+      const MatrixXd m = ref.inertia_matrix();
+      EXPECT_LT((inertia_matrix(model, data, q) - m).cwiseAbs().maxCoeff(), kTol * scale_of(m));
+      const MatrixXd y = ref.regressor();
+      EXPECT_LT((regressor(model, data, q, qd, qdd) - y).cwiseAbs().maxCoeff(), kTol * scale_of(y));
+      MatrixXd yp, yb;
+      ref.momentum_regressors(yp, yb);
+      momentum_regressors(model, data, q, qd);
+      EXPECT_LT((data.Y_momentum - yp).cwiseAbs().maxCoeff(), kTol * scale_of(yp));
+      EXPECT_LT((data.Y_remainder - yb).cwiseAbs().maxCoeff(), kTol * scale_of(yb));
+      const VectorXd zero = VectorXd::Zero(n);
+      const VectorXd g = Reference(model, q, zero, zero).rnea();
+      EXPECT_LT((gravity_torque(model, data, q) - g).cwiseAbs().maxCoeff(), kTol * scale_of(g));
+      // passivity_rnea with v_r = qd, a_r = qdd is Newton-Euler.
+      EXPECT_LT((passivity_rnea(model, data, q, qd, qd, qdd) - tau).cwiseAbs().maxCoeff(),
+                kTol * scale_of(tau));
+    }
+  }
+}
+
+TEST(DynamicsFastPaths, AgreeWithKdlOnMixedChains) {
+  std::mt19937 rng(13);
+  for (const Model& model : test_chains()) {
+    Data data(model);
+    const auto n = static_cast<Eigen::Index>(model.dof());
+    const KDL::Chain chain = testing::kdl_chain(model);
+    KDL::ChainIdSolver_RNE id(chain, testing::to_kdl(model.gravity));
+    KDL::ChainDynParam dyn(chain, testing::to_kdl(model.gravity));
+    const KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                     qdd = random_vector(rng, n, 5.0);
+      KDL::JntArray tau_kdl(static_cast<unsigned>(n));
+      ASSERT_GE(
+          id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl),
+          0);
+      EXPECT_LT((rnea(model, data, q, qd, qdd) - tau_kdl.data).cwiseAbs().maxCoeff(),
+                kTol * scale_of(tau_kdl.data));
+      KDL::JntSpaceInertiaMatrix m_kdl(static_cast<unsigned>(n));
+      ASSERT_GE(dyn.JntToMass(testing::to_kdl(q), m_kdl), 0);
+      EXPECT_LT((inertia_matrix(model, data, q) - m_kdl.data).cwiseAbs().maxCoeff(),
+                kTol * scale_of(m_kdl.data));
+    }
+  }
+}
+
+TEST(DynamicsFastPaths, RegressorsTimesParametersAreTheDynamicsOnMixedChains) {
+  std::mt19937 rng(14);
+  for (const Model& model : test_chains()) {
+    Data data(model);
+    const auto n = static_cast<Eigen::Index>(model.dof());
+    const VectorXd zeta = inertial_parameters(model);
+    for (int trial = 0; trial < 10; ++trial) {
+      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                     qdd = random_vector(rng, n, 5.0);
+      const VectorXd tau = rnea(model, data, q, qd, qdd);
+      EXPECT_LT((regressor(model, data, q, qd, qdd) * zeta - tau).cwiseAbs().maxCoeff(),
+                kTol * scale_of(tau));
+      const VectorXd p = inertia_matrix(model, data, q) * qd;
+      momentum_regressors(model, data, q, qd);
+      EXPECT_LT((data.Y_momentum * zeta - p).cwiseAbs().maxCoeff(), kTol * scale_of(p));
+    }
+  }
+}
+
+TEST(DynamicsFastPaths, ResultsDoNotDependOnWhatDataHeldBefore) {
+  // Data is scratch: a call must overwrite everything it returns, including the structurally zero blocks of
+  // the regressors and the lower triangle of M.
+  std::mt19937 rng(15);
+  const Model model = test_chains().back();
+  const auto n = static_cast<Eigen::Index>(model.dof());
+  const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                 qdd = random_vector(rng, n, 5.0);
+  Data clean(model), dirty(model);
+  dirty.Y.setConstant(7.0);
+  dirty.Y_momentum.setConstant(7.0);
+  dirty.Y_remainder.setConstant(7.0);
+  dirty.M.setConstant(7.0);
+  dirty.axis_scratch.setConstant(7.0);
+  for (auto& f : dirty.force) f.setConstant(7.0);
+  EXPECT_EQ(regressor(model, dirty, q, qd, qdd), regressor(model, clean, q, qd, qdd));
+  EXPECT_EQ(inertia_matrix(model, dirty, q), inertia_matrix(model, clean, q));
+  EXPECT_EQ(rnea(model, dirty, q, qd, qdd), rnea(model, clean, q, qd, qdd));
+  momentum_regressors(model, dirty, q, qd);
+  momentum_regressors(model, clean, q, qd);
+  EXPECT_EQ(dirty.Y_momentum, clean.Y_momentum);
+  EXPECT_EQ(dirty.Y_remainder, clean.Y_remainder);
+}
+
+}  // namespace
+}  // namespace ntvarm
