@@ -1,37 +1,66 @@
 // Closed-loop rate of the distributed simulation against raw Cyclone DDS ping-pong, measured in one run:
-//   build/bin/bench_loop [--steps N] [--realtime-seconds S] [--full]
-// prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process), pingpong_roundtrips_per_s
-// (two processes exchanging a JointState and a JointCommand of the same size, reliable, keep-all), ratio, and
-// for the realtime mode at 1 kHz: deadline_misses, latency_p50_us, latency_p99_us (state published -> command
-// received by the plant).
+//   build/bin/bench_loop [--steps N] [--rounds R] [--realtime-seconds S] [--rt-priority P] [--realtime-cpu C]
+// prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process),
+// pingpong_roundtrips_per_s (two processes exchanging a JointState and a JointCommand of the same size and
+// content), ratio, and for the realtime mode at 1 kHz: deadline_misses, latency_p50_us, latency_p99_us (state
+// published -> command received by the plant), state_lateness_* (state published after its slot on the
+// schedule).
+//
+// The ping-pong is the loop with both nodes' work taken out, so that the ratio is what the plant and the
+// controller cost per step: the same message types filled the same way (so the same serialized sizes), the
+// same QoS (reliable, keep-all), two processes, and on each side a waitset on the reader's unread-data
+// condition and takes in the same batches. The machine is shared (other jobs compile on its two cores), so
+// the two measurements are interleaved A B B A ... over `rounds` rounds and each figure is the total count
+// over the total time of its rounds; the per-round figures and the load average are reported beside them.
+// Lockstep and ping-pong run in the default scheduling class on any CPU (`chrt -f 20 bench_loop` runs both at
+// SCHED_FIFO instead, which shields them alike from a busy machine); the realtime run puts plant and
+// controller at SCHED_FIFO --rt-priority, both bound to --realtime-cpu (default: the last CPU; -1: any).
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-#include <unistd.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
 
 #include "../tests/support/child_process.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace tp = ntvarm::transport;
 using nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 
+constexpr std::size_t kTakeBatch = 8;  // as plant_node and pd_peer take
+constexpr Eigen::Index kJoints = 2;    // thesis2link, the loop's robot
+
 std::string bin_dir(const char* argv0) { return std::filesystem::path(argv0).parent_path().string(); }
 
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
 json run_loop(const std::string& bin, unsigned domain, const std::string& mode, double duration,
-              const std::string& dir) {
-  const std::string summary = dir + "/plant_" + mode + ".json";
-  ntvarm::testing::ChildProcess plant(
-      bin + "/plant_node", {"--domain", std::to_string(domain), "--mode", mode, "--duration", std::to_string(duration),
-                            "--status-every", "0", "--summary", summary, "--log-level", "warn"},
-      dir + "/plant_" + mode + ".out");
-  ntvarm::testing::ChildProcess peer(bin + "/ntvarm_pd_peer",
-                                     {"--domain", std::to_string(domain), mode == "lockstep" ? "--trivial" : "--kp=0"},
-                                     dir + "/peer_" + mode + ".out");
+              const std::string& dir, int rt_priority, int cpu, const std::string& tag) {
+  const std::string summary = dir + "/plant_" + tag + ".json";
+  std::vector<std::string> plant_args{
+      "--domain", std::to_string(domain), "--mode", mode, "--duration", std::to_string(duration), "--summary",
+      summary,    "--log-level",          "warn"};
+  std::vector<std::string> peer_args{"--domain", std::to_string(domain),
+                                     mode == "lockstep" ? "--trivial" : "--kp=0"};
+  if (mode == "realtime") {
+    plant_args.insert(plant_args.end(),
+                      {"--rt-priority", std::to_string(rt_priority), "--cpu", std::to_string(cpu)});
+    peer_args.insert(peer_args.end(),
+                     {"--rt-priority", std::to_string(rt_priority), "--cpu", std::to_string(cpu)});
+  }
+  ntvarm::testing::ChildProcess plant(bin + "/plant_node", plant_args, dir + "/plant_" + tag + ".out");
+  ntvarm::testing::ChildProcess peer(bin + "/ntvarm_pd_peer", peer_args, dir + "/peer_" + tag + ".out");
   if (plant.wait_for(std::chrono::seconds(static_cast<int>(duration * 10 + 120))) != 0) {
     throw std::runtime_error("plant_node failed in " + mode + " mode; see " + dir);
   }
@@ -40,6 +69,7 @@ json run_loop(const std::string& bin, unsigned domain, const std::string& mode, 
   return json::parse(ntvarm::testing::read_file(summary));
 }
 
+// The controller's side: answers every JointState with a JointCommand filled as pd_peer --trivial fills it.
 int pong(unsigned domain, std::uint64_t count) {
   tp::Participant p(domain, tp::loopback_config());
   tp::Topic<ntvarm::msg::JointState> ping_topic(p, "bench/ping");
@@ -49,46 +79,71 @@ int pong(unsigned domain, std::uint64_t count) {
   tp::WaitSet ws(p);
   ws.attach(in, 1);
   tp::Sample<ntvarm::msg::JointCommand> reply;
-  tp::assign_joints(reply->tau, Eigen::VectorXd::Zero(2), "tau");
+  tp::assign_string(reply->source, "pd_peer", "source");
+  tp::assign_string(reply->controller, "zero", "controller");
+  reply->source_wall_time_ns = 1;
+  tp::assign_joints(reply->tau, Eigen::VectorXd::Zero(kJoints), "tau");
   std::uint64_t answered = 0;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (answered < count && std::chrono::steady_clock::now() < give_up) {
+  const auto answer = [&](const ntvarm::msg::JointState& s, const tp::SampleInfo&) {
+    reply->robot_id = s.robot_id;
+    reply->step = s.step;
+    reply->sequence_number = answered++;
+    out.write(reply);
+  };
+  const auto give_up = Clock::now() + std::chrono::seconds(120);
+  while (answered < count && Clock::now() < give_up) {
     ws.wait(std::chrono::milliseconds(100));
-    in.take_each([&](const ntvarm::msg::JointState& s, const tp::SampleInfo&) {
-      reply->step = s.step;
-      out.write(reply);
-      ++answered;
-    });
-  }
-  out.wait_for_acknowledgments(std::chrono::seconds(2));
-  return 0;
-}
-
-double ping(unsigned domain, std::uint64_t count) {
-  tp::Participant p(domain, tp::loopback_config());
-  tp::Topic<ntvarm::msg::JointState> ping_topic(p, "bench/ping");
-  tp::Topic<ntvarm::msg::JointCommand> pong_topic(p, "bench/pong");
-  tp::Writer<ntvarm::msg::JointState> out(p, ping_topic, tp::QosProfile::keep_all());
-  tp::Reader<ntvarm::msg::JointCommand> in(p, pong_topic, tp::QosProfile::keep_all());
-  tp::WaitSet ws(p);
-  ws.attach(in, 1);
-  if (!out.wait_for_readers(1, std::chrono::seconds(30)) || !in.wait_for_writers(1, std::chrono::seconds(30))) {
-    throw std::runtime_error("ping-pong peers did not discover each other");
-  }
-  // Same payload as the loop's JointState: two joints, four vectors.
-  tp::Sample<ntvarm::msg::JointState> s;
-  for (auto* seq : {&s->q, &s->qd, &s->q_true, &s->qd_true}) tp::assign_joints(*seq, Eigen::VectorXd::Zero(2), "v");
-  const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; k < count; ++k) {
-    s->step = k;
-    out.write(s);
-    bool got = false;
-    while (!got) {
-      ws.wait(std::chrono::seconds(5));
-      got = in.take_each([](const ntvarm::msg::JointCommand&, const tp::SampleInfo&) {}) > 0;
+    while (in.take_each(answer, kTakeBatch) == kTakeBatch) {
     }
   }
-  return static_cast<double>(count) / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wait_for_acknowledgments(std::chrono::seconds(2));
+  return answered == count ? 0 : 1;
+}
+
+// The plant's side: publishes a JointState filled as plant_node fills it and waits for the answer.
+double ping(const std::string& bin, unsigned domain, std::uint64_t count, const std::string& dir,
+            const std::string& tag) {
+  ntvarm::testing::ChildProcess peer(
+      bin + "/bench_loop", {"--pong-domain", std::to_string(domain), "--steps", std::to_string(count)},
+      dir + "/pong_" + tag + ".out");
+  double rate = 0.0;
+  {
+    tp::Participant p(domain, tp::loopback_config());
+    tp::Topic<ntvarm::msg::JointState> ping_topic(p, "bench/ping");
+    tp::Topic<ntvarm::msg::JointCommand> pong_topic(p, "bench/pong");
+    tp::Writer<ntvarm::msg::JointState> out(p, ping_topic, tp::QosProfile::keep_all());
+    tp::Reader<ntvarm::msg::JointCommand> in(p, pong_topic, tp::QosProfile::keep_all());
+    tp::WaitSet ws(p);
+    ws.attach(in, 1);
+    if (!out.wait_for_readers(1, std::chrono::seconds(30)) ||
+        !in.wait_for_writers(1, std::chrono::seconds(30))) {
+      throw std::runtime_error("ping-pong peers did not discover each other");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // as plant_node's start settle
+    tp::Sample<ntvarm::msg::JointState> s;
+    for (auto* seq : {&s->q, &s->qd, &s->q_true, &s->qd_true}) {
+      tp::assign_joints(*seq, Eigen::VectorXd::Zero(kJoints), "state");
+    }
+    std::uint64_t answers = 0;
+    const auto start = Clock::now();
+    for (std::uint64_t k = 0; k < count; ++k) {
+      s->step = k;
+      s->sim_time = static_cast<double>(k) * 1e-3;
+      s->source_wall_time_ns = std::chrono::system_clock::now().time_since_epoch().count();
+      out.write(s);
+      const std::uint64_t before = answers;
+      while (answers == before) {
+        if (ws.wait(std::chrono::seconds(5)).empty())
+          throw std::runtime_error("ping-pong: no answer for 5 s");
+        while (in.take_each([&](const ntvarm::msg::JointCommand&, const tp::SampleInfo&) { ++answers; },
+                            kTakeBatch) == kTakeBatch) {
+        }
+      }
+    }
+    rate = static_cast<double>(count) / std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  if (peer.wait_for(std::chrono::seconds(10)) != 0) throw std::runtime_error("the pong process failed");
+  return rate;
 }
 
 }  // namespace
@@ -96,45 +151,109 @@ double ping(unsigned domain, std::uint64_t count) {
 int main(int argc, char** argv) {
   CLI::App app{"bench_loop: closed-loop steps/s vs raw DDS ping-pong, and realtime deadline/latency figures"};
   std::uint64_t steps = 20000;
+  // Realtime: plant and controller at SCHED_FIFO on one CPU (the last), so each hand-over between them is a
+  // wake-up on the CPU that is already running, not an inter-processor wake-up of another (idle) one.
+  int rounds = 4, rt_priority = 70, rt_cpu = static_cast<int>(std::thread::hardware_concurrency()) - 1;
   double realtime_seconds = 60.0;
-  bool skip_realtime = false, full = false;
-  app.add_option("--steps", steps, "lockstep steps (and ping-pong round trips)")->capture_default_str();
-  app.add_option("--realtime-seconds", realtime_seconds, "realtime run length at 1 kHz")->capture_default_str();
+  bool skip_realtime = false, skip_lockstep = false, full = false;
+  unsigned pong_domain = 0;
+  app.add_option("--steps", steps, "lockstep steps (and ping-pong round trips) per round")
+      ->capture_default_str();
+  app.add_option("--rounds", rounds, "interleaved rounds of ping-pong and loop")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  app.add_option("--realtime-seconds", realtime_seconds, "realtime run length at 1 kHz")
+      ->capture_default_str();
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of plant and peer in realtime (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_option("--realtime-cpu", rt_cpu, "bind plant and peer to this CPU in realtime (-1: any)")
+      ->capture_default_str();
   app.add_flag("--skip-realtime", skip_realtime, "only the lockstep and ping-pong figures");
-  app.add_flag("--full", full, "the full node set (needs the estimator, recorder and wire nodes; not yet built)");
+  app.add_flag("--skip-lockstep", skip_lockstep, "only the realtime figures");
+  app.add_flag("--full", full,
+               "the full node set (needs the estimator, recorder and wire nodes; not yet built)");
+  const CLI::Option* pong_option =
+      app.add_option("--pong-domain", pong_domain, "internal: be the ping-pong's answering process")
+          ->group("");
   CLI11_PARSE(app, argc, argv);
+  if (pong_option->count() > 0) return pong(pong_domain, steps);
   if (full) {
-    std::fprintf(stderr, "bench_loop: --full needs the estimator, recorder and wire nodes, which are not built yet\n");
+    std::fprintf(
+        stderr, "bench_loop: --full needs the estimator, recorder and wire nodes, which are not built yet\n");
     return 3;
   }
   const std::string bin = bin_dir(argv[0]);
-  const std::string dir = std::filesystem::temp_directory_path().string() + "/bench_loop_" + std::to_string(getpid());
+  const std::string dir =
+      std::filesystem::temp_directory_path().string() + "/bench_loop_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const unsigned domain = static_cast<unsigned>(tp::test_domain_id());
+  const std::string load_before = load_average();
 
-  // Ping-pong first, in a forked child that creates its DDS entities after the fork.
-  const pid_t child = fork();
-  if (child == 0) _exit(pong(domain, steps));
-  const double pingpong = ping(domain, steps);
-  int status = 0;
-  waitpid(child, &status, 0);
-
-  const json lockstep = run_loop(bin, domain, "lockstep", static_cast<double>(steps) * 1e-3, dir);
-  const double loop_rate = lockstep["steps"].get<double>() / lockstep["wall_time_s"].get<double>();
-  json out{{"loop_steps_per_s", loop_rate},
-           {"pingpong_roundtrips_per_s", pingpong},
-           {"ratio", loop_rate / pingpong},
-           {"lockstep_steps", lockstep["steps"]}};
+  json pingpong_rounds = json::array(), loop_rounds = json::array();
+  double pingpong_time = 0.0, loop_time = 0.0, loop_steps = 0.0;
+  for (int r = 0; r < rounds && !skip_lockstep; ++r) {
+    const auto measure_pingpong = [&] {
+      const double rate = ping(bin, domain, steps, dir, std::to_string(r));
+      pingpong_rounds.push_back(rate);
+      pingpong_time += static_cast<double>(steps) / rate;
+    };
+    const auto measure_loop = [&] {
+      const json s = run_loop(bin, domain, "lockstep", static_cast<double>(steps) * 1e-3, dir, 0, -1,
+                              "lockstep_" + std::to_string(r));
+      const double n = s["steps"].get<double>(), t = s["wall_time_s"].get<double>();
+      loop_rounds.push_back(n / t);
+      loop_steps += n;
+      loop_time += t;
+    };
+    if (r % 2 == 0) {
+      measure_pingpong();
+      measure_loop();
+    } else {
+      measure_loop();
+      measure_pingpong();
+    }
+  }
+  json out{{"load_average_before", load_before}};
+  if (!skip_lockstep) {
+    // Each round's ratio pairs measurements made a few seconds apart; their median resists a load spike that
+    // hits one round.
+    std::vector<double> round_ratios;
+    for (int r = 0; r < rounds; ++r) {
+      round_ratios.push_back(loop_rounds[r].get<double>() / pingpong_rounds[r].get<double>());
+    }
+    std::sort(round_ratios.begin(), round_ratios.end());
+    const double median_ratio = rounds % 2 ? round_ratios[rounds / 2]
+                                           : 0.5 * (round_ratios[rounds / 2 - 1] + round_ratios[rounds / 2]);
+    const double loop_rate = loop_steps / loop_time;
+    const double pingpong = static_cast<double>(steps) * rounds / pingpong_time;
+    out["loop_steps_per_s"] = loop_rate;
+    out["pingpong_roundtrips_per_s"] = pingpong;
+    out["ratio"] = loop_rate / pingpong;
+    out["ratio_median_of_rounds"] = median_ratio;
+    out["lockstep_steps"] = steps;
+    out["rounds"] = rounds;
+    out["loop_steps_per_s_by_round"] = loop_rounds;
+    out["pingpong_roundtrips_per_s_by_round"] = pingpong_rounds;
+  }
   if (!skip_realtime) {
-    const json rt = run_loop(bin, domain, "realtime", realtime_seconds, dir);
+    const json rt = run_loop(bin, domain, "realtime", realtime_seconds, dir, rt_priority, rt_cpu, "realtime");
     out["realtime_seconds"] = realtime_seconds;
+    out["realtime_steps"] = rt["steps"];
     out["deadline_misses"] = rt["deadline_misses"];
     out["missed_periods"] = rt["missed_periods"];
     out["latency_p50_us"] = rt["latency_p50_us"];
     out["latency_p99_us"] = rt["latency_p99_us"];
     out["latency_max_us"] = rt["latency_max_us"];
-    out["realtime_steps"] = rt["steps"];
+    out["state_lateness_p50_us"] = rt["state_lateness_p50_us"];
+    out["state_lateness_p99_us"] = rt["state_lateness_p99_us"];
+    out["state_lateness_max_us"] = rt["state_lateness_max_us"];
+    out["fifo_priority"] = rt["fifo_priority"];
+    out["memory_locked"] = rt["memory_locked"];
+    out["realtime_cpu"] = rt["cpu"];
   }
+  out["load_average_after"] = load_average();
   std::printf("%s\n", out.dump(2).c_str());
+  std::filesystem::remove_all(dir);
   return 0;
 }

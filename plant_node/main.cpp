@@ -1,7 +1,7 @@
 // plant_node: the Bullet-simulated manipulator on the DDS bus. See ntvarm/plant/plant_node.hpp.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
   app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)")->capture_default_str();
-  app.add_flag("--no-loopback", no_loopback, "use Cyclone's default network configuration instead of loopback");
+  app.add_flag("--no-loopback", no_loopback,
+               "use Cyclone's default network configuration instead of loopback");
   app.add_option("--name", o.node_name, "node name (logs, status)")->capture_default_str();
   app.add_option("--mode", mode, "lockstep or realtime")->capture_default_str();
   app.add_option("--dt", o.dt, "step [s]")->capture_default_str();
@@ -43,16 +44,27 @@ int main(int argc, char** argv) {
   app.add_option("--source", o.source, "accept commands only from this source")->capture_default_str();
   app.add_option("--hold-after", o.hold_after, "periods without a valid command before the safe hold")
       ->capture_default_str();
-  app.add_option("--hold-mode", hold_mode, "gravity (gravity compensation + damping) or zero")->capture_default_str();
+  app.add_option("--hold-mode", hold_mode, "gravity (gravity compensation + damping) or zero")
+      ->capture_default_str();
   app.add_option("--hold-damping", o.hold_damping, "hold damping [N m s/rad]")->capture_default_str();
   app.add_option("--lockstep-timeout", o.lockstep_timeout, "wall time to wait for one command [s]")
       ->capture_default_str();
-  app.add_option("--start-timeout", o.start_timeout, "wall time to wait for a controller [s]")->capture_default_str();
+  app.add_option("--start-timeout", o.start_timeout, "wall time to wait for a controller [s]")
+      ->capture_default_str();
   app.add_option("--expect-controllers", o.expect_controllers, "command writers to wait for before step 0")
       ->capture_default_str();
   app.add_option("--start-settle", o.start_settle, "wall time for discovery to settle before step 0 [s]")
       ->capture_default_str();
   app.add_option("--status-every", o.status_every, "steps between status samples")->capture_default_str();
+  app.add_option(
+         "--rt-priority", o.realtime_priority,
+         "realtime mode: SCHED_FIFO priority of the node's threads (0: time-shared); skipped if refused")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", o.realtime_cpu, "realtime mode: bind the node's threads to this CPU (-1: any)")
+      ->capture_default_str();
+  bool no_mlock = false;
+  app.add_flag("--no-mlock", no_mlock, "realtime mode: do not lock the node's memory (mlockall)");
   app.add_option("--events", events_file, "YAML file of plant events");
   app.add_option("--payload-change", payload_changes, "TIME:LINK:MASS (repeatable)");
   app.add_option("--noise", noise, "none, uniform or gaussian")->capture_default_str();
@@ -70,6 +82,7 @@ int main(int argc, char** argv) {
     o.model = ntvarm::load_robot(robot);
     o.domain_id = domain;
     o.loopback = !no_loopback;
+    o.lock_memory = !no_mlock;
     o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
     o.mode = ntvarm::plant::parse_clock_mode(mode);
     o.hold_mode = ntvarm::plant::parse_hold_mode(hold_mode);
@@ -77,7 +90,8 @@ int main(int argc, char** argv) {
     o.qd0 = to_vector(qd0);
     o.torque_limit = to_vector(torque_limit);
     if (!events_file.empty()) o.events = ntvarm::plant::load_plant_events(events_file);
-    for (const auto& p : payload_changes) o.events.payload_changes.push_back(ntvarm::plant::parse_payload_change(p));
+    for (const auto& p : payload_changes)
+      o.events.payload_changes.push_back(ntvarm::plant::parse_payload_change(p));
     if (noise != "none") {
       o.events.noise.distribution = ntvarm::plant::parse_noise_distribution(noise);
       o.events.noise.position = noise_q;
@@ -88,7 +102,8 @@ int main(int argc, char** argv) {
     if ((o.q0.size() && o.q0.size() != n) || (o.qd0.size() && o.qd0.size() != n)) {
       throw std::invalid_argument("--q0/--qd0 need " + std::to_string(n) + " values");
     }
-    if (!(o.dt > 0.0) || !(o.duration >= 0.0)) throw std::invalid_argument("--dt must be > 0, --duration >= 0");
+    if (!(o.dt > 0.0) || !(o.duration >= 0.0))
+      throw std::invalid_argument("--dt must be > 0, --duration >= 0");
     const ntvarm::plant::PlantSummary summary = ntvarm::plant::run_plant(o);
     std::printf("%s\n", summary.to_json().c_str());
     return 0;

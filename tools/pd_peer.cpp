@@ -1,12 +1,17 @@
 // A minimal controller process for the plant's tests and bench_loop: PD plus gravity compensation on the
 // model, answering every JointState with a JointCommand for the same step. Test switches inject bad commands
-// and a crash.
-#include <CLI/CLI.hpp>
+// and a crash. The answer path reuses one command sample and allocates nothing in --trivial mode, so
+// bench_loop measures the plant rather than this peer.
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "ntvarm/dynamics/algorithms.hpp"
@@ -15,6 +20,33 @@
 #include "ntvarm/transport/transport.hpp"
 
 namespace tp = ntvarm::transport;
+
+namespace {
+
+// SCHED_FIFO and a CPU for this thread and the DDS threads it starts afterwards, and locked memory, as
+// plant_node does in realtime mode; a refusal is reported and ignored.
+void enter_realtime(int priority, int cpu) {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  if (cpu >= 0 && cpu < CPU_SETSIZE) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      std::fprintf(stderr, "pd_peer: running on any CPU, not %d: %s\n", cpu, std::strerror(errno));
+    }
+  }
+  if (priority <= 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    std::fprintf(stderr, "pd_peer: running without SCHED_FIFO %d: %s\n", priority, std::strerror(errno));
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "pd_peer: running without mlockall: %s\n", std::strerror(errno));
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"pd_peer: PD + gravity test controller over DDS"};
@@ -25,6 +57,7 @@ int main(int argc, char** argv) {
   bool trivial = false;
   std::string bad;
   std::uint64_t exit_after = 0, start_at = 0;
+  int rt_priority = 0, cpu = -1;
   app.add_option("--robot", robot);
   app.add_option("--domain", domain)->required();
   app.add_option("--source", source);
@@ -38,14 +71,18 @@ int main(int argc, char** argv) {
   app.add_flag("--crash", crash, "with --exit-after: die by SIGKILL instead of exiting (no clean-up at all)");
   app.add_option("--start-at", start_at, "ignore states before this step");
   app.add_option("--idle-exit", idle_exit, "exit after this many seconds without a state");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0: time-shared), as the realtime plant")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", cpu, "bind the process to this CPU (-1: any), as the realtime plant");
   CLI11_PARSE(app, argc, argv);
 
   const ntvarm::Model model = ntvarm::load_robot(robot);
   ntvarm::Data data(model);
   const auto n = static_cast<Eigen::Index>(model.dof());
-  const Eigen::VectorXd q_set =
-      setpoint.empty() ? Eigen::VectorXd::Zero(n)
-                       : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(setpoint.data(), n));
+  const Eigen::VectorXd q_set = setpoint.empty()
+                                    ? Eigen::VectorXd::Zero(n)
+                                    : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(setpoint.data(), n));
+  enter_realtime(rt_priority, cpu);
   tp::Participant participant(domain, tp::loopback_config());
   tp::Topic<ntvarm::msg::JointState> state_topic(participant);
   tp::Topic<ntvarm::msg::JointCommand> command_topic(participant);
@@ -57,42 +94,46 @@ int main(int argc, char** argv) {
   std::uint64_t answered = 0, sequence = 0;
   auto last_state = std::chrono::steady_clock::now();
   bool seen_any = false;
+  // The answer, filled once; per state only the step, the torque and the sequence number change.
+  tp::Sample<ntvarm::msg::JointCommand> c;
+  tp::assign_string(c->source, source, "source");
+  tp::assign_string(c->controller, trivial ? "zero" : "pd_gravity", "controller");
+  c->source_wall_time_ns = 1;
+  tp::assign_joints(c->tau, Eigen::VectorXd::Zero(n), "tau");
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
+  const auto answer = [&](const ntvarm::msg::JointState& s, const tp::SampleInfo&) {
+    last_state = std::chrono::steady_clock::now();
+    seen_any = true;
+    if (s.step < start_at || (exit_after && answered >= exit_after)) return;
+    const Eigen::Map<const Eigen::VectorXd> q = tp::view(s.q), qd = tp::view(s.qd);
+    if (q.size() != n || qd.size() != n) return;
+    if (!trivial) tau.noalias() = ntvarm::gravity_torque(model, data, q) + kp * (q_set - q) - kd * qd;
+    c->robot_id = s.robot_id;
+    c->step = s.step;
+    if (!bad.empty()) {
+      tp::Sample<ntvarm::msg::JointCommand> b(*c);
+      Eigen::VectorXd bad_tau = tau;
+      if (bad == "nan") bad_tau(0) = std::numeric_limits<double>::quiet_NaN();
+      if (bad == "huge") bad_tau(0) = 1e12;
+      if (bad == "size") bad_tau = Eigen::VectorXd::Zero(n + 1);
+      if (bad == "step") b->step = s.step + 7;
+      if (bad == "source") tp::assign_string(b->source, "rogue", "source");
+      // assign_joints refuses NaN; write the buffer directly to put garbage on the wire.
+      tp::assign_joints(b->tau, Eigen::VectorXd::Zero(bad_tau.size()), "tau");
+      for (Eigen::Index i = 0; i < bad_tau.size(); ++i) b->tau._buffer[i] = bad_tau(i);
+      b->sequence_number = sequence++;
+      commands.write(b);
+    }
+    tp::assign_joints(c->tau, tau, "tau");
+    c->sequence_number = sequence++;
+    commands.write(c);
+    ++answered;
+  };
+  constexpr std::size_t kBatch = 8;  // one state per step; a full batch is followed by another take
   while (!stop.requested()) {
     waitset.wait(std::chrono::milliseconds(100));
-    states.take_each([&](const ntvarm::msg::JointState& s, const tp::SampleInfo&) {
-      last_state = std::chrono::steady_clock::now();
-      seen_any = true;
-      if (s.step < start_at || (exit_after && answered >= exit_after)) return;
-      const Eigen::Map<const Eigen::VectorXd> q = tp::view(s.q), qd = tp::view(s.qd);
-      if (q.size() != n || qd.size() != n) return;
-      const Eigen::VectorXd tau = trivial ? Eigen::VectorXd::Zero(n)
-                                          : Eigen::VectorXd(ntvarm::gravity_torque(model, data, q) +
-                                                            kp * (q_set - q) - kd * qd);
-      tp::Sample<ntvarm::msg::JointCommand> c;
-      c->robot_id = s.robot_id;
-      c->step = s.step;
-      tp::assign_string(c->source, source, "source");
-      tp::assign_string(c->controller, trivial ? "zero" : "pd_gravity", "controller");
-      c->source_wall_time_ns = 1;
-      if (!bad.empty()) {
-        tp::Sample<ntvarm::msg::JointCommand> b(*c);
-        Eigen::VectorXd bad_tau = tau;
-        if (bad == "nan") bad_tau(0) = std::numeric_limits<double>::quiet_NaN();
-        if (bad == "huge") bad_tau(0) = 1e12;
-        if (bad == "size") bad_tau = Eigen::VectorXd::Zero(n + 1);
-        if (bad == "step") b->step = s.step + 7;
-        if (bad == "source") tp::assign_string(b->source, "rogue", "source");
-        // assign_joints refuses NaN; write the buffer directly to put garbage on the wire.
-        tp::assign_joints(b->tau, Eigen::VectorXd::Zero(bad_tau.size()), "tau");
-        for (Eigen::Index i = 0; i < bad_tau.size(); ++i) b->tau._buffer[i] = bad_tau(i);
-        b->sequence_number = sequence++;
-        commands.write(b);
-      }
-      tp::assign_joints(c->tau, tau, "tau");
-      c->sequence_number = sequence++;
-      commands.write(c);
-      ++answered;
-    });
+    while (states.take_each(answer, kBatch) == kBatch) {
+    }
     if (exit_after && answered >= exit_after) {
       if (crash) {
         commands.wait_for_acknowledgments(std::chrono::seconds(1));
@@ -100,7 +141,8 @@ int main(int argc, char** argv) {
       }
       break;
     }
-    if (seen_any && std::chrono::steady_clock::now() - last_state > std::chrono::duration<double>(idle_exit)) break;
+    if (seen_any && std::chrono::steady_clock::now() - last_state > std::chrono::duration<double>(idle_exit))
+      break;
   }
   commands.wait_for_acknowledgments(std::chrono::seconds(1));
   std::printf("{\"answered\": %llu}\n", static_cast<unsigned long long>(answered));

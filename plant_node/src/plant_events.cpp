@@ -10,22 +10,28 @@
 namespace ntvarm::plant {
 
 Eigen::VectorXd PlantEvents::disturbance(double t, Eigen::Index n) const {
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd tau(n);
+  disturbance_into(t, tau);
+  return tau;
+}
+
+void PlantEvents::disturbance_into(double t, Eigen::Ref<Eigen::VectorXd> tau) const {
+  tau.setZero();
   for (const Disturbance& d : disturbances) {
     if (t < d.start || t >= d.stop) continue;
     const double shape = d.frequency > 0.0 ? std::sin(2.0 * M_PI * d.frequency * (t - d.start)) : 1.0;
     tau += shape * d.amplitude;
   }
-  return tau;
 }
 
 void PlantEvents::validate(std::size_t dof) const {
   for (const PayloadChange& p : payload_changes) {
     if (p.link < 0 || static_cast<std::size_t>(p.link) >= dof) {
-      throw std::invalid_argument("payload change: link " + std::to_string(p.link) + " out of range (robot has " +
-                                  std::to_string(dof) + " links)");
+      throw std::invalid_argument("payload change: link " + std::to_string(p.link) +
+                                  " out of range (robot has " + std::to_string(dof) + " links)");
     }
-    if (!(p.mass > 0.0) || !std::isfinite(p.mass)) throw std::invalid_argument("payload change: mass must be > 0");
+    if (!(p.mass > 0.0) || !std::isfinite(p.mass))
+      throw std::invalid_argument("payload change: mass must be > 0");
     if (!std::isfinite(p.time)) throw std::invalid_argument("payload change: time must be finite");
   }
   for (const Disturbance& d : disturbances) {
@@ -103,7 +109,8 @@ PlantEvents load_plant_events(const std::string& path) {
   if (const YAML::Node noise = root["noise"]) {
     check_keys(path, noise, {"distribution", "position", "velocity", "seed"});
     try {
-      events.noise.distribution = parse_noise_distribution(get(path, noise, "distribution", std::string("none")));
+      events.noise.distribution =
+          parse_noise_distribution(get(path, noise, "distribution", std::string("none")));
     } catch (const std::invalid_argument& e) {
       fail(path, noise["distribution"], e.what());
     }

@@ -4,6 +4,8 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
+#include "ntvarm/plant/realtime_setup.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -49,11 +52,46 @@ std::string json_vector(const Eigen::VectorXd& v) {
   return os.str();
 }
 
-// Everything the loop needs, built once.
+// Appends CSV cells to a line buffer with the precision the log always had (printf "%.12g"), without the
+// locale and stream machinery of operator<< on the per-step path.
+class CsvLine {
+ public:
+  void clear() { text_.clear(); }
+  void cell(std::uint64_t v) {
+    comma();
+    char buf[24];
+    text_.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  }
+  void cell(double v) {
+    comma();
+    char buf[32];
+    text_.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 12).ptr);
+  }
+  void end_line() { text_.push_back('\n'); }
+  const std::string& text() const { return text_; }
+
+ private:
+  void comma() {
+    if (!text_.empty()) text_.push_back(',');
+  }
+  std::string text_;
+};
+
+// Sleeps until an absolute time on the steady clock (CLOCK_MONOTONIC in libstdc++): no drift from computing a
+// relative interval, and a signal does not shorten it.
+void sleep_until(Clock::time_point t) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+// Everything the loop needs, built once; the per-step path reuses its buffers and allocates nothing.
 class Plant {
  public:
-  explicit Plant(const PlantOptions& o)
+  Plant(const PlantOptions& o, const RealtimeGrant& grant)
       : o_(o),
+        grant_(grant),
         arm_(o.model, o.dt),
         gate_(gate_config(o)),
         hold_(o.model, o.hold_mode, o.hold_damping),
@@ -71,16 +109,34 @@ class Plant {
         event_reader_(participant_, event_topic_, tp::QosProfile::keep_all()),
         control_reader_(participant_, control_topic_, tp::QosProfile::keep_all()),
         node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
-        waitset_(participant_) {
+        waitset_(participant_),
+        pause_waitset_(participant_) {
     o.events.validate(o.model.dof());
     const auto n = static_cast<Eigen::Index>(o.model.dof());
     const Eigen::VectorXd q0 = o.q0.size() ? o.q0 : Eigen::VectorXd::Zero(n);
     const Eigen::VectorXd qd0 = o.qd0.size() ? o.qd0 : Eigen::VectorXd::Zero(n);
     arm_.set_state(q0, qd0);
     tau_ = hold_.torque(q0, qd0);  // until the first command: hold where we are
+    // One waitset for everything the loop reacts to, so a step blocks once and learns in the same call
+    // whether a command, a control request or a plant event came in: nothing is polled per step.
     waitset_.attach(command_reader_, kCommandToken);
     waitset_.attach(control_reader_, kControlToken);
+    waitset_.attach(event_reader_, kEventToken);
+    // While paused only control requests matter; a pending command must not make the pause spin.
+    pause_waitset_.attach(control_reader_, kControlToken);
     steps_ = static_cast<std::uint64_t>(std::llround(o.duration / o.dt));
+    // Buffers of the per-step path, sized once.
+    arm_.read_state(truth_);
+    measured_q_ = truth_.q;
+    measured_qd_ = truth_.qd;
+    saturated_ = Eigen::VectorXd::Zero(n);
+    disturbance_ = Eigen::VectorXd::Zero(n);
+    applied_tau_ = Eigen::VectorXd::Zero(n);
+    for (auto* seq : {&state_msg_->q, &state_msg_->qd, &state_msg_->q_true, &state_msg_->qd_true}) {
+      tp::assign_joints(*seq, Eigen::VectorXd::Zero(n), "state");
+    }
+    latencies_us_.reserve(static_cast<std::size_t>(steps_) + 1);
+    if (o.mode == ClockMode::realtime) lateness_us_.reserve(static_cast<std::size_t>(steps_) + 1);
     if (!o.log_path.empty()) {
       log_.open(o.log_path);
       if (!log_) throw std::invalid_argument("cannot write the plant log " + o.log_path);
@@ -102,6 +158,7 @@ class Plant {
       spdlog::warn("{}: fewer than {} command writers after {} s; starting anyway (safe hold)", o_.node_name,
                    std::max(1, o_.expect_controllers), o_.start_timeout);
     } else {
+      controllers_seen_ = true;
       // Discovery is per endpoint: a controller whose command writer we see may not see our state writer yet,
       // and would miss state 0. Every command writer belongs to a process that also reads the state, so wait
       // until there are at least as many state readers as command writers.
@@ -133,6 +190,10 @@ class Plant {
  private:
   static constexpr std::int64_t kCommandToken = 1;
   static constexpr std::int64_t kControlToken = 2;
+  static constexpr std::int64_t kEventToken = 3;
+  // Samples taken per call: a step normally brings one command (two with a misbehaving peer); a full batch
+  // is followed by another take, so nothing is left behind.
+  static constexpr std::size_t kTakeBatch = 8;
 
   static CommandGateConfig gate_config(const PlantOptions& o) {
     CommandGateConfig c;
@@ -164,33 +225,42 @@ class Plant {
     node_writer_.write(s);
   }
 
-  void publish_state() {
-    const sim::JointState truth = arm_.state();
-    Eigen::VectorXd q = truth.q, qd = truth.qd;
-    noise_.apply(q, qd);
-    tp::Sample<msg::JointState> s;
-    s->robot_id = o_.robot_id;
-    s->step = step_;
-    s->sim_time = static_cast<double>(step_) * o_.dt;
-    s->source_wall_time_ns = wall_time_ns();
-    tp::assign_joints(s->q, q, "q");
-    tp::assign_joints(s->qd, qd, "qd");
-    tp::assign_joints(s->q_true, truth.q, "q_true");
-    tp::assign_joints(s->qd_true, truth.qd, "qd_true");
-    s->flags =
+  // Returns whether the state went out (see write_state).
+  bool publish_state() {
+    arm_.read_state(truth_);
+    measured_q_ = truth_.q;
+    measured_qd_ = truth_.qd;
+    noise_.apply(measured_q_, measured_qd_);
+    msg::JointState& s = *state_msg_;
+    s.robot_id = o_.robot_id;
+    s.step = step_;
+    s.sim_time = static_cast<double>(step_) * o_.dt;
+    s.source_wall_time_ns = wall_time_ns();
+    // Same lengths every step: assign_joints reuses the buffers (and still refuses a non-finite state).
+    tp::assign_joints(s.q, measured_q_, "q");
+    tp::assign_joints(s.qd, measured_qd_, "qd");
+    tp::assign_joints(s.q_true, truth_.q, "q_true");
+    tp::assign_joints(s.qd_true, truth_.qd, "qd_true");
+    s.flags =
         (noise_.active() ? ntvarm_msg_STATE_NOISY : 0u) | (hold_active_ ? ntvarm_msg_STATE_HOLD_ACTIVE : 0u);
-    last_state_wall_ns_ = s->source_wall_time_ns;
-    last_state_q_ = q;
-    last_state_qd_ = qd;
-    // A reliable writer blocks (up to its max blocking time) while a reader that died has not been dropped by
-    // discovery yet; the write then fails. The plant must outlive any peer, so it counts and carries on.
+    last_state_wall_ns_ = s.source_wall_time_ns;
+    return write_state();
+  }
+
+  bool write_state() {
+    // A reliable writer blocks (up to its max blocking time) while its history is full of samples a reader
+    // has not acknowledged (a reader that died and is not yet dropped by discovery, or acknowledgments
+    // lagging on a busy machine); the write then fails. The plant must outlive any peer, so it counts and
+    // carries on.
     try {
-      state_writer_.write(s);
+      state_writer_.write(state_msg_);
+      return true;
     } catch (const std::exception& e) {
       if (failed_writes_++ % 100 == 0) {
         spdlog::warn("{}: publishing state {} failed ({} so far): {}", o_.node_name, step_, failed_writes_,
                      e.what());
       }
+      return false;
     }
   }
 
@@ -217,10 +287,16 @@ class Plant {
     }
   }
 
-  // Takes every command waiting; returns true when one answering `expected` was accepted into tau_.
-  bool take_commands(bool exact_step) {
-    bool got = false;
-    command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo&) {
+  struct Taken {
+    bool accepted = false;         // a valid command was accepted into tau_
+    bool answers_current = false;  // ... and it answers the state of the current step
+  };
+
+  // Takes every command waiting. In lockstep (exact_step) only a command for the current step is accepted; in
+  // realtime any step not older than the last accepted one is.
+  Taken take_commands(bool exact_step) {
+    Taken taken;
+    const auto handle = [&](const msg::JointCommand& c, const tp::SampleInfo&) {
       if (c.robot_id != o_.robot_id) return;  // another robot's command (keyed instances share the topic)
       const std::string_view source = tp::to_string_view(c.source);
       const Eigen::Map<const Eigen::VectorXd> tau = tp::view(c.tau);
@@ -228,8 +304,7 @@ class Plant {
         ++late_;  // answers a step we already left (after a timeout)
         return;
       }
-      Eigen::VectorXd saturated;
-      const Verdict v = gate_.check(source, c.step, step_, exact_step, tau, saturated);
+      const Verdict v = gate_.check(source, c.step, step_, exact_step, tau, saturated_);
       if (v != Verdict::accepted) {
         if (rejected_[static_cast<int>(v)]++ == 0 || rejected_[static_cast<int>(v)] % 1000 == 0) {
           spdlog::warn("{}: rejected command for step {} from '{}': {} ({} so far)", o_.node_name, c.step,
@@ -241,31 +316,60 @@ class Plant {
         latencies_us_.push_back(static_cast<double>(wall_time_ns() - last_state_wall_ns_) * 1e-3);
       }
       if (!exact_step && c.step + 1 < step_) ++late_;
-      tau_ = saturated;
+      tau_ = saturated_;
       ++applied_;
-      got = got || c.step == step_ || !exact_step;
-    });
-    return got;
+      taken.accepted = true;
+      taken.answers_current = taken.answers_current || c.step == step_;
+    };
+    while (command_reader_.take_each(handle, kTakeBatch) == kTakeBatch) {
+    }
+    return taken;
   }
 
-  void handle_control(const StopFlag& stop) {
-    control_reader_.take_each([&](const msg::SimControl& c, const tp::SampleInfo&) {
+  // Blocks until a command, a control request or a plant event is waiting, or until `until`; takes what came.
+  // Control requests and events are taken at once (they only set flags or queue changes for a step
+  // boundary), so their readers never keep the waitset triggered.
+  Taken wait_and_take(Clock::time_point until, bool exact_step) {
+    Taken taken;
+    for (const std::int64_t token : waitset_.wait(until - Clock::now())) {
+      if (token == kCommandToken) {
+        const Taken t = take_commands(exact_step);
+        taken.accepted = taken.accepted || t.accepted;
+        taken.answers_current = taken.answers_current || t.answers_current;
+      } else if (token == kControlToken) {
+        take_control();
+      } else if (token == kEventToken) {
+        take_events();
+      }
+    }
+    return taken;
+  }
+
+  void take_control() {
+    const auto handle = [&](const msg::SimControl& c, const tp::SampleInfo&) {
       if (c.robot_id != o_.robot_id) return;
       if (c.command == ntvarm_msg_SIM_STOP) stop_requested_ = true;
       if (c.command == ntvarm_msg_SIM_PAUSE) paused_ = true;
       if (c.command == ntvarm_msg_SIM_RESUME) paused_ = false;
-    });
-    event_reader_.take_each([&](const msg::PlantEvent& e, const tp::SampleInfo&) {
+    };
+    while (control_reader_.take_each(handle, kTakeBatch) == kTakeBatch) {
+    }
+  }
+
+  void take_events() {
+    const auto handle = [&](const msg::PlantEvent& e, const tp::SampleInfo&) {
       if (e.robot_id != o_.robot_id) return;
       apply_runtime_event(e);
-    });
+    };
+    while (event_reader_.take_each(handle, kTakeBatch) == kTakeBatch) {
+    }
+  }
+
+  // At a step boundary: no step is taken while a SIM_PAUSE holds (until SIM_RESUME, SIM_STOP or a signal).
+  void wait_while_paused(const StopFlag& stop) {
     while (paused_ && !stop_requested_ && !stop.requested()) {
-      waitset_.wait(std::chrono::milliseconds(50));
-      control_reader_.take_each([&](const msg::SimControl& c, const tp::SampleInfo&) {
-        if (c.robot_id != o_.robot_id) return;
-        if (c.command == ntvarm_msg_SIM_STOP) stop_requested_ = true;
-        if (c.command == ntvarm_msg_SIM_RESUME) paused_ = false;
-      });
+      pause_waitset_.wait(std::chrono::milliseconds(50));
+      take_control();
     }
   }
 
@@ -317,19 +421,20 @@ class Plant {
     }
   }
 
-  Eigen::VectorXd applied_torque() {
+  // tau_ plus the scheduled and run-time disturbances at the current step, into applied_tau_.
+  void compute_applied_torque() {
     const double t = static_cast<double>(step_) * o_.dt;
-    const auto n = static_cast<Eigen::Index>(o_.model.dof());
-    Eigen::VectorXd tau = tau_ + o_.events.disturbance(t, n);
+    o_.events.disturbance_into(t, disturbance_);
+    applied_tau_.noalias() = tau_ + disturbance_;
     for (const Disturbance& d : runtime_disturbances_) {
-      if (t >= d.start && t < d.stop) tau += d.amplitude;
+      if (t >= d.start && t < d.stop) applied_tau_ += d.amplitude;
     }
-    return tau;
   }
 
   void missed_period() {
     ++missed_;
     ++missed_total_;
+    spdlog::debug("{}: no valid command for step {} ({} in a row)", o_.node_name, step_, missed_);
     if (!hold_active_ && missed_ >= static_cast<std::uint64_t>(std::max(1, o_.hold_after))) {
       hold_active_ = true;
       ++hold_engagements_;
@@ -339,8 +444,8 @@ class Plant {
       publish_status();
     }
     if (hold_active_) {
-      const sim::JointState s = arm_.state();
-      tau_ = hold_.torque(s.q, s.qd);
+      arm_.read_state(truth_);
+      tau_ = hold_.torque(truth_.q, truth_.qd);
     }
   }
 
@@ -356,32 +461,63 @@ class Plant {
   }
 
   void advance() {
-    const Eigen::VectorXd tau = applied_torque();
-    if (log_.is_open()) {
-      const sim::JointState truth = arm_.state();
-      log_ << step_ << "," << static_cast<double>(step_) * o_.dt;
-      const Eigen::VectorXd* fields[] = {&last_state_q_, &last_state_qd_, &truth.q, &truth.qd, &tau};
-      for (const Eigen::VectorXd* v : fields) {
-        for (Eigen::Index i = 0; i < v->size(); ++i) log_ << "," << (*v)(i);
-      }
-      log_ << "," << (hold_active_ ? 1 : 0) << "\n";
-    }
-    arm_.step(tau);
+    compute_applied_torque();
+    if (log_.is_open()) write_log_line();
+    arm_.step(applied_tau_);
     ++step_;
     if (o_.status_every > 0 && step_ % static_cast<std::uint64_t>(o_.status_every) == 0) publish_status();
   }
 
+  // step, t, the state published this step (measured), the truth, the applied torque, the hold flag.
+  void write_log_line() {
+    arm_.read_state(truth_);
+    csv_.clear();
+    csv_.cell(step_);
+    csv_.cell(static_cast<double>(step_) * o_.dt);
+    for (const Eigen::VectorXd* v : {&measured_q_, &measured_qd_, &truth_.q, &truth_.qd, &applied_tau_}) {
+      for (Eigen::Index i = 0; i < v->size(); ++i) csv_.cell((*v)(i));
+    }
+    csv_.cell(static_cast<std::uint64_t>(hold_active_ ? 1 : 0));
+    csv_.end_line();
+    log_.write(csv_.text().data(), static_cast<std::streamsize>(csv_.text().size()));
+  }
+
+  // Lockstep: waits up to the lockstep timeout for the command answering the current step. A controller
+  // cannot answer a state it never got, so a state write that failed is retried within the same timeout.
+  bool await_command(const StopFlag& stop, bool written) {
+    const auto deadline = Clock::now() + to_ns(o_.lockstep_timeout);
+    while (!written && Clock::now() < deadline && !stop.requested()) written = write_state();
+    if (!written) return false;
+    bool got = false;
+    do {
+      got = wait_and_take(deadline, true).accepted;
+    } while (!got && Clock::now() < deadline && !stop.requested());
+    return got;
+  }
+
+  // The start of a lockstep run. A controller whose command writer we matched may not have matched our state
+  // writer yet when state 0 went out; its reader (volatile) then never gets it, and the run would begin with
+  // a missed period and not repeat. So state 0 is written again, the identical sample, every lockstep timeout
+  // until a command answers it or the start timeout passes. (A controller that got the first copy and answers
+  // both has its second answer counted as late.)
+  bool resend_first_state(const StopFlag& stop) {
+    const auto give_up = Clock::now() + to_ns(o_.start_timeout);
+    bool got = false;
+    while (!got && Clock::now() < give_up && !stop.requested() && !stop_requested_) {
+      ++start_resends_;
+      got = await_command(stop, write_state());
+    }
+    spdlog::info("{}: state 0 written {} more times before {}", o_.node_name, start_resends_,
+                 got ? "a controller answered it" : "giving up");
+    return got;
+  }
+
   void run_lockstep(const StopFlag& stop) {
     for (; step_ < steps_ && !stop.requested() && !stop_requested_;) {
-      handle_control(stop);
+      if (paused_) wait_while_paused(stop);
       apply_scheduled_events();
-      publish_state();
-      const auto deadline = Clock::now() + to_ns(o_.lockstep_timeout);
-      bool got = take_commands(true);
-      while (!got && Clock::now() < deadline && !stop.requested()) {
-        waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
-        got = take_commands(true);
-      }
+      bool got = await_command(stop, publish_state());
+      if (!got && step_ == 0 && controllers_seen_) got = resend_first_state(stop);
       if (got) {
         command_arrived();
       } else {
@@ -394,30 +530,39 @@ class Plant {
 
   void run_realtime(const StopFlag& stop) {
     const auto period = to_ns(o_.dt);
-    auto next = Clock::now();
+    auto slot = Clock::now();  // when the current state was due
     publish_state();
+    lateness_us_.push_back(0.0);
     for (; step_ < steps_ && !stop.requested() && !stop_requested_;) {
-      next += period;
-      // Collect commands during the period; the latest valid one is applied at its end (zero-order hold).
-      bool got = false;
-      while (Clock::now() < next) {
-        waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now()));
-        got = take_commands(false) || got;
+      const auto next = slot + period;
+      // Commands arriving during the period: the latest valid one is applied at its end (zero-order hold).
+      // Once the one answering this step is in, nothing more is expected: sleep to the period's end.
+      bool got = false, answered = false;
+      while (!answered && Clock::now() < next && !stop.requested()) {
+        const Taken t = wait_and_take(next, false);
+        got = got || t.accepted;
+        answered = t.answers_current;
       }
-      got = take_commands(false) || got;
-      handle_control(stop);
+      sleep_until(next);
+      got = take_commands(false).accepted || got;  // any that came in while sleeping
       if (got) {
         command_arrived();
       } else {
         missed_period();
       }
+      if (paused_) {
+        wait_while_paused(stop);
+        slot = Clock::now() - period;  // a pause restarts the schedule; it is not a deadline miss
+      }
       apply_scheduled_events();
       advance();
       publish_state();
+      slot = slot + period;
       const auto now = Clock::now();
-      if (now > next + period) {  // the loop fell more than a period behind the wall clock
+      lateness_us_.push_back(std::chrono::duration<double, std::micro>(now - slot).count());
+      if (now > slot + period) {  // the loop fell more than a period behind the wall clock
         ++deadline_misses_;
-        next = now;
+        slot = now;
       }
     }
   }
@@ -437,6 +582,14 @@ class Plant {
     s.latency_p99_us = percentile(latencies_us_, 0.99);
     s.latency_max_us =
         latencies_us_.empty() ? 0.0 : *std::max_element(latencies_us_.begin(), latencies_us_.end());
+    s.state_lateness_p50_us = percentile(lateness_us_, 0.5);
+    s.state_lateness_p99_us = percentile(lateness_us_, 0.99);
+    s.state_lateness_max_us =
+        lateness_us_.empty() ? 0.0 : *std::max_element(lateness_us_.begin(), lateness_us_.end());
+    s.fifo_priority = grant_.fifo_priority;
+    s.memory_locked = grant_.memory_locked;
+    s.cpu = grant_.cpu;
+    s.start_resends = start_resends_;
     const sim::JointState st = arm_.state();
     s.final_q = st.q;
     s.final_qd = st.qd;
@@ -445,6 +598,7 @@ class Plant {
   }
 
   const PlantOptions& o_;
+  RealtimeGrant grant_;
   sim::BulletArm arm_;
   CommandGate gate_;
   SafeHold hold_;
@@ -463,20 +617,29 @@ class Plant {
   tp::Reader<msg::SimControl> control_reader_;
   tp::Writer<msg::NodeStatus> node_writer_;
   tp::WaitSet waitset_;
+  tp::WaitSet pause_waitset_;
   std::ofstream log_;
+  CsvLine csv_;
+
+  // Per-step buffers.
+  tp::Sample<msg::JointState> state_msg_;
+  sim::JointState truth_;
+  Eigen::VectorXd measured_q_, measured_qd_;  // the state published this step (truth plus noise)
+  Eigen::VectorXd saturated_, disturbance_, applied_tau_;
 
   std::vector<PayloadChange> pending_payloads_;
   std::vector<Disturbance> runtime_disturbances_;
-  Eigen::VectorXd tau_, last_state_q_, last_state_qd_;
+  Eigen::VectorXd tau_;
   std::uint64_t steps_ = 0, step_ = 0, applied_ = 0, late_ = 0, missed_ = 0, missed_total_ = 0;
   std::uint64_t deadline_misses_ = 0, hold_engagements_ = 0;
   std::uint64_t rejected_[6] = {};
   std::int64_t last_state_wall_ns_ = 0;
   double wall_time_s_ = 0.0;
   std::uint64_t failed_writes_ = 0;
-  std::vector<double> latencies_us_;
+  std::vector<double> latencies_us_, lateness_us_;
   std::vector<PlantSummary::HoldEpisode> episodes_;
-  std::uint64_t last_commanded_step_ = 0;
+  std::uint64_t last_commanded_step_ = 0, start_resends_ = 0;
+  bool controllers_seen_ = false;  // the expected command writers were matched before step 0
   bool hold_active_ = false, stop_requested_ = false, paused_ = false;
 };
 
@@ -493,8 +656,12 @@ std::string PlantSummary::to_json() const {
      << ", \"deadline_misses\": " << deadline_misses << ", \"hold_engagements\": " << hold_engagements
      << ", \"saturated_commands\": " << saturated_commands << ", \"latency_p50_us\": " << latency_p50_us
      << ", \"latency_p99_us\": " << latency_p99_us << ", \"latency_max_us\": " << latency_max_us
-     << ", \"final_q\": " << json_vector(final_q) << ", \"final_qd\": " << json_vector(final_qd)
-     << ", \"hold_episodes\": [";
+     << ", \"state_lateness_p50_us\": " << state_lateness_p50_us
+     << ", \"state_lateness_p99_us\": " << state_lateness_p99_us
+     << ", \"state_lateness_max_us\": " << state_lateness_max_us << ", \"fifo_priority\": " << fifo_priority
+     << ", \"memory_locked\": " << (memory_locked ? "true" : "false") << ", \"cpu\": " << cpu
+     << ", \"start_resends\": " << start_resends << ", \"final_q\": " << json_vector(final_q)
+     << ", \"final_qd\": " << json_vector(final_qd) << ", \"hold_episodes\": [";
   for (std::size_t i = 0; i < hold_episodes.size(); ++i) {
     os << (i ? ", " : "") << "{\"last_commanded_step\": " << hold_episodes[i].last_commanded_step
        << ", \"engaged_step\": " << hold_episodes[i].engaged_step
@@ -505,7 +672,15 @@ std::string PlantSummary::to_json() const {
 }
 
 PlantSummary run_plant(const PlantOptions& options) {
-  Plant plant(options);
+  RealtimeGrant grant;
+  if (options.mode == ClockMode::realtime) {
+    // Before the participant exists, so DDS's receive threads inherit the scheduling class.
+    grant = enter_realtime(options.realtime_priority, options.lock_memory, options.realtime_cpu);
+    if (!grant.refused.empty()) {
+      spdlog::info("{}: running without {}", options.node_name, grant.refused);
+    }
+  }
+  Plant plant(options, grant);
   const StopFlag& stop = StopFlag::process();
   PlantSummary summary = plant.run(stop);
   if (!options.summary_path.empty()) {

@@ -71,6 +71,24 @@ TEST(BulletArmApi, TimeCountsStepsWithoutDrift) {
   EXPECT_DOUBLE_EQ(sim.time(), 5.0);
 }
 
+TEST(BulletArmApi, ReadStateMatchesStateAndReusesTheVectors) {
+  BulletArm sim(ntvarm::builtin_robot("thesis2link"), 1e-3);
+  sim.set_state(Vec2(0.3, -0.2), Vec2(0.1, 0.4));
+  ntvarm::sim::JointState out;
+  sim.read_state(out);  // sizes the empty vectors
+  const double* q_buffer = out.q.data();
+  const double* qd_buffer = out.qd.data();
+  for (int k = 0; k < 10; ++k) {
+    sim.step(Vec2(1.0, -1.0));
+    sim.read_state(out);
+    const ntvarm::sim::JointState fresh = sim.state();
+    EXPECT_EQ(out.q, fresh.q);  // the same numbers, bit for bit
+    EXPECT_EQ(out.qd, fresh.qd);
+  }
+  EXPECT_EQ(out.q.data(), q_buffer) << "the plant reads the state every step: no reallocation";
+  EXPECT_EQ(out.qd.data(), qd_buffer);
+}
+
 TEST(BulletArmApi, MoveOnly) {
   static_assert(!std::is_copy_constructible_v<BulletArm>);
   static_assert(std::is_nothrow_move_constructible_v<BulletArm>);

@@ -25,7 +25,8 @@ TEST(CommandGate, AcceptsSaturatesAndRejects) {
   VectorXd out;
   EXPECT_EQ(gate.check("ctrl", 3, 3, true, VectorXd::Constant(2, 5.0), out), Verdict::accepted);
   EXPECT_EQ(out, VectorXd::Constant(2, 5.0));
-  EXPECT_EQ(gate.check("ctrl", 4, 4, true, (VectorXd(2) << 150.0, -250.0).finished(), out), Verdict::accepted);
+  EXPECT_EQ(gate.check("ctrl", 4, 4, true, (VectorXd(2) << 150.0, -250.0).finished(), out),
+            Verdict::accepted);
   EXPECT_EQ(out, (VectorXd(2) << 100.0, -100.0).finished());
   EXPECT_EQ(gate.saturated_count(), 1u);
   EXPECT_EQ(gate.check("ctrl", 5, 5, true, VectorXd::Constant(3, 1.0), out), Verdict::bad_size);
@@ -57,7 +58,9 @@ TEST(MeasurementNoise, SeededAndBounded) {
     EXPECT_EQ(va, vb);
     EXPECT_LE(qa.cwiseAbs().maxCoeff(), 0.1);
     EXPECT_LE(va.cwiseAbs().maxCoeff(), 0.2);
-    if (k == 0) EXPECT_NE(qa, qo);
+    if (k == 0) {
+      EXPECT_NE(qa, qo);
+    }
   }
   EXPECT_THROW(parse_noise_distribution("pink"), std::invalid_argument);
 }
@@ -73,6 +76,18 @@ TEST(PlantEvents, LoadsYamlAndReportsErrorsWithLine) {
   EXPECT_NO_THROW(e.validate(2));
   EXPECT_EQ(e.disturbance(1.5, 2)(0), 1.5);
   EXPECT_EQ(e.disturbance(2.5, 2)(0), 0.0);
+  // The in-place form (the plant's per-step path) gives the same sum and overwrites what was there.
+  Eigen::VectorXd into = Eigen::VectorXd::Constant(2, 7.0);
+  e.disturbance_into(1.5, into);
+  EXPECT_EQ(into, e.disturbance(1.5, 2));
+  e.disturbance_into(2.5, into);
+  EXPECT_EQ(into, Eigen::VectorXd::Zero(2));
+  PlantEvents two;  // overlapping: a constant and a sine, tau_d = a1 + a2 sin(2 pi f (t - start2))
+  two.disturbances.push_back({0.0, 10.0, 0.0, Eigen::Vector2d(1.0, 2.0)});
+  two.disturbances.push_back({1.0, 10.0, 0.25, Eigen::Vector2d(0.0, 4.0)});
+  two.disturbance_into(2.0, into);  // sin(2 pi 0.25 * 1) = 1
+  EXPECT_NEAR(into(0), 1.0, 1e-15);
+  EXPECT_NEAR(into(1), 6.0, 1e-15);
   EXPECT_EQ(e.noise.seed, 9u);
 
   const std::string bad = testing::TempDir() + "events_bad.yaml";

@@ -1,11 +1,10 @@
 // The plant node over DDS with a PD-plus-gravity controller in another process (loopback, private domain).
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "../support/child_process.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -21,8 +20,8 @@ constexpr auto kRunTimeout = std::chrono::seconds(90);
 
 std::string domain_arg() { return std::to_string(tp::test_domain_id()); }
 
-json run_plant_with_peer(const std::vector<std::string>& plant_args, const std::vector<std::string>& peer_args,
-                         const std::string& name) {
+json run_plant_with_peer(const std::vector<std::string>& plant_args,
+                         const std::vector<std::string>& peer_args, const std::string& name) {
   const std::string dir = testing::scratch_dir(name);
   const std::string domain = domain_arg();
   std::vector<std::string> pa{"--domain", domain, "--summary", dir + "/summary.json", "--log-level", "warn"};
@@ -59,8 +58,14 @@ class StateRecorder {
       : participant_(domain, tp::loopback_config()),
         topic_(participant_),
         reader_(participant_, topic_, tp::QosProfile::keep_all()) {}
+  // True once this reader has matched a state writer (the plant): from then on it gets every state.
+  bool wait_for_plant(std::chrono::seconds timeout) const { return reader_.wait_for_writers(1, timeout); }
   void drain() {
     reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo&) {
+      // The plant writes state 0 again, unchanged, until a controller answers it (its start handshake); the
+      // stream is the sequence of distinct steps.
+      if (count_ > 0 && s.step == last_step_) return;
+      last_step_ = s.step;
       mix(s.step);
       for (double v : tp::view(s.q)) mix(bits(v));
       for (double v : tp::view(s.qd)) mix(bits(v));
@@ -80,17 +85,24 @@ class StateRecorder {
   tp::Participant participant_;
   tp::Topic<msg::JointState> topic_;
   tp::Reader<msg::JointState> reader_;
-  std::uint64_t hash_ = 1469598103934665603ULL, count_ = 0;
+  std::uint64_t hash_ = 1469598103934665603ULL, count_ = 0, last_step_ = 0;
 };
 
 std::pair<std::uint64_t, std::uint64_t> recorded_run(const std::string& name, const std::string& seed) {
   const std::string dir = testing::scratch_dir(name);
   const std::uint32_t domain = tp::test_domain_id();
   StateRecorder recorder(domain);
-  ChildProcess plant("bin/plant_node",
-                     {"--domain", std::to_string(domain), "--duration", "1", "--q0", "0.1,0.2", "--noise", "uniform",
-                      "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", seed, "--log-level", "warn"},
-                     dir + "/plant.out");
+  ChildProcess plant(
+      "bin/plant_node",
+      {"--domain", std::to_string(domain), "--duration", "1", "--q0", "0.1,0.2", "--noise", "uniform",
+       "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", seed, "--summary", dir + "/summary.json",
+       // Repeatability is the property here, not the timeout: on a loaded machine a process can stall
+       // longer than the default 0.2 s.
+       "--lockstep-timeout", "5", "--log-level", "warn"},
+      dir + "/plant.out");
+  // The plant steps only once a controller is there; before that the recorder must have matched the plant's
+  // state writer on its own side, or it could miss state 0.
+  EXPECT_TRUE(recorder.wait_for_plant(std::chrono::seconds(30)));
   ChildProcess peer("bin/ntvarm_pd_peer", {"--domain", std::to_string(domain), "--setpoint", "1,1"},
                     dir + "/peer.out");
   const auto end = std::chrono::steady_clock::now() + kRunTimeout;
@@ -99,8 +111,16 @@ std::pair<std::uint64_t, std::uint64_t> recorded_run(const std::string& name, co
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_EQ(plant.wait_for(std::chrono::seconds(1)), 0);
+  // A clean exit, so the next run on this domain does not discover this peer's endpoints as stale ones.
+  peer.kill(SIGTERM);
+  peer.wait_for(std::chrono::seconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   recorder.drain();
+  // Repeatability holds for runs in which every step was answered in time; a timed-out step (the controller
+  // missed a state, or stalled past the lockstep timeout) is a different run, reported as such.
+  const json summary = json::parse(testing::read_file(dir + "/summary.json"));
+  EXPECT_EQ(summary["missed_periods"], 0) << name << ": " << summary.dump();
+  EXPECT_EQ(summary["late_commands"], 0) << name;
   return {recorder.hash(), recorder.count()};
 }
 
@@ -124,12 +144,30 @@ TEST(PlantNode, BadCommandsAreRejectedAndTheNodeCarriesOn) {
     EXPECT_EQ(s["commands_applied"], 500) << "every good command applied";
     const json& r = s["rejected"];
     const std::uint64_t rejected = r["bad_size"].get<std::uint64_t>() + r["not_finite"].get<std::uint64_t>() +
-                                   r["out_of_limits"].get<std::uint64_t>() + r["wrong_source"].get<std::uint64_t>() +
+                                   r["out_of_limits"].get<std::uint64_t>() +
+                                   r["wrong_source"].get<std::uint64_t>() +
                                    r["wrong_step"].get<std::uint64_t>();
     EXPECT_EQ(rejected, 500u) << "every bad command rejected";
     EXPECT_EQ(s["hold_engagements"], 0);
     EXPECT_NEAR(s["final_q"][0].get<double>(), 0.5, 1e-6) << "the arm held its set point throughout";
   }
+}
+
+TEST(PlantNode, RealtimeModeIsPacedByTheWallClockAndAppliesCommands) {
+  // 500 periods of 1 ms: the run cannot be shorter than 0.5 s of wall time, as each step waits for its slot
+  // on the schedule (after a stall the schedule moves later, never earlier). The wall time starts at step 0,
+  // so the bound is exact up to the clock's resolution.
+  const json s = run_plant_with_peer({"--mode", "realtime", "--duration", "0.5", "--q0", "0.2,-0.3"},
+                                     {"--setpoint", "0.2,-0.3"}, "realtime");
+  EXPECT_EQ(s["steps"], 500);
+  EXPECT_GE(s["wall_time_s"].get<double>(), 0.5 - 1e-6);
+  // Commands are applied with a zero-order hold; on a loaded machine some periods may pass without one.
+  EXPECT_GT(s["commands_applied"].get<int>(), 0);
+  EXPECT_LT(s["missed_periods"].get<int>(), 500);
+  EXPECT_GT(s["latency_p50_us"].get<double>(), 0.0);
+  EXPECT_LE(s["latency_p50_us"].get<double>(), s["latency_p99_us"].get<double>());
+  EXPECT_TRUE(s["fifo_priority"] == 0 || s["fifo_priority"] == 70)
+      << "the default priority, or none if refused";
 }
 
 TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
@@ -138,15 +176,18 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
   const int hold_after = 5;
   ChildProcess plant("bin/plant_node",
                      {"--domain", domain, "--duration", "1.5", "--q0", "0.4,0.3", "--hold-after",
-                      std::to_string(hold_after), "--lockstep-timeout", "0.02", "--expect-controllers", "2", "--summary", dir + "/summary.json",
-                      "--log-level", "warn"},
+                      std::to_string(hold_after), "--lockstep-timeout", "0.1", "--expect-controllers", "2",
+                      "--summary", dir + "/summary.json", "--log-level", "warn"},
                      dir + "/plant.out");
-  // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 600 on, so
-  // the plant runs 100 periods without a valid command in between.
+  // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 520 on,
+  // so the plant runs 20 periods without a valid command in between. The lockstep timeout (one such period
+  // in wall time) is 0.1 s so that a process stalled for a few tens of ms on a loaded machine does not miss
+  // step 499 or 520 as well.
   ChildProcess first("bin/ntvarm_pd_peer",
                      {"--domain", domain, "--setpoint", "0.4,0.3", "--exit-after", "500", "--crash"},
                      dir + "/first.out");
-  ChildProcess second("bin/ntvarm_pd_peer", {"--domain", domain, "--setpoint", "0.4,0.3", "--start-at", "600"},
+  ChildProcess second("bin/ntvarm_pd_peer",
+                      {"--domain", domain, "--setpoint", "0.4,0.3", "--start-at", "520"},
                       dir + "/second.out");
   ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
   second.kill(SIGTERM);
@@ -157,7 +198,7 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
             static_cast<std::uint64_t>(hold_after))
       << "engaged exactly after the configured number of periods";
   EXPECT_EQ(e["last_commanded_step"].get<std::uint64_t>(), 499u);
-  EXPECT_EQ(e["released_step"].get<std::uint64_t>(), 600u) << "released when a controller returned";
+  EXPECT_EQ(e["released_step"].get<std::uint64_t>(), 520u) << "released when a controller returned";
   EXPECT_EQ(first.wait_for(std::chrono::seconds(5)), 128 + SIGKILL);
   EXPECT_EQ(s["steps"], 1500);
   // Gravity compensation + damping kept the arm near where it was; the second controller brought it back.

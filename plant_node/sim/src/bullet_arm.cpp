@@ -198,14 +198,20 @@ void BulletArm::set_state(const Eigen::Ref<const Eigen::VectorXd>& q,
 }
 
 JointState BulletArm::state() const {
+  JointState st;
+  read_state(st);
+  return st;
+}
+
+void BulletArm::read_state(JointState& out) const {
   const Impl& s = impl();
   const auto n = static_cast<Eigen::Index>(s.model.dof());
-  JointState st{Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  out.q.resize(n);
+  out.qd.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    st.q[i] = s.body->getJointPos(static_cast<int>(i));
-    st.qd[i] = s.body->getJointVel(static_cast<int>(i));
+    out.q[i] = s.body->getJointPos(static_cast<int>(i));
+    out.qd[i] = s.body->getJointVel(static_cast<int>(i));
   }
-  return st;
 }
 
 void BulletArm::step(const Eigen::Ref<const Eigen::VectorXd>& tau) {

@@ -2,10 +2,9 @@
 // From the command line, from a YAML file, or at run time from PlantEvent messages.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "ntvarm/plant/measurement_noise.hpp"
 
@@ -32,6 +31,8 @@ struct PlantEvents {
 
   /// Sum of the active disturbances at time t (size n).
   Eigen::VectorXd disturbance(double t, Eigen::Index n) const;
+  /// The same sum written into tau (of size n), without allocating: the plant's per-step path.
+  void disturbance_into(double t, Eigen::Ref<Eigen::VectorXd> tau) const;
   /// Throws std::invalid_argument for a link out of range, a non-positive mass, a wrong amplitude size.
   void validate(std::size_t dof) const;
 };

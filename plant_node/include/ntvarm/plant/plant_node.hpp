@@ -1,13 +1,12 @@
-// The plant process: a Bullet-simulated arm on the DDS bus. It publishes the joint state every step and applies
-// the latest valid joint command, in lockstep (deterministic: it steps only once it holds the command for the
-// current step) or in realtime (paced by the wall clock, zero-order hold on the latest command).
+// The plant process: a Bullet-simulated arm on the DDS bus. It publishes the joint state every step and
+// applies the latest valid joint command, in lockstep (deterministic: it steps only once it holds the command
+// for the current step) or in realtime (paced by the wall clock, zero-order hold on the latest command).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/plant/plant_events.hpp"
@@ -24,16 +23,16 @@ struct PlantOptions {
   Model model;
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
-  bool loopback = true;          // loopback-only Cyclone configuration
+  bool loopback = true;               // loopback-only Cyclone configuration
   transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
   std::string node_name = "plant";
   ClockMode mode = ClockMode::lockstep;
   double dt = 1e-3;
-  double duration = 10.0;       // simulated seconds
-  Eigen::VectorXd q0, qd0;      // empty: zeros
-  Eigen::VectorXd torque_limit; // empty: the model's effort limits
-  std::string source;           // accept commands only from this source (empty: any)
-  int hold_after = 20;          // consecutive periods without a valid command before the safe hold engages
+  double duration = 10.0;        // simulated seconds
+  Eigen::VectorXd q0, qd0;       // empty: zeros
+  Eigen::VectorXd torque_limit;  // empty: the model's effort limits
+  std::string source;            // accept commands only from this source (empty: any)
+  int hold_after = 20;           // consecutive periods without a valid command before the safe hold engages
   HoldMode hold_mode = HoldMode::gravity_damping;
   double hold_damping = 5.0;
   double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
@@ -41,9 +40,14 @@ struct PlantOptions {
   int expect_controllers = 1;     // command writers to wait for before step 0
   double start_settle = 0.3;      // s to let discovery settle on the peers' side before step 0
   int status_every = 100;         // steps between PlantStatus samples
+  // Realtime mode only: SCHED_FIFO priority for the node's threads (0: stay time-shared) and mlockall; each
+  // is skipped quietly when the OS refuses it, and the summary says what was granted.
+  int realtime_priority = 70;
+  bool lock_memory = true;
+  int realtime_cpu = -1;  // >= 0: bind the node's threads to this CPU (realtime mode)
   PlantEvents events;
-  std::string summary_path;       // write the run summary (JSON) here as well as to the log
-  std::string log_path;           // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
+  std::string summary_path;  // write the run summary (JSON) here as well as to the log
+  std::string log_path;      // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
 };
 
 struct PlantSummary {
@@ -56,10 +60,17 @@ struct PlantSummary {
   std::uint64_t deadline_misses = 0;
   std::uint64_t hold_engagements = 0;
   std::uint64_t saturated_commands = 0;
-  double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;  // state published -> command received
+  // State published -> the command answering it received by the plant.
+  double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
+  // Realtime mode: how much later than its slot on the wall-clock schedule each state was published.
+  double state_lateness_p50_us = 0.0, state_lateness_p99_us = 0.0, state_lateness_max_us = 0.0;
+  int fifo_priority = 0;            // SCHED_FIFO priority the node ran at (0: time-shared)
+  bool memory_locked = false;       // mlockall granted
+  int cpu = -1;                     // the CPU its threads were bound to (-1: any)
+  std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
   Eigen::VectorXd final_q, final_qd;
-  // Each safe-hold episode: the last step answered by a valid command before it, the step it engaged at, and the
-  // step it was released at (0 if still engaged at the end).
+  // Each safe-hold episode: the last step answered by a valid command before it, the step it engaged at, and
+  // the step it was released at (0 if still engaged at the end).
   struct HoldEpisode {
     std::uint64_t last_commanded_step = 0, engaged_step = 0, released_step = 0;
   };

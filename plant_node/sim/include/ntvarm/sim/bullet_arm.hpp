@@ -53,6 +53,9 @@ class BulletArm {
   /// Throws std::invalid_argument for wrong sizes or non-finite values. Does not change time().
   void set_state(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
   JointState state() const;
+  /// The same into `out`, reusing its vectors (no allocation once they have the model's size): the plant
+  /// node reads the state every step.
+  void read_state(JointState& out) const;
 
   /// Applies the joint torques (forces for prismatic joints) for one step of dt and advances time by dt.
   /// Throws std::invalid_argument for a wrong size or non-finite torque (the state is left unchanged).
