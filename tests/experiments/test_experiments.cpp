@@ -21,41 +21,29 @@ using nlohmann::json;
 
 const std::string kExperiments = std::string(NTVARM_SOURCE_DIR) + "/experiments";
 
-class Experiments : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    output_ = "test_scratch/experiments_" + std::to_string(::getpid());
-    fs::remove_all(output_);
-    fs::create_directories("test_scratch");
-    const auto started = std::chrono::steady_clock::now();
-    ntvarm::testing::ChildProcess run(
-        "bin/ntv", {"experiment", "all", "--output", output_}, output_ + ".out",
-        {"NTVARM_DOMAIN_ID=" + std::to_string(ntvarm::transport::test_domain_id())});
-    exit_code_ = run.wait_for(std::chrono::minutes(14));
-    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  }
-  static std::string output_;
-  static int exit_code_;
-  static double wall_s_;
-};
-std::string Experiments::output_;
-int Experiments::exit_code_ = -1;
-double Experiments::wall_s_ = 0.0;
+// One test, not a fixture with several: ctest runs every discovered test in its own process, so a shared
+// set-up would run all experiments once per test.
+TEST(Experiments, AllCompleteInUnderTenMinutesAsDocumentedWithFigures) {
+  const std::string output = "test_scratch/experiments_" + std::to_string(::getpid());
+  fs::remove_all(output);
+  fs::create_directories("test_scratch");
+  const auto started = std::chrono::steady_clock::now();
+  ntvarm::testing::ChildProcess run(
+      "bin/ntv", {"experiment", "all", "--output", output}, output + ".out",
+      {"NTVARM_DOMAIN_ID=" + std::to_string(ntvarm::transport::test_domain_id())});
+  const int exit_code = run.wait_for(std::chrono::minutes(14));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("ntv experiment all: %.1f s\n", wall_s);
+  EXPECT_EQ(exit_code, 0) << std::ifstream(output + ".out").rdbuf();
+  EXPECT_LT(wall_s, 600.0);
 
-TEST_F(Experiments, AllCompleteInUnderTenMinutesAsDocumented) {
-  std::printf("ntv experiment all: %.1f s\n", wall_s_);
-  EXPECT_EQ(exit_code_, 0) << std::ifstream(output_ + ".out").rdbuf();
-  EXPECT_LT(wall_s_, 600.0);
-}
-
-TEST_F(Experiments, EveryExperimentHasItsSummaryAndFigures) {
   int experiments = 0;
   for (const auto& entry : fs::directory_iterator(kExperiments)) {
     if (!fs::exists(entry.path() / "experiment.yaml")) continue;
     ++experiments;
     const ntvarm::launch::Experiment e =
         ntvarm::launch::load_experiment((entry.path() / "experiment.yaml").string());
-    const fs::path dir = fs::path(output_) / e.id;
+    const fs::path dir = fs::path(output) / e.id;
     std::ifstream in(dir / "summary.json");
     ASSERT_TRUE(in) << e.id;
     const json s = json::parse(in);
