@@ -11,11 +11,11 @@ extern const std::string_view kIdlText;
 
 namespace {
 constexpr std::string_view kModulePrefix = "ntvarm::msg::";
-constexpr std::array<std::string_view, 10> kTypeNames = {
+constexpr std::array<std::string_view, 12> kTypeNames = {
     "ntvarm::msg::JointState",        "ntvarm::msg::JointCommand",     "ntvarm::msg::Reference",
     "ntvarm::msg::ParameterEstimate", "ntvarm::msg::ControllerSelect", "ntvarm::msg::ControllerStatus",
     "ntvarm::msg::PlantEvent",        "ntvarm::msg::PlantStatus",      "ntvarm::msg::NodeStatus",
-    "ntvarm::msg::SimControl",
+    "ntvarm::msg::SimControl",        "ntvarm::msg::WireControl",      "ntvarm::msg::WireStatus",
 };
 }  // namespace
 

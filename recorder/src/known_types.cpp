@@ -15,12 +15,12 @@ constexpr KnownType entry() {
           &msg::MessageTraits<T>::descriptor()};
 }
 
-const std::array<KnownType, 10>& table() {
-  static const std::array<KnownType, 10> types = {
+const std::array<KnownType, 12>& table() {
+  static const std::array<KnownType, 12> types = {
       entry<msg::JointState>(),        entry<msg::JointCommand>(),     entry<msg::Reference>(),
       entry<msg::ParameterEstimate>(), entry<msg::ControllerSelect>(), entry<msg::ControllerStatus>(),
       entry<msg::PlantEvent>(),        entry<msg::PlantStatus>(),      entry<msg::NodeStatus>(),
-      entry<msg::SimControl>(),
+      entry<msg::SimControl>(),        entry<msg::WireControl>(),      entry<msg::WireStatus>(),
   };
   return types;
 }

@@ -20,7 +20,7 @@ TEST(IdlText, IsTheSourceFile) {
 }
 
 TEST(IdlText, DefinesEveryTopicType) {
-  ASSERT_EQ(type_names().size(), 10u);
+  ASSERT_EQ(type_names().size(), 12u);
   for (const std::string_view name : type_names()) {
     const std::string_view short_name = name.substr(name.rfind(':') + 1);
     EXPECT_NE(idl_text().find("struct " + std::string(short_name) + " {"), std::string_view::npos) << name;

@@ -6,6 +6,7 @@
 // (`wire_node --help`). `show` prints the latest WireStatus of every relay (latched), as a table or JSON.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -137,8 +138,16 @@ int run_set(WireOptions o) {
   c->reset = o.reset;
   tp::assign_string(c->settings, text, "settings");
   c->at_step = o.at_step;
-  writer.write(c);
+  // Resent until answered: the first match counted above may be another reader of the topic (a recorder)
+  // rather than the wire node, and a volatile request written before the wire node matched is lost to it.
+  // The node applies a request id once and answers every copy.
+  constexpr auto kResendEvery = std::chrono::milliseconds(250);
+  auto next_send = Clock::now();
   while (Clock::now() < deadline) {
+    if (Clock::now() >= next_send) {
+      writer.write(c);
+      next_send = Clock::now() + kResendEvery;
+    }
     std::optional<int> result;
     reader.take_each([&](const msg::WireStatus& s, const tp::SampleInfo&) {
       if (s.last_request_id != id || result) return;
@@ -151,7 +160,8 @@ int run_set(WireOptions o) {
       result = s.last_request_accepted ? 0 : 1;
     });
     if (result) return *result;
-    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
+    waitset.wait(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline, next_send) - Clock::now()));
   }
   std::fprintf(stderr, "ntv wire: no answer to request %llu within %g s\n",
                static_cast<unsigned long long>(id), o.timeout);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <unordered_set>
 
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
@@ -215,8 +216,15 @@ class WireNode {
       request.reset = m.reset;
       request.settings = std::string(tp::to_string_view(m.settings));
       request.at_step = m.at_step;
+      // Requesters resend until they see their answer (a first copy can reach only another reader of the
+      // topic, a recorder say, before this node has matched): a repeated id is answered again, applied once.
+      const bool repeated = m.request_id != 0 && !handled_requests_.insert(m.request_id).second;
       for (const auto& r : relays_) {
         if (r->spec().topic == topic && r->spec().direction == direction) {
+          if (repeated) {
+            publish_status(*r);
+            return;
+          }
           spdlog::info("{}: request {} for {}@{}: {}{}{}", c_.name, m.request_id, topic, to_string(direction),
                        m.reset ? "reset, " : "", request.settings,
                        m.at_step ? " at step " + std::to_string(m.at_step) : std::string());
@@ -314,6 +322,7 @@ class WireNode {
   tp::WaitSet waitset_;
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;
+  std::unordered_set<std::uint64_t> handled_requests_;  // WireControl request ids already acted on
 };
 
 }  // namespace
