@@ -6,10 +6,11 @@ target_link_libraries(bench_dynamics PRIVATE ntvarm_io ntvarm_core benchmark::be
 target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 find_package(nlohmann_json REQUIRED)
-add_executable(bench_loop bench_loop.cpp)
-target_link_libraries(bench_loop PRIVATE ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
-# bench_loop starts these two programs from build/bin.
-add_dependencies(bench_loop plant_node ntvarm_pd_peer)
+# --full runs the node set the launcher library builds (node_set), --robots several plant/controller pairs.
+add_executable(bench_loop bench_loop.cpp full_node_set.cpp multi_robot.cpp)
+target_link_libraries(bench_loop PRIVATE ntvarm_launch ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
+# bench_loop starts these programs from build/bin.
+add_dependencies(bench_loop plant_node ntvarm_pd_peer controller_node estimator_node recorder wire_node)
 
 # bench_recorder: record rate of `recorder record` against a null subscriber, replay timing of `recorder play`.
 add_executable(bench_recorder bench_recorder.cpp)

@@ -1,5 +1,7 @@
 // Closed-loop rate of the distributed simulation against raw Cyclone DDS ping-pong, measured in one run:
 //   build/bin/bench_loop [--steps N] [--rounds R] [--realtime-seconds S] [--rt-priority P] [--realtime-cpu C]
+//                        [--full [--plan P] [--impair SETTINGS]] [--robots N] [--skip-lockstep]
+//                        [--skip-realtime]
 // prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process),
 // pingpong_roundtrips_per_s (two processes exchanging a JointState and a JointCommand of the same size and
 // content), ratio, and for the realtime mode at 1 kHz: deadline_misses, latency_p50_us, latency_p99_us (state
@@ -15,6 +17,10 @@
 // Lockstep and ping-pong run in the default scheduling class on any CPU (`chrt -f 20 bench_loop` runs both at
 // SCHED_FIFO instead, which shields them alike from a busy machine); the realtime run puts plant and
 // controller at SCHED_FIFO --rt-priority, both bound to --realtime-cpu (default: the last CPU; -1: any).
+//
+// --full: the realtime run is the full node set instead (plant, wire, controller with two shadows, estimator
+// at 100 Hz, recorder; see bench_runs.hpp for --plan, the CPU placement), with each node's CPU share and the
+// machine's stalls. --robots N: also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -25,6 +31,7 @@
 #include <thread>
 
 #include "../tests/support/child_process.hpp"
+#include "bench_runs.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace tp = ntvarm::transport;
@@ -171,89 +178,125 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--skip-realtime", skip_realtime, "only the lockstep and ping-pong figures");
   app.add_flag("--skip-lockstep", skip_lockstep, "only the realtime figures");
-  app.add_flag("--full", full,
-               "the full node set (needs the estimator, recorder and wire nodes; not yet built)");
+  app.add_flag("--full", full, "realtime with the full node set instead of plant + trivial peer");
+  ntvarm::bench::FullNodeSetOptions full_options;
+  app.add_option("--plan", full_options.plan, "--full: CPU placement: shared, split, fifo_any or none")
+      ->capture_default_str();
+  app.add_option("--impair", full_options.impair, "--full: wire impairment of the state (default: none)");
+  bool no_stall_monitor = false;
+  app.add_flag("--no-stall-monitor", no_stall_monitor,
+               "--full: no SCHED_FIFO 99 stall-timing thread per CPU");
+  int robots = 0;
+  double robots_duration = 5.0, robots_dt = 1e-3;
+  app.add_option("--robots", robots, "also run this many arms in one domain in lockstep (0: none)")
+      ->check(CLI::Range(0, 11));
+  app.add_option("--robots-duration", robots_duration, "simulated seconds of each arm")
+      ->capture_default_str();
+  app.add_option("--robots-dt", robots_dt, "the arms' step [s]")->capture_default_str();
+  std::string work_dir;
+  app.add_option("--work-dir", work_dir, "keep the runs' files (logs, summaries) in this folder");
   const CLI::Option* pong_option =
       app.add_option("--pong-domain", pong_domain, "internal: be the ping-pong's answering process")
           ->group("");
   CLI11_PARSE(app, argc, argv);
   if (pong_option->count() > 0) return pong(pong_domain, steps);
-  if (full) {
-    std::fprintf(
-        stderr, "bench_loop: --full needs the estimator, recorder and wire nodes, which are not built yet\n");
-    return 3;
-  }
   const std::string bin = bin_dir(argv[0]);
-  const std::string dir =
-      std::filesystem::temp_directory_path().string() + "/bench_loop_" + std::to_string(getpid());
+  const std::string dir = !work_dir.empty() ? work_dir
+                                            : std::filesystem::temp_directory_path().string() +
+                                                  "/bench_loop_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const unsigned domain = static_cast<unsigned>(tp::test_domain_id());
   const std::string load_before = load_average();
-
-  json pingpong_rounds = json::array(), loop_rounds = json::array();
-  double pingpong_time = 0.0, loop_time = 0.0, loop_steps = 0.0;
-  for (int r = 0; r < rounds && !skip_lockstep; ++r) {
-    const auto measure_pingpong = [&] {
-      const double rate = ping(bin, domain, steps, dir, std::to_string(r));
-      pingpong_rounds.push_back(rate);
-      pingpong_time += static_cast<double>(steps) / rate;
-    };
-    const auto measure_loop = [&] {
-      const json s = run_loop(bin, domain, "lockstep", static_cast<double>(steps) * 1e-3, dir, 0, -1,
-                              "lockstep_" + std::to_string(r));
-      const double n = s["steps"].get<double>(), t = s["wall_time_s"].get<double>();
-      loop_rounds.push_back(n / t);
-      loop_steps += n;
-      loop_time += t;
-    };
-    if (r % 2 == 0) {
-      measure_pingpong();
-      measure_loop();
-    } else {
-      measure_loop();
-      measure_pingpong();
+  try {
+    json pingpong_rounds = json::array(), loop_rounds = json::array();
+    double pingpong_time = 0.0, loop_time = 0.0, loop_steps = 0.0;
+    for (int r = 0; r < rounds && !skip_lockstep; ++r) {
+      const auto measure_pingpong = [&] {
+        const double rate = ping(bin, domain, steps, dir, std::to_string(r));
+        pingpong_rounds.push_back(rate);
+        pingpong_time += static_cast<double>(steps) / rate;
+      };
+      const auto measure_loop = [&] {
+        const json s = run_loop(bin, domain, "lockstep", static_cast<double>(steps) * 1e-3, dir, 0, -1,
+                                "lockstep_" + std::to_string(r));
+        const double n = s["steps"].get<double>(), t = s["wall_time_s"].get<double>();
+        loop_rounds.push_back(n / t);
+        loop_steps += n;
+        loop_time += t;
+      };
+      if (r % 2 == 0) {
+        measure_pingpong();
+        measure_loop();
+      } else {
+        measure_loop();
+        measure_pingpong();
+      }
     }
-  }
-  json out{{"load_average_before", load_before}};
-  if (!skip_lockstep) {
-    // Each round's ratio pairs measurements made a few seconds apart; their median resists a load spike that
-    // hits one round.
-    std::vector<double> round_ratios;
-    for (int r = 0; r < rounds; ++r) {
-      round_ratios.push_back(loop_rounds[r].get<double>() / pingpong_rounds[r].get<double>());
+    json out{{"load_average_before", load_before}};
+    if (!skip_lockstep) {
+      // Each round's ratio pairs measurements made a few seconds apart; their median resists a load spike
+      // that hits one round.
+      std::vector<double> round_ratios;
+      for (int r = 0; r < rounds; ++r) {
+        round_ratios.push_back(loop_rounds[r].get<double>() / pingpong_rounds[r].get<double>());
+      }
+      std::sort(round_ratios.begin(), round_ratios.end());
+      const double median_ratio = rounds % 2
+                                      ? round_ratios[rounds / 2]
+                                      : 0.5 * (round_ratios[rounds / 2 - 1] + round_ratios[rounds / 2]);
+      const double loop_rate = loop_steps / loop_time;
+      const double pingpong = static_cast<double>(steps) * rounds / pingpong_time;
+      out["loop_steps_per_s"] = loop_rate;
+      out["pingpong_roundtrips_per_s"] = pingpong;
+      out["ratio"] = loop_rate / pingpong;
+      out["ratio_median_of_rounds"] = median_ratio;
+      out["lockstep_steps"] = steps;
+      out["rounds"] = rounds;
+      out["loop_steps_per_s_by_round"] = loop_rounds;
+      out["pingpong_roundtrips_per_s_by_round"] = pingpong_rounds;
     }
-    std::sort(round_ratios.begin(), round_ratios.end());
-    const double median_ratio = rounds % 2 ? round_ratios[rounds / 2]
-                                           : 0.5 * (round_ratios[rounds / 2 - 1] + round_ratios[rounds / 2]);
-    const double loop_rate = loop_steps / loop_time;
-    const double pingpong = static_cast<double>(steps) * rounds / pingpong_time;
-    out["loop_steps_per_s"] = loop_rate;
-    out["pingpong_roundtrips_per_s"] = pingpong;
-    out["ratio"] = loop_rate / pingpong;
-    out["ratio_median_of_rounds"] = median_ratio;
-    out["lockstep_steps"] = steps;
-    out["rounds"] = rounds;
-    out["loop_steps_per_s_by_round"] = loop_rounds;
-    out["pingpong_roundtrips_per_s_by_round"] = pingpong_rounds;
+    if (robots > 0) {
+      ntvarm::bench::RobotsOptions ro;
+      ro.bin_dir = bin;
+      ro.dir = dir + "/robots";
+      ro.domain = domain;
+      ro.robots = robots;
+      ro.dt = robots_dt;
+      ro.duration = robots_duration;
+      out.update(ntvarm::bench::run_robots(ro));
+    }
+    if (!skip_realtime && full) {
+      full_options.bin_dir = bin;
+      full_options.dir = dir + "/full";
+      full_options.domain = domain;
+      full_options.seconds = realtime_seconds;
+      full_options.rt_priority = rt_priority;
+      full_options.stall_monitor = !no_stall_monitor;
+      out["realtime_seconds"] = realtime_seconds;
+      out.update(ntvarm::bench::run_full_node_set(full_options));
+    } else if (!skip_realtime) {
+      const json rt =
+          run_loop(bin, domain, "realtime", realtime_seconds, dir, rt_priority, rt_cpu, "realtime");
+      out["realtime_seconds"] = realtime_seconds;
+      out["realtime_steps"] = rt["steps"];
+      out["deadline_misses"] = rt["deadline_misses"];
+      out["missed_periods"] = rt["missed_periods"];
+      out["latency_p50_us"] = rt["latency_p50_us"];
+      out["latency_p99_us"] = rt["latency_p99_us"];
+      out["latency_max_us"] = rt["latency_max_us"];
+      out["state_lateness_p50_us"] = rt["state_lateness_p50_us"];
+      out["state_lateness_p99_us"] = rt["state_lateness_p99_us"];
+      out["state_lateness_max_us"] = rt["state_lateness_max_us"];
+      out["fifo_priority"] = rt["fifo_priority"];
+      out["memory_locked"] = rt["memory_locked"];
+      out["realtime_cpu"] = rt["cpu"];
+    }
+    out["load_average_after"] = load_average();
+    std::printf("%s\n", out.dump(2).c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_loop: %s (the runs' files are kept in %s)\n", e.what(), dir.c_str());
+    return 1;
   }
-  if (!skip_realtime) {
-    const json rt = run_loop(bin, domain, "realtime", realtime_seconds, dir, rt_priority, rt_cpu, "realtime");
-    out["realtime_seconds"] = realtime_seconds;
-    out["realtime_steps"] = rt["steps"];
-    out["deadline_misses"] = rt["deadline_misses"];
-    out["missed_periods"] = rt["missed_periods"];
-    out["latency_p50_us"] = rt["latency_p50_us"];
-    out["latency_p99_us"] = rt["latency_p99_us"];
-    out["latency_max_us"] = rt["latency_max_us"];
-    out["state_lateness_p50_us"] = rt["state_lateness_p50_us"];
-    out["state_lateness_p99_us"] = rt["state_lateness_p99_us"];
-    out["state_lateness_max_us"] = rt["state_lateness_max_us"];
-    out["fifo_priority"] = rt["fifo_priority"];
-    out["memory_locked"] = rt["memory_locked"];
-    out["realtime_cpu"] = rt["cpu"];
-  }
-  out["load_average_after"] = load_average();
-  std::printf("%s\n", out.dump(2).c_str());
-  std::filesystem::remove_all(dir);
+  if (work_dir.empty()) std::filesystem::remove_all(dir);
   return 0;
 }

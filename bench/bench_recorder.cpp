@@ -60,6 +60,7 @@
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/transport/transport.hpp"
+#include "stall_monitor.hpp"
 
 namespace tp = ntvarm::transport;
 namespace mcap = ntvarm::mcap;
@@ -396,81 +397,7 @@ int replay_subscriber(unsigned domain, std::uint64_t expected, int priority, con
   return 0;
 }
 
-// Times a CPU of this machine did not run a top-priority thread for longer than `threshold`: on each CPU a
-// pinned thread under SCHED_FIFO 99 (when permitted) wakes every 2 ms and notes how late it woke. On this
-// testbed (a VM on a shared host, its vCPUs host threads) a vCPU is descheduled for ~100 ms now and then
-// under load; whatever runs on it then stops, real-time or not. They are reported so a bad percentile can be
-// told from a bad player.
-class StallMonitor {
- public:
-  struct Stall {
-    std::uint64_t start_ns, end_ns;  // CLOCK_REALTIME
-    int cpu;
-  };
-  // One monitoring thread pinned to each CPU this process may run on.
-  explicit StallMonitor(std::chrono::nanoseconds threshold) : threshold_(threshold) {
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
-    sched_getaffinity(0, sizeof allowed, &allowed);
-    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-      if (CPU_ISSET(cpu, &allowed)) threads_.emplace_back([this, cpu] { run(cpu); });
-    }
-  }
-  ~StallMonitor() { stop(); }
-  StallMonitor(const StallMonitor&) = delete;
-  StallMonitor& operator=(const StallMonitor&) = delete;
-  void stop() {
-    stop_ = true;
-    for (std::thread& t : threads_) {
-      if (t.joinable()) t.join();
-    }
-  }
-  // Every monitoring thread got SCHED_FIFO 99 (else they are ordinary threads and see ordinary delays too).
-  bool realtime() const { return realtime_threads_ == threads_.size(); }
-  // Stalls that overlap [from, to].
-  std::vector<Stall> between(std::uint64_t from, std::uint64_t to) const {
-    std::lock_guard lock(mutex_);
-    std::vector<Stall> out;
-    for (const Stall& s : stalls_) {
-      if (s.end_ns >= from && s.start_ns <= to) out.push_back(s);
-    }
-    return out;
-  }
-
- private:
-  void run(int cpu) {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
-    if (enter_fifo(sched_get_priority_max(SCHED_FIFO))) ++realtime_threads_;
-    timespec next{};
-    clock_gettime(CLOCK_MONOTONIC, &next);
-    while (!stop_) {
-      next.tv_nsec += 2000000;
-      if (next.tv_nsec >= 1000000000) {
-        next.tv_nsec -= 1000000000;
-        ++next.tv_sec;
-      }
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-      timespec now{};
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      const std::int64_t late = (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
-      if (late > threshold_.count()) {
-        const std::uint64_t end = realtime_ns();
-        std::lock_guard lock(mutex_);
-        stalls_.push_back({end - static_cast<std::uint64_t>(late), end, cpu});
-        next = now;  // no burst of catch-up wake-ups
-      }
-    }
-  }
-  std::chrono::nanoseconds threshold_;
-  std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> realtime_threads_{0};
-  mutable std::mutex mutex_;
-  std::vector<Stall> stalls_;
-  std::vector<std::thread> threads_;
-};
+using ntvarm::bench::StallMonitor;
 
 bool wait_for_text(const std::string& path, const std::string& text, std::chrono::seconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;

@@ -9,6 +9,7 @@
 #include "ntvarm/controller/controller_node.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/realtime_setup.hpp"
 
 namespace {
 
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-loopback", no_loopback,
                "use Cyclone's default network configuration instead of loopback");
   app.add_option("--name", o.node_name, "node name, also the commands' source")->capture_default_str();
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
   app.add_option("--config", config_file, "YAML configuration (see ntvarm/controller/node_config.hpp)");
   app.add_option("--controller", controllers, "TYPE or NAME=TYPE (repeatable; added to the configuration)");
   app.add_option("--param", params, "NAME.KEY=v1,v2,.. parameter of a configured controller (repeatable)");
@@ -111,6 +115,12 @@ int main(int argc, char** argv) {
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
   app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  int rt_priority = 0, rt_cpu = -1;
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the node's threads, with memory locked (0: time-shared)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", rt_cpu, "bind the node's threads to this CPU (-1: any)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -118,6 +128,7 @@ int main(int argc, char** argv) {
     o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
     o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
+    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode must be lockstep or realtime");
     o.lockstep = mode == "lockstep";
@@ -146,6 +157,11 @@ int main(int argc, char** argv) {
             "--frequency/--amplitude/--offset apply to cosine and sine only (use --config)");
       }
       c.trajectory = {ntvarm::controller::make_profile(trajectory, values)};
+    }
+    if (rt_priority > 0 || rt_cpu >= 0) {
+      // Before the node makes its participant, so the DDS threads inherit the class and the CPU.
+      const ntvarm::RealtimeGrant grant = ntvarm::enter_realtime(rt_priority, rt_priority > 0, rt_cpu);
+      if (!grant.refused.empty()) spdlog::warn("{}: running without {}", o.node_name, grant.refused);
     }
     const ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
     std::printf("%s\n", summary.to_json().c_str());

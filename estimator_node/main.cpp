@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback,
                "use Cyclone's default network configuration instead of loopback");
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
   app.add_option("--name", o.node_name, "node name, also the estimates' estimator field")
       ->capture_default_str();
   app.add_option("--source", o.source, "the command source whose torques the plant applies")
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
     o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
     o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
+    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
     o.model = ntvarm::load_robot(robot);
     o.planar = planar || (!no_planar && robot == "thesis2link");
     const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);

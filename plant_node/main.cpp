@@ -35,6 +35,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-loopback", no_loopback,
                "use Cyclone's default network configuration instead of loopback");
   app.add_option("--name", o.node_name, "node name (logs, status)")->capture_default_str();
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
+  app.add_option("--command-relay", o.command_relays,
+                 "node names that may relay the selected source's commands (repeatable; default: wire)");
   app.add_option("--mode", mode, "lockstep or realtime")->capture_default_str();
   app.add_option("--dt", o.dt, "step [s]")->capture_default_str();
   app.add_option("--duration", o.duration, "simulated time [s]")->capture_default_str();
@@ -84,6 +89,7 @@ int main(int argc, char** argv) {
     o.loopback = !no_loopback;
     o.lock_memory = !no_mlock;
     o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
+    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
     o.mode = ntvarm::plant::parse_clock_mode(mode);
     o.hold_mode = ntvarm::plant::parse_hold_mode(hold_mode);
     o.q0 = to_vector(q0);

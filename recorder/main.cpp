@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> remap_rules;
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback, "Cyclone's default network configuration instead of loopback");
+  std::string node_name = "recorder", security_dir;
 
   rec::RecordOptions ro;
   std::string compression = "zstd";
@@ -154,6 +155,12 @@ int main(int argc, char** argv) {
   recover->add_option("input", recover_in)->required();
   recover->add_option("output", recover_out)->required();
 
+  for (CLI::App* sub : {record, play}) {
+    sub->add_option("--name", node_name, "node name (announced in discovery; the DDS Security identity)")
+        ->capture_default_str();
+    sub->add_option("--security", security_dir,
+                    "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
+  }
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -162,6 +169,7 @@ int main(int argc, char** argv) {
     if (*record) {
       ro.domain_id = domain;
       ro.loopback = !no_loopback;
+      ro.participant = ntvarm::transport::node_settings(node_name, security_dir);
       ro.compression = compression_from(compression);
       ro.subscribe_default_topics = !no_default_topics;
       ro.log = log_line;
@@ -187,6 +195,7 @@ int main(int argc, char** argv) {
       if (lockstep) {
         lo.domain_id = domain;
         lo.loopback = !no_loopback;
+        lo.participant = ntvarm::transport::node_settings(node_name, security_dir);
         lo.input = po.input;
         lo.log = log_line;
         const rec::LockstepReplaySummary s = rec::lockstep_replay(lo, control);
@@ -200,6 +209,7 @@ int main(int argc, char** argv) {
       }
       po.domain_id = domain;
       po.loopback = !no_loopback;
+      po.participant = ntvarm::transport::node_settings(node_name, security_dir);
       po.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
       po.spin = std::chrono::microseconds(spin_us);
       po.log = log_line;

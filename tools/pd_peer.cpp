@@ -2,51 +2,20 @@
 // model, answering every JointState with a JointCommand for the same step. Test switches inject bad commands
 // and a crash. The answer path reuses one command sample and allocates nothing in --trivial mode, so
 // bench_loop measures the plant rather than this peer.
-#include <sched.h>
-#include <sys/mman.h>
-#include <sys/prctl.h>
-
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace tp = ntvarm::transport;
-
-namespace {
-
-// SCHED_FIFO and a CPU for this thread and the DDS threads it starts afterwards, and locked memory, as
-// plant_node does in realtime mode; a refusal is reported and ignored.
-void enter_realtime(int priority, int cpu) {
-  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  if (cpu >= 0 && cpu < CPU_SETSIZE) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    if (sched_setaffinity(0, sizeof set, &set) != 0) {
-      std::fprintf(stderr, "pd_peer: running on any CPU, not %d: %s\n", cpu, std::strerror(errno));
-    }
-  }
-  if (priority <= 0) return;
-  sched_param param{};
-  param.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-    std::fprintf(stderr, "pd_peer: running without SCHED_FIFO %d: %s\n", priority, std::strerror(errno));
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::fprintf(stderr, "pd_peer: running without mlockall: %s\n", std::strerror(errno));
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"pd_peer: PD + gravity test controller over DDS"};
@@ -74,6 +43,9 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0: time-shared), as the realtime plant")
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", cpu, "bind the process to this CPU (-1: any), as the realtime plant");
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: use the identity --source from this folder (made by `ntv security init`)");
   CLI11_PARSE(app, argc, argv);
 
   const ntvarm::Model model = ntvarm::load_robot(robot);
@@ -82,8 +54,15 @@ int main(int argc, char** argv) {
   const Eigen::VectorXd q_set = setpoint.empty()
                                     ? Eigen::VectorXd::Zero(n)
                                     : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(setpoint.data(), n));
-  enter_realtime(rt_priority, cpu);
-  tp::Participant participant(domain, tp::loopback_config());
+  // SCHED_FIFO, a CPU and locked memory for this thread and the DDS threads it starts afterwards, as the
+  // realtime plant asks; a refusal is reported and ignored.
+  if (const ntvarm::RealtimeGrant grant = ntvarm::enter_realtime(rt_priority, rt_priority > 0, cpu);
+      !grant.refused.empty()) {
+    std::fprintf(stderr, "pd_peer: running without %s\n", grant.refused.c_str());
+  }
+  // Announced under its source name, so a plant selecting that source knows it as the expected writer.
+  tp::Participant participant(tp::Domain(domain, tp::loopback_config()),
+                              tp::node_settings(source, security_dir));
   tp::Topic<ntvarm::msg::JointState> state_topic(participant);
   tp::Topic<ntvarm::msg::JointCommand> command_topic(participant);
   tp::Reader<ntvarm::msg::JointState> states(participant, state_topic, tp::QosProfile::keep_all());

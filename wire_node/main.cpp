@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   ntvarm::wire::WireNodeOptions o;
   app.add_option("--config", config_file, "YAML configuration (keys: see ntvarm/wire/wire_config.hpp)");
   app.add_option("--name", name, "node name (default wire)");
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback,
                "use Cyclone's default network configuration instead of loopback");
@@ -127,6 +130,7 @@ int main(int argc, char** argv) {
     ntvarm::setup_node_logging(c.name, log_level);
     o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
+    o.participant = ntvarm::transport::node_settings(c.name, security_dir);
     if (check_only) {
       w::WireSummary s;
       s.node = c.name;

@@ -164,6 +164,13 @@ bool ControllerHost::request_switch(const std::string& name, std::uint64_t at_st
   return true;
 }
 
+void ControllerHost::begin_takeover(TorqueLaw from, std::uint32_t blend_steps) {
+  if (blend_steps == 0 || !from) return;
+  takeover_law_ = std::move(from);
+  takeover_steps_ = blend_steps;
+  takeover_start_.reset();
+}
+
 std::vector<SwitchOutcome> ControllerHost::take_outcomes() {
   std::vector<SwitchOutcome> out;
   out.swap(outcomes_);
@@ -331,6 +338,21 @@ HostOutput ControllerHost::step(std::uint64_t k, const ControlInput& input) {
     const double w = static_cast<double>(k - blend_start_ + 1) / static_cast<double>(blend_steps_ + 1);
     tau = (1.0 - w) * old_tau + w * tau;
     out.flags |= kBlending;
+  }
+  if (takeover_law_) {
+    if (!takeover_start_) takeover_start_ = k;
+    const std::uint64_t j = k - *takeover_start_ + 1;
+    Eigen::VectorXd from;
+    if (j <= takeover_steps_) from = takeover_law_(input);
+    if (from.size() == tau.size() && from.allFinite()) {
+      const double w = static_cast<double>(j) / static_cast<double>(takeover_steps_ + 1);
+      tau = (1.0 - w) * from + w * tau;
+      out.flags |= kBlending;
+    }
+    if (j >= takeover_steps_ || from.size() != tau.size() || !from.allFinite()) {
+      takeover_law_ = nullptr;
+      takeover_start_.reset();
+    }
   }
   if (fallback_) out.flags |= kFallback;
   out.tau = tau;

@@ -6,14 +6,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "ntvarm/controller/command_log.hpp"
 #include "ntvarm/controller/controller_host.hpp"
 #include "ntvarm/controller/node_controllers.hpp"
+#include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -29,6 +33,10 @@ static_assert(kFallback == ntvarm_msg_COMMAND_FALLBACK && kBlending == ntvarm_ms
 namespace {
 
 constexpr std::string_view kShadowTopic = "ntvarm/shadow_command";
+// Lockstep: after this many awaited estimates in a row that did not come, the estimator counts as silent and
+// the node stops waiting for it (until one of its estimates arrives again), so a dead estimator costs a few
+// estimate timeouts and not one per estimate period for the rest of the run.
+constexpr std::uint32_t kSilentAfterTimeouts = 3;
 
 std::chrono::nanoseconds to_ns(double seconds) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
@@ -60,7 +68,7 @@ class Node {
             },
             o.model.dof()),
         trajectory_(make_trajectory(o.config.trajectory, o.model.dof())),
-        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap, o.participant)),
         state_topic_(participant_),
         command_topic_(participant_),
         shadow_topic_(participant_, kShadowTopic),
@@ -77,7 +85,8 @@ class Node {
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
         node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
         waitset_(participant_),
-        estimate_waitset_(participant_) {
+        estimate_waitset_(participant_),
+        hold_data_(o.model) {
     if (o.node_name.empty() || o.node_name.size() > 31) {
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
     }
@@ -103,6 +112,7 @@ class Node {
       handle_selects();
       handle_estimates();
       handle_states(stop);
+      if (plant_lost()) break;
       if (!running_ && !warned && Clock::now() - started > to_ns(o_.start_timeout)) {
         spdlog::warn("{}: no joint state after {} s; still waiting", o_.node_name, o_.start_timeout);
         warned = true;
@@ -113,6 +123,12 @@ class Node {
       }
     }
     publish_status(last_step_.value_or(0));
+    if (!plant_lost_.empty()) {
+      publish_node(ntvarm_msg_NODE_FAILED, plant_lost_);
+      node_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+      if (!o_.save_state.empty()) save_state();
+      throw std::runtime_error(plant_lost_);
+    }
     publish_node(ntvarm_msg_NODE_FINISHED, "finished");
     command_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
     status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
@@ -158,13 +174,65 @@ class Node {
   }
 
   void handle_node_status() {
-    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
-      if (s.robot_id == o_.robot_id && tp::to_string_view(s.role) == "plant" &&
-          s.state == ntvarm_msg_NODE_FINISHED) {
+    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo& info) {
+      const std::string name(tp::to_string_view(s.node));
+      if (!info.valid_data) {
+        // Only the key: the node's status has no writer any more (it ended, or discovery dropped it).
+        if (info.instance_alive) return;
+        if (plant_names_.count(name) != 0 && running_ && !plant_finished_ && plant_lost_.empty()) {
+          plant_lost_ = "the plant '" + name + "' is gone (its status has no writer) after step " +
+                        std::to_string(last_step_.value_or(0));
+          spdlog::error("{}: {}; stopping", o_.node_name, plant_lost_);
+        }
+        // An estimator that finished (at the end of the run) is not missed.
+        if (estimator_names_.count(name) != 0 && finished_estimators_.count(name) == 0)
+          estimator_silent("the estimator '" + name + "' is gone");
+        return;
+      }
+      if (s.robot_id != o_.robot_id) return;
+      const std::string_view role = tp::to_string_view(s.role);
+      if (role == "plant") plant_names_.insert(name);
+      if (role == "estimator") estimator_names_.insert(name);
+      if (role == "plant" && s.state == ntvarm_msg_NODE_FINISHED) {
         spdlog::info("{}: plant '{}' finished at step {}", o_.node_name, tp::to_string_view(s.node), s.step);
         plant_finished_ = true;
       }
+      if (role == "plant" && s.state == ntvarm_msg_NODE_FAILED && running_ && plant_lost_.empty()) {
+        plant_lost_ = "the plant '" + std::string(tp::to_string_view(s.node)) + "' failed (" +
+                      std::string(tp::to_string_view(s.detail)) + ")";
+      }
+      if (role == "estimator" && s.state == ntvarm_msg_NODE_FINISHED) finished_estimators_.insert(name);
+      if (role == "estimator" && s.state == ntvarm_msg_NODE_FAILED)
+        estimator_silent("the estimator '" + name + "' failed (" + std::string(tp::to_string_view(s.detail)) +
+                         ")");
     });
+  }
+
+  // The plant is gone when it reported a failure or its state writer disappeared (a killed process is dropped
+  // by discovery once its lease expires) after the run began. The node says so, and run() ends failed.
+  bool plant_lost() {
+    if (!plant_lost_.empty()) return true;
+    if (!running_ || plant_finished_ || !plant_writer_) return false;
+    const auto now = Clock::now();
+    if (now < next_plant_check_) return false;
+    next_plant_check_ = now + std::chrono::milliseconds(200);
+    if (state_reader_.matched_writers() > 0) return false;
+    handle_node_status();  // a plant that finished says so before its writers go
+    if (plant_finished_ || !plant_lost_.empty()) return !plant_lost_.empty();
+    plant_lost_ = "the plant is gone: no writer of the joint state since step " +
+                  std::to_string(last_step_.value_or(0));
+    spdlog::error("{}: {}; stopping", o_.node_name, plant_lost_);
+    return true;
+  }
+
+  // Stops the lockstep wait for estimates until one arrives again; says so once per silence.
+  void estimator_silent(const std::string& why) {
+    if (estimates_silent_ || o_.config.estimate_every == 0) return;
+    estimates_silent_ = true;
+    silent_since_stamp_ = host_.status().estimates.newest_stamp;
+    spdlog::warn("{}: {}: going on with the last estimate without waiting for new ones", o_.node_name, why);
+    latest_event_ = "estimator silent: " + why;
+    publish_status(last_step_.value_or(0));
   }
 
   void handle_selects() {
@@ -227,6 +295,20 @@ class Node {
   bool wait_for_estimate(std::uint64_t k, const StopFlag& stop) {
     const auto stamp = awaited_stamp(k);
     if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
+    if (estimates_silent_) {
+      handle_estimates();
+      const auto newest = host_.status().estimates.newest_stamp;
+      if (!newest || newest == silent_since_stamp_) return false;  // still silent: the last estimate, stale
+      estimates_silent_ = false;
+      consecutive_estimate_timeouts_ = 0;
+      spdlog::info("{}: estimates are back (stamp {}); waiting for them again", o_.node_name, *newest);
+    }
+    if (estimate_reader_.matched_writers() > 0) {
+      estimator_seen_ = true;
+    } else if (estimator_seen_) {
+      estimator_silent("the estimator is gone (no writer of estimates)");
+      return false;
+    }
     const auto have = [&] {
       const auto newest = host_.status().estimates.newest_stamp;
       return newest && *newest >= *stamp;
@@ -237,11 +319,18 @@ class Node {
       estimate_waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
       handle_estimates();
     }
-    if (have()) return true;
+    if (have()) {
+      consecutive_estimate_timeouts_ = 0;
+      return true;
+    }
     ++estimate_timeouts_;
     given_up_stamp_ = stamp;
     spdlog::warn("{}: no estimate stamped {} within {} s for step {}; going on with the last one",
                  o_.node_name, *stamp, o_.estimate_timeout, k);
+    if (++consecutive_estimate_timeouts_ >= kSilentAfterTimeouts) {
+      estimator_silent("no estimate for " + std::to_string(consecutive_estimate_timeouts_) +
+                       " estimate periods in a row");
+    }
     return false;
   }
 
@@ -317,7 +406,21 @@ class Node {
       in.q_desired = d.q;
       in.qd_desired = d.qd;
       in.qdd_desired = d.qdd;
+      // The plant holds (this node was started or restarted after its predecessor stopped answering, or its
+      // own commands stopped reaching the plant for hold_after periods): take over from the hold torque.
+      // While the plant still holds none of the blend was applied (realtime: the first commands of a
+      // restarted node can come too late for their step), so it begins again with the first command the plant
+      // takes.
+      if ((s.flags & ntvarm_msg_STATE_HOLD_ACTIVE) != 0u && o_.config.takeover.blend_steps > 0) {
+        if (host_.taking_over()) {
+          host_.restart_takeover();
+        } else {
+          begin_takeover(s);
+        }
+      }
+      hold_state_ = &s;
       out = host_.step(s.step, in);
+      hold_state_ = nullptr;
       if (!estimate_ok) out.flags |= kStale;
     }
     last_step_ = s.step;
@@ -335,6 +438,36 @@ class Node {
       publish_status(s.step);
     }
     if (o_.duration > 0.0 && s.sim_time >= o_.duration - 1e-12) finished_ = true;
+    if (o_.config.save_state_every > 0 && !o_.save_state.empty() && s.step % o_.config.save_state_every == 0)
+      save_state();
+  }
+
+  // The plant holds: this node was started (or restarted) after its predecessor stopped answering. The
+  // plant applies its safe-hold torque (SafeHold: gravity of the nominal model minus damping times the
+  // velocity, or zero), computed from the true state; the state message carries that state, so the node
+  // computes exactly what the plant applied and blends from it to its law.
+  void begin_takeover(const msg::JointState& s) {
+    const std::uint32_t n = o_.config.takeover.blend_steps;
+    spdlog::warn(
+        "{}: the plant is in its safe hold at step {}: taking over from its hold torque over {} steps",
+        o_.node_name, s.step, n);
+    latest_event_ = "take-over from the plant's hold at step " + std::to_string(s.step) + " over " +
+                    std::to_string(n) + " steps";
+    host_.begin_takeover([this](const ControlInput& in) { return plant_hold_torque(in); }, n);
+  }
+
+  Eigen::VectorXd plant_hold_torque(const ControlInput& in) {
+    const auto n = static_cast<Eigen::Index>(o_.model.dof());
+    if (o_.config.takeover.hold_mode == "zero") return Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd q = in.q, qd = in.qd;
+    if (hold_state_ != nullptr && hold_state_->q_true._length == static_cast<std::uint32_t>(n) &&
+        hold_state_->qd_true._length == static_cast<std::uint32_t>(n) && hold_state_->q_true._buffer &&
+        hold_state_->qd_true._buffer) {
+      q = tp::view(hold_state_->q_true);
+      qd = tp::view(hold_state_->qd_true);
+    }
+    if (!q.allFinite() || !qd.allFinite()) return {};
+    return gravity_torque(o_.model, hold_data_, q) - o_.config.takeover.hold_damping * qd;
   }
 
   void publish_command(const msg::JointState& s, const HostOutput& out) {
@@ -388,15 +521,24 @@ class Node {
     return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   }
 
+  // Written to a temporary file and renamed, so a node killed while saving leaves the previous save whole.
   void save_state() const {
     const Controller* active = host_.find(host_.status().active);
-    std::ofstream out(o_.save_state);
-    out.precision(17);
-    if (active != nullptr) {
-      const Eigen::VectorXd state = active->adaptive_state();
-      for (Eigen::Index i = 0; i < state.size(); ++i) out << state(i) << '\n';
+    const std::string temporary = o_.save_state + ".tmp";
+    {
+      std::ofstream out(temporary);
+      out.precision(17);
+      if (active != nullptr) {
+        const Eigen::VectorXd state = active->adaptive_state();
+        for (Eigen::Index i = 0; i < state.size(); ++i) out << state(i) << '\n';
+      }
+      if (!out) {
+        spdlog::error("{}: cannot write the adaptive state to {}", o_.node_name, temporary);
+        return;
+      }
     }
-    if (!out) spdlog::error("{}: cannot write the adaptive state to {}", o_.node_name, o_.save_state);
+    if (std::rename(temporary.c_str(), o_.save_state.c_str()) != 0)
+      spdlog::error("{}: cannot rename {} to {}", o_.node_name, temporary, o_.save_state);
   }
 
   NodeSummary summary() const {
@@ -441,6 +583,8 @@ class Node {
   tp::WaitSet waitset_;
   tp::WaitSet estimate_waitset_;
   std::unique_ptr<CommandLog> log_;
+  Data hold_data_;                               // for the plant's hold torque at a take-over
+  const msg::JointState* hold_state_ = nullptr;  // the state being computed (its true state: the hold's)
 
   std::optional<std::uint64_t> last_step_, given_up_stamp_;
   std::size_t next_scheduled_ = 0;
@@ -455,6 +599,13 @@ class Node {
   bool published_fallback_ = false;
   std::size_t published_events_ = 0;
   bool running_ = false, plant_finished_ = false, finished_ = false;
+  std::set<std::string> plant_names_, estimator_names_,
+      finished_estimators_;  // nodes of those roles seen on node_status
+  std::string plant_lost_;   // why the run ends failed (the plant is gone), empty while it is there
+  Clock::time_point next_plant_check_{};
+  bool estimator_seen_ = false, estimates_silent_ = false;
+  std::optional<std::uint64_t> silent_since_stamp_;
+  std::uint32_t consecutive_estimate_timeouts_ = 0;
 };
 
 }  // namespace

@@ -42,7 +42,8 @@ NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
   if (!root.IsDefined() || root.IsNull()) c.fail(root, "controllers", "the file is empty");
   c.only_keys(root, "",
               {"controllers", "active", "shadow", "blend_steps", "hold", "trajectory",
-               "estimate_latency_steps", "estimate_every", "switches"});
+               "estimate_latency_steps", "estimate_every", "switches", "takeover_blend_steps",
+               "takeover_hold_mode", "takeover_hold_damping", "save_state_every"});
   const YAML::Node list = root["controllers"];
   if (!list) c.fail(root, "controllers", "missing");
   if (!list.IsSequence() || list.size() == 0) c.fail(list, "controllers", "expected a non-empty list");
@@ -75,6 +76,23 @@ NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
     if (b > 1000000) c.fail(root["blend_steps"], "blend_steps", "more than 10^6 steps");
     config.host.blend_steps = static_cast<std::uint32_t>(b);
   }
+  if (root["takeover_blend_steps"]) {
+    const std::uint64_t b = c.count(root["takeover_blend_steps"], "takeover_blend_steps");
+    if (b > 1000000) c.fail(root["takeover_blend_steps"], "takeover_blend_steps", "more than 10^6 steps");
+    config.takeover.blend_steps = static_cast<std::uint32_t>(b);
+  }
+  if (root["takeover_hold_mode"]) {
+    config.takeover.hold_mode = c.text(root["takeover_hold_mode"], "takeover_hold_mode");
+    if (config.takeover.hold_mode != "gravity" && config.takeover.hold_mode != "zero")
+      c.fail(root["takeover_hold_mode"], "takeover_hold_mode", "expected gravity or zero (the plant's hold)");
+  }
+  if (root["takeover_hold_damping"]) {
+    config.takeover.hold_damping = c.number(root["takeover_hold_damping"], "takeover_hold_damping");
+    if (!(config.takeover.hold_damping >= 0.0) || !std::isfinite(config.takeover.hold_damping))
+      c.fail(root["takeover_hold_damping"], "takeover_hold_damping", "must be a non-negative number");
+  }
+  if (root["save_state_every"])
+    config.save_state_every = c.count(root["save_state_every"], "save_state_every");
   if (root["hold"]) config.host.hold_params = params(c, root["hold"], "hold");
   if (root["estimate_latency_steps"]) {
     config.host.estimate_latency_steps = c.count(root["estimate_latency_steps"], "estimate_latency_steps");

@@ -95,7 +95,7 @@ class Node {
       : o_(o),
         estimator_(make_self_tuning(o)),
         pairing_(static_cast<Eigen::Index>(o.model.dof())),
-        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap, o.participant)),
         state_topic_(participant_),
         command_topic_(participant_),
         estimate_topic_(participant_),

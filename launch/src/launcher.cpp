@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -19,6 +21,7 @@
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/launch/child_process.hpp"
 #include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/launch/process_memory.hpp"
 #include "ntvarm/launch/run_metrics.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -102,11 +105,41 @@ json final_estimate(const std::string& path) {
 
 struct RunningNode {
   NodeSpec spec;
-  ChildProcess process;
+  std::unique_ptr<ChildProcess> process;  // the current incarnation (a supervised node is restarted in place)
   std::ofstream log;
   std::optional<ExitStatus> exit;
   bool stop_sent = false;
+  std::string series;  // the name of its memory series: the node's, "controller#2" for a restart
+  std::uint64_t restarts = 0;
 };
+
+// A restarted node writes its files next to its predecessor's ("commands.csv" -> "commands.restart1.csv"),
+// and a controller resumes the adaptive state its predecessor saved (save_state_every in its configuration).
+std::vector<std::string> restart_args(const NodeSpec& spec, std::uint64_t restart) {
+  std::vector<std::string> args = spec.args;
+  std::string saved_state;
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    const std::string& flag = args[i];
+    if (flag == "--log-commands" || flag == "--log" || flag == "-o" || flag == "--summary") {
+      fs::path path(args[i + 1]);
+      args[i + 1] = (path.parent_path() / (path.stem().string() + ".restart" + std::to_string(restart) +
+                                           path.extension().string()))
+                        .string();
+    }
+    if (flag == "--save-state") saved_state = args[i + 1];
+  }
+  if (spec.role == NodeRole::controller && !saved_state.empty() && fs::exists(saved_state)) {
+    bool replaced = false;
+    for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+      if (args[i] == "--load-state") {
+        args[i + 1] = saved_state;
+        replaced = true;
+      }
+    }
+    if (!replaced) args.insert(args.end(), {"--load-state", saved_state});
+  }
+  return args;
+}
 
 class NodeSetRun {
  public:
@@ -115,14 +148,16 @@ class NodeSetRun {
         o_(o),
         files_{std::move(run_dir)},
         domain_(domain),
-        participant_(tp::node_participant(domain, s.loopback)),
+        participant_(
+            tp::node_participant(domain, s.loopback, {}, tp::node_settings("launcher", s.security_dir))),
         node_topic_(participant_),
         status_topic_(participant_),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
-        status_reader_(participant_, status_topic_, tp::QosProfile::latched()) {}
+        status_reader_(participant_, status_topic_, tp::QosProfile::latched()),
+        memory_(files_.path("memory.csv")) {}
 
   LaunchResult run() {
-    const auto started = Clock::now();
+    const auto started = started_;
     write_node_files(s_, files_);
     write_scenario_as_run();
     std::vector<NodeSpec> nodes = node_set(s_, files_, o_.bin_dir, domain_);
@@ -174,8 +209,8 @@ class NodeSetRun {
     for (NodeSpec& spec : specs) {
       const bool is_plant = spec.role == NodeRole::plant;
       try {
-        running_.push_back(
-            RunningNode{spec, ChildProcess(spec.program, spec.args), std::ofstream(), std::nullopt});
+        running_.push_back(RunningNode{spec, std::make_unique<ChildProcess>(spec.program, spec.args),
+                                       std::ofstream(), std::nullopt, false, spec.name, 0});
       } catch (const std::exception& e) {
         return "node '" + spec.name + "' could not start: " + e.what();
       }
@@ -209,6 +244,7 @@ class NodeSetRun {
     double last_line = 0.0;
     for (;;) {
       pump(std::chrono::milliseconds(50));
+      inject_faults();
       if (std::string f = check_exits(); !f.empty()) return f;
       RunningNode& plant = running_.back();
       if (plant.exit) return "";  // check_exits reported a failed plant already
@@ -236,20 +272,94 @@ class NodeSetRun {
         !running_.empty() && running_.back().spec.role == NodeRole::plant && running_.back().exit;
     for (RunningNode& n : running_) {
       if (n.exit) continue;
-      n.exit = n.process.poll_exit();
+      n.exit = n.process->poll_exit();
       if (!n.exit) continue;
       drain(n);
       print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
       if (n.stop_sent) continue;
+      const bool failed = !n.exit->success() || (!n.spec.stops_by_itself && !plant_done);
+      if (failed && !plant_done && supervised(n)) {
+        if (std::string f = restart(n); !f.empty()) return f;
+        continue;
+      }
+      if (failed && !plant_done && tolerated(n)) {
+        print("launch: node '" + n.spec.name + "' failed (" + n.exit->describe() +
+              ") at t = " + number(sim_time_) + " s; the run goes on without it (supervise.tolerate)");
+        lost_.push_back({{"node", n.spec.name}, {"exit", n.exit->describe()}, {"sim_time", sim_time_}});
+        continue;
+      }
       if (!n.exit->success()) return "node '" + n.spec.name + "' failed (" + n.exit->describe() + ")";
       if (!n.spec.stops_by_itself && !plant_done) return "node '" + n.spec.name + "' ended before the plant";
     }
     return "";
   }
 
+  bool tolerated(const RunningNode& n) const {
+    const auto& t = s_.supervise.tolerate;
+    return std::find(t.begin(), t.end(), n.spec.name) != t.end();
+  }
+
+  bool supervised(const RunningNode& n) const {
+    const auto& r = s_.supervise.restart;
+    return std::find(r.begin(), r.end(), n.spec.name) != r.end();
+  }
+
+  // A supervised node died: recorded (summary.json "restarts") and started again, unless it used up its
+  // restarts, which is the run's failure.
+  std::string restart(RunningNode& n) {
+    const std::string died = "node '" + n.spec.name + "' failed (" + n.exit->describe() + ")";
+    json event = {{"node", n.spec.name},
+                  {"exit", n.exit->describe()},
+                  {"pid", n.process->pid()},
+                  {"sim_time", sim_time_},
+                  {"wall_s", std::chrono::duration<double>(Clock::now() - started_).count()}};
+    if (n.restarts >= s_.supervise.max_restarts) {
+      event["restarted"] = false;
+      restarts_.push_back(event);
+      return died + " and used up its " + std::to_string(s_.supervise.max_restarts) + " restarts";
+    }
+    ++n.restarts;
+    const std::vector<std::string> args = restart_args(n.spec, n.restarts);
+    print("launch: " + died + " at t = " + number(sim_time_) + " s; restarting it (restart " +
+          std::to_string(n.restarts) + " of " + std::to_string(s_.supervise.max_restarts) + ")");
+    try {
+      n.process = std::make_unique<ChildProcess>(n.spec.program, args);
+    } catch (const std::exception& e) {
+      return died + " and could not be restarted: " + e.what();
+    }
+    n.exit.reset();
+    n.series = n.spec.name + "#" + std::to_string(n.restarts + 1);
+    n.log << "---- launch: restart " << n.restarts << " (pid " << n.process->pid() << ")" << std::endl;
+    event["restarted"] = true;
+    event["restart"] = n.restarts;
+    event["new_pid"] = n.process->pid();
+    restarts_.push_back(event);
+    return "";
+  }
+
+  // The scenario's faults: a signal to a node once the plant's simulated time reached `at`.
+  void inject_faults() {
+    while (next_fault_ < s_.faults.size() && sim_time_ >= s_.faults[next_fault_].at) {
+      const FaultSpec& f = s_.faults[next_fault_++];
+      json event = {{"node", f.node},
+                    {"signal", f.signal_name},
+                    {"at", f.at},
+                    {"sim_time", sim_time_},
+                    {"wall_s", std::chrono::duration<double>(Clock::now() - started_).count()}};
+      for (RunningNode& n : running_) {
+        if (n.spec.name != f.node || n.exit) continue;
+        print("launch: fault: SIG" + f.signal_name + " to node '" + f.node + "' (pid " +
+              std::to_string(n.process->pid()) + ") at t = " + number(sim_time_) + " s");
+        event["pid"] = n.process->pid();
+        n.process->send(f.signal);
+      }
+      faults_.push_back(event);
+    }
+  }
+
   void drain(RunningNode& n) {
     for (;;) {
-      const std::vector<std::string> lines = n.process.read_lines();
+      const std::vector<std::string> lines = n.process->read_lines();
       if (lines.empty()) break;
       for (const std::string& l : lines) emit(n, l);
     }
@@ -266,8 +376,8 @@ class NodeSetRun {
     std::vector<pollfd> fds;
     std::vector<RunningNode*> owners;
     for (RunningNode& n : running_) {
-      if (n.process.output_fd() >= 0) {
-        fds.push_back(pollfd{n.process.output_fd(), POLLIN, 0});
+      if (n.process->output_fd() >= 0) {
+        fds.push_back(pollfd{n.process->output_fd(), POLLIN, 0});
         owners.push_back(&n);
       }
     }
@@ -278,7 +388,7 @@ class NodeSetRun {
     }
     for (std::size_t i = 0; i < fds.size(); ++i) {
       if (fds[i].revents != 0) {
-        for (const std::string& l : owners[i]->process.read_lines()) emit(*owners[i], l);
+        for (const std::string& l : owners[i]->process->read_lines()) emit(*owners[i], l);
       }
     }
     node_reader_.take_each([&](const msg::NodeStatus& st, const tp::SampleInfo&) {
@@ -289,6 +399,22 @@ class NodeSetRun {
     });
     status_reader_.take_each(
         [&](const msg::PlantStatus& st, const tp::SampleInfo&) { sim_time_ = st.sim_time; });
+    sample_memory();
+  }
+
+  // Every memory_sample_period_s of wall time: VmRSS and VmHWM of every node still running.
+  void sample_memory() {
+    if (o_.memory_sample_period_s <= 0.0) return;
+    const auto now = Clock::now();
+    if (now < next_memory_sample_) return;
+    next_memory_sample_ = now + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(o_.memory_sample_period_s));
+    const double wall = std::chrono::duration<double>(now - started_).count();
+    for (RunningNode& n : running_) {
+      if (n.exit) continue;
+      if (const auto m = process_memory(n.process->pid()))
+        memory_.add(n.series, n.process->pid(), wall, sim_time_, *m);
+    }
   }
 
   // After the plant: the controller and estimator end by themselves at the duration; then the wire and, last,
@@ -298,7 +424,7 @@ class NodeSetRun {
       const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
       while (!n.exit && Clock::now() < deadline) {
         pump(std::chrono::milliseconds(20));
-        n.exit = n.process.poll_exit();
+        n.exit = n.process->poll_exit();
         if (n.exit) {
           drain(n);
           print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
@@ -317,12 +443,12 @@ class NodeSetRun {
       }
       if (n.spec.role == NodeRole::recorder) wait_for(n, 0.3);  // the last samples reach it
       n.stop_sent = true;
-      n.process.send(SIGINT);
+      n.process->send(SIGINT);
       wait_for(n, o_.stop_timeout_s);
       if (!n.exit) {
         print("launch: node '" + n.spec.name + "' ignored SIGINT for " + number(o_.stop_timeout_s) +
               " s; killing it");
-        n.process.send(SIGKILL);
+        n.process->send(SIGKILL);
         wait_for(n, 2.0);
         killed_.push_back(n.spec.name);
       }
@@ -331,7 +457,7 @@ class NodeSetRun {
 
   std::string failures_after_the_end() const {
     for (const RunningNode& n : running_) {
-      if (n.exit && !n.exit->success() && !(n.stop_sent && n.exit->signal == SIGINT)) {
+      if (n.exit && !n.exit->success() && !(n.stop_sent && n.exit->signal == SIGINT) && !tolerated(n)) {
         return "node '" + n.spec.name + "' failed at the end (" + n.exit->describe() + ")";
       }
     }
@@ -357,9 +483,13 @@ class NodeSetRun {
     for (const RunningNode& n : running_) {
       nodes[n.spec.name] = {{"role", role_name(n.spec.role)},
                             {"exit", n.exit ? n.exit->describe() : "not ended"},
-                            {"log", "logs/" + n.spec.name + ".log"}};
+                            {"log", "logs/" + n.spec.name + ".log"},
+                            {"restarts", n.restarts}};
     }
     j["nodes"] = nodes;
+    j["restarts"] = restarts_;  // every death of a supervised node, restarted or not
+    j["faults"] = faults_;      // the faults injected
+    j["lost"] = lost_;          // nodes the run went on without (supervise.tolerate)
     try {
       const JointwiseTrajectory reference =
           controller::make_trajectory(s_.controller.trajectory, s_.model.dof());
@@ -388,10 +518,14 @@ class NodeSetRun {
       }
       j["rejected_commands"] = rejected;
       j["deadline_misses"] = plant.value("deadline_misses", 0);
+      j["rogue_writers"] = plant.value("rogue_writers", 0);
+      j["rogue_commands"] = plant.value("rogue_commands", 0);
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
     if (s_.wire) j["wire"] = read_json(files_.path("wire_summary.json"));
     if (s_.recorder) j["recording"] = "recording.mcap";
+    j["memory"] = memory_.summary();
+    j["memory_csv"] = "memory.csv";
     std::ofstream out(r.summary_path);
     out << j.dump(1) << "\n";
   }
@@ -410,6 +544,11 @@ class NodeSetRun {
   std::set<std::string> ready_;
   std::vector<std::string> killed_;
   double sim_time_ = 0.0;
+  const Clock::time_point started_ = Clock::now();
+  Clock::time_point next_memory_sample_ = started_;
+  MemoryLog memory_;
+  json restarts_ = json::array(), faults_ = json::array(), lost_ = json::array();
+  std::size_t next_fault_ = 0;
 };
 
 }  // namespace

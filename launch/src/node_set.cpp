@@ -63,12 +63,15 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   const auto common = [&](std::vector<std::string>& a) {
     a.insert(a.end(), {"--domain", dom});
     if (!s.loopback) a.push_back("--no-loopback");
+    if (!s.security_dir.empty()) a.insert(a.end(), {"--security", s.security_dir});
   };
   if (s.recorder) {
     NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false};
     n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
                                  "--compression", s.recorder->compression, "--domain", dom});
     if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
+    if (!s.security_dir.empty())
+      n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
     nodes.push_back(std::move(n));
   }
   if (s.wire) {

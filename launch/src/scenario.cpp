@@ -1,5 +1,7 @@
 #include "ntvarm/launch/scenario.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -186,6 +188,79 @@ RecorderSpec parse_recorder(const YamlFields& f, const YAML::Node& node) {
   return r;
 }
 
+// The node names a scenario runs (node_set names them after their roles).
+std::vector<std::string> node_names(const Scenario& s) {
+  std::vector<std::string> names{"plant", "controller"};
+  if (s.estimator) names.push_back("estimator");
+  if (s.recorder) names.push_back("recorder");
+  if (s.wire) names.push_back("wire");
+  return names;
+}
+
+void parse_supervision(const YamlFields& f, const YAML::Node& root, Scenario& s) {
+  const std::vector<std::string> names = node_names(s);
+  const auto node_name = [&](const YAML::Node& n, const std::string& key) {
+    const std::string name = f.text(n, key);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const auto& x : names) list += (list.empty() ? "" : ", ") + x;
+      f.fail(n, key, "no node '" + name + "' in this scenario (" + list + ")");
+    }
+    return name;
+  };
+  if (const YAML::Node sup = root["supervise"]) {
+    f.only_keys(sup, "supervise", {"restart", "max_restarts", "tolerate"});
+    if (const YAML::Node t = sup["tolerate"]) {
+      if (!t.IsSequence()) f.fail(t, "supervise.tolerate", "expected a list of node names");
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const std::string key = "supervise.tolerate[" + std::to_string(i) + "]";
+        const std::string name = node_name(t[i], key);
+        if (name == "plant" || name == "controller")
+          f.fail(t[i], key, "the run cannot go on without the " + name + " (restart the controller instead)");
+        s.supervise.tolerate.push_back(name);
+      }
+    }
+    if (const YAML::Node r = sup["restart"]) {
+      if (!r.IsSequence()) f.fail(r, "supervise.restart", "expected a list of node names");
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const std::string key = "supervise.restart[" + std::to_string(i) + "]";
+        const std::string name = node_name(r[i], key);
+        if (name == "plant") f.fail(r[i], key, "the plant holds the simulation: it cannot be restarted");
+        s.supervise.restart.push_back(name);
+      }
+    }
+    if (sup["max_restarts"])
+      s.supervise.max_restarts = f.count(sup["max_restarts"], "supervise.max_restarts");
+  }
+  if (const YAML::Node list = root["faults"]) {
+    if (!list.IsSequence()) f.fail(list, "faults", "expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "faults[" + std::to_string(i) + "]";
+      f.only_keys(list[i], where, {"kill", "at", "signal"});
+      FaultSpec fault;
+      fault.node = node_name(f.required(list[i], where, "kill"), where + ".kill");
+      fault.at = f.number(f.required(list[i], where, "at"), where + ".at");
+      if (fault.at < 0.0 || fault.at >= s.duration)
+        f.fail(list[i]["at"], where + ".at", "must be in [0, duration)");
+      if (list[i]["signal"]) {
+        fault.signal_name = f.text(list[i]["signal"], where + ".signal");
+        if (fault.signal_name == "KILL") {
+          fault.signal = SIGKILL;
+        } else if (fault.signal_name == "TERM") {
+          fault.signal = SIGTERM;
+        } else if (fault.signal_name == "INT") {
+          fault.signal = SIGINT;
+        } else {
+          f.fail(list[i]["signal"], where + ".signal", "expected KILL, TERM or INT");
+        }
+      }
+      s.faults.push_back(fault);
+    }
+    std::stable_sort(s.faults.begin(), s.faults.end(),
+                     [](const FaultSpec& a, const FaultSpec& b) { return a.at < b.at; });
+  }
+}
+
 }  // namespace
 
 std::uint64_t Scenario::steps() const { return static_cast<std::uint64_t>(std::llround(duration / dt)); }
@@ -196,10 +271,10 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   s.source = source;
   s.document = YAML::Clone(root);
   if (!root.IsDefined() || root.IsNull()) f.fail(root, "robot", "the scenario is empty");
-  f.only_keys(
-      root, "",
-      {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback", "transient",
-       "initial_controller_state", "plant", "controller", "estimator", "recorder", "wire"});
+  f.only_keys(root, "",
+              {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback",
+               "transient", "initial_controller_state", "security", "plant", "controller", "estimator",
+               "recorder", "wire", "supervise", "faults"});
   s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
   for (const char c : s.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
@@ -227,6 +302,15 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     s.transient = f.number(root["transient"], "transient");
     if (s.transient < 0.0 || s.transient >= s.duration)
       f.fail(root["transient"], "transient", "must be in [0, duration)");
+  }
+  if (const YAML::Node security = root["security"]) {
+    fs::path dir(f.text(security, "security"));
+    if (dir.is_relative()) dir = fs::path(base_dir) / dir;
+    if (!fs::exists(dir / "ca.pem") || !fs::exists(dir / "governance.p7s")) {
+      f.fail(security, "security",
+             "no DDS Security folder " + dir.string() + " (make it with `ntv security init`)");
+    }
+    s.security_dir = fs::absolute(dir).lexically_normal().string();
   }
   if (const YAML::Node state = root["initial_controller_state"]) {
     fs::path path(f.text(state, "initial_controller_state"));
@@ -279,6 +363,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
       f.fail(root["wire"], "wire", e.what());
     }
   }
+  parse_supervision(f, root, s);
   return s;
 }
 

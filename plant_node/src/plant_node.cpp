@@ -4,22 +4,27 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
-#include "ntvarm/plant/realtime_setup.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
+#include "ntvarm/transport/participant_monitor.hpp"
+#include "ntvarm/transport/publication_monitor.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::plant {
@@ -96,7 +101,9 @@ class Plant {
         gate_(gate_config(o)),
         hold_(o.model, o.hold_mode, o.hold_damping),
         noise_(o.events.noise),
-        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap, o.participant)),
+        publications_(participant_),
+        participants_(participant_),
         state_topic_(participant_),
         command_topic_(participant_),
         status_topic_(participant_),
@@ -171,6 +178,7 @@ class Plant {
       // fix).
       std::this_thread::sleep_for(to_ns(o_.start_settle));
     }
+    watch_command_writers();
     publish_node(msg::NodeState{ntvarm_msg_NODE_RUNNING}, "running");
     spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,
                  o_.mode == ClockMode::lockstep ? "lockstep" : "realtime", o_.dt, steps_);
@@ -181,6 +189,7 @@ class Plant {
       run_realtime(stop);
     }
     wall_time_s_ = std::chrono::duration<double>(Clock::now() - started).count();
+    watch_command_writers(true);
     publish_status();
     publish_node(msg::NodeState{ntvarm_msg_NODE_FINISHED}, "finished");
     state_writer_.wait_for_acknowledgments(std::chrono::seconds(2));
@@ -279,12 +288,119 @@ class Plant {
     s->rejected_wrong_step = rejected_[static_cast<int>(Verdict::wrong_step)];
     s->late_commands = late_;
     s->deadline_misses = deadline_misses_;
+    s->rogue_writers = rogue_writers_;
+    s->rogue_commands = rogue_commands_;
     try {
       status_writer_.write(s);
     } catch (const std::exception& e) {
       ++failed_writes_;
       spdlog::warn("{}: publishing the plant status failed: {}", o_.node_name, e.what());
     }
+  }
+
+  // A writer of the plant's command topic, as discovery and its commands show it.
+  struct CommandWriter {
+    std::uint64_t handle = 0;  // publication handle (SampleInfo::publication_handle of its samples)
+    std::array<std::uint8_t, 16> participant{};
+    bool discovered = false;  // seen on DCPSPublication (else only its samples were)
+    bool rogue = false;       // not from an expected node: its commands are dropped
+    bool reported = false;    // logged (once per writer) and counted in rogue_writers_
+    std::uint64_t rogue_commands = 0;
+  };
+
+  // Whether rogue detection applies: only against a selected source is there an expected writer.
+  bool detecting_rogues() const { return !o_.source.empty(); }
+
+  std::string writer_name(const CommandWriter& w) const {
+    const auto it = participant_names_.find(w.participant);
+    std::string name = it == participant_names_.end() || it->second.empty()
+                           ? "an unnamed participant"
+                           : "participant '" + it->second + "'";
+    char guid[40];
+    std::snprintf(guid, sizeof guid, "%02x%02x%02x%02x:%02x%02x%02x%02x:%02x%02x%02x%02x", w.participant[0],
+                  w.participant[1], w.participant[2], w.participant[3], w.participant[4], w.participant[5],
+                  w.participant[6], w.participant[7], w.participant[8], w.participant[9], w.participant[10],
+                  w.participant[11]);
+    return name + " (" + guid + ", writer " + std::to_string(w.handle) + ")";
+  }
+
+  bool expected_node(const std::array<std::uint8_t, 16>& participant) const {
+    const auto it = participant_names_.find(participant);
+    if (it == participant_names_.end() || it->second.empty()) return false;
+    const std::string& name = it->second;
+    return name == o_.source ||
+           std::find(o_.command_relays.begin(), o_.command_relays.end(), name) != o_.command_relays.end();
+  }
+
+  void report_rogue(CommandWriter& w, const std::string& why) {
+    if (w.reported) return;
+    w.reported = true;
+    ++rogue_writers_;
+    spdlog::warn("{}: rogue command writer: {} {} (selected source '{}'; {} rogue writer(s) so far)",
+                 o_.node_name, writer_name(w), why, o_.source, rogue_writers_);
+  }
+
+  // Takes what discovery learnt since the last call and classifies the command topic's writers. `final`:
+  // the run is over; a writer whose participant never announced itself counts as rogue.
+  void watch_command_writers(bool final = false) {
+    if (!detecting_rogues()) return;
+    for (const tp::DiscoveredParticipant& p : participants_.take()) {
+      if (p.alive && !p.node_name.empty()) participant_names_[p.guid] = p.node_name;
+    }
+    for (const tp::DiscoveredPublication& p : publications_.take()) {
+      if (!p.alive || p.local || p.topic_name != command_topic_.name()) continue;
+      CommandWriter& w = command_writer(p.publication_handle);
+      w.participant = p.participant_guid;
+      w.discovered = true;
+    }
+    for (CommandWriter& w : command_writers_) {
+      if (!w.discovered) continue;
+      const bool named = participant_names_.count(w.participant) != 0;
+      if (expected_node(w.participant)) continue;
+      if (named || final) {
+        w.rogue = true;
+        report_rogue(w, "writes the command topic " + command_topic_.name() + " but is not an expected node");
+      }
+    }
+  }
+
+  CommandWriter& command_writer(std::uint64_t handle) {
+    for (CommandWriter& w : command_writers_) {
+      if (w.handle == handle) return w;
+    }
+    command_writers_.push_back({});
+    command_writers_.back().handle = handle;
+    return command_writers_.back();
+  }
+
+  // Before the gate: false drops the command (a rogue writer's). A command from an expected writer but of
+  // another source than the selected one is counted as rogue here and left to the gate (wrong_source).
+  bool from_expected_writer(std::uint64_t handle, std::string_view source) {
+    if (!detecting_rogues()) return true;
+    CommandWriter* w = nullptr;
+    for (CommandWriter& c : command_writers_) {
+      if (c.handle == handle) w = &c;
+    }
+    if (w == nullptr || (!w->rogue && !expected_node(w->participant))) {
+      // A writer we have a sample of is matched, so discovery knows it: take what it knows now.
+      watch_command_writers();
+      w = &command_writer(handle);
+      if (!w->rogue && !expected_node(w->participant)) {
+        w->rogue = true;
+        report_rogue(*w, "sends commands but is not an expected node");
+      }
+    }
+    if (w->rogue) {
+      ++w->rogue_commands;
+      ++rogue_commands_;
+      return false;
+    }
+    if (source != o_.source) {
+      ++w->rogue_commands;
+      ++rogue_commands_;
+      report_rogue(*w, "sends commands of source '" + std::string(source) + "'");
+    }
+    return true;
   }
 
   struct Taken {
@@ -296,9 +412,10 @@ class Plant {
   // realtime any step not older than the last accepted one is.
   Taken take_commands(bool exact_step) {
     Taken taken;
-    const auto handle = [&](const msg::JointCommand& c, const tp::SampleInfo&) {
+    const auto handle = [&](const msg::JointCommand& c, const tp::SampleInfo& info) {
       if (c.robot_id != o_.robot_id) return;  // another robot's command (keyed instances share the topic)
       const std::string_view source = tp::to_string_view(c.source);
+      if (!from_expected_writer(info.publication_handle, source)) return;
       const Eigen::Map<const Eigen::VectorXd> tau = tp::view(c.tau);
       if (exact_step && c.step < step_ && (o_.source.empty() || source == o_.source)) {
         ++late_;  // answers a step we already left (after a timeout)
@@ -465,7 +582,10 @@ class Plant {
     if (log_.is_open()) write_log_line();
     arm_.step(applied_tau_);
     ++step_;
-    if (o_.status_every > 0 && step_ % static_cast<std::uint64_t>(o_.status_every) == 0) publish_status();
+    if (o_.status_every > 0 && step_ % static_cast<std::uint64_t>(o_.status_every) == 0) {
+      watch_command_writers();
+      publish_status();
+    }
   }
 
   // step, t, the state published this step (measured), the truth, the applied torque, the hold flag.
@@ -590,6 +710,8 @@ class Plant {
     s.memory_locked = grant_.memory_locked;
     s.cpu = grant_.cpu;
     s.start_resends = start_resends_;
+    s.rogue_writers = rogue_writers_;
+    s.rogue_commands = rogue_commands_;
     const sim::JointState st = arm_.state();
     s.final_q = st.q;
     s.final_qd = st.qd;
@@ -604,6 +726,8 @@ class Plant {
   SafeHold hold_;
   MeasurementNoise noise_;
   tp::Participant participant_;
+  tp::PublicationMonitor publications_;
+  tp::ParticipantMonitor participants_;
   tp::Topic<msg::JointState> state_topic_;
   tp::Topic<msg::JointCommand> command_topic_;
   tp::Topic<msg::PlantStatus> status_topic_;
@@ -640,6 +764,10 @@ class Plant {
   std::vector<PlantSummary::HoldEpisode> episodes_;
   std::uint64_t last_commanded_step_ = 0, start_resends_ = 0;
   bool controllers_seen_ = false;  // the expected command writers were matched before step 0
+  std::map<std::array<std::uint8_t, 16>, std::string>
+      participant_names_;  // alive participants' announced names
+  std::vector<CommandWriter> command_writers_;
+  std::uint64_t rogue_writers_ = 0, rogue_commands_ = 0;
   bool hold_active_ = false, stop_requested_ = false, paused_ = false;
 };
 
@@ -660,7 +788,8 @@ std::string PlantSummary::to_json() const {
      << ", \"state_lateness_p99_us\": " << state_lateness_p99_us
      << ", \"state_lateness_max_us\": " << state_lateness_max_us << ", \"fifo_priority\": " << fifo_priority
      << ", \"memory_locked\": " << (memory_locked ? "true" : "false") << ", \"cpu\": " << cpu
-     << ", \"start_resends\": " << start_resends << ", \"final_q\": " << json_vector(final_q)
+     << ", \"start_resends\": " << start_resends << ", \"rogue_writers\": " << rogue_writers
+     << ", \"rogue_commands\": " << rogue_commands << ", \"final_q\": " << json_vector(final_q)
      << ", \"final_qd\": " << json_vector(final_qd) << ", \"hold_episodes\": [";
   for (std::size_t i = 0; i < hold_episodes.size(); ++i) {
     os << (i ? ", " : "") << "{\"last_commanded_step\": " << hold_episodes[i].last_commanded_step

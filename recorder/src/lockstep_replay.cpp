@@ -136,7 +136,7 @@ LockstepReplaySummary lockstep_replay(const LockstepReplayOptions& o, RunControl
                              (why_not.empty() ? "" : " (" + why_not + ")"));
   }
 
-  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback);
+  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback, {}, o.participant);
   const tp::UntypedTopic state_topic(participant, msg::MessageTraits<msg::JointState>::descriptor(),
                                      o.state_topic);
   const tp::UntypedTopic command_topic(participant, msg::MessageTraits<msg::JointCommand>::descriptor(),

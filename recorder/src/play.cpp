@@ -153,7 +153,7 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   const auto started = Clock::now();
   const RealtimeScope realtime(o.realtime_priority);
   const TimerSlackScope slack(1);
-  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback, o.topic_remap);
+  tp::Participant participant = tp::node_participant(o.domain_id, o.loopback, o.topic_remap, o.participant);
 
   // One writer per playable channel, created up front so discovery is done before the first message.
   std::map<std::uint16_t, Output> outputs;

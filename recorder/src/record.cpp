@@ -133,7 +133,7 @@ class Recorder {
   Recorder(const RecordOptions& o, RunControl& control)
       : o_(o),
         control_(control),
-        participant_(tp::node_participant(o.domain_id, o.loopback)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, {}, o.participant)),
         monitor_(participant_),
         waitset_(participant_),
         sink_(o) {

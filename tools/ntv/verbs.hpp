@@ -18,5 +18,6 @@ Run add_wire_verb(CLI::App& app);
 Run add_launch_verb(CLI::App& app);
 Run add_experiment_verb(CLI::App& app);
 Run add_compare_verb(CLI::App& app);
+Run add_security_verb(CLI::App& app);
 
 }  // namespace ntvarm::cli

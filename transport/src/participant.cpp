@@ -5,10 +5,41 @@
 #include <string>
 #include <utility>
 
+#include "dds_qos.hpp"
 #include "ntvarm/transport/error.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
 
 namespace ntvarm::transport {
+
+namespace {
+
+detail::QosPtr participant_qos(const ParticipantSettings& settings) {
+  detail::QosPtr qos(dds_create_qos());
+  if (!settings.node_name.empty()) {
+    dds_qset_entity_name(qos.get(), settings.node_name.c_str());
+    const std::string user_data = kNodeUserDataPrefix + settings.node_name;
+    dds_qset_userdata(qos.get(), user_data.data(), user_data.size());
+  }
+  if (settings.security) {
+    for (const auto& [name, value] : security_properties(*settings.security)) {
+      dds_qset_prop(qos.get(), name.c_str(), value.c_str());
+    }
+  }
+  return qos;
+}
+
+std::string create_what(std::uint32_t domain_id, const ParticipantSettings& settings) {
+  std::string what = "create_participant on domain " + std::to_string(domain_id);
+  if (settings.security) {
+    what += " with DDS Security (identity " + settings.security->identity_certificate + ", permissions " +
+            settings.security->permissions +
+            ": is the identity signed by the CA and its permissions for it, "
+            "and does the governance cover the domain? The Cyclone log says which)";
+  }
+  return what;
+}
+
+}  // namespace
 
 Domain::Domain(std::uint32_t domain_id, const std::string& config_xml)
     : handle_(detail::adopt(dds_create_domain(domain_id, config_xml.c_str()),
@@ -30,8 +61,30 @@ Participant::Participant(const Domain& domain)
                             {domain.handle()})),
       domain_id_(domain.id()) {}
 
-Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap) {
-  Participant participant = loopback ? Participant(domain_id, loopback_config()) : Participant(domain_id);
+Participant::Participant(std::uint32_t domain_id, const ParticipantSettings& settings)
+    : handle_(detail::adopt(dds_create_participant(domain_id, participant_qos(settings).get(), nullptr),
+                            create_what(domain_id, settings))),
+      domain_id_(domain_id) {}
+
+Participant::Participant(const Domain& domain, const ParticipantSettings& settings)
+    : handle_(detail::adopt(dds_create_participant(domain.id(), participant_qos(settings).get(), nullptr),
+                            create_what(domain.id(), settings), {domain.handle()})),
+      domain_id_(domain.id()) {}
+
+ParticipantSettings node_settings(const std::string& node_name, const std::string& security_dir) {
+  ParticipantSettings s;
+  s.node_name = node_name;
+  if (!security_dir.empty()) {
+    s.security = SecurityFiles::for_identity(security_dir, node_name);
+    s.security->check();
+  }
+  return s;
+}
+
+Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap,
+                             const ParticipantSettings& settings) {
+  Participant participant = loopback ? Participant(Domain(domain_id, loopback_config()), settings)
+                                     : Participant(domain_id, settings);
   participant.set_topic_remap(std::move(remap));
   return participant;
 }

@@ -92,7 +92,7 @@ class WireNode {
   explicit WireNode(const WireNodeOptions& o)
       : o_(o),
         c_(o.config),
-        participant_(tp::node_participant(o.domain_id, o.loopback)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, {}, o.participant)),
         control_topic_(participant_),
         status_topic_(participant_),
         node_topic_(participant_),

@@ -12,6 +12,9 @@
 //  - Fallback: if the new controller throws on reset or update, or returns a non-finite torque (then or at
 //    any later step while it is active), the hold controller is reset from the measured state and drives
 //    the robot until the next switch; the event is recorded.
+// Take-over (begin_takeover): a controller that starts while the plant applies its own hold torque (the
+// node started, or restarted, while the plant held) blends from that torque law to its output over N steps,
+// with the weights of a switch's blend, so the torque the plant applies does not jump at the hand-over.
 // Estimates (offer_estimate): an estimate stamped k_e is applied from step k_e + L on (L =
 // estimate_latency_steps) to every hosted controller that takes parameters (SelfTuningComputedTorque).
 // Non-finite, wrongly sized or out-of-order estimates are ignored and counted.
@@ -53,6 +56,9 @@ struct HostConfig {
 /// Builds one controller; throws std::invalid_argument for a bad type or parameters.
 using ControllerBuilder =
     std::function<std::unique_ptr<Controller>(const std::string& type, const ControllerParams& params)>;
+
+/// A torque as a function of the measured state (the plant's hold law, for a take-over).
+using TorqueLaw = std::function<Eigen::VectorXd(const ControlInput&)>;
 
 /// Bits of HostOutput::flags (the same values as the COMMAND_* bits of the JointCommand message).
 enum CommandFlag : std::uint32_t { kFallback = 1, kBlending = 2, kStale = 4 };
@@ -128,6 +134,15 @@ class ControllerHost {
   bool request_switch(const std::string& name, std::uint64_t at_step,
                       std::optional<std::uint32_t> blend_steps = {}, std::uint64_t request_id = 0);
 
+  /// The next `blend_steps` computed steps apply (1 - w) from(input) + w tau, w = j / (N + 1) at the j-th,
+  /// tau being what the hosted controllers produce (a switch's blend included), flagged blending. A torque of
+  /// `from` that is not finite or of the wrong size ends the take-over at once. blend_steps 0: nothing.
+  void begin_takeover(TorqueLaw from, std::uint32_t blend_steps);
+  bool taking_over() const { return takeover_law_ != nullptr; }
+  /// The take-over starts again from its first weight at the next computed step (the plant still held:
+  /// nothing of it was applied yet).
+  void restart_takeover() { takeover_start_.reset(); }
+
   /// Outcomes resolved since the last call, oldest first.
   std::vector<SwitchOutcome> take_outcomes();
 
@@ -200,6 +215,10 @@ class ControllerHost {
   std::optional<std::uint64_t> last_step_;      // last step seen (computed or skipped)
   std::optional<std::uint64_t> last_computed_;  // last step computed by step()
   Eigen::VectorXd last_good_q_, last_applied_;
+  // Take-over in progress: the law blended out, its length and the first step it applied to.
+  TorqueLaw takeover_law_;
+  std::uint32_t takeover_steps_ = 0;
+  std::optional<std::uint64_t> takeover_start_;
   std::uint64_t skipped_ = 0;
 };
 

@@ -20,6 +20,7 @@
 
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/model/model.hpp"
+#include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::controller {
@@ -30,15 +31,16 @@ struct NodeOptions {
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
   bool loopback = true;
-  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
-  std::string node_name = "controller";  // also the commands' source (at most 31 characters)
-  bool lockstep = true;                  // wait for estimates (see above)
-  double estimate_timeout = 0.1;         // s of wall time per awaited estimate
-  double duration = 0.0;                 // stop after the state with sim_time >= duration (0: no limit)
-  double start_timeout = 30.0;           // s to wait for the plant's state writer (then keep waiting quietly)
-  int status_every = 100;                // steps between periodic ControllerStatus samples
-  bool allow_test_controllers = false;   // nan_after
-  std::string command_log;               // CSV of step, sim_time, controller, flags, tau... (empty: none)
+  transport::TopicRemap topic_remap;           // --remap FROM=TO rules applied to every topic the node makes
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
+  std::string node_name = "controller";        // also the commands' source (at most 31 characters)
+  bool lockstep = true;                        // wait for estimates (see above)
+  double estimate_timeout = 0.1;               // s of wall time per awaited estimate
+  double duration = 0.0;                       // stop after the state with sim_time >= duration (0: no limit)
+  double start_timeout = 30.0;          // s to wait for the plant's state writer (then keep waiting quietly)
+  int status_every = 100;               // steps between periodic ControllerStatus samples
+  bool allow_test_controllers = false;  // nan_after
+  std::string command_log;              // CSV of step, sim_time, controller, flags, tau... (empty: none)
   // The active controller's adaptive state (Controller::adaptive_state) as one number per line: loaded
   // before the first step, saved at the end ("training", Section 5.3). Empty: neither.
   std::string load_state;

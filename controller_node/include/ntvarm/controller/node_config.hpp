@@ -14,6 +14,13 @@
 //   estimate_every: 10           # the estimator's period in steps (0: no estimator, do not wait; default 0)
 //   switches:                    # scheduled switches (a scenario), each as a ControllerSelect would ask
 //     - {controller: adaptive, at_step: 1000, blend_steps: 200}
+//   takeover_blend_steps: 100    # a node that starts while the plant holds (STATE_HOLD_ACTIVE: it was
+//                                # restarted) blends from the plant's hold torque to its law over this many
+//                                # steps (0: takes over at once; default 100)
+//   takeover_hold_mode: gravity  # the plant's hold law, to compute the torque it applies: gravity (G(q) -
+//   takeover_hold_damping: 5     # damping qd of the nominal model, the plant's default) or zero
+//   save_state_every: 0          # steps between saves of the active law's adaptive state to the node's
+//                                # --save-state file (0: only at the end), so a restarted node can resume it
 //
 // Profiles and their keys (defaults in brackets): cosine q = offset + amplitude (1 - cos(f pi t))
 // {frequency [1], amplitude [1], offset [0]}; sine q = offset + amplitude sin(2 pi f t) {frequency [1],
@@ -44,12 +51,21 @@ struct ScheduledSwitch {
   std::uint32_t blend_steps = 0;
 };
 
+/// How a node that starts while the plant holds takes over (see takeover_* above).
+struct TakeoverConfig {
+  std::uint32_t blend_steps = 100;
+  std::string hold_mode = "gravity";  // the plant's --hold-mode
+  double hold_damping = 5.0;          // the plant's --hold-damping [N m s/rad]
+};
+
 struct NodeConfig {
   HostConfig host;
   /// One profile for every joint, or one per joint. Default: the thesis's 1 - cos(pi t) (Section 5.3).
   std::vector<JointProfile> trajectory{CosineProfile{}};
   std::uint64_t estimate_every = 0;
   std::vector<ScheduledSwitch> switches;  // in at_step order
+  TakeoverConfig takeover;
+  std::uint64_t save_state_every = 0;
 };
 
 /// Throws ConfigError ("path:line: key: what") for a malformed file, and for a file it cannot read.

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ntvarm/model/model.hpp"
+#include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::estimator {
@@ -26,12 +27,13 @@ struct NodeOptions {
   std::uint32_t robot_id = 0;
   std::uint32_t domain_id = 0;
   bool loopback = true;
-  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
-  std::string node_name = "estimator";  // at most 31 characters; also ParameterEstimate.estimator
-  std::string source = "controller";    // the command source the plant applies
-  double dt = 1e-3;                     // plant step [s]
-  double sigma = 10.0;                  // filter pole [1/s]
-  std::string method = "rls";           // rls, qr or gradient
+  transport::TopicRemap topic_remap;           // --remap FROM=TO rules applied to every topic the node makes
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
+  std::string node_name = "estimator";         // at most 31 characters; also ParameterEstimate.estimator
+  std::string source = "controller";           // the command source the plant applies
+  double dt = 1e-3;                            // plant step [s]
+  double sigma = 10.0;                         // filter pole [1/s]
+  std::string method = "rls";                  // rls, qr or gradient
   // Per-step forgetting factor; the estimator updates once every `every` steps with lambda^every.
   double lambda = 0.999;
   bool directional = true;  // rls: directional forgetting (no wind-up without excitation)

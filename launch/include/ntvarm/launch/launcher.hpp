@@ -3,7 +3,7 @@
 //
 // Run folder: scenario.yaml (as run: the file plus the domain and paths chosen), controller.yaml (and
 // wire.yaml, plant_events.yaml), logs/<node>.log, plant.csv, plant_summary.json, commands.csv, estimates.csv,
-// recording.mcap, wire_summary.json, summary.json.
+// recording.mcap, wire_summary.json, memory.csv (each node's VmRSS/VmHWM every few seconds), summary.json.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +23,7 @@ struct LaunchOptions {
   double ready_timeout_s = 30.0;                  // wall time for every node to report ready
   double stop_timeout_s = 10.0;                   // wall time for a node to stop after SIGINT before SIGKILL
   bool progress = true;                           // progress lines on long runs
+  double memory_sample_period_s = 2.0;            // wall s between samples of each node's memory (0: none)
   std::function<void(const std::string&)> print;  // log lines (default: stderr)
   std::function<bool()> stop_requested;           // polled; true stops the run (default: never)
 };

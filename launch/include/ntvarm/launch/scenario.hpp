@@ -10,6 +10,8 @@
 //   domain: 42                     # DDS domain id (default: chosen by the launcher)
 //   loopback: true                 # loopback-only DDS (false: Cyclone's defaults, for runs across hosts)
 //   transient: 2.0                 # the metrics skip t < transient [s]
+//   security: DIR                  # DDS Security: every node (and the launcher) uses its identity from DIR
+//                                  # (made by `ntv security init DIR`; relative to the scenario file)
 //   initial_controller_state: FILE # start the active controller from a saved adaptive state (the
 //                                  # controller_state.txt of an earlier run: "training", Section 5.3)
 //   plant:                         # all optional
@@ -35,6 +37,15 @@
 //     compression: zstd            # zstd | lz4 | none
 //   wire:                          # optional: wire_node between the plant and the nodes behind it
 //     ...                          # wire_node's configuration (see wire_node --help)
+//   supervise:                     # optional: the launcher restarts these nodes when they die (default:
+//   none)
+//     restart: [controller]        # node names: controller, estimator, recorder, wire (not the plant)
+//     max_restarts: 3              # per node; one more death is the run's failure (default 3)
+//     tolerate: [estimator]        # nodes whose death the run goes on without (recorded in summary.json
+//                                  # "lost"): estimator, recorder, wire (default: none)
+//   faults:                        # optional, for fault tests: the launcher signals a node at a simulated
+//   time
+//     - {kill: controller, at: 2.0, signal: KILL}   # signal KILL (default), TERM or INT
 //
 // Unknown keys, wrong types, values out of range and a missing robot file are ScenarioError
 // "file:line: key: what".
@@ -92,6 +103,19 @@ struct WireSpec {
   YAML::Node config;  // passed to wire_node as its configuration file
 };
 
+struct SuperviseSpec {
+  std::vector<std::string> restart;   // node names
+  std::uint64_t max_restarts = 3;     // per node
+  std::vector<std::string> tolerate;  // node names the run goes on without
+};
+
+struct FaultSpec {
+  std::string node;
+  double at = 0.0;  // simulated time [s] (as the plant reports it, every status period)
+  int signal = 9;   // SIGKILL
+  std::string signal_name = "KILL";
+};
+
 struct Scenario {
   std::string source;  // the file it came from ("<text>" when parsed from a string)
   std::string name;
@@ -106,13 +130,16 @@ struct Scenario {
   bool loopback = true;
   double transient = 0.0;
   std::string initial_controller_state;  // absolute path, empty: none
+  std::string security_dir;              // absolute path of the DDS Security folder, empty: off
   PlantSpec plant;
   controller::NodeConfig controller;
   YAML::Node controller_yaml;  // the section as given, written to the run folder for controller_node
   std::optional<EstimatorSpec> estimator;
   std::optional<RecorderSpec> recorder;
   std::optional<WireSpec> wire;
-  YAML::Node document;  // the whole scenario as given, for the run folder
+  SuperviseSpec supervise;        // restart empty: no supervision
+  std::vector<FaultSpec> faults;  // in `at` order
+  YAML::Node document;            // the whole scenario as given, for the run folder
 
   std::uint64_t steps() const;
 };

@@ -11,6 +11,7 @@
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
+#include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::plant {
@@ -26,13 +27,20 @@ struct PlantOptions {
   bool loopback = true;               // loopback-only Cyclone configuration
   transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
   std::string node_name = "plant";
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
   ClockMode mode = ClockMode::lockstep;
   double dt = 1e-3;
   double duration = 10.0;        // simulated seconds
   Eigen::VectorXd q0, qd0;       // empty: zeros
   Eigen::VectorXd torque_limit;  // empty: the model's effort limits
   std::string source;            // accept commands only from this source (empty: any)
-  int hold_after = 20;           // consecutive periods without a valid command before the safe hold engages
+  // Rogue writer detection (with a selected source): a command writer is legitimate when its participant
+  // announces itself (ParticipantSettings::node_name) as the selected source or as one of these relays
+  // (the wire node passes the selected controller's commands on). Commands of any other writer are
+  // rejected, counted and reported; it is logged once. Announcements are not authenticated: only DDS
+  // Security (--security) stops a rogue that lies about its name.
+  std::vector<std::string> command_relays = {"wire"};
+  int hold_after = 20;  // consecutive periods without a valid command before the safe hold engages
   HoldMode hold_mode = HoldMode::gravity_damping;
   double hold_damping = 5.0;
   double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
@@ -68,6 +76,9 @@ struct PlantSummary {
   bool memory_locked = false;       // mlockall granted
   int cpu = -1;                     // the CPU its threads were bound to (-1: any)
   std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
+  // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
+  // that sent commands of a source other than the selected one; and the commands they sent that way.
+  std::uint64_t rogue_writers = 0, rogue_commands = 0;
   Eigen::VectorXd final_q, final_qd;
   // Each safe-hold episode: the last step answered by a valid command before it, the step it engaged at, and
   // the step it was released at (0 if still engaged at the end).

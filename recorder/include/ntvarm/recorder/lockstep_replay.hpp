@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 
+#include "ntvarm/transport/participant.hpp"
+
 namespace ntvarm::recorder {
 
 class RunControl;
@@ -15,6 +17,7 @@ class RunControl;
 struct LockstepReplayOptions {
   std::uint32_t domain_id = 0;
   bool loopback = true;
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
   std::string input;
   std::string output;  // .mcap or .csv
   std::string state_topic = "ntvarm/joint_state";

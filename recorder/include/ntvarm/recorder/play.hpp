@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "ntvarm/recorder/run_control.hpp"
+#include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::recorder {
@@ -25,7 +26,8 @@ namespace ntvarm::recorder {
 struct PlayOptions {
   std::uint32_t domain_id = 0;
   bool loopback = true;
-  transport::TopicRemap topic_remap;  // --remap FROM=TO rules applied to every topic the node makes
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
+  transport::TopicRemap topic_remap;           // --remap FROM=TO rules applied to every topic the node makes
   std::string input;
   double rate = 1.0;          // >= 0; 0: as fast as possible
   bool loop = false;          // start over at the end until stopped

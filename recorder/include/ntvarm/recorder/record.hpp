@@ -24,14 +24,16 @@
 
 #include "ntvarm/mcap/compression.hpp"
 #include "ntvarm/recorder/run_control.hpp"
+#include "ntvarm/transport/participant.hpp"
 
 namespace ntvarm::recorder {
 
 struct RecordOptions {
   std::uint32_t domain_id = 0;
-  bool loopback = true;      // transport::loopback_config(); false: Cyclone's defaults (CYCLONEDDS_URI)
-  std::string output;        // file path; with splitting, <stem>_001.mcap, <stem>_002.mcap, ...
-  std::string topics_regex;  // empty: every topic; else std::regex_match on the topic name
+  bool loopback = true;  // transport::loopback_config(); false: Cyclone's defaults (CYCLONEDDS_URI)
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
+  std::string output;                    // file path; with splitting, <stem>_001.mcap, <stem>_002.mcap, ...
+  std::string topics_regex;              // empty: every topic; else std::regex_match on the topic name
   bool subscribe_default_topics = true;  // readers on the known types' default topics from the start
   mcap::Compression compression = mcap::Compression::kZstd;
   std::chrono::milliseconds max_chunk_duration{1000};

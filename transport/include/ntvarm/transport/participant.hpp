@@ -1,10 +1,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "ntvarm/transport/handle.hpp"
+#include "ntvarm/transport/security.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::transport {
@@ -30,6 +32,21 @@ class Domain {
   std::uint32_t id_;
 };
 
+// The prefix of the user data by which a node's participant announces its node name.
+inline constexpr const char* kNodeUserDataPrefix = "ntvarm.node=";
+
+// How a participant presents itself: the node name it announces in discovery (its entity name and its
+// user data "ntvarm.node=NAME", which ParticipantMonitor reads back), and DDS Security if wanted.
+struct ParticipantSettings {
+  std::string node_name;                  // empty: announce nothing
+  std::optional<SecurityFiles> security;  // empty: no DDS Security
+};
+
+/// A node's settings from its command line: announce `node_name`; with `security_dir` non-empty (a folder
+/// made by `ntv security init`) use the identity of that name from it, its files checked now
+/// (std::invalid_argument naming a missing one).
+ParticipantSettings node_settings(const std::string& node_name, const std::string& security_dir);
+
 // A domain participant; the parent of topics, writers, readers and waitsets (which keep it alive). Move-only;
 // the entity is deleted when the last object using it goes.
 class Participant {
@@ -40,6 +57,10 @@ class Participant {
   // Creates the domain with config_xml first (see Domain); throws if it already exists in this process.
   Participant(std::uint32_t domain_id, const std::string& config_xml);
   explicit Participant(const Domain& domain);
+  // The same, announcing a node name and/or with DDS Security (throws std::invalid_argument naming a missing
+  // security file, DdsError when Cyclone refuses the identity or its permissions).
+  Participant(std::uint32_t domain_id, const ParticipantSettings& settings);
+  Participant(const Domain& domain, const ParticipantSettings& settings);
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
   Participant(Participant&&) noexcept = default;
@@ -59,7 +80,9 @@ class Participant {
 };
 
 /// The participant every node makes: on the loopback-only configuration (loopback_config()) or, for runs
-/// across hosts, on Cyclone's default one (CYCLONEDDS_URI); its topics renamed by `remap`.
-Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap = {});
+/// across hosts, on Cyclone's default one (CYCLONEDDS_URI); its topics renamed by `remap`; announcing
+/// `settings.node_name` and secured with `settings.security` when given.
+Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap = {},
+                             const ParticipantSettings& settings = {});
 
 }  // namespace ntvarm::transport

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/transport/participant.hpp"
 #include "ntvarm/wire/relay.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 
@@ -21,7 +22,8 @@ struct WireNodeOptions {
   WireConfig config;  // resolved
   std::uint32_t domain_id = 0;
   bool loopback = true;
-  std::string summary_path;  // write the summary JSON here as well (empty: stdout only)
+  transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
+  std::string summary_path;                    // write the summary JSON here as well (empty: stdout only)
 };
 
 struct RelayReport {

@@ -1,0 +1,48 @@
+// The two node-set benchmarks of bench_loop beyond the plant + trivial peer loop: the full node set in
+// realtime mode (--full) and several robots in one domain in lockstep (--robots N).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace ntvarm::bench {
+
+struct FullNodeSetOptions {
+  std::string bin_dir;  // plant_node, controller_node, ... are here
+  std::string dir;      // the run's files (node files, logs, plant.csv, recording.mcap)
+  std::uint32_t domain = 0;
+  double seconds = 60.0;  // simulated = wall seconds at 1 kHz
+  int rt_priority = 70;   // SCHED_FIFO priority of the nodes of the loop
+  // Where the nodes run (2 CPUs, the loop CPU is the last one):
+  //   shared   plant, wire, controller at SCHED_FIFO on the loop CPU; estimator, recorder time-shared on
+  //            the others
+  //   split    plant at SCHED_FIFO on the loop CPU; wire and controller at SCHED_FIFO on the other CPU, with
+  //            the estimator and the recorder (time-shared) there
+  //   fifo_any the nodes of the loop at SCHED_FIFO, no node bound to a CPU
+  //   none     every node time-shared on any CPU
+  std::string plan = "shared";
+  std::string impair;         // wire impairment of the relayed state ("": none), e.g. "noise_q=0.0001"
+  bool stall_monitor = true;  // a SCHED_FIFO 99 thread per CPU timing how long the CPU stalls
+  double stall_threshold_ms = 1.0;
+};
+
+/// Runs the full node set (plant, wire, controller with two shadow controllers, estimator every 10 steps,
+/// recorder) for `seconds` in realtime at 1 kHz and returns the figures (deadline misses, latency, the CPU
+/// share of every node, stalls of the machine). Throws std::runtime_error when the node set fails.
+nlohmann::json run_full_node_set(const FullNodeSetOptions& options);
+
+struct RobotsOptions {
+  std::string bin_dir, dir;
+  std::uint32_t domain = 0;
+  int robots = 8;
+  double dt = 1e-3;
+  double duration = 5.0;  // simulated seconds per robot
+};
+
+/// N thesis2link arms as keyed instances (robot_id 0..N-1) in one domain, each with its own plant_node and
+/// controller_node (PD plus gravity holding a target of its own), in lockstep; returns the aggregate and
+/// per-robot rates and the cross-talk checks.
+nlohmann::json run_robots(const RobotsOptions& options);
+
+}  // namespace ntvarm::bench

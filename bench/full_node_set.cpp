@@ -1,0 +1,346 @@
+// bench_loop --full: the full node set of a scenario in realtime mode at 1 kHz. The node set and its command
+// lines come from the launcher library (parse_scenario, node_set); this file adds what the launcher does not
+// do: real-time scheduling and CPU placement of each node, CPU accounting, and a stall monitor.
+#include <sched.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "bench_runs.hpp"
+#include "cpu_times.hpp"
+#include "node_processes.hpp"
+#include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/launch/scenario.hpp"
+#include "stall_monitor.hpp"
+
+namespace ntvarm::bench {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+// The loop: the adaptive law of the main job active, with the self-tuning computed torque of Section 7.5
+// (fed by the estimator) and PD plus gravity in shadow; the estimator every 10 steps (100 Hz); the recorder
+// on every topic; the wire between the plant and the rest, unimpaired unless asked.
+std::string scenario_text(const FullNodeSetOptions& o) {
+  std::string wire = "wire: {}\n";
+  if (!o.impair.empty()) {
+    wire =
+        "wire:\n  relays:\n"
+        "    - {topic: ntvarm/joint_state, direction: state, impair: \"" +
+        o.impair +
+        "\"}\n"
+        "    - {topic: ntvarm/joint_command, direction: command}\n";
+  }
+  return "name: bench_full\n"
+         "robot: thesis2link\n"
+         "dt: 0.001\n"
+         "duration: " +
+         std::to_string(o.seconds) +
+         "\n"
+         "mode: realtime\n"
+         "seed: 1\n"
+         "controller:\n"
+         "  controllers:\n"
+         "    - {name: adaptive, type: performance_adaptive}\n"
+         "    - name: stct\n"
+         "      type: self_tuning_computed_torque\n"
+         "      params: {kv: 40, kp: 400, unknown_links: 1,\n"
+         "               initial_unknown_parameters: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n"
+         "    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}\n"
+         "  active: adaptive\n"
+         "  shadow: [stct, pd]\n"
+         "  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n"
+         "  estimate_latency_steps: 1\n"
+         "estimator: {every: 10}\n"
+         "recorder: {compression: zstd}\n" +
+         wire;
+}
+
+// Where one node runs: its SCHED_FIFO priority (0: time-shared), the CPU it binds itself to with its own
+// --cpu option (-1: none), and the CPUs it starts on (it inherits them; empty: any).
+struct Placement {
+  int priority = 0;
+  int own_cpu = -1;
+  std::vector<int> start_cpus;
+};
+
+std::map<launch::NodeRole, Placement> cpu_plan(const std::string& plan, int priority) {
+  const int cpus = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int loop_cpu = cpus - 1;
+  std::vector<int> others;
+  for (int c = 0; c < loop_cpu; ++c) others.push_back(c);
+  if (others.empty()) others.push_back(loop_cpu);
+  using R = launch::NodeRole;
+  if (plan == "shared") {
+    return {{R::plant, {priority, loop_cpu, {}}},
+            {R::controller, {priority, loop_cpu, {}}},
+            {R::wire, {priority, -1, {loop_cpu}}},
+            {R::estimator, {0, -1, others}},
+            {R::recorder, {0, -1, others}}};
+  }
+  if (plan == "split") {
+    return {{R::plant, {priority, loop_cpu, {}}},
+            {R::controller, {priority, others.front(), {}}},
+            {R::wire, {priority, -1, {others.front()}}},
+            {R::estimator, {0, -1, others}},
+            {R::recorder, {0, -1, others}}};
+  }
+  if (plan == "fifo_any") {
+    return {{R::plant, {priority, -1, {}}},
+            {R::controller, {priority, -1, {}}},
+            {R::wire, {priority, -1, {}}},
+            {R::estimator, {0, -1, {}}},
+            {R::recorder, {0, -1, {}}}};
+  }
+  if (plan == "none") {
+    return {{R::plant, {0, -1, {}}},
+            {R::controller, {0, -1, {}}},
+            {R::wire, {0, -1, {}}},
+            {R::estimator, {0, -1, {}}},
+            {R::recorder, {0, -1, {}}}};
+  }
+  throw std::invalid_argument("--plan must be shared, split, fifo_any or none, got '" + plan + "'");
+}
+
+// The options that put a node where its placement says (those it has: the launcher knows none of them).
+void add_placement_args(launch::NodeSpec& n, const Placement& p) {
+  const auto add = [&](std::initializer_list<std::string> a) { n.args.insert(n.args.end(), a); };
+  switch (n.role) {
+    case launch::NodeRole::plant:
+      add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      if (p.priority == 0) add({"--no-mlock"});
+      break;
+    case launch::NodeRole::controller:
+      if (p.priority > 0 || p.own_cpu >= 0)
+        add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      break;
+    case launch::NodeRole::wire:
+      if (p.priority > 0) add({"--rt-priority", std::to_string(p.priority)});
+      break;
+    default:
+      break;
+  }
+}
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+json parse_or_null(const std::string& text) {
+  try {
+    return text.empty() ? json(nullptr) : json::parse(text);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+struct Snapshot {
+  Clock::time_point when;
+  std::uint64_t realtime = 0;
+  std::map<std::string, double> process_cpu_s;
+  std::vector<CpuTimes> cpus;
+};
+
+Snapshot snapshot(NodeProcesses& procs) {
+  Snapshot s;
+  s.when = Clock::now();
+  s.realtime = realtime_ns();
+  for (auto& n : procs.nodes()) {
+    if (const auto t = process_cpu_s(n->process.pid())) s.process_cpu_s[n->name] = *t;
+  }
+  s.cpus = cpu_times();
+  return s;
+}
+
+double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+
+}  // namespace
+
+json run_full_node_set(const FullNodeSetOptions& o) {
+  namespace fs = std::filesystem;
+  fs::create_directories(o.dir);
+  const launch::Scenario scenario =
+      launch::parse_scenario(YAML::Load(scenario_text(o)), "<bench_loop --full>", o.dir);
+  const launch::RunFiles files{fs::absolute(o.dir).string()};
+  launch::write_node_files(scenario, files);
+  std::vector<launch::NodeSpec> specs = launch::node_set(scenario, files, o.bin_dir, o.domain);
+  const auto plan = cpu_plan(o.plan, o.rt_priority);
+  json placement = json::object();
+  for (launch::NodeSpec& n : specs) {
+    const Placement& p = plan.at(n.role);
+    add_placement_args(n, p);
+    placement[n.name] = {{"fifo_priority", p.priority},
+                         {"cpu", p.own_cpu >= 0          ? json(std::vector<int>{p.own_cpu})
+                                 : !p.start_cpus.empty() ? json(p.start_cpus)
+                                                         : json("any")}};
+  }
+
+  // Made before any node starts (it pins one thread to every CPU this process may use).
+  std::unique_ptr<StallMonitor> monitor;
+  if (o.stall_monitor) {
+    monitor = std::make_unique<StallMonitor>(
+        std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_threshold_ms * 1e6)));
+  }
+  NodeStatusWatch watch(o.domain);
+  NodeProcesses procs(o.dir);
+  const auto fail = [&](const std::string& what) {
+    procs.stop_all(std::chrono::seconds(5));
+    throw std::runtime_error("bench_loop --full: " + what + "; see " + o.dir + "/logs");
+  };
+  const auto ended_early = [&]() -> std::string {
+    for (auto& n : procs.nodes()) {
+      if (n->exit) return "node '" + n->name + "' ended early (" + n->exit->describe() + ")";
+    }
+    return "";
+  };
+  // In the launcher's order, each once the one before it is ready (see launch/launcher.hpp).
+  for (const launch::NodeSpec& spec : specs) {
+    NodeProcesses::Node& node =
+        procs.start(spec.name, spec.program, spec.args, plan.at(spec.role).start_cpus);
+    if (spec.role == launch::NodeRole::plant) break;
+    const bool by_status = spec.role != launch::NodeRole::recorder;
+    const bool ready = procs.pump_until(
+        [&] {
+          watch.take();
+          return (by_status ? watch.ready(spec.name) : node.lines > 0) || node.exit.has_value();
+        },
+        std::chrono::seconds(30));
+    if (!ready) fail("node '" + spec.name + "' was not ready after 30 s");
+    if (const std::string e = ended_early(); !e.empty()) fail(e);
+  }
+  NodeProcesses::Node& plant = procs.node("plant");
+  if (!procs.pump_until(
+          [&] {
+            watch.take();
+            return watch.has("plant", ntvarm_msg_NODE_RUNNING) || plant.exit.has_value();
+          },
+          std::chrono::seconds(60)) ||
+      plant.exit) {
+    fail("the plant did not start its run");
+  }
+  const Snapshot start = snapshot(procs);
+  std::optional<Snapshot> end;
+  // The end is taken when the plant says FINISHED, before it exits and its CPU time is gone with it.
+  procs.pump_until(
+      [&] {
+        watch.take();
+        if (!end && watch.has("plant", ntvarm_msg_NODE_FINISHED)) end = snapshot(procs);
+        return plant.exit.has_value();
+      },
+      std::chrono::duration<double>(o.seconds * 3 + 60));
+  if (!plant.exit) fail("the plant did not finish");
+  if (!plant.exit->success()) fail("the plant failed (" + plant.exit->describe() + ")");
+  if (!end) end = snapshot(procs);
+  // Controller and estimator stop by themselves at the duration; then the wire and, last, the recorder.
+  procs.pump_until(
+      [&] {
+        for (const char* name : {"controller", "estimator"}) {
+          if (!procs.node(name).exit) return false;
+        }
+        return true;
+      },
+      std::chrono::seconds(10));
+  for (const char* name : {"controller", "estimator", "wire", "recorder"}) {
+    NodeProcesses::Node& n = procs.node(name);
+    if (n.exit) continue;
+    n.process.send(SIGINT);
+    procs.pump_until([&] { return n.exit.has_value(); }, std::chrono::seconds(10));
+  }
+  procs.stop_all(std::chrono::seconds(2));
+  if (monitor) monitor->stop();
+
+  const double window = std::chrono::duration<double>(end->when - start.when).count();
+  json cpu_share = json::object(), exits = json::object();
+  double total_share = 0.0;
+  for (auto& n : procs.nodes()) {
+    exits[n->name] = n->exit ? n->exit->describe() : "running";
+    const auto a = start.process_cpu_s.find(n->name);
+    const auto b = end->process_cpu_s.find(n->name);
+    if (a == start.process_cpu_s.end() || b == end->process_cpu_s.end()) {
+      cpu_share[n->name] = nullptr;
+      continue;
+    }
+    const double share = (b->second - a->second) / window;
+    total_share += share;
+    cpu_share[n->name] = round_to(share, 1e-4);
+  }
+  json cpus = json::array();
+  for (const CpuTimes& b : end->cpus) {
+    for (const CpuTimes& a : start.cpus) {
+      if (a.cpu != b.cpu) continue;
+      cpus.push_back({{"cpu", b.cpu},
+                      {"busy", round_to((b.busy - a.busy) / window, 1e-4)},
+                      {"idle", round_to((b.idle - a.idle) / window, 1e-4)},
+                      {"steal", round_to((b.steal - a.steal) / window, 1e-4)}});
+    }
+  }
+  json stalls = json::object();
+  if (monitor) {
+    std::map<int, std::vector<double>> by_cpu;
+    for (const StallMonitor::Stall& s : monitor->between(start.realtime, end->realtime)) {
+      by_cpu[s.cpu].push_back(static_cast<double>(s.end_ns - s.start_ns) * 1e-6);
+    }
+    json per_cpu = json::object();
+    for (auto& [cpu, ms] : by_cpu) {
+      std::sort(ms.begin(), ms.end());
+      double total = 0.0;
+      for (double m : ms) total += m;
+      const std::size_t over_10 =
+          static_cast<std::size_t>(ms.end() - std::lower_bound(ms.begin(), ms.end(), 10.0));
+      per_cpu[std::to_string(cpu)] = {{"count", ms.size()},
+                                      {"over_10ms", over_10},
+                                      {"total_ms", round_to(total, 0.01)},
+                                      {"max_ms", round_to(ms.back(), 0.01)}};
+    }
+    stalls = {{"threshold_ms", o.stall_threshold_ms},
+              {"monitor_at_fifo_99", monitor->realtime()},
+              {"by_cpu", per_cpu}};
+  }
+  const json plant_summary = read_json_file(files.path("plant_summary.json"));
+  const json controller = parse_or_null(procs.node("controller").last_json);
+  const json estimator = parse_or_null(procs.node("estimator").last_json);
+  const json wire = read_json_file(files.path("wire_summary.json"));
+  json out{{"nodes", placement},
+           {"plan", o.plan},
+           {"wire_impairment", o.impair.empty() ? "none" : o.impair},
+           {"seconds", o.seconds},
+           {"window_s", round_to(window, 1e-3)},
+           {"cpu_share", cpu_share},
+           {"cpu_share_total", round_to(total_share, 1e-4)},
+           {"cpus", cpus},
+           {"stalls", stalls},
+           {"exits", exits}};
+  if (!plant_summary.is_null()) {
+    for (const char* key : {"steps", "commands_applied", "deadline_misses", "missed_periods", "late_commands",
+                            "hold_engagements", "latency_p50_us", "latency_p99_us", "latency_max_us",
+                            "state_lateness_p50_us", "state_lateness_p99_us", "state_lateness_max_us",
+                            "fifo_priority", "memory_locked", "cpu", "rejected"}) {
+      if (plant_summary.contains(key)) out[key] = plant_summary[key];
+    }
+  }
+  if (!controller.is_null()) {
+    out["controller"] = {{"commands", controller.value("commands", json(nullptr))},
+                         {"shadow_commands", controller.value("shadow_commands", json(nullptr))},
+                         {"estimates", controller.value("estimates", json(nullptr))}};
+  }
+  if (!estimator.is_null()) out["estimator"] = estimator;
+  if (!wire.is_null()) out["wire"] = wire;
+  if (fs::exists(files.path("recording.mcap")))
+    out["recording_bytes"] = fs::file_size(files.path("recording.mcap"));
+  return out;
+}
+
+}  // namespace ntvarm::bench

@@ -1,0 +1,26 @@
+// What a periodic control loop asks of the operating system: a real-time scheduling class, so that neither
+// compile jobs nor other processes delay a period, memory locked against paging, and no timer slack on its
+// sleeps. Each request may be refused (no privilege, a container without CAP_SYS_NICE); the node then runs
+// without it and reports what it got.
+#pragma once
+
+#include <string>
+
+namespace ntvarm {
+
+struct RealtimeGrant {
+  int fifo_priority = 0;       // SCHED_FIFO priority obtained, 0: the default (time-shared) class
+  bool memory_locked = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
+  int cpu = -1;                // the CPU the threads are bound to, -1: any
+  std::string refused;         // what was asked for and refused, and why (empty if nothing)
+};
+
+/// Applies to the calling thread and to every thread it creates afterwards (they inherit policy and
+/// affinity), so call it before the DDS participant starts its receive threads. fifo_priority in 1..99 asks
+/// for SCHED_FIFO (0: leave the scheduling class alone); cpu >= 0 binds the threads to that CPU (a loop whose
+/// processes share one CPU hands over without waking another, which on a virtual machine costs tens of us);
+/// the timer slack of the thread is set to 1 ns either way. Throws std::invalid_argument for a priority
+/// outside 0..99.
+RealtimeGrant enter_realtime(int fifo_priority, bool lock_memory, int cpu = -1);
+
+}  // namespace ntvarm

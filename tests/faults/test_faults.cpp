@@ -1,0 +1,288 @@
+// Faults injected by the launcher (scenario `faults:`) into the node set, end to end with `ntv launch`:
+//  - the controller killed mid-run (lockstep): the plant holds within `hold_after` periods, the supervised
+//    controller is restarted, and it takes over from the plant's hold torque without a torque jump;
+//  - the estimator killed (lockstep): control goes on with the last estimate, no step goes unanswered;
+//  - the plant killed: the controller notices and says so, the launcher reports the plant's failure.
+// (Killing the recorder and recovering its file: tests/recorder_dds, RecoverAfterKillNine.)
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.hpp"
+#include "ntvarm/transport/loopback_config.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ntvarm::testing::ChildProcess;
+
+std::string domain(int offset) {
+  return std::to_string((ntvarm::transport::test_domain_id() + offset) % 231);
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in, nullptr, false);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+struct Launched {
+  std::string dir;
+  int exit = -1;
+  json summary;
+};
+
+Launched launch(const std::string& name, const std::string& scenario_text, int domain_offset) {
+  Launched l;
+  l.dir = "test_scratch/faults_" + name + "_" + std::to_string(::getpid());
+  fs::remove_all(l.dir);
+  fs::create_directories(l.dir + "_in");
+  const std::string scenario = l.dir + "_in/" + name + ".yaml";
+  std::ofstream(scenario) << scenario_text;
+  ChildProcess p(
+      "bin/ntv",
+      {"launch", scenario, "--run-dir", l.dir, "--domain", domain(domain_offset), "--no-plot", "--quiet"},
+      l.dir + "_in/launch.out");
+  l.exit = p.wait_for(std::chrono::seconds(150));
+  l.summary = read_json(l.dir + "/summary.json");
+  return l;
+}
+
+// plant.csv: step, t, q, qd, q_true, qd_true, tau (n each), hold.
+struct PlantLog {
+  std::vector<std::vector<double>> tau;
+  std::vector<int> hold;
+};
+
+PlantLog read_plant_log(const std::string& path, int dof) {
+  PlantLog log;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || !(std::isdigit(static_cast<unsigned char>(line[0])))) continue;
+    std::vector<double> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(std::stod(cell));
+    const std::size_t tau0 = 2 + 4 * static_cast<std::size_t>(dof);
+    if (cells.size() != tau0 + static_cast<std::size_t>(dof) + 1) continue;
+    log.tau.emplace_back(cells.begin() + static_cast<long>(tau0),
+                         cells.begin() + static_cast<long>(tau0 + dof));
+    log.hold.push_back(static_cast<int>(cells.back()));
+  }
+  return log;
+}
+
+// The largest change of any joint's applied torque from one step to the next over steps [from, to).
+double largest_step(const PlantLog& log, std::size_t from, std::size_t to) {
+  double m = 0.0;
+  for (std::size_t k = std::max<std::size_t>(from, 1); k < std::min(to, log.tau.size()); ++k) {
+    for (std::size_t j = 0; j < log.tau[k].size(); ++j)
+      m = std::max(m, std::abs(log.tau[k][j] - log.tau[k - 1][j]));
+  }
+  return m;
+}
+
+std::string controller_kill_scenario(int blend_steps) {
+  return R"(name: controller_kill
+robot: thesis2link
+dt: 0.002
+duration: 4
+mode: lockstep
+seed: 3
+plant: {hold_after: 1}
+controller:
+  controllers:
+    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}
+  trajectory: {type: sine, frequency: 0.25, amplitude: 0.5, offset: 0.5}
+  takeover_blend_steps: )" +
+         std::to_string(blend_steps) + R"(
+supervise: {restart: [controller], max_restarts: 1}
+faults:
+  - {kill: controller, at: 1.0}
+)";
+}
+
+struct Handover {
+  std::uint64_t last_commanded = 0, engaged = 0, released = 0;
+  double natural = 0.0;   // largest per-step torque change of the running controller before the kill
+  double handover = 0.0;  // largest per-step torque change from the release to the end of the blend
+  double gap = 0.0;       // |tau after the blend - the hold torque before the release|, largest joint
+};
+
+Handover analyse(const Launched& l, std::size_t blend_steps) {
+  Handover h;
+  const json& plant = l.summary["plant"];
+  const json& episodes = plant["hold_episodes"];
+  if (!episodes.is_array() || episodes.empty()) return h;
+  h.last_commanded = episodes[0]["last_commanded_step"].get<std::uint64_t>();
+  h.engaged = episodes[0]["engaged_step"].get<std::uint64_t>();
+  h.released = episodes[0]["released_step"].get<std::uint64_t>();
+  const PlantLog log = read_plant_log(l.dir + "/plant.csv", 2);
+  // From 0.5 s (the start-up transient) to the kill.
+  h.natural = largest_step(log, 250, h.last_commanded);
+  // Up to the next hold, if the plant held again within the blend (a stall of the machine longer than
+  // hold_after periods, which realtime on a shared VM sees): engaging a hold is a jump by design.
+  std::size_t end = h.released + blend_steps + 2;
+  if (episodes.size() > 1) end = std::min<std::size_t>(end, episodes[1]["engaged_step"].get<std::size_t>());
+  h.handover = largest_step(log, h.released, end);
+  const std::size_t after = std::min(log.tau.size() - 1, h.released + blend_steps + 1);
+  for (std::size_t j = 0; j < 2; ++j)
+    h.gap = std::max(h.gap, std::abs(log.tau[after][j] - log.tau[h.released - 1][j]));
+  return h;
+}
+
+TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
+  constexpr std::size_t kBlend = 100;
+  const Launched l = launch("controller_kill", controller_kill_scenario(kBlend), 60);
+  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
+  const json& s = l.summary;
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  ASSERT_EQ(s["faults"].size(), 1u);
+  ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
+  EXPECT_TRUE(s["restarts"][0]["restarted"].get<bool>());
+  const Handover h = analyse(l, kBlend);
+  ASSERT_GT(h.released, h.engaged) << "the hold was never released: " << s["plant"].dump();
+  // The plant counts periods without a valid command from the last one answered (lockstep: a period is a
+  // lockstep timeout): engaged at the hold_after-th missed period (one more for the step in flight).
+  // hold_after is 1 here: a lockstep period without a command lasts the plant's lockstep timeout (0.2 s), and
+  // the restarted controller answers within about 0.3 s, so a longer hold_after would not hold at all.
+  // Lockstep, so that the take-over is judged on the laws alone: in realtime on this VM the machine's stalls
+  // (the plant holding again, commands applied a step late) put their own jumps into the same window.
+  EXPECT_LE(h.engaged - h.last_commanded, 2u);
+  EXPECT_GE(h.engaged - h.last_commanded, 1u);
+  EXPECT_GT(h.gap, 1.0) << "no torque gap to bridge: the test shows nothing";
+  // Bumpless: over a blend of N steps the applied torque moves from the hold torque to the controller's in
+  // steps of (tau_controller - tau_hold) / (N + 1), each law moving on by at most its own per-step change
+  // meanwhile. |tau_controller - tau_hold| at the release is at most the gap measured across the blend plus
+  // (N + 2) such changes, so no step exceeds (gap + (N + 2) natural) / (N + 1) + 2 natural.
+  const double bound = (h.gap + (kBlend + 2) * h.natural) / (kBlend + 1) + 2.0 * h.natural;
+  std::printf(
+      "[ faults   ] hold engaged %llu periods after the last command, released at step %llu; torque "
+      "gap across the take-over %.3f N m, largest step %.4f N m (bound %.4f, running controller %.4f)\n",
+      static_cast<unsigned long long>(h.engaged - h.last_commanded),
+      static_cast<unsigned long long>(h.released), h.gap, h.handover, bound, h.natural);
+  EXPECT_LE(h.handover, bound);
+
+  // The same without the blend: the jump is about the gap itself and above the blended bound -- the check
+  // above tells a bumpless take-over from one that is not.
+  const Launched u = launch("controller_kill_unblended", controller_kill_scenario(0), 61);
+  ASSERT_EQ(u.exit, 0) << read_text(u.dir + "_in/launch.out");
+  const Handover hu = analyse(u, 0);
+  ASSERT_GT(hu.released, hu.engaged);
+  std::printf("[ faults   ] without the blend: gap %.3f N m, largest step at the take-over %.4f N m\n",
+              hu.gap, hu.handover);
+  EXPECT_GT(hu.handover, 0.5 * hu.gap);
+  EXPECT_GT(hu.handover, bound);
+}
+
+TEST(Faults, KilledEstimatorLeavesControlOnTheLastEstimate) {
+  const Launched l = launch("estimator_kill", R"(name: estimator_kill
+robot: thesis2link
+dt: 0.002
+duration: 4
+mode: lockstep
+seed: 4
+controller:
+  controllers:
+    - name: stct
+      type: self_tuning_computed_torque
+      params: {kv: 40, kp: 400, unknown_links: 1, initial_unknown_parameters: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}
+  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}
+estimator: {every: 10}
+supervise: {tolerate: [estimator]}
+faults:
+  - {kill: estimator, at: 1.5}
+)",
+                            62);
+  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
+  const json& s = l.summary;
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  // Every step answered by the controller in time: it did not wait for estimates that were not coming.
+  EXPECT_EQ(s["plant"]["commands_applied"], 2000);
+  EXPECT_EQ(s["plant"]["missed_periods"], 0);
+  EXPECT_EQ(s["plant"]["hold_engagements"], 0);
+  EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
+  ASSERT_EQ(s["lost"].size(), 1u) << s.dump(1);
+  EXPECT_EQ(s["lost"][0]["node"], "estimator");
+  // The controller waited for three estimates that did not come, then went on with the last one it had
+  // (stamped before the kill at 1.5 s) to the end without waiting again.
+  const std::string log = read_text(l.dir + "/logs/controller.log");
+  EXPECT_NE(log.find("going on with the last estimate without waiting for new ones"), std::string::npos)
+      << log.substr(0, 4000);
+  const json controller = json::parse(log.substr(log.rfind("\n{") + 1), nullptr, false);
+  ASSERT_TRUE(controller.is_object()) << log;
+  EXPECT_EQ(controller["estimate_timeouts"], 3);
+  // One estimate every 20 ms of simulated time until the kill, none after: the launcher signals once it sees
+  // the plant's time at 1.5 s, and the lockstep loop runs on a few hundred steps before the signal lands.
+  const double kill_time = s["faults"][0]["sim_time"].get<double>();
+  EXPECT_GE(controller["estimates"].get<double>(), kill_time / 0.02 - 5.0);
+  EXPECT_LE(controller["estimates"].get<double>(), kill_time / 0.02 + 30.0);
+  EXPECT_LT(controller["estimates"].get<int>(), 200);
+}
+
+// Without the launcher (which stops the others at once), the controller notices by itself: the plant's state
+// writer goes when discovery drops the killed process (its lease, Cyclone's default 10 s).
+TEST(Faults, ControllerNoticesAKilledPlantAndSaysSo) {
+  const std::string dir = "test_scratch/faults_plant_gone_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  const std::string d = domain(64);
+  // Through a shell, for its log (stderr) in the same file as its summary.
+  ChildProcess controller("/bin/sh",
+                          {"-c", "exec bin/controller_node --domain " + d +
+                                     " --controller pd_gravity --duration 600 --log-level info 2>&1"},
+                          dir + "/controller.out");
+  ChildProcess plant("bin/plant_node", {"--domain", d, "--duration", "600", "--log-level", "warn"},
+                     dir + "/plant.out");
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  ASSERT_TRUE(plant.running());
+  plant.kill(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  const int code = controller.wait_for(std::chrono::seconds(30));
+  const double noticed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  std::printf("[ faults   ] the controller stopped %.1f s after the plant was killed (exit %d)\n", noticed,
+              code);
+  EXPECT_NE(code, -1) << "the controller did not notice within 30 s";
+  EXPECT_NE(code, 0) << "a run without its plant must end as a failure";
+  const std::string out = read_text(dir + "/controller.out");
+  EXPECT_NE(out.find("the plant is gone"), std::string::npos) << out;
+}
+
+TEST(Faults, KilledPlantIsNoticedAndReported) {
+  const Launched l = launch("plant_kill", R"(name: plant_kill
+robot: thesis2link
+dt: 0.002
+duration: 30
+mode: lockstep
+seed: 5
+controller:
+  controllers:
+    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}
+faults:
+  - {kill: plant, at: 1.0}
+)",
+                            63);
+  EXPECT_EQ(l.exit, 1);
+  const json& s = l.summary;
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_EQ(s["failure"].get<std::string>(), "node 'plant' failed (killed by signal 9 (SIGKILL))")
+      << s.dump(1);
+  ASSERT_EQ(s["faults"].size(), 1u);
+  EXPECT_EQ(s["faults"][0]["node"], "plant");
+}
+
+}  // namespace
