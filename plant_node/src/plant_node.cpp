@@ -21,6 +21,7 @@
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/plant/command_gate.hpp"
+#include "ntvarm/plant/latency_histogram.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
 #include "ntvarm/transport/participant_monitor.hpp"
@@ -39,14 +40,6 @@ ClockMode parse_clock_mode(const std::string& name) {
 }
 
 namespace {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k =
-      static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 std::string json_vector(const Eigen::VectorXd& v) {
   std::ostringstream os;
@@ -142,8 +135,6 @@ class Plant {
     for (auto* seq : {&state_msg_->q, &state_msg_->qd, &state_msg_->q_true, &state_msg_->qd_true}) {
       tp::assign_joints(*seq, Eigen::VectorXd::Zero(n), "state");
     }
-    latencies_us_.reserve(static_cast<std::size_t>(steps_) + 1);
-    if (o.mode == ClockMode::realtime) lateness_us_.reserve(static_cast<std::size_t>(steps_) + 1);
     if (!o.log_path.empty()) {
       log_.open(o.log_path);
       if (!log_) throw std::invalid_argument("cannot write the plant log " + o.log_path);
@@ -430,7 +421,7 @@ class Plant {
         return;
       }
       if (c.source_wall_time_ns > 0 && last_state_wall_ns_ > 0 && c.step == step_) {
-        latencies_us_.push_back(static_cast<double>(wall_time_ns() - last_state_wall_ns_) * 1e-3);
+        latencies_us_.add(static_cast<double>(wall_time_ns() - last_state_wall_ns_) * 1e-3);
       }
       if (!exact_step && c.step + 1 < step_) ++late_;
       tau_ = saturated_;
@@ -652,7 +643,7 @@ class Plant {
     const auto period = to_ns(o_.dt);
     auto slot = Clock::now();  // when the current state was due
     publish_state();
-    lateness_us_.push_back(0.0);
+    lateness_us_.add(0.0);
     for (; step_ < steps_ && !stop.requested() && !stop_requested_;) {
       const auto next = slot + period;
       // Commands arriving during the period: the latest valid one is applied at its end (zero-order hold).
@@ -679,7 +670,7 @@ class Plant {
       publish_state();
       slot = slot + period;
       const auto now = Clock::now();
-      lateness_us_.push_back(std::chrono::duration<double, std::micro>(now - slot).count());
+      lateness_us_.add(std::chrono::duration<double, std::micro>(now - slot).count());
       if (now > slot + period) {  // the loop fell more than a period behind the wall clock
         ++deadline_misses_;
         slot = now;
@@ -698,14 +689,12 @@ class Plant {
     s.deadline_misses = deadline_misses_;
     s.hold_engagements = hold_engagements_;
     s.saturated_commands = gate_.saturated_count();
-    s.latency_p50_us = percentile(latencies_us_, 0.5);
-    s.latency_p99_us = percentile(latencies_us_, 0.99);
-    s.latency_max_us =
-        latencies_us_.empty() ? 0.0 : *std::max_element(latencies_us_.begin(), latencies_us_.end());
-    s.state_lateness_p50_us = percentile(lateness_us_, 0.5);
-    s.state_lateness_p99_us = percentile(lateness_us_, 0.99);
-    s.state_lateness_max_us =
-        lateness_us_.empty() ? 0.0 : *std::max_element(lateness_us_.begin(), lateness_us_.end());
+    s.latency_p50_us = latencies_us_.percentile(0.5);
+    s.latency_p99_us = latencies_us_.percentile(0.99);
+    s.latency_max_us = latencies_us_.max();
+    s.state_lateness_p50_us = lateness_us_.percentile(0.5);
+    s.state_lateness_p99_us = lateness_us_.percentile(0.99);
+    s.state_lateness_max_us = lateness_us_.max();
     s.fifo_priority = grant_.fifo_priority;
     s.memory_locked = grant_.memory_locked;
     s.cpu = grant_.cpu;
@@ -760,7 +749,7 @@ class Plant {
   std::int64_t last_state_wall_ns_ = 0;
   double wall_time_s_ = 0.0;
   std::uint64_t failed_writes_ = 0;
-  std::vector<double> latencies_us_, lateness_us_;
+  LatencyHistogram latencies_us_, lateness_us_;  // constant memory, however long the run
   std::vector<PlantSummary::HoldEpisode> episodes_;
   std::uint64_t last_commanded_step_ = 0, start_resends_ = 0;
   bool controllers_seen_ = false;  // the expected command writers were matched before step 0
