@@ -15,6 +15,7 @@
 #include "bench_runs.hpp"
 #include "cpu_times.hpp"
 #include "node_processes.hpp"
+#include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/scenario.hpp"
 #include "stall_monitor.hpp"
@@ -126,16 +127,6 @@ void add_placement_args(launch::NodeSpec& n, const Placement& p) {
       break;
     default:
       break;
-  }
-}
-
-json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
   }
 }
 
@@ -309,10 +300,10 @@ json run_full_node_set(const FullNodeSetOptions& o) {
               {"monitor_at_fifo_99", monitor->realtime()},
               {"by_cpu", per_cpu}};
   }
-  const json plant_summary = read_json_file(files.path("plant_summary.json"));
+  const json plant_summary = launch::read_json_file(files.path("plant_summary.json"));
   const json controller = parse_or_null(procs.node("controller").last_json);
   const json estimator = parse_or_null(procs.node("estimator").last_json);
-  const json wire = read_json_file(files.path("wire_summary.json"));
+  const json wire = launch::read_json_file(files.path("wire_summary.json"));
   json out{{"nodes", placement},
            {"plan", o.plan},
            {"wire_impairment", o.impair.empty() ? "none" : o.impair},

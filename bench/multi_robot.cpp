@@ -10,6 +10,7 @@
 
 #include "bench_runs.hpp"
 #include "node_processes.hpp"
+#include "ntvarm/launch/json_file.hpp"
 
 namespace ntvarm::bench {
 namespace {
@@ -19,16 +20,6 @@ using Clock = std::chrono::steady_clock;
 
 // Robot r holds its own set point, 0.1 rad from its neighbours' on each joint.
 double target(int robot, int joint) { return joint == 0 ? 0.3 + 0.1 * robot : -0.4 + 0.1 * robot; }
-
-json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
-  }
-}
 
 }  // namespace
 
@@ -101,7 +92,7 @@ json run_robots(const RobotsOptions& o) {
   bool all_ok = true;
   for (int r = 0; r < o.robots; ++r) {
     const std::string name = std::to_string(r);
-    const json p = read_json_file(o.dir + "/plant_" + name + ".json");
+    const json p = launch::read_json_file(o.dir + "/plant_" + name + ".json");
     json c = nullptr;
     try {
       c = json::parse(procs.node("controller_" + name).last_json);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ntvarm/launch/claims.hpp"
+#include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/scenario_overrides.hpp"
 #include "ntvarm/mrac/experiments.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
@@ -123,16 +124,6 @@ json to_json(const YAML::Node& node) {
   double v = 0.0;
   if (YAML::convert<double>::decode(node, v)) return v;
   return node.Scalar();
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
-  }
 }
 
 }  // namespace
@@ -267,7 +258,7 @@ ExperimentOutcome run_experiment(const Experiment& e, const ExperimentOptions& o
           out.runs_completed = false;
           print("experiment " + e.id + ": run '" + label + "' failed: " + lr.failure);
         }
-        summary = read_json(lr.summary_path);
+        summary = read_json_file(lr.summary_path);
       } else {
         fs::create_directories(run_dir);
         mrac::MracRun run;

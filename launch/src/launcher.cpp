@@ -20,6 +20,7 @@
 
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/launch/child_process.hpp"
+#include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/process_memory.hpp"
 #include "ntvarm/launch/run_metrics.hpp"
@@ -54,16 +55,6 @@ std::string make_run_dir(const Scenario& s, const LaunchOptions& o) {
   }
   fs::create_directories(dir / "logs");
   return fs::absolute(dir).lexically_normal().string();
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
-  }
 }
 
 // Non-finite values are not JSON: a diverged run reports null.
@@ -507,7 +498,7 @@ class NodeSetRun {
     } catch (const std::exception& e) {
       j["tracking"] = {{"error", e.what()}};
     }
-    const json plant = read_json(files_.path("plant_summary.json"));
+    const json plant = read_json_file(files_.path("plant_summary.json"));
     j["plant"] = plant;
     if (plant.is_object()) {
       std::uint64_t rejected = 0;
@@ -522,7 +513,7 @@ class NodeSetRun {
       j["rogue_commands"] = plant.value("rogue_commands", 0);
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
-    if (s_.wire) j["wire"] = read_json(files_.path("wire_summary.json"));
+    if (s_.wire) j["wire"] = read_json_file(files_.path("wire_summary.json"));
     if (s_.recorder) j["recording"] = "recording.mcap";
     j["memory"] = memory_.summary();
     j["memory_csv"] = "memory.csv";
