@@ -10,6 +10,7 @@
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
+#include "ntvarm/node/summary_file.hpp"
 
 namespace {
 
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
   app.add_flag("--enable-test-controllers", o.allow_test_controllers, "allow the test-only type nan_after");
   app.add_option("--load-state", o.load_state, "start the active controller from this saved adaptive state");
   app.add_option("--save-state", o.save_state, "save the active controller's adaptive state here at the end");
+  std::string summary_path;
+  app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
   app.add_option("--log-commands", o.command_log,
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
   app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
@@ -164,7 +167,9 @@ int main(int argc, char** argv) {
       if (!grant.refused.empty()) spdlog::warn("{}: running without {}", o.node_name, grant.refused);
     }
     const ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
-    std::printf("%s\n", summary.to_json().c_str());
+    const std::string text = summary.to_json();
+    std::printf("%s\n", text.c_str());
+    if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, text);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

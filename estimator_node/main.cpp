@@ -9,6 +9,7 @@
 #include "ntvarm/estimator/estimator_node.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/summary_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"estimator_node: estimates the inertial parameters of a robot's unknown links on the DDS bus"};
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
   app.add_flag("--best-effort", o.best_effort_inputs,
                "read states and commands best-effort (a killed estimator cannot stall the plant)");
   app.add_option("--log", o.log_path, "write a CSV of every published estimate here");
+  std::string summary_path;
+  app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
   app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -69,7 +72,9 @@ int main(int argc, char** argv) {
     o.model = ntvarm::load_robot(robot);
     o.planar = planar || (!no_planar && robot == "thesis2link");
     const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);
-    std::printf("%s\n", summary.to_json().c_str());
+    const std::string text = summary.to_json();
+    std::printf("%s\n", text.c_str());
+    if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, text);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -20,6 +20,7 @@
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/recover.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/csv_export.hpp"
 #include "ntvarm/recorder/known_types.hpp"
@@ -104,6 +105,9 @@ int main(int argc, char** argv) {
   record->add_option("--split-size", ro.split_bytes, "start a new file after this many bytes");
   record->add_option("--split-duration", ro.split_duration_s, "start a new file after this many seconds");
   record->add_option("--duration", ro.duration_s, "stop after this many seconds (0: on SIGINT/SIGTERM)");
+  std::string summary_path;
+  record->add_option("--summary", summary_path,
+                     "write the summary JSON (counts and writer QoS per topic) here too");
   record->add_flag("--paused", ro.start_paused, "start paused (SIGUSR2 resumes)");
   record->add_flag(
       "--no-default-topics", no_default_topics,
@@ -174,21 +178,9 @@ int main(int argc, char** argv) {
       ro.subscribe_default_topics = !no_default_topics;
       ro.log = log_line;
       const rec::RecordSummary s = rec::record(ro, control);
-      std::printf("{\"messages\": %llu, \"dropped_while_paused\": %llu, \"wall_time_s\": %.3f, \"topics\": {",
-                  static_cast<unsigned long long>(s.messages),
-                  static_cast<unsigned long long>(s.dropped_while_paused), s.wall_time_s);
-      const char* sep = "";
-      for (const auto& [topic, n] : s.messages_per_topic) {
-        std::printf("%s\"%s\": %llu", sep, topic.c_str(), static_cast<unsigned long long>(n));
-        sep = ", ";
-      }
-      std::printf("}, \"files\": [");
-      sep = "";
-      for (const auto& f : s.files) {
-        std::printf("%s\"%s\"", sep, f.c_str());
-        sep = ", ";
-      }
-      std::printf("]}\n");
+      const std::string summary = s.to_json();
+      std::printf("%s\n", summary.c_str());
+      if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, summary);
       return 0;
     }
     if (*play) {

@@ -1,12 +1,13 @@
 # Soak (issue 9): 30 minutes of simulated time in lockstep at 1 kHz with the full node set -- plant, the
 # controller with the thesis's adaptive law (6.12-6.13) driving and two shadow controllers, the estimator
 # every 10 steps, the recorder and a wire with impairments -- while the launcher samples every node's memory
-# (summary.json "memory", memory.csv). What a clean soak shows (tests/faults checks a 60 s version):
+# (summary.json "memory", memory.csv). What a clean soak shows (tests/faults checks a 30 s version,
+# Faults.ShortSoakAnswersEveryStepAndLosesNothingOnReliableTopics):
 #  - the plant applied a command at every step and never held (commands_applied == steps, no hold episode),
 #  - no lockstep timeout (missed_periods == 0) and no estimate timeout,
-#  - the recorder's counts of the reliable topics equal the steps, apart from what the wire dropped on purpose
-#    (WireStatus / wire_summary.json),
-#  - every node's resident memory flat after start-up.
+#  - summary.json "delivery": on every reliable keep-all topic the recorder got exactly what the nodes say they
+#    published ("lost" 0; what the wire drops on purpose it never publishes, see wire_summary.json),
+#  - every node's resident memory flat after start-up (memory.csv; scripts/plot_memory.py draws it).
 # Short version: ntv launch scenarios/soak.yaml --set duration=60
 name: soak
 description: "30 min simulated, lockstep 1 kHz, full node set, wire: state delay 2 steps + 2 % loss + noise"

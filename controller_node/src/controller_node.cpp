@@ -558,6 +558,7 @@ class Node {
     s.fallback_active = h.fallback_active;
     s.active = h.active;
     s.last_event = h.last_event ? h.last_event->text : "";
+    s.published.add(command_writer_).add(shadow_writer_).add(status_writer_).add(node_writer_);
     return s;
   }
 
@@ -619,7 +620,8 @@ std::string NodeSummary::to_json() const {
      << ", \"estimates\": " << estimates << ", \"estimate_timeouts\": " << estimate_timeouts
      << ", \"switch_count\": " << switch_count
      << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
-     << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event) << "}";
+     << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event)
+     << ", \"published\": " << published.to_json() << "}";
   return os.str();
 }
 

@@ -252,6 +252,7 @@ class Node {
     s.rejected_samples = rejected_;
     s.first_step = first_step_;
     s.last_step = last_step_.value_or(0);
+    s.published.add(estimate_writer_).add(node_writer_);
     return s;
   }
 
@@ -286,7 +287,8 @@ std::string NodeSummary::to_json() const {
      << ", \"old\": " << old << ", \"bad_size\": " << bad_size << ", \"not_finite\": " << not_finite
      << ", \"missing\": " << missing << ", \"estimates\": " << estimates
      << ", \"valid_estimates\": " << valid_estimates << ", \"rejected_samples\": " << rejected_samples
-     << ", \"first_step\": " << first_step << ", \"last_step\": " << last_step << "}";
+     << ", \"first_step\": " << first_step << ", \"last_step\": " << last_step
+     << ", \"published\": " << published.to_json() << "}";
   return os.str();
 }
 

@@ -20,6 +20,7 @@
 
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/launch/child_process.hpp"
+#include "ntvarm/launch/delivery.hpp"
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/process_memory.hpp"
@@ -514,7 +515,20 @@ class NodeSetRun {
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
     if (s_.wire) j["wire"] = read_json_file(files_.path("wire_summary.json"));
-    if (s_.recorder) j["recording"] = "recording.mcap";
+    if (s_.recorder) {
+      j["recording"] = "recording.mcap";
+      // Every node writes <name>_summary.json at its end; a killed one writes none, and a restarted one only
+      // covers its last incarnation, so the report is complete only for a run without restarts.
+      std::map<std::string, json> published_by;
+      for (const RunningNode& n : running_) {
+        if (n.spec.role != NodeRole::recorder) {
+          published_by[n.spec.name] = read_json_file(files_.path(n.spec.name + "_summary.json"));
+        }
+      }
+      json delivery = delivery_report(published_by, read_json_file(files_.path("recorder_summary.json")));
+      delivery["complete"] = delivery["complete"].get<bool>() && restarts_.empty();
+      j["delivery"] = delivery;
+    }
     j["memory"] = memory_.summary();
     j["memory_csv"] = "memory.csv";
     std::ofstream out(r.summary_path);

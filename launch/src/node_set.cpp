@@ -68,7 +68,8 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   if (s.recorder) {
     NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false};
     n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
-                                 "--compression", s.recorder->compression, "--domain", dom});
+                                 "--compression", s.recorder->compression, "--domain", dom, "--summary",
+                                 files.path("recorder_summary.json")});
     if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
     if (!s.security_dir.empty())
       n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
@@ -87,7 +88,8 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     common(n.args);
     n.args.insert(n.args.end(),
                   {"--name", "estimator", "--robot", s.robot, "--source", "controller", "--dt", number(s.dt),
-                   "--duration", number(s.duration), "--log", files.path("estimates.csv")});
+                   "--duration", number(s.duration), "--log", files.path("estimates.csv"), "--summary",
+                   files.path("estimator_summary.json")});
     n.args.insert(n.args.end(), s.estimator->args.begin(), s.estimator->args.end());
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));
@@ -95,10 +97,11 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   {
     NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true};
     common(n.args);
-    n.args.insert(n.args.end(),
-                  {"--name", "controller", "--robot", s.robot, "--config", files.path("controller.yaml"),
-                   "--mode", mode, "--duration", number(s.duration), "--log-commands",
-                   files.path("commands.csv"), "--save-state", files.path("controller_state.txt")});
+    n.args.insert(
+        n.args.end(),
+        {"--name", "controller", "--robot", s.robot, "--config", files.path("controller.yaml"), "--mode",
+         mode, "--duration", number(s.duration), "--log-commands", files.path("commands.csv"), "--save-state",
+         files.path("controller_state.txt"), "--summary", files.path("controller_summary.json")});
     if (!s.initial_controller_state.empty())
       n.args.insert(n.args.end(), {"--load-state", s.initial_controller_state});
     if (s.estimator) n.args.insert(n.args.end(), {"--estimate-every", std::to_string(s.estimator->every)});
@@ -149,7 +152,19 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
 }
 
 void write_node_files(const Scenario& s, const RunFiles& files) {
-  write_yaml(s.controller_yaml, files.path("controller.yaml"));
+  // A restarted controller blends in from the torque the plant holds with, which it computes from the hold
+  // mode: it gets the plant's, so the two cannot disagree (a disagreement is a torque jump at the take-over).
+  YAML::Node controller = YAML::Clone(s.controller_yaml);
+  if (!s.plant.hold_mode.empty()) {
+    if (const YAML::Node given = controller["takeover_hold_mode"];
+        given && given.IsScalar() && given.as<std::string>() != s.plant.hold_mode) {
+      throw std::invalid_argument("controller.takeover_hold_mode '" + given.as<std::string>() +
+                                  "' differs from plant.hold_mode '" + s.plant.hold_mode +
+                                  "' (leave it out: the launcher passes the plant's)");
+    }
+    controller["takeover_hold_mode"] = s.plant.hold_mode;
+  }
+  write_yaml(controller, files.path("controller.yaml"));
   if (s.wire) write_yaml(s.wire->config, files.path("wire.yaml"));
   if (!s.plant.disturbances.empty()) {
     YAML::Node events;

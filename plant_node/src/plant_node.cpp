@@ -705,6 +705,7 @@ class Plant {
     s.final_q = st.q;
     s.final_qd = st.qd;
     s.hold_episodes = episodes_;
+    s.published.add(state_writer_).add(status_writer_).add(node_writer_);
     return s;
   }
 
@@ -785,7 +786,7 @@ std::string PlantSummary::to_json() const {
        << ", \"engaged_step\": " << hold_episodes[i].engaged_step
        << ", \"released_step\": " << hold_episodes[i].released_step << "}";
   }
-  os << "]}";
+  os << "], \"published\": " << published.to_json() << "}";
   return os.str();
 }
 

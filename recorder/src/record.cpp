@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ctime>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
 #include <set>
@@ -250,6 +251,7 @@ class Recorder {
         }
       } else {
         log("writer on '" + p.topic_name + "' [" + p.type_name + "] " + describe(p.qos));
+        summary_.writer_qos[p.topic_name].insert(describe(p.qos));
         pub.reader = ensure_reader(p.topic_name, type, class_of(p.qos));
       }
     }
@@ -341,6 +343,18 @@ class Recorder {
 };
 
 }  // namespace
+
+std::string RecordSummary::to_json() const {
+  nlohmann::json j = {{"messages", messages},
+                      {"dropped_while_paused", dropped_while_paused},
+                      {"wall_time_s", wall_time_s},
+                      {"topics", messages_per_topic},
+                      {"writer_qos", nlohmann::json::object()},
+                      {"skipped_topics", skipped_topics},
+                      {"files", files}};
+  for (const auto& [topic, qos] : writer_qos) j["writer_qos"][topic] = qos;
+  return j.dump();
+}
 
 RecordSummary record(const RecordOptions& options, RunControl& control) {
   if (options.output.empty()) throw std::invalid_argument("record: no output file given");

@@ -27,8 +27,8 @@ namespace tp = ntvarm::transport;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-// Offsets from test_domain_id() so the tests of this file never share a domain (ids stay <= 230).
-int domain_for(int offset) { return (transport::test_domain_id() + offset * 37) % 231; }
+// One domain slot per test: a domain no other test process holds (transport::test_domain_id).
+int domain_for(int offset) { return transport::test_domain_id(offset); }
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() /

@@ -23,7 +23,7 @@ namespace {
 using ntvarm::testing::ChildProcess;
 using std::chrono::seconds;
 
-int domain_for(int offset) { return (transport::test_domain_id() + offset * 41) % 231; }
+int domain_for(int offset) { return transport::test_domain_id(offset); }
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() /

@@ -78,7 +78,7 @@ TEST(League, ShortVersionWritesTheCompleteTable) {
   fs::create_directories(out);
   ntvarm::testing::ChildProcess run(
       "bin/ntv", {"compare", "--short", "--no-plot", "--output", out}, out + ".out",
-      {"NTVARM_DOMAIN_ID=" + std::to_string((ntvarm::transport::test_domain_id() + 7) % 231)});
+      {"NTVARM_DOMAIN_ID=" + std::to_string(ntvarm::transport::test_domain_id(7))});
   ASSERT_EQ(run.wait_for(std::chrono::minutes(5)), 0) << std::ifstream(out + ".out").rdbuf();
   std::ifstream md(out + "/league/league.md");
   std::string line;

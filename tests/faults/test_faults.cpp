@@ -26,9 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using ntvarm::testing::ChildProcess;
 
-std::string domain(int offset) {
-  return std::to_string((ntvarm::transport::test_domain_id() + offset) % 231);
-}
+std::string domain(int offset) { return std::to_string(ntvarm::transport::test_domain_id(offset)); }
 
 json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -46,17 +44,18 @@ struct Launched {
   json summary;
 };
 
-Launched launch(const std::string& name, const std::string& scenario_text, int domain_offset) {
+Launched launch(const std::string& name, const std::string& scenario_text, int domain_offset,
+                const std::vector<std::string>& extra_args = {}) {
   Launched l;
   l.dir = "test_scratch/faults_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(l.dir);
   fs::create_directories(l.dir + "_in");
   const std::string scenario = l.dir + "_in/" + name + ".yaml";
   std::ofstream(scenario) << scenario_text;
-  ChildProcess p(
-      "bin/ntv",
-      {"launch", scenario, "--run-dir", l.dir, "--domain", domain(domain_offset), "--no-plot", "--quiet"},
-      l.dir + "_in/launch.out");
+  std::vector<std::string> args = {
+      "launch", scenario, "--run-dir", l.dir, "--domain", domain(domain_offset), "--no-plot", "--quiet"};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  ChildProcess p("bin/ntv", args, l.dir + "_in/launch.out");
   l.exit = p.wait_for(std::chrono::seconds(150));
   l.summary = read_json(l.dir + "/summary.json");
   return l;
@@ -97,6 +96,9 @@ double largest_step(const PlantLog& log, std::size_t from, std::size_t to) {
   return m;
 }
 
+// The plant holds with zero torque, so the torque gap the restarted controller has to bridge is its whole
+// torque, gravity included, wherever the kill lands. (With the gravity hold the gap is only the PD's feedback
+// part, which passes through zero as the sine goes on: a kill that lands there leaves nothing to show.)
 std::string controller_kill_scenario(int blend_steps) {
   return R"(name: controller_kill
 robot: thesis2link
@@ -104,7 +106,7 @@ dt: 0.002
 duration: 4
 mode: lockstep
 seed: 3
-plant: {hold_after: 1}
+plant: {hold_after: 1, hold_mode: zero}
 controller:
   controllers:
     - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}
@@ -165,7 +167,7 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   // (the plant holding again, commands applied a step late) put their own jumps into the same window.
   EXPECT_LE(h.engaged - h.last_commanded, 2u);
   EXPECT_GE(h.engaged - h.last_commanded, 1u);
-  EXPECT_GT(h.gap, 1.0) << "no torque gap to bridge: the test shows nothing";
+  EXPECT_GT(h.gap, 5.0) << "no torque gap to bridge: the test shows nothing";
   // Bumpless: over a blend of N steps the applied torque moves from the hold torque to the controller's in
   // steps of (tau_controller - tau_hold) / (N + 1), each law moving on by at most its own per-step change
   // meanwhile. |tau_controller - tau_hold| at the release is at most the gap measured across the blend plus
@@ -178,16 +180,17 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
       static_cast<unsigned long long>(h.released), h.gap, h.handover, bound, h.natural);
   EXPECT_LE(h.handover, bound);
 
-  // The same without the blend: the jump is about the gap itself and above the blended bound -- the check
-  // above tells a bumpless take-over from one that is not.
+  // The same without the blend: the jump is about the gap itself and above the bound a blend would meet for
+  // this gap -- the check above tells a bumpless take-over from one that is not.
   const Launched u = launch("controller_kill_unblended", controller_kill_scenario(0), 61);
   ASSERT_EQ(u.exit, 0) << read_text(u.dir + "_in/launch.out");
   const Handover hu = analyse(u, 0);
   ASSERT_GT(hu.released, hu.engaged);
   std::printf("[ faults   ] without the blend: gap %.3f N m, largest step at the take-over %.4f N m\n",
               hu.gap, hu.handover);
+  EXPECT_GT(hu.gap, 5.0);
   EXPECT_GT(hu.handover, 0.5 * hu.gap);
-  EXPECT_GT(hu.handover, bound);
+  EXPECT_GT(hu.handover, (hu.gap + (kBlend + 2) * hu.natural) / (kBlend + 1) + 2.0 * hu.natural);
 }
 
 TEST(Faults, KilledEstimatorLeavesControlOnTheLastEstimate) {
@@ -283,6 +286,73 @@ faults:
       << s.dump(1);
   ASSERT_EQ(s["faults"].size(), 1u);
   EXPECT_EQ(s["faults"][0]["node"], "plant");
+}
+
+// The soak scenario (scenarios/soak.yaml: the full node set in lockstep, the adaptive law driving with two
+// shadows, the estimator every 10 steps, the recorder, and the wire delaying, dropping and noising states and
+// dropping commands) cut to 30 s of simulated time. The 30 min run is the same file without the override.
+TEST(Faults, ShortSoakAnswersEveryStepAndLosesNothingOnReliableTopics) {
+  constexpr std::uint64_t kSteps = 30000;  // 30 s at dt = 1 ms
+  const Launched l =
+      launch("soak", read_text(NTVARM_SCENARIOS_DIR "/soak.yaml"), 65, {"--set", "duration=30"});
+  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
+  const json& s = l.summary;
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  const json& plant = s["plant"];
+  ASSERT_EQ(plant["steps"], kSteps);
+  EXPECT_EQ(plant["commands_applied"], kSteps);  // no step without a valid command, none refused
+  EXPECT_EQ(plant["missed_periods"], 0);         // no lockstep timeout
+  EXPECT_EQ(plant["deadline_misses"], 0);
+  EXPECT_EQ(plant["hold_engagements"], 0);
+  EXPECT_EQ(s["rejected_commands"], 0);
+  EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
+
+  // The impairments were on: the wire dropped states and commands (and held the last ones in their place).
+  const json& relays = s["wire"]["relays"];
+  ASSERT_EQ(relays.size(), 2u);
+  for (const json& r : relays) EXPECT_GT(r["counts"]["dropped"].get<std::uint64_t>(), 0u) << r.dump();
+  // The wire waited for its inputs rather than spinning: at most one round of its loop per input and one per
+  // 100 ms idle timeout (it once spun in lockstep once its first status period had passed, ~50 rounds a
+  // step).
+  std::uint64_t inputs = 0;
+  for (const json& r : relays) inputs += r["counts"]["received"].get<std::uint64_t>();
+  const double wire_wall = s["wire"]["wall_time_s"].get<double>();
+  EXPECT_LE(s["wire"]["wakeups"].get<double>(), static_cast<double>(inputs) + wire_wall / 0.1 + 100.0)
+      << s["wire"].dump();
+
+  // Reliable keep-all topics (states before and after the wire, commands before and after it, shadow
+  // commands, estimates): every sample a node published reached the recorder.
+  const json& d = s["delivery"];
+  ASSERT_TRUE(d.is_object()) << s.dump(1);
+  EXPECT_TRUE(d["complete"].get<bool>()) << d.dump(1);
+  EXPECT_EQ(d["judged_topics"], 6) << d.dump(1);
+  EXPECT_EQ(d["lost"], 0) << d.dump(1);
+  EXPECT_EQ(d["extra"], 0) << d.dump(1);
+  EXPECT_EQ(d["topics"]["ntvarm/joint_state"]["published"], kSteps + 1);  // state 0 and one per step
+  // One estimate every 10 state-command pairs; the last pair (the final state's) may be missing, see below.
+  const json estimator_summary = read_json(l.dir + "/estimator_summary.json");
+  EXPECT_EQ(d["topics"]["ntvarm/parameter_estimate"]["published"], estimator_summary["estimates"]);
+  EXPECT_GE(d["topics"]["ntvarm/parameter_estimate"]["published"].get<std::uint64_t>(), kSteps / 10);
+  EXPECT_LE(d["topics"]["ntvarm/parameter_estimate"]["published"].get<std::uint64_t>(), kSteps / 10 + 1);
+
+  // And to the nodes themselves, both on the controller's side of the wire. The final state (after the last
+  // step) needs no answer, and it may reach a node after the node saw the plant finish and stopped: counts
+  // that involve it may be one short, nothing else may.
+  const json controller = read_json(l.dir + "/controller_summary.json");
+  const json& estimator = estimator_summary;
+  ASSERT_TRUE(controller.is_object() && estimator.is_object());
+  const auto count = [](const json& j) { return j.get<std::uint64_t>(); };
+  const std::uint64_t forwarded = count(relays[0]["counts"]["forwarded"]);  // states the wire let through
+  EXPECT_EQ(forwarded, kSteps + 1);  // a dropped state is replaced by the last one held
+  EXPECT_LE(count(controller["states"]), forwarded);
+  EXPECT_GE(count(controller["states"]), forwarded - 1);
+  EXPECT_EQ(controller["commands"], controller["states"]);  // one answer per state
+  EXPECT_EQ(count(d["topics"]["ntvarm/shadow_command"]["published"]), 2 * count(controller["commands"]));
+  EXPECT_EQ(controller["estimate_timeouts"], 0);
+  EXPECT_LE(count(estimator["states"]), forwarded);
+  EXPECT_GE(count(estimator["states"]), forwarded - 1);
+  EXPECT_LE(count(estimator["commands"]), count(controller["commands"]));
+  EXPECT_GE(count(estimator["commands"]) + 1, count(controller["commands"]));
 }
 
 }  // namespace

@@ -18,8 +18,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using ntvarm::testing::ChildProcess;
 using nlohmann::json;
+using ntvarm::testing::ChildProcess;
 
 const std::string kScenario = std::string(NTVARM_SCENARIOS_DIR) + "/default.yaml";
 
@@ -29,7 +29,7 @@ std::string run_dir(const std::string& name) {
   return dir;
 }
 
-std::string domain(int offset) { return std::to_string((ntvarm::transport::test_domain_id() + offset) % 231); }
+std::string domain(int offset) { return std::to_string(ntvarm::transport::test_domain_id(offset)); }
 
 // Processes whose command line names this domain (the nodes a launcher started on it).
 int processes_on_domain(const std::string& d) {
@@ -61,13 +61,12 @@ bool wait_for_file_text(const std::string& path, const std::string& text, std::c
 
 TEST(Launch, DefaultScenarioWritesTheRunFolder) {
   const std::string dir = run_dir("default"), d = domain(40);
-  ChildProcess launch("bin/ntv",
-                      {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5", "--run-dir", dir,
-                       "--domain", d, "--no-plot", "--quiet"});
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5",
+                                  "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
   ASSERT_EQ(launch.wait_for(std::chrono::seconds(60)), 0);
-  for (const char* f : {"scenario.yaml", "controller.yaml", "plant.csv", "plant_summary.json", "commands.csv",
-                        "recording.mcap", "summary.json", "logs/plant.log", "logs/controller.log",
-                        "logs/recorder.log"}) {
+  for (const char* f :
+       {"scenario.yaml", "controller.yaml", "plant.csv", "plant_summary.json", "commands.csv",
+        "recording.mcap", "summary.json", "logs/plant.log", "logs/controller.log", "logs/recorder.log"}) {
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   }
   const json s = read_json(dir + "/summary.json");
@@ -89,8 +88,8 @@ TEST(Launch, DefaultScenarioWritesTheRunFolder) {
 
 TEST(Launch, RefusesAMalformedScenarioBeforeStartingAnything) {
   const std::string dir = run_dir("refused"), d = domain(41);
-  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "controller.trajectory.typo=1", "--run-dir", dir,
-                                  "--domain", d, "--no-plot"});
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "controller.trajectory.typo=1", "--run-dir",
+                                  dir, "--domain", d, "--no-plot"});
   EXPECT_EQ(launch.wait_for(std::chrono::seconds(20)), 2);
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_EQ(processes_on_domain(d), 0);
@@ -98,8 +97,8 @@ TEST(Launch, RefusesAMalformedScenarioBeforeStartingAnything) {
 
 TEST(Launch, KilledNodeIsNamedAndTheOthersStop) {
   const std::string dir = run_dir("killed"), d = domain(42);
-  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain", d,
-                                  "--no-plot", "--quiet"});
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain",
+                                  d, "--no-plot", "--quiet"});
   ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(std::system(("pkill -KILL -f -- 'controller_node.*--domain " + d + "( |$)'").c_str()), 0);
@@ -112,8 +111,8 @@ TEST(Launch, KilledNodeIsNamedAndTheOthersStop) {
 
 TEST(Launch, InterruptStopsEveryNode) {
   const std::string dir = run_dir("interrupt"), d = domain(43);
-  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain", d,
-                                  "--no-plot", "--quiet"});
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=600", "--run-dir", dir, "--domain",
+                                  d, "--no-plot", "--quiet"});
   ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
   launch.kill(SIGINT);
   EXPECT_EQ(launch.wait_for(std::chrono::seconds(30)), 1);

@@ -1,8 +1,10 @@
 // The command lines of a scenario's nodes: start order, what each node is told, and the wire's remaps.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "ntvarm/launch/node_set.hpp"
 
@@ -45,12 +47,12 @@ TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
 }
 
 TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
-  const auto nodes = node_set(
-      parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\nplant: {noise: {type: uniform, q: 0.01}}\n"),
-      RunFiles{"/r"}, "/b", 3);
+  const auto nodes = node_set(parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\nplant: "
+                                    "{noise: {type: uniform, q: 0.01}}\n"),
+                              RunFiles{"/r"}, "/b", 3);
   ASSERT_EQ(nodes.size(), 5u);
-  const std::vector<NodeRole> order{NodeRole::recorder, NodeRole::wire, NodeRole::estimator, NodeRole::controller,
-                                    NodeRole::plant};
+  const std::vector<NodeRole> order{NodeRole::recorder, NodeRole::wire, NodeRole::estimator,
+                                    NodeRole::controller, NodeRole::plant};
   for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(nodes[i].role, order[i]) << i;
   for (const auto* n : {&nodes[2], &nodes[3]}) {
     EXPECT_TRUE(has_pair(n->args, "--remap", "ntvarm/joint_state=wire/ntvarm/joint_state")) << n->name;
@@ -63,6 +65,29 @@ TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   EXPECT_TRUE(has_pair(nodes[4].args, "--noise", "uniform"));
   EXPECT_TRUE(has_pair(nodes[4].args, "--noise-q", "0.01"));
   EXPECT_TRUE(has_pair(nodes[0].args, "-o", "/r/recording.mcap"));
+}
+
+TEST(NodeSet, TheControllerIsToldThePlantsHoldModeForItsTakeOver) {
+  namespace fs = std::filesystem;
+  const RunFiles files{
+      (fs::temp_directory_path() / ("ntvarm_node_files_" + std::to_string(::getpid()))).string()};
+  fs::create_directories(files.dir);
+  write_node_files(parse("plant: {hold_mode: zero}\n"), files);
+  EXPECT_EQ(YAML::LoadFile(files.path("controller.yaml"))["takeover_hold_mode"].as<std::string>(), "zero");
+  // Left to the controller's default (gravity, the plant's default) when the scenario names no hold mode.
+  write_node_files(parse(""), files);
+  EXPECT_FALSE(YAML::LoadFile(files.path("controller.yaml"))["takeover_hold_mode"]);
+  // A controller told otherwise would blend from a torque the plant does not apply.
+  const Scenario conflicting = parse_scenario(YAML::Load(R"(name: t
+robot: thesis2link
+dt: 0.001
+duration: 2
+controller: {controllers: [{type: pd_gravity}], takeover_hold_mode: gravity}
+plant: {hold_mode: zero}
+)"),
+                                              "s.yaml", ".");
+  EXPECT_THROW(write_node_files(conflicting, files), std::invalid_argument);
+  fs::remove_all(files.dir);
 }
 
 }  // namespace

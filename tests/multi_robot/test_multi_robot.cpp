@@ -55,7 +55,7 @@ json last_json_line(const std::string& path) {
 
 TEST(MultiRobot, EightArmsInOneDomainEachHoldItsOwnSetPoint) {
   const std::string dir = testing::scratch_dir("multi_robot");
-  const std::string domain = std::to_string((transport::test_domain_id() + 53) % 231);
+  const std::string domain = std::to_string(transport::test_domain_id(53));
   std::vector<std::unique_ptr<ChildProcess>> controllers, plants;
   for (int r = 0; r < kRobots; ++r) {
     const std::string id = std::to_string(r), config = dir + "/controller_" + id + ".yaml";

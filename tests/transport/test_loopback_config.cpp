@@ -1,8 +1,13 @@
 // The loopback configuration is accepted by Cyclone DDS, domain creation errors are reported, and the test
 // domain id follows NTVARM_DOMAIN_ID.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include "test_support.hpp"
 
@@ -51,6 +56,7 @@ TEST(TestDomainId, FollowsTheEnvironment) {
   const std::string restore = saved ? saved : "";
   setenv("NTVARM_DOMAIN_ID", "17", 1);
   EXPECT_EQ(test_domain_id(), 17);
+  EXPECT_EQ(test_domain_id(2), (17 + 2 * 37) % 231);  // other slots: fixed offsets from it
   setenv("NTVARM_DOMAIN_ID", "231", 1);
   EXPECT_THROW(test_domain_id(), std::invalid_argument);
   setenv("NTVARM_DOMAIN_ID", "12x", 1);
@@ -59,7 +65,28 @@ TEST(TestDomainId, FollowsTheEnvironment) {
   const int id = test_domain_id();
   EXPECT_GE(id, 1);
   EXPECT_LE(id, 230);
-  EXPECT_EQ(id, 1 + static_cast<int>(getpid() % 230));
+  EXPECT_EQ(test_domain_id(), id);  // a slot keeps its domain
+  if (saved) setenv("NTVARM_DOMAIN_ID", restore.c_str(), 1);
+}
+
+TEST(TestDomainId, EachSlotHoldsADomainNoOtherProcessCanTake) {
+  const char* saved = std::getenv("NTVARM_DOMAIN_ID");
+  const std::string restore = saved ? saved : "";
+  unsetenv("NTVARM_DOMAIN_ID");
+  const int a = test_domain_id(5);
+  const int b = test_domain_id(6);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(test_domain_id(5), a);
+  // The lock is an flock on the domain's file: another open file description (what another process would
+  // have) cannot take it while this process lives.
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string path =
+      std::string(tmp && *tmp ? tmp : "/tmp") + "/ntvarm-test-domains/" + std::to_string(a) + ".lock";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0) << path;
+  EXPECT_NE(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(errno, EWOULDBLOCK);
+  ::close(fd);
   if (saved) setenv("NTVARM_DOMAIN_ID", restore.c_str(), 1);
 }
 

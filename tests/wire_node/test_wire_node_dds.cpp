@@ -40,8 +40,8 @@ using std::chrono::seconds;
 
 constexpr double kSigmas = 5.0;
 
-// Offsets from test_domain_id() so the tests of this file never share a domain (ids stay <= 230).
-std::string domain_for(int offset) { return std::to_string((tp::test_domain_id() + offset * 41) % 231); }
+// One domain slot per test: a domain no other test process holds (transport::test_domain_id).
+std::string domain_for(int offset) { return std::to_string(tp::test_domain_id(offset)); }
 
 const std::vector<std::string> kBehindTheWire = {"--remap", "ntvarm/joint_state=wire/ntvarm/joint_state",
                                                  "--remap", "ntvarm/joint_command=wire/ntvarm/joint_command"};

@@ -21,7 +21,9 @@ WriterBase::WriterBase(const Participant& participant, const detail::HandlePtr& 
 }
 
 void WriterBase::write_untyped(const void* sample) const {
-  check_return(dds_write(writer_->entity(), sample), "write on '" + topic_name_ + "'");
+  const dds_return_t rc = dds_write(writer_->entity(), sample);
+  if (rc < 0) check_return(rc, "write on '" + topic_name_ + "'");  // the message is built only on failure
+  ++written_;
 }
 
 std::int32_t WriterBase::matched_readers() const {

@@ -123,6 +123,9 @@ class LoopRelay final : public Relay {
     for (const auto& [robot, c] : channels_) counters_.pending += c.queue.size();
   }
 
+  void count_published(tp::PublishedCounts& counts) const override {
+    if (writer_) counts.add(*writer_);
+  }
   std::optional<std::int64_t> next_due() const override {
     std::optional<std::int64_t> due;
     for (const auto& [robot, c] : channels_) {
@@ -279,6 +282,9 @@ class PassThroughRelay final : public Relay {
   }
   void release(std::int64_t) override {}
   std::optional<std::int64_t> next_due() const override { return std::nullopt; }
+  void count_published(tp::PublishedCounts& counts) const override {
+    if (writer_) counts.add(*writer_);
+  }
 
  protected:
   void reconfigure(const ImpairmentSettings&) override {}

@@ -126,9 +126,13 @@ class WireNode {
         c_.duration > 0.0 ? std::optional(started + seconds_ns(c_.duration)) : std::nullopt;
     auto next_status = Clock::now() + seconds_ns(c_.status_period);
     while (!stop.requested()) {
+      ++wakeups_;
       const auto now = Clock::now();
       if ((finish_at && now >= *finish_at) || (end_of_duration && now >= *end_of_duration)) break;
-      auto wake = std::min(now + std::chrono::milliseconds(100), next_status);
+      // Lockstep publishes the status from the inputs (every status_every of them), not on a clock: a
+      // next_status left in the past would turn the wait into a spin that takes a whole core.
+      auto wake = now + std::chrono::milliseconds(100);
+      if (c_.mode == Mode::realtime) wake = std::min(wake, next_status);
       if (finish_at) wake = std::min(wake, *finish_at);
       if (end_of_duration) wake = std::min(wake, *end_of_duration);
       for (const auto& r : relays_) {
@@ -140,7 +144,8 @@ class WireNode {
       }
       if (wake > now) waitset_.wait(wake - now);
       handle_controls();
-      if (!finish_at && plant_finished()) {
+      // Taken every round, also after the plant finished: unread node states would keep the wait triggered.
+      if (plant_finished() && !finish_at) {
         finish_at = Clock::now() + seconds_ns(0.3 + longest_hold(c_, relays_));
         spdlog::info("{}: the plant finished; relaying what is still on the way", c_.name);
       }
@@ -164,8 +169,11 @@ class WireNode {
     s.dt = c_.dt;
     s.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
     s.far_side_ready = far_side_ready_;
+    s.wakeups = wakeups_;
     for (const auto& r : relays_)
       s.relays.push_back({r->spec(), r->input_topic(), r->output_topic(), r->status()});
+    for (const auto& r : relays_) r->count_published(s.published);
+    s.published.add(status_writer_).add(node_writer_);
     return s;
   }
 
@@ -322,6 +330,7 @@ class WireNode {
   tp::WaitSet waitset_;
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;
+  std::uint64_t wakeups_ = 0;
   std::unordered_set<std::uint64_t> handled_requests_;  // WireControl request ids already acted on
 };
 
@@ -348,13 +357,10 @@ std::string WireSummary::to_json() const {
                            {"late_releases", late_json(r.status.late_releases)},
                            {"last_change", r.status.last_change}});
   }
-  const nlohmann::json j = {{"node", node},
-                            {"mode", to_string(mode)},
-                            {"seed", seed},
-                            {"dt", dt},
-                            {"wall_time_s", wall_time_s},
-                            {"far_side_ready", far_side_ready},
-                            {"relays", relays_json}};
+  const nlohmann::json j = {
+      {"node", node},       {"mode", to_string(mode)},    {"seed", seed},
+      {"dt", dt},           {"wall_time_s", wall_time_s}, {"far_side_ready", far_side_ready},
+      {"wakeups", wakeups}, {"relays", relays_json},      {"published", published.by_topic()}};
   return j.dump();
 }
 

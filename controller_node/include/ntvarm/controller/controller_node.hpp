@@ -21,6 +21,7 @@
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::controller {
@@ -55,6 +56,7 @@ struct NodeSummary {
   bool fallback_active = false;
   std::string active;
   std::string last_event;
+  transport::PublishedCounts published;  // samples written per topic
   std::string to_json() const;
 };
 

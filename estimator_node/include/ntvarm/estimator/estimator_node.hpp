@@ -18,6 +18,7 @@
 
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::estimator {
@@ -64,6 +65,7 @@ struct NodeSummary {
   std::uint64_t duplicates = 0, old = 0, bad_size = 0, not_finite = 0, missing = 0;
   std::uint64_t estimates = 0, valid_estimates = 0, rejected_samples = 0;
   std::uint64_t first_step = 0, last_step = 0;
+  transport::PublishedCounts published;  // samples written per topic
   std::string to_json() const;
 };
 

@@ -12,6 +12,7 @@
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
 #include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::plant {
@@ -86,6 +87,7 @@ struct PlantSummary {
     std::uint64_t last_commanded_step = 0, engaged_step = 0, released_step = 0;
   };
   std::vector<HoldEpisode> hold_episodes;
+  transport::PublishedCounts published;  // samples written per topic
   std::string to_json() const;
 };
 

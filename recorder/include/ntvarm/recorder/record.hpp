@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,12 @@ struct RecordSummary {
   std::vector<std::string> skipped_topics;  // "topic (type)": unknown types
   std::vector<std::string> files;
   double wall_time_s = 0.0;
+  // The QoS of the writers recorded per topic ("reliable keep_all volatile", ...): on a topic whose writers
+  // are all reliable keep-all, the count recorded must equal the count published.
+  std::map<std::string, std::set<std::string>> writer_qos;
+  /// {"messages", "dropped_while_paused", "wall_time_s", "topics": {topic: count}, "writer_qos": {topic:
+  /// [qos, ...]}, "skipped_topics", "files"}
+  std::string to_json() const;
 };
 
 // Runs until control.stop_requested() or the duration passed. Throws std::runtime_error / DdsError on set-up

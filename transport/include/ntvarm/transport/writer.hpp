@@ -30,6 +30,9 @@ class WriterBase {
   // losing its last samples); false on timeout.
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) const;
   const std::string& topic_name() const noexcept { return topic_name_; }
+  // Samples DDS accepted from this writer. A node reports it per topic in its summary, so a run can compare
+  // what was published on a reliable keep-all topic with what a reader (the recorder) got.
+  std::uint64_t written() const noexcept { return written_; }
 
  protected:
   ~WriterBase() = default;
@@ -38,6 +41,7 @@ class WriterBase {
  private:
   std::string topic_name_;
   detail::HandlePtr writer_;
+  mutable std::uint64_t written_ = 0;  // write() is const (DDS keeps the state); a writer has one thread
 };
 
 // Publishes T on a topic. write() throws DdsError when DDS refuses the sample (e.g. a sequence longer than

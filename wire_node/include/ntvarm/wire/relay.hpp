@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/reader.hpp"
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/relay_counters.hpp"
@@ -89,6 +90,8 @@ class Relay {
   /// Realtime: writes every sample due at now_ns.
   virtual void release(std::int64_t now_ns) = 0;
   virtual std::optional<std::int64_t> next_due() const = 0;
+  /// Adds what the output writer has written (nothing before the plant side opened).
+  virtual void count_published(transport::PublishedCounts& counts) const = 0;
 
   /// Validates the request at once; refused requests are answered (status hook) with the reason. Accepted
   /// ones apply at their step.

@@ -39,12 +39,17 @@ struct WireSummary {
   double dt = 0.0;
   double wall_time_s = 0.0;
   bool far_side_ready = false;  // every required relay saw the far side before the plant side opened
+  // Rounds of the relaying loop: about one per input (several inputs can share one), plus one per 100 ms
+  // idle. Far more means the loop spins instead of waiting.
+  std::uint64_t wakeups = 0;
   std::vector<RelayReport> relays;
+  transport::PublishedCounts published;  // samples written per topic (relay outputs and status)
 
-  /// {"node", "mode", "seed", "dt", "wall_time_s", "far_side_ready", "relays": [{"topic", "direction",
+  /// {"node", "mode", "seed", "dt", "wall_time_s", "far_side_ready", "wakeups", "relays": [{"topic",
+  /// "direction",
   ///  "type", "input", "output", "counts": {received, forwarded, dropped, duplicated, reordered, delayed,
   ///  noised, rate_limited, held, superseded, ignored, pending}, "impairments": "key=value,...",
-  ///  "changes", "last_change"}]}
+  ///  "changes", "last_change"}], "published": {"topic": count}}
   std::string to_json() const;
 };
 
