@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "builtin_topic.hpp"
 #include "ntvarm/transport/error.hpp"
 
 namespace ntvarm::transport {
@@ -39,35 +40,21 @@ std::string announced_name(const dds_qos_t* qos) {
 }  // namespace
 
 ParticipantMonitor::ParticipantMonitor(const Participant& participant)
-    : reader_(detail::adopt(dds_create_reader(participant.handle()->entity(),
-                                              DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
-                            "create_reader for DCPSParticipant", {participant.handle()})) {
-  dds_guid_t guid;
-  check_return(dds_get_guid(participant.handle()->entity(), &guid), "get_guid of the participant");
-  std::memcpy(own_guid_.data(), guid.v, own_guid_.size());
-}
+    : reader_(detail::builtin_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, "DCPSParticipant")),
+      own_guid_(detail::participant_guid(participant)) {}
 
 std::vector<DiscoveredParticipant> ParticipantMonitor::take() {
   std::vector<DiscoveredParticipant> out;
-  constexpr std::size_t kBatch = 32;
-  for (;;) {
-    void* samples[kBatch] = {};
-    dds_sample_info_t infos[kBatch];
-    const dds_return_t n = dds_take(reader_->entity(), samples, infos, kBatch, kBatch);
-    check_return(n, "take on DCPSParticipant");
-    for (dds_return_t i = 0; i < n; ++i) {
-      DiscoveredParticipant p;
-      p.alive = infos[i].instance_state == DDS_IST_ALIVE;
-      const auto* s = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-      // The key is set for invalid samples too (a participant that went away).
-      std::memcpy(p.guid.data(), s->key.v, p.guid.size());
-      if (infos[i].valid_data) p.node_name = announced_name(s->qos);
-      p.local = p.guid == own_guid_;
-      out.push_back(std::move(p));
-    }
-    if (n > 0) dds_return_loan(reader_->entity(), samples, n);
-    if (n < static_cast<dds_return_t>(kBatch)) break;
-  }
+  detail::take_builtin(reader_, "DCPSParticipant", [&](const void* sample, const dds_sample_info_t& info) {
+    DiscoveredParticipant p;
+    p.alive = info.instance_state == DDS_IST_ALIVE;
+    const auto* s = static_cast<const dds_builtintopic_participant_t*>(sample);
+    // The key is set for invalid samples too (a participant that went away).
+    std::memcpy(p.guid.data(), s->key.v, p.guid.size());
+    if (info.valid_data) p.node_name = announced_name(s->qos);
+    p.local = p.guid == own_guid_;
+    out.push_back(std::move(p));
+  });
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "builtin_topic.hpp"
 #include "ntvarm/transport/error.hpp"
 
 namespace ntvarm::transport {
@@ -48,40 +49,25 @@ QosProfile to_profile(const dds_qos_t* qos) {
 }  // namespace
 
 PublicationMonitor::PublicationMonitor(const Participant& participant)
-    : reader_(detail::adopt(dds_create_reader(participant.handle()->entity(),
-                                              DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
-                            "create_reader for DCPSPublication", {participant.handle()})) {
-  dds_guid_t guid;
-  check_return(dds_get_guid(participant.handle()->entity(), &guid), "get_guid of the participant");
-  std::memcpy(own_guid_.data(), guid.v, own_guid_.size());
-}
+    : reader_(detail::builtin_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, "DCPSPublication")),
+      own_guid_(detail::participant_guid(participant)) {}
 
 std::vector<DiscoveredPublication> PublicationMonitor::take() {
   std::vector<DiscoveredPublication> out;
-  constexpr std::size_t kBatch = 64;
-  for (;;) {
-    void* samples[kBatch] = {};
-    dds_sample_info_t infos[kBatch];
-    const dds_return_t n = dds_take(reader_->entity(), samples, infos, kBatch, kBatch);
-    check_return(n, "take on DCPSPublication");
-    for (dds_return_t i = 0; i < n; ++i) {
-      const dds_sample_info_t& info = infos[i];
-      DiscoveredPublication p;
-      p.publication_handle = info.instance_handle;
-      p.alive = info.instance_state == DDS_IST_ALIVE;
-      if (info.valid_data) {
-        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-        p.topic_name = e->topic_name ? e->topic_name : "";
-        p.type_name = e->type_name ? e->type_name : "";
-        p.qos = to_profile(e->qos);
-        std::memcpy(p.participant_guid.data(), e->participant_key.v, p.participant_guid.size());
-        p.local = p.participant_guid == own_guid_;
-      }
-      out.push_back(std::move(p));
+  detail::take_builtin(reader_, "DCPSPublication", [&](const void* sample, const dds_sample_info_t& info) {
+    DiscoveredPublication p;
+    p.publication_handle = info.instance_handle;
+    p.alive = info.instance_state == DDS_IST_ALIVE;
+    if (info.valid_data) {
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(sample);
+      p.topic_name = e->topic_name ? e->topic_name : "";
+      p.type_name = e->type_name ? e->type_name : "";
+      p.qos = to_profile(e->qos);
+      std::memcpy(p.participant_guid.data(), e->participant_key.v, p.participant_guid.size());
+      p.local = p.participant_guid == own_guid_;
     }
-    if (n > 0) dds_return_loan(reader_->entity(), samples, n);
-    if (n < static_cast<dds_return_t>(kBatch)) break;
-  }
+    out.push_back(std::move(p));
+  });
   return out;
 }
 
