@@ -268,7 +268,8 @@ class Recorder {
   void drain(std::size_t index) {
     for (;;) {
       std::size_t& ask = readers_[index].take_batch;
-      std::vector<tp::SerializedSample> batch = readers_[index].reader->take_serialized(ask);
+      std::vector<tp::SerializedSample>& batch = batch_;  // reused: its byte buffers keep their capacity
+      readers_[index].reader->take_serialized(batch, ask);
       const std::uint64_t now = realtime_ns();
       for (tp::SerializedSample& s : batch) {
         if (!s.info.valid_data) continue;
@@ -333,6 +334,7 @@ class Recorder {
   Sink sink_;
   std::optional<std::regex> filter_;
   std::map<std::string, TopicEntry> topics_;
+  std::vector<tp::SerializedSample> batch_;  // drain()'s take buffer
   std::vector<ReaderEntry> readers_;
   std::map<std::uint64_t, Publication> publications_;
   std::map<std::uint64_t, std::vector<Pending>> pending_;

@@ -41,6 +41,48 @@ TEST(Cdr, TakeSerializedMatchesSerializeAndDecodes) {
   EXPECT_EQ(view(decoded->q), view(state->q));
 }
 
+TEST(Cdr, TakeSerializedIntoAReusedBufferGivesTheSameBytes) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("cdr_reuse"));
+  Writer<msg::JointState> writer(participant, topic, QosProfile::keep_all());
+  Reader<msg::JointState> reader(participant, topic, QosProfile::keep_all());
+  WaitSet waitset(participant);
+  waitset.attach(reader, 0);
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+
+  // A buffer left over from a bigger batch with longer samples: it must come back with exactly what was
+  // taken.
+  std::vector<SerializedSample> out(5);
+  for (SerializedSample& s : out) s.cdr.assign(4096, std::byte{0x5a});
+  std::vector<std::vector<std::byte>> expected;
+  for (int k = 1; k <= 2; ++k) {
+    Sample<msg::JointState> state;
+    testing::fill(*state, 2);
+    state->step = static_cast<std::uint64_t>(k);
+    writer.write(state);
+    expected.push_back(serialize(*state));
+  }
+  std::size_t taken = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  std::vector<std::vector<std::byte>> got;
+  while (got.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    waitset.wait(std::chrono::milliseconds(100));
+    taken = reader.take_serialized(out, 8);
+    EXPECT_EQ(taken, out.size());
+    for (const SerializedSample& s : out) {
+      if (s.info.valid_data) got.push_back(s.cdr);
+    }
+  }
+  ASSERT_EQ(got.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_GE(got[k].size(), expected[k].size());
+    ASSERT_LE(got[k].size(), expected[k].size() + 3);  // at most the padding to a multiple of 4
+    EXPECT_TRUE(std::equal(expected[k].begin() + 4, expected[k].end(), got[k].begin() + 4)) << k;
+  }
+  EXPECT_EQ(reader.take_serialized(out, 8), 0u);
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(Cdr, BigEndianInputDecodes) {
   Sample<msg::Reference> ref;
   testing::fill(*ref, 2);

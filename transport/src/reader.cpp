@@ -43,29 +43,37 @@ std::size_t ReaderBase::fetch(void** samples, SampleInfo* infos, std::size_t max
   const auto n32 = static_cast<uint32_t>(max);
   const dds_return_t n = take ? dds_take(reader_->entity(), samples, dds_infos.data(), max, n32)
                               : dds_read(reader_->entity(), samples, dds_infos.data(), max, n32);
-  check_return(n, (take ? "take on '" : "read on '") + topic_name_ + "'");
+  if (n < 0)
+    check_return(n, (take ? "take on '" : "read on '") + topic_name_ + "'");  // built on failure only
   for (dds_return_t i = 0; i < n; ++i) infos[i] = convert(dds_infos[static_cast<std::size_t>(i)]);
   return static_cast<std::size_t>(n);
 }
 
 std::vector<SerializedSample> ReaderBase::take_serialized(std::size_t max) const {
-  if (max == 0) return {};
+  std::vector<SerializedSample> out;
+  take_serialized(out, max);
+  return out;
+}
+
+std::size_t ReaderBase::take_serialized(std::vector<SerializedSample>& out, std::size_t max) const {
+  if (max == 0) {
+    out.clear();
+    return 0;
+  }
   std::vector<ddsi_serdata*> data(max, nullptr);
   std::vector<dds_sample_info_t> dds_infos(max);
   const dds_return_t n = dds_takecdr(reader_->entity(), data.data(), static_cast<uint32_t>(max),
                                      dds_infos.data(), DDS_ANY_STATE);
-  check_return(n, "takecdr on '" + topic_name_ + "'");
-  std::vector<SerializedSample> out(static_cast<std::size_t>(n));
+  if (n < 0) check_return(n, "takecdr on '" + topic_name_ + "'");
+  out.resize(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < out.size(); ++i) {
     out[i].info = convert(dds_infos[i]);
     // An invalid sample's serdata holds only the key; leave its bytes empty rather than pass it as a sample.
-    if (out[i].info.valid_data) {
-      out[i].cdr.resize(ddsi_serdata_size(data[i]));
-      ddsi_serdata_to_ser(data[i], 0, out[i].cdr.size(), out[i].cdr.data());
-    }
+    out[i].cdr.resize(out[i].info.valid_data ? ddsi_serdata_size(data[i]) : 0);
+    if (out[i].info.valid_data) ddsi_serdata_to_ser(data[i], 0, out[i].cdr.size(), out[i].cdr.data());
     ddsi_serdata_unref(data[i]);
   }
-  return out;
+  return out.size();
 }
 
 std::int32_t ReaderBase::matched_writers() const {

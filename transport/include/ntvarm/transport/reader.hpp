@@ -34,6 +34,9 @@ class ReaderBase {
   bool wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const;
   // Takes up to max samples as their serialized CDR (with the 4-byte encapsulation header), for a recorder.
   std::vector<SerializedSample> take_serialized(std::size_t max = 256) const;
+  // The same into `out` (resized to the count taken, which it returns): its samples' byte buffers are reused,
+  // so a recorder taking in a loop allocates only when a sample outgrows the one it replaces.
+  std::size_t take_serialized(std::vector<SerializedSample>& out, std::size_t max) const;
   const std::string& topic_name() const noexcept { return topic_name_; }
 
  protected:
