@@ -27,8 +27,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
 
 #include "../tests/support/child_process.hpp"
 #include "bench_runs.hpp"
@@ -278,18 +280,22 @@ int main(int argc, char** argv) {
       const json rt =
           run_loop(bin, domain, "realtime", realtime_seconds, dir, rt_priority, rt_cpu, "realtime");
       out["realtime_seconds"] = realtime_seconds;
-      out["realtime_steps"] = rt["steps"];
-      out["deadline_misses"] = rt["deadline_misses"];
-      out["missed_periods"] = rt["missed_periods"];
-      out["latency_p50_us"] = rt["latency_p50_us"];
-      out["latency_p99_us"] = rt["latency_p99_us"];
-      out["latency_max_us"] = rt["latency_max_us"];
-      out["state_lateness_p50_us"] = rt["state_lateness_p50_us"];
-      out["state_lateness_p99_us"] = rt["state_lateness_p99_us"];
-      out["state_lateness_max_us"] = rt["state_lateness_max_us"];
-      out["fifo_priority"] = rt["fifo_priority"];
-      out["memory_locked"] = rt["memory_locked"];
-      out["realtime_cpu"] = rt["cpu"];
+      // The plant's figures under the names --full reports them by, but for two that would be ambiguous here.
+      for (const auto& [to, from] : std::initializer_list<std::pair<const char*, const char*>>{
+               {"realtime_steps", "steps"},
+               {"deadline_misses", "deadline_misses"},
+               {"missed_periods", "missed_periods"},
+               {"latency_p50_us", "latency_p50_us"},
+               {"latency_p99_us", "latency_p99_us"},
+               {"latency_max_us", "latency_max_us"},
+               {"state_lateness_p50_us", "state_lateness_p50_us"},
+               {"state_lateness_p99_us", "state_lateness_p99_us"},
+               {"state_lateness_max_us", "state_lateness_max_us"},
+               {"fifo_priority", "fifo_priority"},
+               {"memory_locked", "memory_locked"},
+               {"realtime_cpu", "cpu"}}) {
+        if (rt.contains(from)) out[to] = rt[from];
+      }
     }
     out["load_average_after"] = load_average();
     std::printf("%s\n", out.dump(2).c_str());

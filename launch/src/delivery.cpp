@@ -6,7 +6,10 @@ namespace ntvarm::launch {
 
 using nlohmann::json;
 
-bool lossless_qos(const std::string& description) { return description.rfind("reliable keep_all", 0) == 0; }
+bool lossless_qos(const json& qos) {
+  return qos.is_object() && qos.value("reliability", "") == "reliable" &&
+         qos.value("history", "") == "keep_all";
+}
 
 namespace {
 
@@ -54,7 +57,7 @@ json delivery_report(const std::map<std::string, json>& node_summaries, const js
     const auto q = writer_qos.find(topic);
     bool judged = q != writer_qos.end() && !q->second.empty();
     if (judged) {
-      for (const json& d : q->second) judged = judged && d.is_string() && lossless_qos(d.get<std::string>());
+      for (const json& d : q->second) judged = judged && lossless_qos(d);
     }
     const std::uint64_t p = published.count(topic) ? published.at(topic) : 0;
     const std::uint64_t r = recorded.count(topic) ? recorded.at(topic) : 0;

@@ -19,6 +19,7 @@
 
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/latency_histogram.hpp"
@@ -802,9 +803,7 @@ PlantSummary run_plant(const PlantOptions& options) {
   Plant plant(options, grant);
   const StopFlag& stop = StopFlag::process();
   PlantSummary summary = plant.run(stop);
-  if (!options.summary_path.empty()) {
-    std::ofstream(options.summary_path) << summary.to_json() << "\n";
-  }
+  if (!options.summary_path.empty()) write_summary_file(options.summary_path, summary.to_json());
   return summary;
 }
 

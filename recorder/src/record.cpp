@@ -251,7 +251,7 @@ class Recorder {
         }
       } else {
         log("writer on '" + p.topic_name + "' [" + p.type_name + "] " + describe(p.qos));
-        summary_.writer_qos[p.topic_name].insert(describe(p.qos));
+        summary_.writer_qos[p.topic_name].insert(qos_to_metadata(p.qos));
         pub.reader = ensure_reader(p.topic_name, type, class_of(p.qos));
       }
     }

@@ -12,8 +12,17 @@ namespace {
 
 using nlohmann::json;
 
-json recorder(const json& topics, const json& qos) {
-  return {{"messages", 0}, {"topics", topics}, {"writer_qos", qos}};
+// A writer's QoS as the recorder's summary gives it (its channel metadata).
+json qos(const char* reliability, const char* history, const char* durability = "volatile") {
+  return {{"reliability", reliability},
+          {"history", history},
+          {"depth", "1"},
+          {"durability", durability},
+          {"partitions", ""}};
+}
+
+json recorder(const json& topics, const json& writer_qos) {
+  return {{"messages", 0}, {"topics", topics}, {"writer_qos", writer_qos}};
 }
 
 TEST(Delivery, EqualCountsOnReliableKeepAllTopicsLoseNothing) {
@@ -22,9 +31,9 @@ TEST(Delivery, EqualCountsOnReliableKeepAllTopicsLoseNothing) {
       {"controller", {{"published", {{"ntvarm/joint_command", 1001}}}}}};
   const json r =
       recorder({{"ntvarm/joint_state", 1001}, {"ntvarm/joint_command", 1001}, {"ntvarm/plant_status", 3}},
-               {{"ntvarm/joint_state", {"reliable keep_all volatile"}},
-                {"ntvarm/joint_command", {"reliable keep_all volatile"}},
-                {"ntvarm/plant_status", {"reliable keep_last 1 transient_local"}}});
+               {{"ntvarm/joint_state", {qos("reliable", "keep_all")}},
+                {"ntvarm/joint_command", {qos("reliable", "keep_all")}},
+                {"ntvarm/plant_status", {qos("reliable", "keep_last", "transient_local")}}});
   const json d = delivery_report(nodes, r);
   EXPECT_TRUE(d["complete"].get<bool>());
   EXPECT_EQ(d["judged_topics"], 2);
@@ -40,7 +49,7 @@ TEST(Delivery, AShortfallOnAReliableTopicIsCountedAsLost) {
   const std::map<std::string, json> nodes = {{"plant", {{"published", {{"ntvarm/joint_state", 1001}}}}},
                                              {"wire", {{"published", {{"ntvarm/joint_state", 0}}}}}};
   const json r =
-      recorder({{"ntvarm/joint_state", 998}}, {{"ntvarm/joint_state", {"reliable keep_all volatile"}}});
+      recorder({{"ntvarm/joint_state", 998}}, {{"ntvarm/joint_state", {qos("reliable", "keep_all")}}});
   const json d = delivery_report(nodes, r);
   EXPECT_EQ(d["lost"], 3);
   EXPECT_EQ(d["topics"]["ntvarm/joint_state"]["lost"], 3);
@@ -50,7 +59,7 @@ TEST(Delivery, AShortfallOnAReliableTopicIsCountedAsLost) {
 TEST(Delivery, MoreRecordedThanPublishedIsReportedAsExtra) {
   const std::map<std::string, json> nodes = {{"controller", {{"published", {{"ntvarm/joint_command", 10}}}}}};
   const json r =
-      recorder({{"ntvarm/joint_command", 14}}, {{"ntvarm/joint_command", {"reliable keep_all volatile"}}});
+      recorder({{"ntvarm/joint_command", 14}}, {{"ntvarm/joint_command", {qos("reliable", "keep_all")}}});
   const json d = delivery_report(nodes, r);
   EXPECT_EQ(d["lost"], 0);
   EXPECT_EQ(d["extra"], 4);  // a writer no summary covers (a rogue, a killed incarnation)
@@ -58,9 +67,9 @@ TEST(Delivery, MoreRecordedThanPublishedIsReportedAsExtra) {
 
 TEST(Delivery, ATopicWithOneBestEffortWriterIsNotJudged) {
   const std::map<std::string, json> nodes = {{"controller", {{"published", {{"ntvarm/joint_command", 10}}}}}};
-  const json r = recorder(
-      {{"ntvarm/joint_command", 7}},
-      {{"ntvarm/joint_command", {"best_effort keep_last 1 volatile", "reliable keep_all volatile"}}});
+  const json r =
+      recorder({{"ntvarm/joint_command", 7}},
+               {{"ntvarm/joint_command", {qos("best_effort", "keep_last"), qos("reliable", "keep_all")}}});
   const json d = delivery_report(nodes, r);
   EXPECT_EQ(d["judged_topics"], 0);
   EXPECT_EQ(d["lost"], 0);
@@ -84,12 +93,13 @@ TEST(Delivery, MissingOrMalformedSummariesMakeTheReportIncomplete) {
   EXPECT_EQ(d["topics"]["x"]["published"], 0);  // a negative count is no count
 }
 
-TEST(Delivery, OnlyReliableKeepAllDescriptionsAreLossless) {
-  EXPECT_TRUE(lossless_qos("reliable keep_all volatile"));
-  EXPECT_TRUE(lossless_qos("reliable keep_all transient_local partitions a,b"));
-  EXPECT_FALSE(lossless_qos("reliable keep_last 1 volatile"));
-  EXPECT_FALSE(lossless_qos("best_effort keep_all volatile"));
-  EXPECT_FALSE(lossless_qos(""));
+TEST(Delivery, OnlyReliableKeepAllQosIsLossless) {
+  EXPECT_TRUE(lossless_qos(qos("reliable", "keep_all")));
+  EXPECT_TRUE(lossless_qos(qos("reliable", "keep_all", "transient_local")));
+  EXPECT_FALSE(lossless_qos(qos("reliable", "keep_last")));
+  EXPECT_FALSE(lossless_qos(qos("best_effort", "keep_all")));
+  EXPECT_FALSE(lossless_qos(json::object()));
+  EXPECT_FALSE(lossless_qos("reliable keep_all volatile"));  // not a metadata object
 }
 
 }  // namespace

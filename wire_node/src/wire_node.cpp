@@ -8,12 +8,12 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <unordered_set>
 
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -379,11 +379,7 @@ WireSummary run_wire_node(const WireNodeOptions& options) {
   }
   WireNode node(options);
   WireSummary summary = node.run(StopFlag::process());
-  if (!options.summary_path.empty()) {
-    std::ofstream out(options.summary_path);
-    if (!out) throw std::runtime_error("cannot write the summary " + options.summary_path);
-    out << summary.to_json() << "\n";
-  }
+  if (!options.summary_path.empty()) write_summary_file(options.summary_path, summary.to_json());
   return summary;
 }
 

@@ -14,11 +14,12 @@ namespace ntvarm::launch {
 /// Returns {"complete": every node wrote a summary, "missing_summaries": [...], "judged_topics": n,
 ///          "lost": sum over judged topics of published - recorded, "extra": sum of recorded - published,
 ///          "topics": {topic: {"published", "recorded", "writer_qos": [...], "judged", "lost"}}}.
+/// The recorder's writer_qos entries are channel-metadata objects ({"reliability", "history", ...}).
 /// A topic the recorder saw no writer of (filtered out, unknown type) is listed unjudged.
 nlohmann::json delivery_report(const std::map<std::string, nlohmann::json>& node_summaries,
                                const nlohmann::json& recorder_summary);
 
-/// Whether a writer QoS description (as the recorder logs it) is reliable keep-all.
-bool lossless_qos(const std::string& description);
+/// Whether a writer's QoS (a channel-metadata object of the recorder's summary) is reliable keep-all.
+bool lossless_qos(const nlohmann::json& qos);
 
 }  // namespace ntvarm::launch

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ntvarm/mcap/compression.hpp"
+#include "ntvarm/mcap/records.hpp"
 #include "ntvarm/recorder/run_control.hpp"
 #include "ntvarm/transport/participant.hpp"
 
@@ -52,11 +53,12 @@ struct RecordSummary {
   std::vector<std::string> skipped_topics;  // "topic (type)": unknown types
   std::vector<std::string> files;
   double wall_time_s = 0.0;
-  // The QoS of the writers recorded per topic ("reliable keep_all volatile", ...): on a topic whose writers
-  // are all reliable keep-all, the count recorded must equal the count published.
-  std::map<std::string, std::set<std::string>> writer_qos;
+  // The QoS of the writers recorded per topic, as the channel metadata holds it (qos_to_metadata:
+  // reliability, history, depth, durability, partitions): on a topic whose writers are all reliable keep-all,
+  // the count recorded must equal the count published.
+  std::map<std::string, std::set<mcap::KeyValueMap>> writer_qos;
   /// {"messages", "dropped_while_paused", "wall_time_s", "topics": {topic: count}, "writer_qos": {topic:
-  /// [qos, ...]}, "skipped_topics", "files"}
+  /// [{"reliability": "reliable", "history": "keep_all", ...}, ...]}, "skipped_topics", "files"}
   std::string to_json() const;
 };
 
