@@ -182,12 +182,19 @@ int main(int argc, char** argv) {
   app.add_flag("--skip-lockstep", skip_lockstep, "only the realtime figures");
   app.add_flag("--full", full, "realtime with the full node set instead of plant + trivial peer");
   ntvarm::bench::FullNodeSetOptions full_options;
-  app.add_option("--plan", full_options.plan, "--full: CPU placement: shared, split, fifo_any or none")
+  app.add_option("--plan", full_options.plan,
+                 "--full: CPU placement: one_cpu, shared, split, fifo_any or none")
       ->capture_default_str();
   app.add_option("--impair", full_options.impair, "--full: wire impairment of the state (default: none)");
   bool no_stall_monitor = false;
   app.add_flag("--no-stall-monitor", no_stall_monitor,
                "--full: no SCHED_FIFO 99 stall-timing thread per CPU");
+  app.add_option("--stall-threshold-ms", full_options.stall_threshold_ms,
+                 "--full: a CPU that runs the monitor this late has stalled")
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--stall-period-ms", full_options.stall_period_ms,
+                 "--full: how often the monitor wakes (it sees every stall longer than this)")
+      ->check(CLI::Range(0.05, 100.0));
   int robots = 0;
   double robots_duration = 5.0, robots_dt = 1e-3;
   app.add_option("--robots", robots, "also run this many arms in one domain in lockstep (0: none)")

@@ -15,6 +15,7 @@
 #include "bench_runs.hpp"
 #include "cpu_times.hpp"
 #include "node_processes.hpp"
+#include "ntvarm/launch/delivery.hpp"
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/scenario.hpp"
@@ -72,31 +73,51 @@ struct Placement {
   std::vector<int> start_cpus;
 };
 
+// The loop's SCHED_FIFO priorities fall along the state's path, plant > wire > controller: a command's
+// receiver then preempts its sender at once (the controller's shadows and the wire's copies to the observers
+// wait), while a state's receiver waits only for what its sender does after the write (its copies to the
+// observers), which is shorter. Measured against equal priorities: the command hop into the wire 130 -> 68 us
+// (p50, one CPU).
 std::map<launch::NodeRole, Placement> cpu_plan(const std::string& plan, int priority) {
   const int cpus = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int loop_cpu = cpus - 1;
   std::vector<int> others;
   for (int c = 0; c < loop_cpu; ++c) others.push_back(c);
   if (others.empty()) others.push_back(loop_cpu);
+  if (priority < 0 || priority > 96) {
+    throw std::invalid_argument(
+        "--rt-priority must be in 0..96 for --full (the loop takes it to it + 2, "
+        "below the stall monitor's 99), got " +
+        std::to_string(priority));
+  }
+  const int ladder = priority > 0 ? 1 : 0;  // priority 0: the loop's nodes time-shared too
+  const int plant = priority + 2 * ladder, wire = priority + ladder, controller = priority;
   using R = launch::NodeRole;
+  if (plan == "one_cpu") {
+    return {{R::plant, {plant, loop_cpu, {}}},
+            {R::controller, {controller, loop_cpu, {}}},
+            {R::wire, {wire, -1, {loop_cpu}}},
+            {R::estimator, {0, -1, {loop_cpu}}},
+            {R::recorder, {0, -1, {loop_cpu}}}};
+  }
   if (plan == "shared") {
-    return {{R::plant, {priority, loop_cpu, {}}},
-            {R::controller, {priority, loop_cpu, {}}},
-            {R::wire, {priority, -1, {loop_cpu}}},
+    return {{R::plant, {plant, loop_cpu, {}}},
+            {R::controller, {controller, loop_cpu, {}}},
+            {R::wire, {wire, -1, {loop_cpu}}},
             {R::estimator, {0, -1, others}},
             {R::recorder, {0, -1, others}}};
   }
   if (plan == "split") {
-    return {{R::plant, {priority, loop_cpu, {}}},
-            {R::controller, {priority, others.front(), {}}},
-            {R::wire, {priority, -1, {others.front()}}},
+    return {{R::plant, {plant, loop_cpu, {}}},
+            {R::controller, {controller, others.front(), {}}},
+            {R::wire, {wire, -1, {others.front()}}},
             {R::estimator, {0, -1, others}},
             {R::recorder, {0, -1, others}}};
   }
   if (plan == "fifo_any") {
-    return {{R::plant, {priority, -1, {}}},
-            {R::controller, {priority, -1, {}}},
-            {R::wire, {priority, -1, {}}},
+    return {{R::plant, {plant, -1, {}}},
+            {R::controller, {controller, -1, {}}},
+            {R::wire, {wire, -1, {}}},
             {R::estimator, {0, -1, {}}},
             {R::recorder, {0, -1, {}}}};
   }
@@ -107,7 +128,7 @@ std::map<launch::NodeRole, Placement> cpu_plan(const std::string& plan, int prio
             {R::estimator, {0, -1, {}}},
             {R::recorder, {0, -1, {}}}};
   }
-  throw std::invalid_argument("--plan must be shared, split, fifo_any or none, got '" + plan + "'");
+  throw std::invalid_argument("--plan must be one_cpu, shared, split, fifo_any or none, got '" + plan + "'");
 }
 
 // The options that put a node where its placement says (those it has: the launcher knows none of them).
@@ -127,14 +148,6 @@ void add_placement_args(launch::NodeSpec& n, const Placement& p) {
       break;
     default:
       break;
-  }
-}
-
-json parse_or_null(const std::string& text) {
-  try {
-    return text.empty() ? json(nullptr) : json::parse(text);
-  } catch (const json::exception&) {
-    return nullptr;
   }
 }
 
@@ -183,7 +196,8 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   std::unique_ptr<StallMonitor> monitor;
   if (o.stall_monitor) {
     monitor = std::make_unique<StallMonitor>(
-        std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_threshold_ms * 1e6)));
+        std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_threshold_ms * 1e6)),
+        std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_period_ms * 1e6)));
   }
   NodeStatusWatch watch(o.domain);
   NodeProcesses procs(o.dir);
@@ -297,13 +311,18 @@ json run_full_node_set(const FullNodeSetOptions& o) {
                                       {"max_ms", round_to(ms.back(), 0.01)}};
     }
     stalls = {{"threshold_ms", o.stall_threshold_ms},
+              {"period_ms", o.stall_period_ms},
               {"monitor_at_fifo_99", monitor->realtime()},
               {"by_cpu", per_cpu}};
   }
-  const json plant_summary = launch::read_json_file(files.path("plant_summary.json"));
-  const json controller = parse_or_null(procs.node("controller").last_json);
-  const json estimator = parse_or_null(procs.node("estimator").last_json);
-  const json wire = launch::read_json_file(files.path("wire_summary.json"));
+  // Every node writes <name>_summary.json at its end (null when it wrote none).
+  std::map<std::string, json> summaries;
+  for (const launch::NodeSpec& n : specs) {
+    if (n.role != launch::NodeRole::recorder)
+      summaries[n.name] = launch::read_json_file(files.path(n.name + "_summary.json"));
+  }
+  const json plant_summary = summaries["plant"], controller = summaries["controller"],
+             estimator = summaries["estimator"], wire = summaries["wire"];
   json out{{"nodes", placement},
            {"plan", o.plan},
            {"wire_impairment", o.impair.empty() ? "none" : o.impair},
@@ -314,6 +333,22 @@ json run_full_node_set(const FullNodeSetOptions& o) {
            {"cpus", cpus},
            {"stalls", stalls},
            {"exits", exits}};
+  if (monitor && !plant_summary.is_null()) {
+    // The plant's misses whose window overlaps a stall of the machine (any CPU: a stalled CPU holds up
+    // whatever it was about to run, and a copy bound for it holds up its sender).
+    for (const auto& [list, key] : {std::pair{"deadline_miss_windows", "deadline_misses_in_stalls"},
+                                    std::pair{"missed_period_windows", "missed_periods_in_stalls"}}) {
+      std::size_t listed = 0, in_stalls = 0;
+      for (const json& w : plant_summary.value(list, json::array())) {
+        ++listed;
+        const auto from = w.at(1).get<std::int64_t>(), to = w.at(2).get<std::int64_t>();
+        if (from > 0 &&
+            !monitor->between(static_cast<std::uint64_t>(from), static_cast<std::uint64_t>(to)).empty())
+          ++in_stalls;
+      }
+      out[key] = {{"listed", listed}, {"in_stalls", in_stalls}};
+    }
+  }
   if (!plant_summary.is_null()) {
     for (const char* key : {"steps", "commands_applied", "deadline_misses", "missed_periods", "late_commands",
                             "hold_engagements", "latency_p50_us", "latency_p99_us", "latency_max_us",
@@ -325,10 +360,19 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   if (!controller.is_null()) {
     out["controller"] = {{"commands", controller.value("commands", json(nullptr))},
                          {"shadow_commands", controller.value("shadow_commands", json(nullptr))},
-                         {"estimates", controller.value("estimates", json(nullptr))}};
+                         {"estimates", controller.value("estimates", json(nullptr))},
+                         {"failed_writes", controller.value("failed_writes", json(nullptr))}};
   }
   if (!estimator.is_null()) out["estimator"] = estimator;
   if (!wire.is_null()) out["wire"] = wire;
+  // Whether the recorder got every sample of the reliable keep-all topics: a placement that starves it (or
+  // a transport change that delays its discovery) shows here, not in the latency.
+  const json delivery =
+      launch::delivery_report(summaries, launch::read_json_file(files.path("recorder_summary.json")));
+  out["delivery"] = {{"complete", delivery["complete"]},
+                     {"judged_topics", delivery["judged_topics"]},
+                     {"lost", delivery["lost"]},
+                     {"extra", delivery["extra"]}};
   if (fs::exists(files.path("recording.mcap")))
     out["recording_bytes"] = fs::file_size(files.path("recording.mcap"));
   return out;

@@ -1,5 +1,7 @@
 // Times a CPU of this machine did not run a top-priority thread for longer than a threshold: on each CPU a
-// pinned thread under SCHED_FIFO 99 (when permitted) wakes every 2 ms and notes how late it woke. On this
+// pinned thread under SCHED_FIFO 99 (when permitted) wakes every `period` (2 ms by default) and notes how
+// late it woke. A stall is seen only if it spans one of those wake-ups: all stalls longer than the period, a
+// shorter one d with a chance of about d / period, and from the wake-up it delayed on. On this
 // testbed (a VM on a shared host, its vCPUs host threads) a vCPU is descheduled for ~100 ms now and then
 // under load; whatever runs on it then stops, real-time or not. Benchmarks report these stalls so that a bad
 // percentile or a deadline miss can be told from a bad program. Shared by bench_recorder and bench_loop.
@@ -32,7 +34,9 @@ class StallMonitor {
     int cpu;
   };
   // One monitoring thread pinned to each CPU this process may run on.
-  explicit StallMonitor(std::chrono::nanoseconds threshold) : threshold_(threshold) {
+  explicit StallMonitor(std::chrono::nanoseconds threshold,
+                        std::chrono::nanoseconds period = std::chrono::milliseconds(2))
+      : threshold_(threshold), period_(period) {
     cpu_set_t allowed;
     CPU_ZERO(&allowed);
     sched_getaffinity(0, sizeof allowed, &allowed);
@@ -73,8 +77,8 @@ class StallMonitor {
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     while (!stop_) {
-      next.tv_nsec += 2000000;
-      if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec += period_.count();
+      while (next.tv_nsec >= 1000000000) {
         next.tv_nsec -= 1000000000;
         ++next.tv_sec;
       }
@@ -90,7 +94,7 @@ class StallMonitor {
       }
     }
   }
-  std::chrono::nanoseconds threshold_;
+  std::chrono::nanoseconds threshold_, period_;
   std::atomic<bool> stop_{false};
   std::atomic<std::size_t> realtime_threads_{0};
   mutable std::mutex mutex_;

@@ -18,6 +18,7 @@
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/data.hpp"
+#include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -143,6 +144,11 @@ class Node {
     return s;
   }
 
+  template <class T>
+  bool publish(const tp::Writer<T>& writer, const tp::Sample<T>& sample) {
+    return publish_or_count(writer, sample, o_.node_name, failed_writes_);
+  }
+
   void publish_node(msg::NodeState state, const std::string& detail) {
     tp::Sample<msg::NodeStatus> s;
     tp::assign_string(s->node, o_.node_name, "node");
@@ -151,7 +157,7 @@ class Node {
     s->state = state;
     s->step = last_step_.value_or(0);
     tp::assign_string(s->detail, fit(detail, 128), "detail");
-    node_writer_.write(s);
+    publish(node_writer_, s);
   }
 
   void publish_status(std::uint64_t step) {
@@ -167,7 +173,7 @@ class Node {
     s->fallback_active = h.fallback_active;
     s->last_request_id = last_request_id_;
     s->last_request_accepted = last_request_accepted_;
-    status_writer_.write(s);
+    publish(status_writer_, s);
     published_switch_count_ = h.switch_count;
     published_fallback_ = h.fallback_active;
     published_events_ = host_.events().size();
@@ -480,8 +486,7 @@ class Node {
     c->source_wall_time_ns = wall_time_ns();
     c->flags = out.flags;
     tp::assign_joints(c->tau, out.tau, "tau");  // finite and of the robot's size: the host guarantees it
-    command_writer_.write(c);
-    ++commands_;
+    if (publish(command_writer_, c)) ++commands_;
     if (log_) log_->write(s.step, s.sim_time, out.controller, out.flags, out.tau, tp::view(s.q));
     for (const ShadowOutput& shadow : out.shadows) {
       if (shadow.tau.size() == 0) continue;
@@ -493,8 +498,7 @@ class Node {
       tp::assign_string(sc->controller, fit(shadow.name, 32), "controller");
       sc->source_wall_time_ns = c->source_wall_time_ns;
       tp::assign_joints(sc->tau, shadow.tau, "tau");
-      shadow_writer_.write(sc);
-      ++shadow_commands_;
+      if (publish(shadow_writer_, sc)) ++shadow_commands_;
     }
   }
 
@@ -546,6 +550,7 @@ class Node {
     s.states = states_;
     s.commands = commands_;
     s.shadow_commands = shadow_commands_;
+    s.failed_writes = failed_writes_;
     s.bad_states = bad_states_;
     s.duplicate_states = duplicates_;
     s.other_robot_states = other_robot_;
@@ -592,6 +597,7 @@ class Node {
   std::optional<std::uint64_t> plant_writer_;  // publication handle of the state writer followed
   std::uint64_t sequence_ = 0, shadow_sequence_ = 0;
   std::uint64_t states_ = 0, commands_ = 0, shadow_commands_ = 0, bad_states_ = 0, duplicates_ = 0;
+  std::uint64_t failed_writes_ = 0;
   std::uint64_t foreign_ = 0, other_robot_ = 0, selects_ = 0, estimates_ = 0, estimate_timeouts_ = 0;
   std::uint64_t last_request_id_ = 0;
   bool last_request_accepted_ = false;
@@ -614,11 +620,11 @@ class Node {
 std::string NodeSummary::to_json() const {
   std::ostringstream os;
   os << "{\"states\": " << states << ", \"commands\": " << commands
-     << ", \"shadow_commands\": " << shadow_commands << ", \"bad_states\": " << bad_states
-     << ", \"duplicate_states\": " << duplicate_states << ", \"other_robot_states\": " << other_robot_states
-     << ", \"foreign_states\": " << foreign_states << ", \"selects\": " << selects
-     << ", \"estimates\": " << estimates << ", \"estimate_timeouts\": " << estimate_timeouts
-     << ", \"switch_count\": " << switch_count
+     << ", \"shadow_commands\": " << shadow_commands << ", \"failed_writes\": " << failed_writes
+     << ", \"bad_states\": " << bad_states << ", \"duplicate_states\": " << duplicate_states
+     << ", \"other_robot_states\": " << other_robot_states << ", \"foreign_states\": " << foreign_states
+     << ", \"selects\": " << selects << ", \"estimates\": " << estimates
+     << ", \"estimate_timeouts\": " << estimate_timeouts << ", \"switch_count\": " << switch_count
      << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
      << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event)
      << ", \"published\": " << published.to_json() << "}";

@@ -16,6 +16,7 @@
 #include "ntvarm/estimation/recursive_qr_estimator.hpp"
 #include "ntvarm/estimation/self_tuning_estimator.hpp"
 #include "ntvarm/estimator/sample_pairing.hpp"
+#include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -153,7 +154,7 @@ class Node {
     s->state = state;
     s->step = last_step_.value_or(0);
     tp::assign_string(s->detail, detail.substr(0, 128), "detail");
-    node_writer_.write(s);
+    publish_or_count(node_writer_, s, o_.node_name, failed_writes_);
   }
 
   void handle_node_status() {
@@ -224,7 +225,7 @@ class Node {
     s->residual = e.residual();
     s->condition_number = e.condition();
     s->valid = valid && parameters.allFinite();
-    estimate_writer_.write(s);
+    if (!publish_or_count(estimate_writer_, s, o_.node_name, failed_writes_)) return;
     ++estimates_;
     if (s->valid) ++valid_estimates_;
     if (log_.is_open()) {
@@ -248,6 +249,7 @@ class Node {
     s.not_finite = c.not_finite;
     s.missing = c.missing;
     s.estimates = estimates_;
+    s.failed_writes = failed_writes_;
     s.valid_estimates = valid_estimates_;
     s.rejected_samples = rejected_;
     s.first_step = first_step_;
@@ -274,7 +276,7 @@ class Node {
 
   std::optional<std::uint64_t> last_step_;
   std::uint64_t next_stamp_ = 0, first_step_ = 0;
-  std::uint64_t other_source_ = 0, estimates_ = 0, valid_estimates_ = 0, rejected_ = 0;
+  std::uint64_t other_source_ = 0, estimates_ = 0, valid_estimates_ = 0, rejected_ = 0, failed_writes_ = 0;
   bool running_ = false, plant_finished_ = false, finished_ = false;
 };
 
@@ -286,9 +288,9 @@ std::string NodeSummary::to_json() const {
      << ", \"other_source_commands\": " << other_source_commands << ", \"duplicates\": " << duplicates
      << ", \"old\": " << old << ", \"bad_size\": " << bad_size << ", \"not_finite\": " << not_finite
      << ", \"missing\": " << missing << ", \"estimates\": " << estimates
-     << ", \"valid_estimates\": " << valid_estimates << ", \"rejected_samples\": " << rejected_samples
-     << ", \"first_step\": " << first_step << ", \"last_step\": " << last_step
-     << ", \"published\": " << published.to_json() << "}";
+     << ", \"valid_estimates\": " << valid_estimates << ", \"failed_writes\": " << failed_writes
+     << ", \"rejected_samples\": " << rejected_samples << ", \"first_step\": " << first_step
+     << ", \"last_step\": " << last_step << ", \"published\": " << published.to_json() << "}";
   return os.str();
 }
 

@@ -1,5 +1,6 @@
 #include "ntvarm/node/realtime_setup.hpp"
 
+#include <malloc.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -41,6 +42,12 @@ RealtimeGrant enter_realtime(int fifo_priority, bool lock_memory, int cpu) {
     }
   }
   if (lock_memory) {
+    // malloc keeps what it gets: by default it gives the top of its heap back when enough is free (brk) and
+    // maps each large block on its own (mmap, munmap on free), a system call each time, and with memory
+    // locked every page of a new block is faulted in and locked there and then. Seen in the full node set:
+    // brk and munmap calls of 0.2-2.9 ms inside the loop's nodes, mid-run.
+    mallopt(M_TRIM_THRESHOLD, -1);
+    mallopt(M_MMAP_MAX, 0);
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       grant.memory_locked = true;
     } else {

@@ -17,12 +17,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ntvarm/node/latency_histogram.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/plant/command_gate.hpp"
-#include "ntvarm/plant/latency_histogram.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/sim/bullet_arm.hpp"
 #include "ntvarm/transport/participant_monitor.hpp"
@@ -660,6 +660,7 @@ class Plant {
       if (got) {
         command_arrived();
       } else {
+        note_window(missed_period_windows_, last_state_wall_ns_, wall_time_ns());
         missed_period();
       }
       if (paused_) {
@@ -674,9 +675,16 @@ class Plant {
       lateness_us_.add(std::chrono::duration<double, std::micro>(now - slot).count());
       if (now > slot + period) {  // the loop fell more than a period behind the wall clock
         ++deadline_misses_;
+        const std::int64_t wall = wall_time_ns();
+        note_window(deadline_miss_windows_, wall - std::chrono::nanoseconds(now - slot).count(), wall);
         slot = now;
       }
     }
+  }
+
+  void note_window(std::vector<PlantSummary::MissWindow>& list, std::int64_t from_ns,
+                   std::int64_t to_ns) const {
+    if (list.size() < PlantSummary::kMaxListedMisses) list.push_back({step_, from_ns, to_ns});
   }
 
   PlantSummary summary() const {
@@ -706,6 +714,8 @@ class Plant {
     s.final_q = st.q;
     s.final_qd = st.qd;
     s.hold_episodes = episodes_;
+    s.deadline_miss_windows = deadline_miss_windows_;
+    s.missed_period_windows = missed_period_windows_;
     s.published.add(state_writer_).add(status_writer_).add(node_writer_);
     return s;
   }
@@ -753,6 +763,7 @@ class Plant {
   std::uint64_t failed_writes_ = 0;
   LatencyHistogram latencies_us_, lateness_us_;  // constant memory, however long the run
   std::vector<PlantSummary::HoldEpisode> episodes_;
+  std::vector<PlantSummary::MissWindow> deadline_miss_windows_, missed_period_windows_;
   std::uint64_t last_commanded_step_ = 0, start_resends_ = 0;
   bool controllers_seen_ = false;  // the expected command writers were matched before step 0
   std::map<std::array<std::uint8_t, 16>, std::string>
@@ -787,7 +798,17 @@ std::string PlantSummary::to_json() const {
        << ", \"engaged_step\": " << hold_episodes[i].engaged_step
        << ", \"released_step\": " << hold_episodes[i].released_step << "}";
   }
-  os << "], \"published\": " << published.to_json() << "}";
+  os << "]";
+  for (const auto& [name, list] : {std::pair{"deadline_miss_windows", &deadline_miss_windows},
+                                   std::pair{"missed_period_windows", &missed_period_windows}}) {
+    os << ", \"" << name << "\": [";
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const MissWindow& w = (*list)[i];
+      os << (i ? ", " : "") << "[" << w.step << ", " << w.from_ns << ", " << w.to_ns << "]";
+    }
+    os << "]";
+  }
+  os << ", \"published\": " << published.to_json() << "}";
   return os.str();
 }
 

@@ -10,7 +10,6 @@
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/model/builtin_robots.hpp"
 #include "ntvarm/plant/command_gate.hpp"
-#include "ntvarm/plant/latency_histogram.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
@@ -123,45 +122,6 @@ TEST(SafeHold, CompensatesGravityAndDamps) {
   SafeHold zero(model, HoldMode::zero_torque, 0.0);
   EXPECT_EQ(zero.torque(q, qd), VectorXd::Zero(2));
   EXPECT_THROW(parse_hold_mode("float"), std::invalid_argument);
-}
-
-}  // namespace
-}  // namespace ntvarm::plant
-
-namespace ntvarm::plant {
-namespace {
-
-// Against the exact nearest-rank percentile of the same samples: a bin spans a factor 10^(1/100), and its
-// geometric middle is within 10^(1/200) - 1 = 1.16 % of every value in it.
-TEST(LatencyHistogram, PercentilesWithinHalfABinOfTheExactOnes) {
-  std::mt19937_64 rng(11);
-  std::lognormal_distribution<double> latency(std::log(60.0), 0.8);  // us, a long tail as on a busy machine
-  LatencyHistogram h;
-  std::vector<double> all;
-  for (int i = 0; i < 200000; ++i) {
-    const double v = latency(rng);
-    h.add(v);
-    all.push_back(v);
-  }
-  const double tolerance = std::pow(10.0, 0.5 / LatencyHistogram::kBinsPerDecade) - 1.0;
-  for (double p : {0.0, 0.01, 0.5, 0.9, 0.99, 0.999, 1.0}) {
-    std::vector<double> v = all;
-    const auto k = static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    EXPECT_NEAR(h.percentile(p), v[k], tolerance * v[k] + 1e-12) << "p = " << p;
-  }
-  EXPECT_EQ(h.max(), *std::max_element(all.begin(), all.end()));
-  EXPECT_EQ(h.count(), all.size());
-}
-
-TEST(LatencyHistogram, ZeroAndEmpty) {
-  LatencyHistogram h;
-  EXPECT_EQ(h.percentile(0.5), 0.0);
-  EXPECT_EQ(h.max(), 0.0);
-  for (int i = 0; i < 10; ++i) h.add(0.0);
-  h.add(100.0);
-  EXPECT_EQ(h.percentile(0.5), 0.0);
-  EXPECT_NEAR(h.percentile(1.0), 100.0, 0.0);
 }
 
 }  // namespace

@@ -89,5 +89,49 @@ TEST(TwoProcess, LockstepRoundTrip) {
               kSteps - 1, round_trip_us[1 + (kSteps - 1) / 2], round_trip_us.back());
 }
 
+// A reader that stops acknowledging (its process stopped) fills a reliable keep-all writer's history; the
+// writer then blocks for its max_blocking_time and fails. try_write returns false and counts it, where
+// write throws, so that a node can go on without that reader.
+TEST(TwoProcess, TryWriteCountsWhatAStoppedReaderHoldsUp) {
+  const std::string domain = std::to_string(test_domain_id());
+  const std::string state_topic = testing::unique_topic("stopped_reader_state");
+  const std::string command_topic = testing::unique_topic("stopped_reader_command");
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> states(participant, state_topic);
+  Writer<msg::JointState> writer(participant, states, QosProfile::keep_all());
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
+          command_topic.c_str(), "1000000", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  if (!writer.wait_for_readers(1, std::chrono::seconds(4))) {
+    reap(pid, milliseconds(0));
+    FAIL() << "the peer process was not discovered within 4 s";
+  }
+  kill(pid, SIGSTOP);
+  Sample<msg::JointState> state;
+  assign_joints(state->q, testing::pattern(7, 0.1), "q");
+  // Cyclone blocks a writer once its unacknowledged samples pass WhcHigh (500 kB by default): a few
+  // thousand of these.
+  std::uint64_t accepted = 0;
+  bool refused = false;
+  for (int k = 0; k < 200000 && !refused; ++k) {
+    state->step = static_cast<std::uint64_t>(k);
+    if (writer.try_write(state)) {
+      ++accepted;
+    } else {
+      refused = true;
+    }
+  }
+  kill(pid, SIGKILL);
+  reap(pid, milliseconds(2000));
+  EXPECT_TRUE(refused) << "200000 samples were accepted with the reader stopped";
+  EXPECT_EQ(writer.failed(), 1u);
+  EXPECT_EQ(writer.written(), accepted);
+  EXPECT_EQ(writer.last_failure(), "Timeout");
+}
+
 }  // namespace
 }  // namespace ntvarm::transport

@@ -26,6 +26,21 @@ void WriterBase::write_untyped(const void* sample) const {
   ++written_;
 }
 
+bool WriterBase::try_write_untyped(const void* sample) const {
+  const dds_return_t rc = dds_write(writer_->entity(), sample);
+  if (rc < 0) {
+    ++failed_;
+    last_failure_ = rc;
+    return false;
+  }
+  ++written_;
+  return true;
+}
+
+std::string WriterBase::last_failure() const {
+  return failed_ == 0 ? std::string() : std::string(dds_strretcode(last_failure_));
+}
+
 std::int32_t WriterBase::matched_readers() const {
   dds_publication_matched_status_t status{};
   check_return(dds_get_publication_matched_status(writer_->entity(), &status),

@@ -27,29 +27,17 @@ RelayStatus Relay::status() const {
   s.last_request_accepted = last_request_accepted_;
   s.last_change = last_change_;
   // Figures over the samples that left within kLateReleaseUs; the others are listed (late_releases).
-  std::vector<double> v;
-  v.reserve(lateness_us_.size());
-  double longest = 0.0;
-  for (double x : lateness_us_) {
-    longest = std::max(longest, x);
-    if (x <= RelayStatus::kLateReleaseUs) v.push_back(x);
-  }
-  if (!v.empty()) {
-    std::sort(v.begin(), v.end());
-    const double n = static_cast<double>(v.size());
-    double sum = 0.0, sq = 0.0;
-    for (double x : v) sum += x;
-    for (double x : v) sq += (x - sum / n) * (x - sum / n);
-    s.lateness = {
-        v.size(), sum / n, std::sqrt(sq / n), v[v.size() / 2], v[static_cast<std::size_t>(0.99 * (n - 1))],
-        longest};
+  if (lateness_us_.count() > 0) {
+    s.lateness = {lateness_us_.count(),         lateness_us_.mean(),           lateness_us_.stddev(),
+                  lateness_us_.percentile(0.5), lateness_us_.percentile(0.99), longest_lateness_us_};
   }
   s.late_releases = late_releases_;
   return s;
 }
 
 void Relay::note_lateness(std::uint64_t step, double late_us) {
-  lateness_us_.push_back(late_us);
+  longest_lateness_us_ = std::max(longest_lateness_us_, late_us);
+  if (late_us <= RelayStatus::kLateReleaseUs) lateness_us_.add(late_us);
   if (late_us > RelayStatus::kLateReleaseUs && late_releases_.size() < RelayStatus::kMaxLateReleases) {
     if (late_releases_.size() < 3) {
       spdlog::warn("{}: {} of step {} left {:.1f} ms late (the machine did not run the wire or its sender)",

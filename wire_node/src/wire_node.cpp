@@ -1,17 +1,14 @@
 #include "ntvarm/wire/wire_node.hpp"
 
-#include <sched.h>
 #include <spdlog/spdlog.h>
-#include <sys/prctl.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <unordered_set>
 
+#include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
@@ -365,17 +362,12 @@ std::string WireSummary::to_json() const {
 }
 
 WireSummary run_wire_node(const WireNodeOptions& options) {
-  // Realtime samples leave at their due time from this thread's timed waits; the default 50 us timer slack
-  // of a normal thread would make every release that much later.
-  if (options.config.mode == Mode::realtime) prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  // Before the participant exists, so DDS's receive threads inherit the policy too.
-  if (options.config.mode == Mode::realtime && options.config.realtime_priority > 0) {
-    sched_param param{};
-    param.sched_priority = options.config.realtime_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-      spdlog::warn("{}: cannot run at SCHED_FIFO priority {} ({}); normal scheduling", options.config.name,
-                   options.config.realtime_priority, std::strerror(errno));
-    }
+  // Realtime samples leave at their due time from this thread's timed waits, with no timer slack (see
+  // enter_realtime). Before the participant exists, so DDS's receive threads inherit the policy too.
+  if (options.config.mode == Mode::realtime) {
+    const int priority = options.config.realtime_priority;
+    const RealtimeGrant grant = enter_realtime(priority, priority > 0);
+    if (!grant.refused.empty()) spdlog::warn("{}: running without {}", options.config.name, grant.refused);
   }
   WireNode node(options);
   WireSummary summary = node.run(StopFlag::process());

@@ -64,6 +64,7 @@ struct NodeSummary {
   std::uint64_t states = 0, commands = 0, pairs = 0, other_source_commands = 0;
   std::uint64_t duplicates = 0, old = 0, bad_size = 0, not_finite = 0, missing = 0;
   std::uint64_t estimates = 0, valid_estimates = 0, rejected_samples = 0;
+  std::uint64_t failed_writes = 0;  // samples a writer could not write (a reader's history stayed full)
   std::uint64_t first_step = 0, last_step = 0;
   transport::PublishedCounts published;  // samples written per topic
   std::string to_json() const;

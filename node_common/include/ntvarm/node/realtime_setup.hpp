@@ -19,8 +19,9 @@ struct RealtimeGrant {
 /// affinity), so call it before the DDS participant starts its receive threads. fifo_priority in 1..99 asks
 /// for SCHED_FIFO (0: leave the scheduling class alone); cpu >= 0 binds the threads to that CPU (a loop whose
 /// processes share one CPU hands over without waking another, which on a virtual machine costs tens of us);
-/// the timer slack of the thread is set to 1 ns either way. Throws std::invalid_argument for a priority
-/// outside 0..99.
+/// the timer slack of the thread is set to 1 ns either way; lock_memory also makes malloc keep the memory it
+/// gets (no trimming of the heap, no separate mappings for large blocks). Throws std::invalid_argument for a
+/// priority outside 0..99.
 RealtimeGrant enter_realtime(int fifo_priority, bool lock_memory, int cpu = -1);
 
 }  // namespace ntvarm

@@ -87,6 +87,16 @@ struct PlantSummary {
     std::uint64_t last_commanded_step = 0, engaged_step = 0, released_step = 0;
   };
   std::vector<HoldEpisode> hold_episodes;
+  // Realtime: the wall-clock window (CLOCK_REALTIME ns) of each deadline miss (from the slot to the late
+  // state) and of each missed period (from the state to the period's end without its command), the first
+  // kMaxListedMisses of each, so that a benchmark can tell those during a stall of the machine from the
+  // node set's own.
+  struct MissWindow {
+    std::uint64_t step = 0;
+    std::int64_t from_ns = 0, to_ns = 0;
+  };
+  static constexpr std::size_t kMaxListedMisses = 1000;
+  std::vector<MissWindow> deadline_miss_windows, missed_period_windows;
   transport::PublishedCounts published;  // samples written per topic
   std::string to_json() const;
 };

@@ -33,15 +33,21 @@ class WriterBase {
   // Samples DDS accepted from this writer. A node reports it per topic in its summary, so a run can compare
   // what was published on a reliable keep-all topic with what a reader (the recorder) got.
   std::uint64_t written() const noexcept { return written_; }
+  // Samples try_write() could not write, and why the last one failed ("" if none did).
+  std::uint64_t failed() const noexcept { return failed_; }
+  std::string last_failure() const;
 
  protected:
   ~WriterBase() = default;
   void write_untyped(const void* sample) const;
+  bool try_write_untyped(const void* sample) const;
 
  private:
   std::string topic_name_;
   detail::HandlePtr writer_;
   mutable std::uint64_t written_ = 0;  // write() is const (DDS keeps the state); a writer has one thread
+  mutable std::uint64_t failed_ = 0;
+  mutable std::int32_t last_failure_ = 0;  // a dds_return_t
 };
 
 // Publishes T on a topic. write() throws DdsError when DDS refuses the sample (e.g. a sequence longer than
@@ -55,6 +61,10 @@ class Writer : public WriterBase {
 
   void write(const T& sample) const { write_untyped(&sample); }
   void write(const Sample<T>& sample) const { write_untyped(&sample.get()); }
+  // As write(), but a refusal is counted (failed()) and returned as false rather than thrown: for a node
+  // that must outlive a reader that lags or died (a reliable writer blocks up to its max_blocking_time while
+  // a reader's history is full, and then fails).
+  bool try_write(const Sample<T>& sample) const { return try_write_untyped(&sample.get()); }
 };
 
 }  // namespace ntvarm::transport

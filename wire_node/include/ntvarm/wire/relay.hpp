@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/node/latency_histogram.hpp"
 #include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/reader.hpp"
@@ -116,7 +117,9 @@ class Relay {
   /// Realtime: records how late a released sample left (see RelayStatus::lateness).
   void note_lateness(std::uint64_t step, double late_us);
 
-  std::vector<double> lateness_us_;  // realtime: one entry per released sample
+  // Realtime: the samples that left within kLateReleaseUs, in constant memory (a soak releases millions).
+  LatencyHistogram lateness_us_;
+  double longest_lateness_us_ = 0.0;
   std::vector<RelayStatus::LateRelease> late_releases_;
 
  private:

@@ -1,6 +1,8 @@
 // Percentiles of a run's latencies in constant memory: log-spaced bins, 100 per decade from 0.01 us to 10 s,
 // so a node's memory stays flat however long it runs (a soak of hours), at a resolution of 2.3 % of the value
-// (a percentile is reported as the geometric middle of its bin, within 1.2 % of any value in it).
+// (a percentile is reported as the geometric middle of its bin, within 1.2 % of any value in it). The mean
+// and standard deviation are exact (running sums). Used by the plant (command latency, state lateness) and
+// the wire (release lateness).
 #pragma once
 
 #include <algorithm>
@@ -8,7 +10,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace ntvarm::plant {
+namespace ntvarm {
 
 class LatencyHistogram {
  public:
@@ -19,6 +21,10 @@ class LatencyHistogram {
 
   void add(double us) {
     ++count_;
+    // Welford's update: stable however many samples a soak adds (NaN leaves the moments NaN, as it should).
+    const double delta = us - mean_;
+    mean_ += delta / static_cast<double>(count_);
+    m2_ += delta * (us - mean_);
     max_ = count_ == 1 ? us : std::max(max_, us);
     min_ = count_ == 1 ? us : std::min(min_, us);
     if (!(us > kLowestUs)) {  // zero, negative (early) and NaN: the lowest bin
@@ -35,6 +41,9 @@ class LatencyHistogram {
 
   std::uint64_t count() const { return count_; }
   double max() const { return count_ ? max_ : 0.0; }
+  double mean() const { return mean_; }
+  /// The population standard deviation (0 for fewer than two samples).
+  double stddev() const { return count_ > 1 ? std::sqrt(m2_ / static_cast<double>(count_)) : 0.0; }
 
   /// The nearest-rank p-quantile (p in [0, 1]); 0 for no samples. Clamped to the exact extremes.
   double percentile(double p) const {
@@ -56,7 +65,7 @@ class LatencyHistogram {
  private:
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t below_ = 0, above_ = 0, count_ = 0;
-  double max_ = 0.0, min_ = 0.0;
+  double max_ = 0.0, min_ = 0.0, mean_ = 0.0, m2_ = 0.0;
 };
 
-}  // namespace ntvarm::plant
+}  // namespace ntvarm
