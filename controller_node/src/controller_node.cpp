@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -108,7 +109,9 @@ class Node {
     const auto started = Clock::now();
     bool warned = false;
     while (!stop.requested() && !finished_) {
+      std::unique_lock lock(mutex_, std::defer_lock);
       waitset_.wait(std::chrono::milliseconds(50));
+      lock.lock();
       handle_node_status();
       handle_selects();
       handle_estimates();
@@ -122,7 +125,9 @@ class Node {
         handle_states(stop);  // whatever the plant sent before it finished
         finished_ = true;
       }
+      if (!o_.lockstep && running_ && !answering_in_receive_thread_) answer_in_receive_thread(stop);
     }
+    state_reader_.set_data_listener({});  // waits for a call in progress
     publish_status(last_step_.value_or(0));
     if (!plant_lost_.empty()) {
       publish_node(ntvarm_msg_NODE_FAILED, plant_lost_);
@@ -295,6 +300,26 @@ class Node {
     const std::uint64_t every = o_.config.estimate_every, latency = host_.estimate_latency_steps();
     if (every == 0 || k < latency + every) return std::nullopt;
     return (k - latency) / every * every;
+  }
+
+  // Realtime, once running: states are answered in DDS's receive thread as they arrive, instead of the
+  // receive thread waking this one (a wake-up and a switch fewer on the loop's hop through the controller).
+  // This thread goes on with estimates, selections, node states and the end of the run; mutex_ keeps the
+  // two apart. (The first state is answered here: it waits for the plant's command reader.)
+  void answer_in_receive_thread(const StopFlag& stop) {
+    waitset_.detach(1);
+    answering_in_receive_thread_ = true;
+    state_reader_.set_data_listener([this, &stop] {
+      // Nothing may leave a DDS callback; a failed write is counted where it happens.
+      try {
+        const std::lock_guard lock(mutex_);
+        if (finished_) return;
+        handle_states(stop);
+        if (finished_) waitset_.wake();
+      } catch (const std::exception& e) {
+        spdlog::error("{}: answering a state: {}", o_.node_name, e.what());
+      }
+    });
   }
 
   // Lockstep: wait for the estimate step k needs; false when it did not come in time.
@@ -568,6 +593,10 @@ class Node {
   }
 
   const NodeOptions& o_;
+  // Realtime: between this thread and the receive thread answering states; declared before the readers so
+  // that it outlives their listeners.
+  std::mutex mutex_;
+  bool answering_in_receive_thread_ = false;
   ControllerHost host_;
   JointwiseTrajectory trajectory_;
   tp::Participant participant_;

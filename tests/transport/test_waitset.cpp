@@ -1,7 +1,9 @@
-// WaitSet: times out when nothing happens, wakes on data and on wake(), and names what triggered.
+// WaitSet: times out when nothing happens, wakes on data and on wake(), and names what triggered. A reader's
+// data listener: called as samples arrive, and no more once removed.
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "test_support.hpp"
@@ -76,6 +78,43 @@ TEST(WaitSet, WakeFromAnotherThread) {
   EXPECT_LT(elapsed, milliseconds(2000));
   // wait() cleared the wake-up.
   EXPECT_TRUE(waitset.wait(milliseconds(20)).empty());
+}
+
+TEST(DataListener, TakesAsSamplesArriveAndStopsWhenRemoved) {
+  Participant participant = testing::make_participant();
+  Topic<msg::JointState> topic(participant, testing::unique_topic("data_listener"));
+  Reader<msg::JointState> reader(participant, topic, QosProfile::keep_all());
+  Writer<msg::JointState> writer(participant, topic, QosProfile::keep_all());
+  std::atomic<std::uint64_t> taken{0}, step_sum{0};
+  reader.set_data_listener([&] {
+    reader.take_each([&](const msg::JointState& s, const SampleInfo&) {
+      ++taken;
+      step_sum += s.step;
+    });
+  });
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(3)));
+  Sample<msg::JointState> state;
+  for (std::uint64_t k = 1; k <= 10; ++k) {
+    state->step = k;
+    writer.write(state);
+  }
+  EXPECT_TRUE(testing::eventually([&] { return taken == 10; }, milliseconds(2000)));
+  EXPECT_EQ(step_sum, 55u);
+  reader.set_data_listener({});
+  for (std::uint64_t k = 11; k <= 15; ++k) {
+    state->step = k;
+    writer.write(state);
+  }
+  // The five stay in the reader for the node's own take.
+  std::vector<Received<msg::JointState>> rest;
+  testing::eventually(
+      [&] {
+        for (auto& r : reader.take()) rest.push_back(std::move(r));
+        return rest.size() >= 5;
+      },
+      milliseconds(2000));
+  EXPECT_EQ(rest.size(), 5u);
+  EXPECT_EQ(taken, 10u);
 }
 
 }  // namespace

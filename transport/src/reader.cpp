@@ -37,9 +37,35 @@ ReaderBase::ReaderBase(const Participant& participant, const detail::HandlePtr& 
       "create_readcondition for '" + topic_name_ + "'", {reader_});
 }
 
+namespace {
+void call_data_listener(dds_entity_t, void* arg) { (*static_cast<std::function<void()>*>(arg))(); }
+}  // namespace
+
+ReaderBase::~ReaderBase() {
+  if (listener_ && reader_) dds_set_listener(reader_->entity(), nullptr);
+}
+
+void ReaderBase::set_data_listener(std::function<void()> callback) {
+  if (!callback) {
+    // Returns once a callback in progress has finished, so the function can go.
+    check_return(dds_set_listener(reader_->entity(), nullptr), "set_listener on '" + topic_name_ + "'");
+    listener_.reset();
+    return;
+  }
+  auto function = std::make_unique<std::function<void()>>(std::move(callback));
+  dds_listener_t* listener = dds_create_listener(function.get());
+  dds_lset_data_available(listener, &call_data_listener);
+  const dds_return_t rc = dds_set_listener(reader_->entity(), listener);
+  dds_delete_listener(listener);  // the reader keeps its own copy
+  check_return(rc, "set_listener on '" + topic_name_ + "'");
+  listener_ = std::move(function);  // any earlier one is no longer called
+}
+
 std::size_t ReaderBase::fetch(void** samples, SampleInfo* infos, std::size_t max, bool take) const {
   if (max == 0) return 0;
-  std::vector<dds_sample_info_t> dds_infos(max);
+  // Kept per thread: a take in a node's loop then allocates (and zeroes) nothing.
+  thread_local std::vector<dds_sample_info_t> dds_infos;
+  if (dds_infos.size() < max) dds_infos.resize(max);
   const auto n32 = static_cast<uint32_t>(max);
   const dds_return_t n = take ? dds_take(reader_->entity(), samples, dds_infos.data(), max, n32)
                               : dds_read(reader_->entity(), samples, dds_infos.data(), max, n32);

@@ -93,6 +93,9 @@ class LoopRelay final : public Relay {
   }
 
   const tp::ReaderBase& input() const override { return reader_; }
+  void set_input_listener(std::function<void()> callback) override {
+    reader_.set_data_listener(std::move(callback));
+  }
 
   bool far_side_ready(int expect) const override {
     return spec_.direction == Direction::state ? writer_->matched_readers() >= expect
@@ -257,6 +260,9 @@ class PassThroughRelay final : public Relay {
   }
 
   const tp::ReaderBase& input() const override { return reader_; }
+  void set_input_listener(std::function<void()> callback) override {
+    reader_.set_data_listener(std::move(callback));
+  }
   bool far_side_ready(int expect) const override {
     return spec_.direction == Direction::state ? writer_->matched_readers() >= expect
                                                : reader_.matched_writers() >= expect;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <unordered_set>
@@ -117,6 +118,7 @@ class WireNode {
     }
     far_side_ready_ = wait_for_far_side(stop);
     for (const auto& r : relays_) r->open_plant_side();
+    if (c_.mode == Mode::realtime) relay_in_receive_thread();
     publish_node(ntvarm_msg_NODE_RUNNING, "relaying");
     std::optional<Clock::time_point> finish_at;
     const std::optional<Clock::time_point> end_of_duration =
@@ -124,6 +126,7 @@ class WireNode {
     auto next_status = Clock::now() + seconds_ns(c_.status_period);
     while (!stop.requested()) {
       ++wakeups_;
+      std::unique_lock lock(relays_mutex_);
       const auto now = Clock::now();
       if ((finish_at && now >= *finish_at) || (end_of_duration && now >= *end_of_duration)) break;
       // Lockstep publishes the status from the inputs (every status_every of them), not on a clock: a
@@ -139,7 +142,11 @@ class WireNode {
               Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(*due))));
         }
       }
-      if (wake > now) waitset_.wait(wake - now);
+      if (wake > now) {
+        lock.unlock();
+        waitset_.wait(wake - now);
+        lock.lock();
+      }
       handle_controls();
       // Taken every round, also after the plant finished: unread node states would keep the wait triggered.
       if (plant_finished() && !finish_at) {
@@ -156,6 +163,7 @@ class WireNode {
         if (next_status < Clock::now()) next_status = Clock::now() + seconds_ns(c_.status_period);
       }
     }
+    for (const auto& r : relays_) r->set_input_listener({});  // waits for a call in progress
     for (const auto& r : relays_) publish_status(*r);
     publish_node(ntvarm_msg_NODE_FINISHED, "finished");
     status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
@@ -177,6 +185,27 @@ class WireNode {
  private:
   static constexpr std::int64_t kControlToken = 1000000;
   static constexpr std::int64_t kNodeToken = 1000001;
+
+  // Realtime: a relay takes, impairs and writes its inputs in DDS's receive thread, as they arrive, instead
+  // of the receive thread waking this one (a wake-up and a switch fewer on each hop of the loop). This thread
+  // still releases delayed samples at their due time (woken when an arrival queued one), answers controls and
+  // publishes the status; relays_mutex_ keeps the two apart.
+  void relay_in_receive_thread() {
+    for (std::size_t i = 0; i < relays_.size(); ++i) {
+      waitset_.detach(static_cast<std::int64_t>(i));
+      Relay* relay = relays_[i].get();
+      relay->set_input_listener([this, relay] {
+        // Nothing may leave a DDS callback; the relays count their failed writes themselves.
+        try {
+          const std::lock_guard lock(relays_mutex_);
+          relay->take(steady_ns());
+          if (relay->next_due()) waitset_.wake();
+        } catch (const std::exception& e) {
+          spdlog::error("{}: relaying {}: {}", c_.name, relay->input_topic(), e.what());
+        }
+      });
+    }
+  }
 
   bool wait_for_far_side(const StopFlag& stop) {
     const auto deadline = Clock::now() + seconds_ns(c_.start_timeout);
@@ -325,6 +354,7 @@ class WireNode {
   tp::Reader<msg::NodeStatus> node_reader_;
   tp::Writer<msg::NodeStatus> node_writer_;
   tp::WaitSet waitset_;
+  std::mutex relays_mutex_;  // realtime: between this thread and the receive thread's relaying
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;
   std::uint64_t wakeups_ = 0;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,15 +40,21 @@ class ReaderBase {
   // so a recorder taking in a loop allocates only when a sample outgrows the one it replaces.
   std::size_t take_serialized(std::vector<SerializedSample>& out, std::size_t max) const;
   const std::string& topic_name() const noexcept { return topic_name_; }
+  // Calls `callback` from DDS's receive thread as samples arrive (a data-available listener), so that a node
+  // can pass them on without waking its own thread; an empty function removes it, waiting for a call in
+  // progress. The callback runs concurrently with the node's thread: it must lock what it shares with it,
+  // and must not block. It is removed when this object goes (other handles may keep the DDS reader).
+  void set_data_listener(std::function<void()> callback);
 
  protected:
-  ~ReaderBase() = default;
+  ~ReaderBase();
   // Reads or takes into the caller's zeroed (or previously filled) samples; returns the count.
   std::size_t fetch(void** samples, SampleInfo* infos, std::size_t max, bool take) const;
 
  private:
   friend class WaitSet;
   std::string topic_name_;
+  std::unique_ptr<std::function<void()>> listener_;  // the data listener's function, while one is set
   detail::HandlePtr reader_;
   detail::HandlePtr unread_condition_;
 };

@@ -82,6 +82,9 @@ class Relay {
 
   /// The reader to attach to the node's WaitSet.
   virtual const transport::ReaderBase& input() const = 0;
+  /// Calls `callback` from DDS's receive thread as inputs arrive (empty: no more calls); see
+  /// transport::ReaderBase::set_data_listener.
+  virtual void set_input_listener(std::function<void()> callback) = 0;
   /// Whether at least `expect` peers are matched behind the wire (readers of the output for the state
   /// direction, writers of the input for the command direction).
   virtual bool far_side_ready(int expect) const = 0;
