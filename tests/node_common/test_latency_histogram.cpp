@@ -12,9 +12,10 @@
 namespace ntvarm {
 namespace {
 
-// Against the exact nearest-rank percentile of the same samples: a bin spans a factor 10^(1/100), and its
-// geometric middle is within 10^(1/200) - 1 = 1.16 % of every value in it.
-TEST(LatencyHistogram, PercentilesWithinHalfABinOfTheExactOnes) {
+// Against the exact figures of the same samples. Percentiles: a bin spans a factor 10^(1/100), and its
+// geometric middle is within 10^(1/200) - 1 = 1.16 % of every value in it. Mean and standard deviation are
+// running sums, exact up to rounding.
+TEST(LatencyHistogram, FiguresAgreeWithTheExactOnes) {
   std::mt19937_64 rng(11);
   std::lognormal_distribution<double> latency(std::log(60.0), 0.8);  // us, a long tail as on a busy machine
   LatencyHistogram h;
@@ -33,6 +34,12 @@ TEST(LatencyHistogram, PercentilesWithinHalfABinOfTheExactOnes) {
   }
   EXPECT_EQ(h.max(), *std::max_element(all.begin(), all.end()));
   EXPECT_EQ(h.count(), all.size());
+  const double n = static_cast<double>(all.size());
+  const double mean = std::accumulate(all.begin(), all.end(), 0.0) / n;
+  double sq = 0.0;
+  for (double v : all) sq += (v - mean) * (v - mean);
+  EXPECT_NEAR(h.mean(), mean, 1e-9 * mean);
+  EXPECT_NEAR(h.stddev(), std::sqrt(sq / n), 1e-9 * mean);
 }
 
 TEST(LatencyHistogram, ZeroAndEmpty) {
@@ -45,27 +52,13 @@ TEST(LatencyHistogram, ZeroAndEmpty) {
   EXPECT_NEAR(h.percentile(1.0), 100.0, 0.0);
 }
 
-// Mean and standard deviation are running sums, exact up to rounding, unlike the binned percentiles.
-TEST(LatencyHistogram, MeanAndStandardDeviationAreThoseOfTheSamples) {
-  std::mt19937_64 rng(5);
-  std::lognormal_distribution<double> latency(std::log(90.0), 0.5);
-  LatencyHistogram h;
-  std::vector<double> all;
-  for (int i = 0; i < 100000; ++i) {
-    const double v = latency(rng);
-    h.add(v);
-    all.push_back(v);
-  }
-  const double n = static_cast<double>(all.size());
-  const double mean = std::accumulate(all.begin(), all.end(), 0.0) / n;
-  double sq = 0.0;
-  for (double v : all) sq += (v - mean) * (v - mean);
-  EXPECT_NEAR(h.mean(), mean, 1e-9 * mean);
-  EXPECT_NEAR(h.stddev(), std::sqrt(sq / n), 1e-9 * mean);
+// The mean and standard deviation of a single sample.
+TEST(LatencyHistogram, OneSample) {
   LatencyHistogram one;
   one.add(42.0);
   EXPECT_EQ(one.mean(), 42.0);
   EXPECT_EQ(one.stddev(), 0.0);
+  EXPECT_EQ(one.percentile(0.99), 42.0);
 }
 
 }  // namespace
