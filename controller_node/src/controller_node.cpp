@@ -314,7 +314,9 @@ class Node {
       try {
         const std::lock_guard lock(mutex_);
         if (finished_) return;
+        const std::uint64_t before = states_;
         handle_states(stop);
+        receive_thread_states_ += states_ - before;
         if (finished_) waitset_.wake();
       } catch (const std::exception& e) {
         spdlog::error("{}: answering a state: {}", o_.node_name, e.what());
@@ -576,6 +578,7 @@ class Node {
     s.commands = commands_;
     s.shadow_commands = shadow_commands_;
     s.failed_writes = failed_writes_;
+    s.receive_thread_states = receive_thread_states_;
     s.bad_states = bad_states_;
     s.duplicate_states = duplicates_;
     s.other_robot_states = other_robot_;
@@ -626,7 +629,7 @@ class Node {
   std::optional<std::uint64_t> plant_writer_;  // publication handle of the state writer followed
   std::uint64_t sequence_ = 0, shadow_sequence_ = 0;
   std::uint64_t states_ = 0, commands_ = 0, shadow_commands_ = 0, bad_states_ = 0, duplicates_ = 0;
-  std::uint64_t failed_writes_ = 0;
+  std::uint64_t failed_writes_ = 0, receive_thread_states_ = 0;
   std::uint64_t foreign_ = 0, other_robot_ = 0, selects_ = 0, estimates_ = 0, estimate_timeouts_ = 0;
   std::uint64_t last_request_id_ = 0;
   bool last_request_accepted_ = false;
@@ -650,10 +653,11 @@ std::string NodeSummary::to_json() const {
   std::ostringstream os;
   os << "{\"states\": " << states << ", \"commands\": " << commands
      << ", \"shadow_commands\": " << shadow_commands << ", \"failed_writes\": " << failed_writes
-     << ", \"bad_states\": " << bad_states << ", \"duplicate_states\": " << duplicate_states
-     << ", \"other_robot_states\": " << other_robot_states << ", \"foreign_states\": " << foreign_states
-     << ", \"selects\": " << selects << ", \"estimates\": " << estimates
-     << ", \"estimate_timeouts\": " << estimate_timeouts << ", \"switch_count\": " << switch_count
+     << ", \"receive_thread_states\": " << receive_thread_states << ", \"bad_states\": " << bad_states
+     << ", \"duplicate_states\": " << duplicate_states << ", \"other_robot_states\": " << other_robot_states
+     << ", \"foreign_states\": " << foreign_states << ", \"selects\": " << selects
+     << ", \"estimates\": " << estimates << ", \"estimate_timeouts\": " << estimate_timeouts
+     << ", \"switch_count\": " << switch_count
      << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
      << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event)
      << ", \"published\": " << published.to_json() << "}";

@@ -92,16 +92,25 @@ struct RunResult {
   int plant_exit = -1, node_exit = -1;
 };
 
-// plant_node and controller_node in lockstep on thesis2link; the trajectory 1 + sin(pi t) (f = 0.5 of
-// Section 6.5), the arm starting on it (q = 1, q' = pi).
-RunResult run_lockstep(int domain, const std::string& name, const std::string& config_yaml, double duration,
-                       std::vector<std::string> extra_node_args = {}) {
+// plant_node and controller_node on thesis2link, in lockstep unless mode says realtime; the trajectory
+// 1 + sin(pi t) (f = 0.5 of Section 6.5), the arm starting on it (q = 1, q' = pi).
+RunResult run_with_plant(int domain, const std::string& name, const std::string& config_yaml, double duration,
+                         std::vector<std::string> extra_node_args = {},
+                         const std::string& mode = "lockstep") {
   const std::string config = temp_path(name + ".yaml"), log = temp_path(name + ".csv"),
                     summary = temp_path(name + ".summary.json");
   std::ofstream(config) << config_yaml;
-  std::vector<std::string> node_args = {
-      NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl",        "--config", config,
-      "--log-commands",           log,      "--log-level", "warn"};
+  std::vector<std::string> node_args = {NTVARM_CONTROLLER_NODE_BIN,
+                                        "--name",
+                                        "ctrl",
+                                        "--config",
+                                        config,
+                                        "--log-commands",
+                                        log,
+                                        "--log-level",
+                                        "warn",
+                                        "--mode",
+                                        mode};
   node_args.insert(node_args.end(), extra_node_args.begin(), extra_node_args.end());
   ChildProcess node(node_args, domain, temp_path(name + ".node"));
   const std::string qd0 = std::to_string(std::numbers::pi);
@@ -109,7 +118,7 @@ RunResult run_lockstep(int domain, const std::string& name, const std::string& c
                       "--robot",
                       "thesis2link",
                       "--mode",
-                      "lockstep",
+                      mode,
                       "--dt",
                       "0.001",
                       "--duration",
@@ -189,6 +198,29 @@ void expect_clean_run(const RunResult& r, std::uint64_t steps) {
   for (std::size_t i = 0; i < r.commands.size(); ++i) ASSERT_EQ(r.commands[i].step, i);
 }
 
+// Realtime: the controller answers states in DDS's receive thread once running (the first one in its own
+// thread, which waits for the plant's reader). Whatever the machine does to the timing, each state it takes
+// is answered exactly once, in step order, and nearly all of them by the receive thread (the node's thread
+// takes only what arrives while it holds the lock).
+TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
+  const RunResult r = run_with_plant(domain_for(6), "realtime",
+                                     "controllers:\n"
+                                     "  - {name: pd, type: pd_gravity}\n"
+                                     "active: pd\n"
+                                     "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n",
+                                     2.0, {}, "realtime");
+  EXPECT_EQ(r.plant_exit, 0) << r.plant_stderr;
+  EXPECT_EQ(r.node_exit, 0) << r.node_stderr;
+  const double states = json_number(r.node_stdout, "states");
+  EXPECT_GT(states, 1000.0) << r.node_stdout;  // 2000 steps at 1 kHz
+  EXPECT_EQ(json_number(r.node_stdout, "commands"), states) << r.node_stdout;
+  EXPECT_EQ(json_number(r.node_stdout, "failed_writes"), 0.0) << r.node_stdout;
+  EXPECT_GT(json_number(r.node_stdout, "receive_thread_states"), 0.9 * states) << r.node_stdout;
+  ASSERT_EQ(r.commands.size(), static_cast<std::size_t>(states));
+  for (std::size_t i = 1; i < r.commands.size(); ++i) ASSERT_GT(r.commands[i].step, r.commands[i - 1].step);
+  EXPECT_GT(json_number(r.plant_summary, "commands_applied"), 0.0) << r.plant_summary;
+}
+
 // pd_gravity -> the thesis's Chapter-6 law (its Section 6.5 setting, cold: A = 0) -> Slotine-Li in the
 // middle of 1 + sin(pi t), blended over 100 steps. Checked: the largest torque step within a switch window
 // [k_s, k_s + blend] is at most twice the largest step elsewhere (the laws on their own), and, stricter,
@@ -197,7 +229,7 @@ void expect_clean_run(const RunResult& r, std::uint64_t steps) {
 // the measure can fail.
 TEST(ControllerNodeDds, SwitchesAreBumplessInLockstep) {
   const std::uint32_t blend = 100;
-  const RunResult r = run_lockstep(domain_for(1), "switch", switching_config(blend), 3.0);
+  const RunResult r = run_with_plant(domain_for(1), "switch", switching_config(blend), 3.0);
   expect_clean_run(r, 3000);
   for (const CommandRow& c : r.commands) {
     const std::string expected = c.step < 1000 ? "pd" : c.step < 2000 ? "adaptive" : "slotine";
@@ -231,7 +263,7 @@ TEST(ControllerNodeDds, SwitchesAreBumplessInLockstep) {
 }
 
 TEST(ControllerNodeDds, UnblendedSwitchJumps) {
-  const RunResult r = run_lockstep(domain_for(2), "jump", switching_config(0), 1.2);
+  const RunResult r = run_with_plant(domain_for(2), "jump", switching_config(0), 1.2);
   expect_clean_run(r, 1200);
   double pd_alone = 0.0;
   for (std::size_t i = 1; i < 1000; ++i)
@@ -252,7 +284,7 @@ TEST(ControllerNodeDds, NanControllerIsReplacedByHold) {
       "controllers:\n"
       "  - {name: bad, type: nan_after, params: {after: 1000, damp_velocity_error: 1}}\n"
       "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n";
-  const RunResult r = run_lockstep(domain_for(3), "nan", config, 2.5, {"--enable-test-controllers"});
+  const RunResult r = run_with_plant(domain_for(3), "nan", config, 2.5, {"--enable-test-controllers"});
   expect_clean_run(r, 2500);
   for (const CommandRow& c : r.commands) {
     ASSERT_EQ(c.controller, c.step < 1000 ? "bad" : "hold") << "step " << c.step;
