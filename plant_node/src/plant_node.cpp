@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "ntvarm/node/latency_histogram.hpp"
+#include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
@@ -248,22 +249,9 @@ class Plant {
     return write_state();
   }
 
-  bool write_state() {
-    // A reliable writer blocks (up to its max blocking time) while its history is full of samples a reader
-    // has not acknowledged (a reader that died and is not yet dropped by discovery, or acknowledgments
-    // lagging on a busy machine); the write then fails. The plant must outlive any peer, so it counts and
-    // carries on.
-    try {
-      state_writer_.write(state_msg_);
-      return true;
-    } catch (const std::exception& e) {
-      if (failed_writes_++ % 100 == 0) {
-        spdlog::warn("{}: publishing state {} failed ({} so far): {}", o_.node_name, step_, failed_writes_,
-                     e.what());
-      }
-      return false;
-    }
-  }
+  // The plant must outlive any peer: a write a lagging or dead reader blocks is counted, and the run goes on
+  // (see publish_or_count).
+  bool write_state() { return publish_or_count(state_writer_, state_msg_, o_.node_name, failed_writes_); }
 
   void publish_status() {
     tp::Sample<msg::PlantStatus> s;
@@ -282,12 +270,7 @@ class Plant {
     s->deadline_misses = deadline_misses_;
     s->rogue_writers = rogue_writers_;
     s->rogue_commands = rogue_commands_;
-    try {
-      status_writer_.write(s);
-    } catch (const std::exception& e) {
-      ++failed_writes_;
-      spdlog::warn("{}: publishing the plant status failed: {}", o_.node_name, e.what());
-    }
+    publish_or_count(status_writer_, s, o_.node_name, failed_writes_);
   }
 
   // A writer of the plant's command topic, as discovery and its commands show it.
@@ -698,6 +681,7 @@ class Plant {
     s.deadline_misses = deadline_misses_;
     s.hold_engagements = hold_engagements_;
     s.saturated_commands = gate_.saturated_count();
+    s.failed_writes = failed_writes_;
     s.latency_p50_us = latencies_us_.percentile(0.5);
     s.latency_p99_us = latencies_us_.percentile(0.99);
     s.latency_max_us = latencies_us_.max();
@@ -784,9 +768,9 @@ std::string PlantSummary::to_json() const {
      << ", \"wrong_source\": " << rejected[4] << ", \"wrong_step\": " << rejected[5]
      << "}, \"late_commands\": " << late_commands << ", \"missed_periods\": " << missed_periods
      << ", \"deadline_misses\": " << deadline_misses << ", \"hold_engagements\": " << hold_engagements
-     << ", \"saturated_commands\": " << saturated_commands << ", \"latency_p50_us\": " << latency_p50_us
-     << ", \"latency_p99_us\": " << latency_p99_us << ", \"latency_max_us\": " << latency_max_us
-     << ", \"state_lateness_p50_us\": " << state_lateness_p50_us
+     << ", \"saturated_commands\": " << saturated_commands << ", \"failed_writes\": " << failed_writes
+     << ", \"latency_p50_us\": " << latency_p50_us << ", \"latency_p99_us\": " << latency_p99_us
+     << ", \"latency_max_us\": " << latency_max_us << ", \"state_lateness_p50_us\": " << state_lateness_p50_us
      << ", \"state_lateness_p99_us\": " << state_lateness_p99_us
      << ", \"state_lateness_max_us\": " << state_lateness_max_us << ", \"fifo_priority\": " << fifo_priority
      << ", \"memory_locked\": " << (memory_locked ? "true" : "false") << ", \"cpu\": " << cpu

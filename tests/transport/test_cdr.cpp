@@ -42,13 +42,9 @@ TEST(Cdr, TakeSerializedMatchesSerializeAndDecodes) {
 }
 
 TEST(Cdr, TakeSerializedIntoAReusedBufferGivesTheSameBytes) {
-  Participant participant = testing::make_participant();
-  Topic<msg::JointState> topic(participant, testing::unique_topic("cdr_reuse"));
-  Writer<msg::JointState> writer(participant, topic, QosProfile::keep_all());
-  Reader<msg::JointState> reader(participant, topic, QosProfile::keep_all());
-  WaitSet waitset(participant);
-  waitset.attach(reader, 0);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+  testing::SelfLoop<msg::JointState> loop("cdr_reuse");
+  ASSERT_TRUE(loop.matched());
+  auto& [participant, topic, writer, reader, waitset] = loop;
 
   // A buffer left over from a bigger batch with longer samples: it must come back with exactly what was
   // taken.

@@ -88,13 +88,9 @@ TEST(MessageRoundTrip, JointStateValuesAreBitExact) {
 }
 
 TEST(MessageRoundTrip, TakeEachVisitsValidSamplesOnce) {
-  Participant participant = testing::make_participant();
-  Topic<msg::JointCommand> topic(participant, testing::unique_topic("take_each"));
-  Writer<msg::JointCommand> writer(participant, topic, QosProfile::keep_all());
-  Reader<msg::JointCommand> reader(participant, topic, QosProfile::keep_all());
-  WaitSet waitset(participant);
-  waitset.attach(reader, 0);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+  testing::SelfLoop<msg::JointCommand> loop("take_each");
+  ASSERT_TRUE(loop.matched());
+  auto& [participant, topic, writer, reader, waitset] = loop;
 
   constexpr int kCount = 20;
   Sample<msg::JointCommand> command;

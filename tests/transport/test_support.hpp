@@ -21,6 +21,27 @@ inline std::string unique_topic(const std::string& base) {
   return "ntvarm_test/" + base + "_" + std::to_string(getpid());
 }
 
+// A writer and a reader of T on one topic of a fresh participant, reliable keep-all, with a waitset on the
+// reader (token 0): the set-up of the tests that send samples to themselves. ASSERT matched() first.
+template <class T>
+struct SelfLoop {
+  explicit SelfLoop(const std::string& topic_base)
+      : participant(make_participant()),
+        topic(participant, unique_topic(topic_base)),
+        writer(participant, topic, QosProfile::keep_all()),
+        reader(participant, topic, QosProfile::keep_all()),
+        waitset(participant) {
+    waitset.attach(reader, 0);
+  }
+  bool matched() const { return writer.wait_for_readers(1, std::chrono::seconds(2)); }
+
+  Participant participant;
+  Topic<T> topic;
+  Writer<T> writer;
+  Reader<T> reader;
+  WaitSet waitset;
+};
+
 // Takes from reader until `count` valid samples arrived or the timeout passed.
 template <class T>
 std::vector<Received<T>> take_valid(Reader<T>& reader, WaitSet& waitset, std::size_t count,

@@ -81,10 +81,8 @@ TEST(WaitSet, WakeFromAnotherThread) {
 }
 
 TEST(DataListener, TakesAsSamplesArriveAndStopsWhenRemoved) {
-  Participant participant = testing::make_participant();
-  Topic<msg::JointState> topic(participant, testing::unique_topic("data_listener"));
-  Reader<msg::JointState> reader(participant, topic, QosProfile::keep_all());
-  Writer<msg::JointState> writer(participant, topic, QosProfile::keep_all());
+  testing::SelfLoop<msg::JointState> loop("data_listener");
+  auto& [participant, topic, writer, reader, waitset] = loop;
   std::atomic<std::uint64_t> taken{0}, step_sum{0};
   reader.set_data_listener([&] {
     reader.take_each([&](const msg::JointState& s, const SampleInfo&) {

@@ -69,6 +69,8 @@ struct PlantSummary {
   std::uint64_t deadline_misses = 0;
   std::uint64_t hold_engagements = 0;
   std::uint64_t saturated_commands = 0;
+  std::uint64_t failed_writes =
+      0;  // states and statuses a writer could not write (a reader's history stayed full)
   // State published -> the command answering it received by the plant.
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
   // Realtime mode: how much later than its slot on the wall-clock schedule each state was published.
