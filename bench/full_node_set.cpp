@@ -71,51 +71,55 @@ struct Placement {
   int priority = 0;
   int own_cpu = -1;
   std::vector<int> start_cpus;
+  int state_write_priority = 0;  // the plant's, for its state writes (0: its priority)
 };
 
-// The loop's SCHED_FIFO priorities fall along the state's path, plant > wire > controller: a command's
-// receiver then preempts its sender at once (the controller's shadows and the wire's copies to the observers
-// wait), while a state's receiver waits only for what its sender does after the write (its copies to the
-// observers), which is shorter. Measured against equal priorities: the command hop into the wire 130 -> 68 us
-// (p50, one CPU).
+// The loop's SCHED_FIFO priorities: plant > wire > controller > the plant while it writes the state (its
+// DDS threads take the commands at its priority). Each hop's receiver but one then preempts its sender as
+// soon as its own copy is sent, and a writer sends the loop's copy before the observers'
+// (ParticipantSettings::observer), so the observers' copies and the work a sender does after its write wait
+// until the command is in. The exception is the wired state (wire -> controller): the wire stays above the
+// controller, so that the command's hop into the wire does not wait for the controller's shadows and copies.
+// Measured against equal priorities: the command hop into the wire 130 -> 68 us (p50, one CPU).
 std::map<launch::NodeRole, Placement> cpu_plan(const std::string& plan, int priority) {
   const int cpus = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int loop_cpu = cpus - 1;
   std::vector<int> others;
   for (int c = 0; c < loop_cpu; ++c) others.push_back(c);
   if (others.empty()) others.push_back(loop_cpu);
-  if (priority < 0 || priority > 96) {
+  if (priority == 1 || priority < 0 || priority > 96) {
     throw std::invalid_argument(
-        "--rt-priority must be in 0..96 for --full (the loop takes it to it + 2, "
+        "--rt-priority must be 0 or in 2..96 for --full (the loop takes it from it - 1 to it + 2, "
         "below the stall monitor's 99), got " +
         std::to_string(priority));
   }
   const int ladder = priority > 0 ? 1 : 0;  // priority 0: the loop's nodes time-shared too
   const int plant = priority + 2 * ladder, wire = priority + ladder, controller = priority;
+  const int step = priority > 0 ? priority - 1 : 0;
   using R = launch::NodeRole;
   if (plan == "one_cpu") {
-    return {{R::plant, {plant, loop_cpu, {}}},
+    return {{R::plant, {plant, loop_cpu, {}, step}},
             {R::controller, {controller, loop_cpu, {}}},
             {R::wire, {wire, -1, {loop_cpu}}},
             {R::estimator, {0, -1, {loop_cpu}}},
             {R::recorder, {0, -1, {loop_cpu}}}};
   }
   if (plan == "shared") {
-    return {{R::plant, {plant, loop_cpu, {}}},
+    return {{R::plant, {plant, loop_cpu, {}, step}},
             {R::controller, {controller, loop_cpu, {}}},
             {R::wire, {wire, -1, {loop_cpu}}},
             {R::estimator, {0, -1, others}},
             {R::recorder, {0, -1, others}}};
   }
   if (plan == "split") {
-    return {{R::plant, {plant, loop_cpu, {}}},
+    return {{R::plant, {plant, loop_cpu, {}, step}},
             {R::controller, {controller, others.front(), {}}},
             {R::wire, {wire, -1, {others.front()}}},
             {R::estimator, {0, -1, others}},
             {R::recorder, {0, -1, others}}};
   }
   if (plan == "fifo_any") {
-    return {{R::plant, {plant, -1, {}}},
+    return {{R::plant, {plant, -1, {}, step}},
             {R::controller, {controller, -1, {}}},
             {R::wire, {wire, -1, {}}},
             {R::estimator, {0, -1, {}}},
@@ -137,6 +141,7 @@ void add_placement_args(launch::NodeSpec& n, const Placement& p) {
   switch (n.role) {
     case launch::NodeRole::plant:
       add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      if (p.state_write_priority > 0) add({"--state-write-priority", std::to_string(p.state_write_priority)});
       if (p.priority == 0) add({"--no-mlock"});
       break;
     case launch::NodeRole::controller:
@@ -187,6 +192,7 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     const Placement& p = plan.at(n.role);
     add_placement_args(n, p);
     placement[n.name] = {{"fifo_priority", p.priority},
+                         {"state_write_priority", p.state_write_priority},
                          {"cpu", p.own_cpu >= 0          ? json(std::vector<int>{p.own_cpu})
                                  : !p.start_cpus.empty() ? json(p.start_cpus)
                                                          : json("any")}};

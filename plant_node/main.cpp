@@ -66,6 +66,10 @@ int main(int argc, char** argv) {
          "realtime mode: SCHED_FIFO priority of the node's threads (0: time-shared); skipped if refused")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
+  app.add_option("--state-write-priority", o.state_write_priority,
+                 "realtime mode: SCHED_FIFO priority to write the state at (0: the node's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
   app.add_option("--cpu", o.realtime_cpu, "realtime mode: bind the node's threads to this CPU (-1: any)")
       ->capture_default_str();
   bool no_mlock = false;

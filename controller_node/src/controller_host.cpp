@@ -101,8 +101,8 @@ bool ControllerHost::valid_state(const ControlInput& input) const {
          std::isfinite(input.time);
 }
 
-bool ControllerHost::warm(const Slot& s, std::uint64_t /*k*/) const {
-  return s.last_update_step && last_computed_ && *s.last_update_step == *last_computed_;
+bool ControllerHost::warm(const Slot& s) const {
+  return s.last_update_step && computed_before_ && *s.last_update_step == *computed_before_;
 }
 
 void ControllerHost::record(std::uint64_t k, std::string text) { events_.push_back({k, std::move(text)}); }
@@ -122,7 +122,7 @@ bool ControllerHost::seed(Slot& s, std::uint64_t k, const ControlInput& input, s
 
 Eigen::VectorXd ControllerHost::run(Slot& s, std::uint64_t k, const ControlInput& input, std::string& error) {
   ControlInput in = input;
-  in.dt = warm(s, k) ? std::max(0.0, input.time - s.last_time) : 0.0;
+  in.dt = warm(s) ? std::max(0.0, input.time - s.last_time) : 0.0;
   Eigen::VectorXd tau;
   try {
     tau = s.controller->update(in);
@@ -255,7 +255,7 @@ void ControllerHost::perform_switch(std::uint64_t k, const ControlInput& input, 
   Slot& target = slot(p.name);
   const std::string from = active_;
   std::string error;
-  if (!warm(target, k) && !seed(target, k, input, error)) {
+  if (!warm(target) && !seed(target, k, input, error)) {
     const std::string why = "switch to '" + p.name + "' at step " + std::to_string(k) + " failed: " + error;
     outcomes_.push_back({p.request_id, false, why});
     if (!fallback_) {
@@ -283,6 +283,12 @@ void ControllerHost::perform_switch(std::uint64_t k, const ControlInput& input, 
 }
 
 HostOutput ControllerHost::step(std::uint64_t k, const ControlInput& input) {
+  HostOutput out = command(k, input);
+  out.shadows = run_shadows(k, input);
+  return out;
+}
+
+HostOutput ControllerHost::command(std::uint64_t k, const ControlInput& input) {
   if (last_step_ && k <= *last_step_) {
     throw std::invalid_argument(
         fail("step " + std::to_string(k) + " does not follow step " + std::to_string(*last_step_)));
@@ -291,6 +297,8 @@ HostOutput ControllerHost::step(std::uint64_t k, const ControlInput& input) {
     throw std::invalid_argument(fail("measured state of step " + std::to_string(k) + " is unusable"));
   HostOutput out;
   out.step = k;
+  computed_before_ = last_computed_;
+  shadows_due_.reset();
   apply_estimates(k);
   if (pending_ && pending_->at_step <= k) perform_switch(k, input, out);
 
@@ -298,7 +306,7 @@ HostOutput ControllerHost::step(std::uint64_t k, const ControlInput& input) {
   std::string error;
   Eigen::VectorXd tau;
   // First step, or the controller missed the previous one: start it from the measured state.
-  const bool ready = warm(*active, k) || active->seeded_step == k || seed(*active, k, input, error);
+  const bool ready = warm(*active) || active->seeded_step == k || seed(*active, k, input, error);
   if (ready) tau = run(*active, k, input, error);
   if (tau.size() == 0) {
     const std::string why = "'" + active_ + "' failed at step " + std::to_string(k) + ": " + error;
@@ -358,23 +366,33 @@ HostOutput ControllerHost::step(std::uint64_t k, const ControlInput& input) {
   out.tau = tau;
   out.controller = active_;
 
+  last_step_ = last_computed_ = k;
+  last_good_q_ = input.q;
+  last_applied_ = out.tau;
+  shadows_due_ = k;
+  return out;
+}
+
+std::vector<ShadowOutput> ControllerHost::run_shadows(std::uint64_t k, const ControlInput& input) {
+  if (shadows_due_ != k) {
+    throw std::invalid_argument(fail("shadows of step " + std::to_string(k) +
+                                     " asked for, but that step's command was not just computed"));
+  }
+  shadows_due_.reset();
+  std::vector<ShadowOutput> shadows;
   for (Slot& s : slots_) {
     if (!s.shadow || s.name == active_ || s.last_update_step == k) continue;
     ShadowOutput shadow{s.name, {}};
     std::string why;
-    const bool seeded = warm(s, k) || s.seeded_step == k || seed(s, k, input, why);
+    const bool seeded = warm(s) || s.seeded_step == k || seed(s, k, input, why);
     if (seeded) shadow.tau = run(s, k, input, why);
     if (shadow.tau.size() == 0 && !s.failing) {
       record(k, "shadow '" + s.name + "' failed at step " + std::to_string(k) + ": " + why);
     }
     s.failing = shadow.tau.size() == 0;
-    out.shadows.push_back(std::move(shadow));
+    shadows.push_back(std::move(shadow));
   }
-
-  last_step_ = last_computed_ = k;
-  last_good_q_ = input.q;
-  last_applied_ = out.tau;
-  return out;
+  return shadows;
 }
 
 HostOutput ControllerHost::skip_step(std::uint64_t k) {

@@ -419,6 +419,7 @@ class Node {
     const auto n = static_cast<std::uint32_t>(o_.model.dof());
     HostOutput out;
     ControlInput in;
+    bool computed = false;  // by the host's laws (not a skipped step's hold torque)
     const bool sizes_ok = s.q._length == n && s.qd._length == n && s.q._buffer && s.qd._buffer;
     if (sizes_ok) {
       in.q = tp::view(s.q);
@@ -452,12 +453,15 @@ class Node {
         }
       }
       hold_state_ = &s;
-      out = host_.step(s.step, in);
+      out = host_.command(s.step, in);
       hold_state_ = nullptr;
       if (!estimate_ok) out.flags |= kStale;
+      computed = true;
     }
     last_step_ = s.step;
-    publish_command(s, out);
+    const std::int64_t sent_ns = publish_command(s, out);
+    // The shadows after the command: their torques are only reported, so they need not delay it.
+    if (computed) publish_shadows(s, host_.run_shadows(s.step, in), sent_ns);
     const HostStatus h = host_.status();
     if (host_.events().size() != published_events_ && h.last_event) latest_event_ = h.last_event->text;
     resolve_outcomes(s.step);
@@ -503,7 +507,8 @@ class Node {
     return gravity_torque(o_.model, hold_data_, q) - o_.config.takeover.hold_damping * qd;
   }
 
-  void publish_command(const msg::JointState& s, const HostOutput& out) {
+  // Returns the command's wall-clock stamp.
+  std::int64_t publish_command(const msg::JointState& s, const HostOutput& out) {
     tp::Sample<msg::JointCommand> c;
     c->robot_id = o_.robot_id;
     c->step = s.step;
@@ -515,7 +520,13 @@ class Node {
     tp::assign_joints(c->tau, out.tau, "tau");  // finite and of the robot's size: the host guarantees it
     if (publish(command_writer_, c)) ++commands_;
     if (log_) log_->write(s.step, s.sim_time, out.controller, out.flags, out.tau, tp::view(s.q));
-    for (const ShadowOutput& shadow : out.shadows) {
+    return c->source_wall_time_ns;
+  }
+
+  // Stamped like the command of their step.
+  void publish_shadows(const msg::JointState& s, const std::vector<ShadowOutput>& shadows,
+                       std::int64_t stamp_ns) {
+    for (const ShadowOutput& shadow : shadows) {
       if (shadow.tau.size() == 0) continue;
       tp::Sample<msg::JointCommand> sc;
       sc->robot_id = o_.robot_id;
@@ -523,7 +534,7 @@ class Node {
       sc->sequence_number = shadow_sequence_++;
       tp::assign_string(sc->source, o_.node_name, "source");
       tp::assign_string(sc->controller, fit(shadow.name, 32), "controller");
-      sc->source_wall_time_ns = c->source_wall_time_ns;
+      sc->source_wall_time_ns = stamp_ns;
       tp::assign_joints(sc->tau, shadow.tau, "tau");
       if (publish(shadow_writer_, sc)) ++shadow_commands_;
     }

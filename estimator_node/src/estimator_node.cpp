@@ -96,7 +96,8 @@ class Node {
       : o_(o),
         estimator_(make_self_tuning(o)),
         pairing_(static_cast<Eigen::Index>(o.model.dof())),
-        participant_(tp::node_participant(o.domain_id, o.loopback, o.topic_remap, o.participant)),
+        participant_(
+            tp::node_participant(o.domain_id, o.loopback, o.topic_remap, tp::as_observer(o.participant))),
         state_topic_(participant_),
         command_topic_(participant_),
         estimate_topic_(participant_),

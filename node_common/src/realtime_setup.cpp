@@ -1,6 +1,7 @@
 #include "ntvarm/node/realtime_setup.hpp"
 
 #include <malloc.h>
+#include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -56,6 +57,23 @@ RealtimeGrant enter_realtime(int fifo_priority, bool lock_memory, int cpu) {
     }
   }
   return grant;
+}
+
+std::string set_thread_fifo_priority(int fifo_priority) {
+  return set_thread_fifo_priority(pthread_self(), fifo_priority);
+}
+
+std::string set_thread_fifo_priority(pthread_t thread, int fifo_priority) {
+  if (fifo_priority < 1 || fifo_priority > 99) {
+    throw std::invalid_argument("thread SCHED_FIFO priority must be in 1..99, got " +
+                                std::to_string(fifo_priority));
+  }
+  sched_param param{};
+  param.sched_priority = fifo_priority;
+  const int error = pthread_setschedparam(thread, SCHED_FIFO, &param);
+  return error == 0
+             ? std::string()
+             : std::string("SCHED_FIFO ") + std::to_string(fifo_priority) + ": " + std::strerror(error);
 }
 
 }  // namespace ntvarm

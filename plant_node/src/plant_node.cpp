@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <thread>
 
 #include "ntvarm/node/latency_histogram.hpp"
+#include "ntvarm/node/priority_inheritance_mutex.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
@@ -229,6 +231,11 @@ class Plant {
 
   // Returns whether the state went out (see write_state).
   bool publish_state() {
+    prepare_state();
+    return write_state();
+  }
+
+  void prepare_state() {
     arm_.read_state(truth_);
     measured_q_ = truth_.q;
     measured_qd_ = truth_.qd;
@@ -246,7 +253,6 @@ class Plant {
     s.flags =
         (noise_.active() ? ntvarm_msg_STATE_NOISY : 0u) | (hold_active_ ? ntvarm_msg_STATE_HOLD_ACTIVE : 0u);
     last_state_wall_ns_ = s.source_wall_time_ns;
-    return write_state();
   }
 
   // The plant must outlive any peer: a write a lagging or dead reader blocks is counted, and the run goes on
@@ -623,23 +629,91 @@ class Plant {
     publish_state();  // the state after the last step, for the record
   }
 
+  void take_commands_in_receive_thread() {
+    // Nothing may leave a DDS callback.
+    try {
+      const std::lock_guard lock(command_mutex_);
+      const std::uint64_t before = applied_;
+      const Taken t = take_commands(false);
+      received_ = t.accepted || received_;
+      receive_thread_commands_ += applied_ - before;
+      if (t.answers_current && writing_lowered_.exchange(false)) {
+        set_thread_fifo_priority(stepping_thread_, grant_.fifo_priority);
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("{}: taking a command: {}", o_.node_name, e.what());
+    }
+  }
+
+  // Whether this thread can change its priority for the state's writes (see PlantOptions).
+  void check_state_write_priority() {
+    state_write_priority_ = grant_.fifo_priority;
+    if (grant_.fifo_priority == 0 || o_.state_write_priority == 0 ||
+        o_.state_write_priority == grant_.fifo_priority) {
+      return;
+    }
+    std::string refused = set_thread_fifo_priority(o_.state_write_priority);
+    if (refused.empty()) refused = set_thread_fifo_priority(grant_.fifo_priority);
+    if (refused.empty()) {
+      state_write_priority_ = o_.state_write_priority;
+    } else {
+      spdlog::info("{}: writing the state at priority {}: {}", o_.node_name, grant_.fifo_priority, refused);
+    }
+  }
+
+  // This thread only (DDS's threads keep the node's priority). It is back at the node's priority as soon as
+  // the command answering the state is in (the receive thread raises it: the observers' copies then go out
+  // at once) or, failing that, when the write returns.
+  void write_state_at_its_priority() {
+    if (state_write_priority_ == grant_.fifo_priority) {
+      write_state();
+      return;
+    }
+    set_thread_fifo_priority(state_write_priority_);
+    writing_lowered_ = true;
+    write_state();
+    if (writing_lowered_.exchange(false)) set_thread_fifo_priority(grant_.fifo_priority);
+  }
+
+  // Realtime: the commands are taken in DDS's receive thread as they arrive (no wake-up of and switch to this
+  // thread on the loop's last hop); this thread steps the arm and publishes the state, holding
+  // command_mutex_ except while it sleeps and while it writes the state (at PlantOptions::
+  // state_write_priority, so that the wire and then the controller run as soon as the state reaches them).
   void run_realtime(const StopFlag& stop) {
+    stepping_thread_ = pthread_self();
+    check_state_write_priority();
+    const struct CommandsInReceiveThread {
+      Plant& plant;
+      explicit CommandsInReceiveThread(Plant& p) : plant(p) {
+        plant.waitset_.detach(kCommandToken);
+        plant.command_reader_.set_data_listener([&p = plant] { p.take_commands_in_receive_thread(); });
+      }
+      // After `lock` below is released: a listener call in progress may be waiting for the mutex.
+      ~CommandsInReceiveThread() {
+        plant.command_reader_.set_data_listener({});
+        plant.waitset_.attach(plant.command_reader_, kCommandToken);
+      }
+    } listener(*this);
+    std::unique_lock lock(command_mutex_);
+    const auto unlocked = [&lock](auto&& f) {
+      lock.unlock();
+      f();
+      lock.lock();
+    };
     const auto period = to_ns(o_.dt);
     auto slot = Clock::now();  // when the current state was due
-    publish_state();
+    prepare_state();
+    unlocked([&] { write_state_at_its_priority(); });
     lateness_us_.add(0.0);
     for (; step_ < steps_ && !stop.requested() && !stop_requested_;) {
       const auto next = slot + period;
       // Commands arriving during the period: the latest valid one is applied at its end (zero-order hold).
-      // Once the one answering this step is in, nothing more is expected: sleep to the period's end.
-      bool got = false, answered = false;
-      while (!answered && Clock::now() < next && !stop.requested()) {
-        const Taken t = wait_and_take(next, false);
-        got = got || t.accepted;
-        answered = t.answers_current;
-      }
-      sleep_until(next);
-      got = take_commands(false).accepted || got;  // any that came in while sleeping
+      // Control requests and plant events are taken then too: they act at a step boundary anyway.
+      unlocked([&] { sleep_until(next); });
+      take_control();
+      take_events();
+      const bool got = take_commands(false).accepted || received_;  // any the listener has not seen yet
+      received_ = false;
       if (got) {
         command_arrived();
       } else {
@@ -647,14 +721,17 @@ class Plant {
         missed_period();
       }
       if (paused_) {
-        wait_while_paused(stop);
+        unlocked([&] { wait_while_paused(stop); });
         slot = Clock::now() - period;  // a pause restarts the schedule; it is not a deadline miss
       }
       apply_scheduled_events();
       advance();
-      publish_state();
-      slot = slot + period;
+      prepare_state();
+      // When the state went out: the write itself returns only after the loop's hops it set off, which
+      // preempt this thread.
       const auto now = Clock::now();
+      unlocked([&] { write_state_at_its_priority(); });
+      slot = slot + period;
       lateness_us_.add(std::chrono::duration<double, std::micro>(now - slot).count());
       if (now > slot + period) {  // the loop fell more than a period behind the wall clock
         ++deadline_misses_;
@@ -689,6 +766,8 @@ class Plant {
     s.state_lateness_p99_us = lateness_us_.percentile(0.99);
     s.state_lateness_max_us = lateness_us_.max();
     s.fifo_priority = grant_.fifo_priority;
+    s.state_write_priority = state_write_priority_;
+    s.receive_thread_commands = receive_thread_commands_;
     s.memory_locked = grant_.memory_locked;
     s.cpu = grant_.cpu;
     s.start_resends = start_resends_;
@@ -706,6 +785,9 @@ class Plant {
 
   const PlantOptions& o_;
   RealtimeGrant grant_;
+  // Realtime: what the receive thread (taking commands) and this one (stepping) share. Declared before the
+  // readers, so that it outlives a listener call in progress when they go.
+  PriorityInheritanceMutex command_mutex_;
   sim::BulletArm arm_;
   CommandGate gate_;
   SafeHold hold_;
@@ -755,6 +837,13 @@ class Plant {
   std::vector<CommandWriter> command_writers_;
   std::uint64_t rogue_writers_ = 0, rogue_commands_ = 0;
   bool hold_active_ = false, stop_requested_ = false, paused_ = false;
+  // Realtime: a valid command was accepted by the receive thread in the current period; commands it
+  // accepted in all; the stepping thread's priority.
+  bool received_ = false;
+  std::uint64_t receive_thread_commands_ = 0;
+  pthread_t stepping_thread_{};
+  std::atomic<bool> writing_lowered_{false};  // the stepping thread is at state_write_priority_
+  int state_write_priority_ = 0;
 };
 
 }  // namespace
@@ -773,6 +862,8 @@ std::string PlantSummary::to_json() const {
      << ", \"latency_max_us\": " << latency_max_us << ", \"state_lateness_p50_us\": " << state_lateness_p50_us
      << ", \"state_lateness_p99_us\": " << state_lateness_p99_us
      << ", \"state_lateness_max_us\": " << state_lateness_max_us << ", \"fifo_priority\": " << fifo_priority
+     << ", \"state_write_priority\": " << state_write_priority
+     << ", \"receive_thread_commands\": " << receive_thread_commands
      << ", \"memory_locked\": " << (memory_locked ? "true" : "false") << ", \"cpu\": " << cpu
      << ", \"start_resends\": " << start_resends << ", \"rogue_writers\": " << rogue_writers
      << ", \"rogue_commands\": " << rogue_commands << ", \"final_q\": " << json_vector(final_q)

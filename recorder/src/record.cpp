@@ -134,7 +134,7 @@ class Recorder {
   Recorder(const RecordOptions& o, RunControl& control)
       : o_(o),
         control_(control),
-        participant_(tp::node_participant(o.domain_id, o.loopback, {}, o.participant)),
+        participant_(tp::node_participant(o.domain_id, o.loopback, {}, tp::as_observer(o.participant))),
         monitor_(participant_),
         waitset_(participant_),
         sink_(o) {

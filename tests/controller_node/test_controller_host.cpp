@@ -202,6 +202,59 @@ TEST(ControllerHost, BlendIsTheWeightedSumOfBothLawsInMotion) {
   EXPECT_LT(largest_step_in_blend, jump / 5.0);
 }
 
+// The node sends the command first and runs the shadows after it (command() then run_shadows()). An
+// adaptive shadow must stay warm that way: its torques equal those of an instance updated every step with
+// dt = kDt (a shadow re-seeded each step would restart its adaptation at dt = 0 and differ within steps).
+TEST(ControllerHost, ShadowsRunAfterTheCommandStayWarm) {
+  const Model model = thesis_two_link();
+  HostConfig config;
+  config.controllers = {{"pd", "pd_gravity", {}}, {"adaptive", "performance_adaptive", {}}};
+  config.active = "pd";
+  config.shadow = {"adaptive"};
+  const JointwiseTrajectory trajectory(CosineProfile(2.0, 0.5, 0.5), 2);
+  ControllerHost host(config, node_builder(model), model.dof());
+  auto pd = make_node_controller("pd_gravity", model, {}, false);
+  auto adaptive = make_node_controller("performance_adaptive", model, {}, false);
+  Data data(model);
+  TrajectoryPoint p = trajectory.at(0.0);
+  Eigen::VectorXd q = p.q, qd = p.qd;
+  double shadow_moved = 0.0;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    ControlInput in;
+    in.time = static_cast<double>(k) * kDt;
+    in.q = q;
+    in.qd = qd;
+    p = trajectory.at(in.time);
+    in.q_desired = p.q;
+    in.qd_desired = p.qd;
+    in.qdd_desired = p.qdd;
+    const HostOutput out = host.command(k, in);
+    EXPECT_TRUE(out.shadows.empty());
+    const std::vector<ShadowOutput> shadows = host.run_shadows(k, in);
+    if (k == 0) {
+      pd->reset(in, false);
+      adaptive->reset(in, false);
+    }
+    ControlInput replay = in;
+    replay.dt = k == 0 ? 0.0 : kDt;
+    const Eigen::VectorXd a = pd->update(replay), b = adaptive->update(replay);
+    ASSERT_TRUE(out.tau.isApprox(a, 1e-12)) << "step " << k;
+    ASSERT_EQ(shadows.size(), 1u);
+    EXPECT_EQ(shadows[0].name, "adaptive");
+    ASSERT_TRUE(shadows[0].tau.isApprox(b, 1e-12))
+        << "step " << k << ": " << shadows[0].tau.transpose() << " vs " << b.transpose();
+    shadow_moved = std::max(shadow_moved, (b - a).cwiseAbs().maxCoeff());
+    rk4_step(model, data, q, qd, out.tau, kDt);
+  }
+  EXPECT_GT(shadow_moved, 1e-3);  // the two laws differ, so the comparison above can tell them apart
+  // Shadows only for the step just computed, and once.
+  EXPECT_THROW(host.run_shadows(299, at_rest(q, 0.299)), std::invalid_argument);
+  host.command(300, at_rest(q, 0.300));
+  EXPECT_THROW(host.run_shadows(299, at_rest(q, 0.299)), std::invalid_argument);
+  EXPECT_EQ(host.run_shadows(300, at_rest(q, 0.300)).size(), 1u);
+  EXPECT_THROW(host.run_shadows(300, at_rest(q, 0.300)), std::invalid_argument);
+}
+
 TEST(ControllerHost, NonFiniteTorqueFallsBackToHold) {
   const Model model = thesis_two_link();
   HostConfig config;

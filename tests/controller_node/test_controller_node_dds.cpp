@@ -95,8 +95,8 @@ struct RunResult {
 // plant_node and controller_node on thesis2link, in lockstep unless mode says realtime; the trajectory
 // 1 + sin(pi t) (f = 0.5 of Section 6.5), the arm starting on it (q = 1, q' = pi).
 RunResult run_with_plant(int domain, const std::string& name, const std::string& config_yaml, double duration,
-                         std::vector<std::string> extra_node_args = {},
-                         const std::string& mode = "lockstep") {
+                         std::vector<std::string> extra_node_args = {}, const std::string& mode = "lockstep",
+                         const std::vector<std::string>& extra_plant_args = {}) {
   const std::string config = temp_path(name + ".yaml"), log = temp_path(name + ".csv"),
                     summary = temp_path(name + ".summary.json");
   std::ofstream(config) << config_yaml;
@@ -114,28 +114,29 @@ RunResult run_with_plant(int domain, const std::string& name, const std::string&
   node_args.insert(node_args.end(), extra_node_args.begin(), extra_node_args.end());
   ChildProcess node(node_args, domain, temp_path(name + ".node"));
   const std::string qd0 = std::to_string(std::numbers::pi);
-  ChildProcess plant({NTVARM_PLANT_NODE_BIN,
-                      "--robot",
-                      "thesis2link",
-                      "--mode",
-                      mode,
-                      "--dt",
-                      "0.001",
-                      "--duration",
-                      std::to_string(duration),
-                      "--q0",
-                      "1,1",
-                      "--qd0",
-                      qd0 + "," + qd0,
-                      "--source",
-                      "ctrl",
-                      "--lockstep-timeout",
-                      "5",
-                      "--summary",
-                      summary,
-                      "--log-level",
-                      "warn"},
-                     domain, temp_path(name + ".plant"));
+  std::vector<std::string> plant_args = {NTVARM_PLANT_NODE_BIN,
+                                         "--robot",
+                                         "thesis2link",
+                                         "--mode",
+                                         mode,
+                                         "--dt",
+                                         "0.001",
+                                         "--duration",
+                                         std::to_string(duration),
+                                         "--q0",
+                                         "1,1",
+                                         "--qd0",
+                                         qd0 + "," + qd0,
+                                         "--source",
+                                         "ctrl",
+                                         "--lockstep-timeout",
+                                         "5",
+                                         "--summary",
+                                         summary,
+                                         "--log-level",
+                                         "warn"};
+  plant_args.insert(plant_args.end(), extra_plant_args.begin(), extra_plant_args.end());
+  ChildProcess plant(plant_args, domain, temp_path(name + ".plant"));
   RunResult r;
   r.plant_exit = plant.wait_for(seconds(90)).value_or(-1);
   r.node_exit = node.wait_for(seconds(10)).value_or(-1);
@@ -202,13 +203,17 @@ void expect_clean_run(const RunResult& r, std::uint64_t steps) {
 // thread, which waits for the plant's reader). Whatever the machine does to the timing, each state it takes
 // is answered exactly once, in step order, and nearly all of them by the receive thread (the node's thread
 // takes only what arrives while it holds the lock).
+// The realtime loop as bench_loop --full runs it: the controller answers each state in its receive thread,
+// the plant takes the commands in its own and writes the state below the controller's priority (when the
+// machine grants real-time priorities; the threads are used either way).
 TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
   const RunResult r = run_with_plant(domain_for(6), "realtime",
                                      "controllers:\n"
                                      "  - {name: pd, type: pd_gravity}\n"
                                      "active: pd\n"
                                      "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n",
-                                     2.0, {}, "realtime");
+                                     2.0, {"--rt-priority", "70"}, "realtime",
+                                     {"--rt-priority", "72", "--state-write-priority", "69"});
   EXPECT_EQ(r.plant_exit, 0) << r.plant_stderr;
   EXPECT_EQ(r.node_exit, 0) << r.node_stderr;
   const double states = json_number(r.node_stdout, "states");
@@ -218,7 +223,15 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
   EXPECT_GT(json_number(r.node_stdout, "receive_thread_states"), 0.9 * states) << r.node_stdout;
   ASSERT_EQ(r.commands.size(), static_cast<std::size_t>(states));
   for (std::size_t i = 1; i < r.commands.size(); ++i) ASSERT_GT(r.commands[i].step, r.commands[i - 1].step);
-  EXPECT_GT(json_number(r.plant_summary, "commands_applied"), 0.0) << r.plant_summary;
+  const double applied = json_number(r.plant_summary, "commands_applied");
+  EXPECT_GT(applied, 0.9 * states) << r.plant_summary;
+  // Every command but those of the last period (taken at its end) came through the plant's receive thread.
+  EXPECT_GE(json_number(r.plant_summary, "receive_thread_commands"), applied - 1) << r.plant_summary;
+  if (json_number(r.plant_summary, "fifo_priority") == 72) {
+    EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 69) << r.plant_summary;
+  } else {
+    EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 0) << r.plant_summary;
+  }
 }
 
 // pd_gravity -> the thesis's Chapter-6 law (its Section 6.5 setting, cold: A = 0) -> Slotine-Li in the

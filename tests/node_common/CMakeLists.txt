@@ -1,2 +1,3 @@
 # What the node executables share (node_common).
-ntvarm_add_test(test_node_common node SOURCES test_latency_histogram.cpp LIBS ntvarm_node_common)
+ntvarm_add_test(test_node_common node SOURCES test_latency_histogram.cpp test_realtime_threads.cpp
+  LIBS ntvarm_node_common)

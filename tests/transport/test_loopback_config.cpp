@@ -1,10 +1,13 @@
 // The loopback configuration is accepted by Cyclone DDS, domain creation errors are reported, and the test
 // domain id follows NTVARM_DOMAIN_ID.
 
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <stdlib.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,6 +24,44 @@ TEST(LoopbackConfig, NamesLoopbackOnlySettings) {
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<MaxAutoParticipantIndex>11</MaxAutoParticipantIndex>"), std::string::npos);
   EXPECT_THROW(loopback_config(0), std::invalid_argument);
+}
+
+TEST(LoopbackConfig, FixedParticipantIndex) {
+  EXPECT_NE(loopback_config().find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
+  EXPECT_NE(loopback_config(12, 7).find("<ParticipantIndex>7</ParticipantIndex>"), std::string::npos);
+  EXPECT_THROW(loopback_config(12, 12), std::invalid_argument);
+  EXPECT_THROW(loopback_config(12, -1), std::invalid_argument);
+}
+
+// Whether a process could bind this UDP port now.
+bool port_bindable(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_ANY);
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  ::close(fd);
+  return bound;
+}
+
+// An observer binds the ports of index kLoopbackParticipants - 2 (the highest that discovery probes); a node
+// participant those of the lowest free index.
+TEST(LoopbackConfig, ObserverTakesTheHighestProbedIndex) {
+  const auto id = static_cast<std::uint32_t>(test_domain_id());
+  const int top = kLoopbackParticipants - 2;
+  ASSERT_TRUE(port_bindable(loopback_discovery_port(id, top)));
+  {
+    const Participant observer = node_participant(id, true, {}, as_observer({}));
+    EXPECT_FALSE(port_bindable(loopback_discovery_port(id, top)));
+    EXPECT_FALSE(port_bindable(loopback_discovery_port(id, top) + 1));
+    EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top - 1)));
+    EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top + 1)));
+  }
+  EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top)));  // released with the participant
+  const Participant node = node_participant(id, true, {}, {});
+  EXPECT_FALSE(port_bindable(loopback_discovery_port(id, 0)));
+  EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top)));
 }
 
 TEST(LoopbackConfig, TwelveParticipantsFitOnOneDomain) {

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -87,6 +88,35 @@ TEST(TwoProcess, LockstepRoundTrip) {
   std::sort(round_trip_us.begin() + 1, round_trip_us.end());
   std::printf("two-process round trip: first %.0f us; next %d: median %.0f us, max %.0f us\n", first,
               kSteps - 1, round_trip_us[1 + (kSteps - 1) / 2], round_trip_us.back());
+}
+
+// An observer (recorder, estimator) takes a high participant index so that writers serve the loop's readers
+// first. Started before the others, as the launcher starts the recorder, it must still be discovered at once
+// by a participant that comes later: at the top index (23) that took 7.6 s (Cyclone's periodic
+// announcement), at the one below it 5 ms.
+TEST(TwoProcess, ObserverStartedFirstIsDiscoveredAtOnce) {
+  const auto id = static_cast<std::uint32_t>(test_domain_id());
+  const std::string domain = std::to_string(id);
+  const std::string state_topic = testing::unique_topic("observer_state");
+  const std::string command_topic = testing::unique_topic("observer_command");
+  Participant observer = node_participant(id, true, {}, as_observer({}));
+  Topic<msg::JointState> states(observer, state_topic);
+  Writer<msg::JointState> writer(observer, states, QosProfile::keep_all());
+  // Past the observer's first announcements (a peer starting during them learns of it from those).
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
+          command_topic.c_str(), "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const bool discovered = writer.wait_for_readers(1, std::chrono::seconds(3));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  reap(pid, milliseconds(0));
+  EXPECT_TRUE(discovered) << "the peer started after the observer was not discovered within 3 s";
+  std::printf("observer discovered by a later peer after %.3f s\n", seconds);
 }
 
 // A reader that stops acknowledging (its process stopped) fills a reliable keep-all writer's history; the

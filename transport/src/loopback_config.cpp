@@ -14,16 +14,24 @@
 
 namespace ntvarm::transport {
 
-std::string loopback_config(int max_participants) {
+std::string loopback_config(int max_participants, std::optional<int> participant_index) {
   if (max_participants < 1 || max_participants > 120) {
     throw std::invalid_argument("loopback_config: max_participants must be in 1..120, got " +
                                 std::to_string(max_participants));
   }
+  if (participant_index && (*participant_index < 0 || *participant_index >= max_participants)) {
+    throw std::invalid_argument("loopback_config: participant_index must be in 0.." +
+                                std::to_string(max_participants - 1) + ", got " +
+                                std::to_string(*participant_index));
+  }
+  const std::string index = participant_index ? std::to_string(*participant_index) : "auto";
   // Domain Id="any": the configuration applies to whatever domain id it is created for.
   return "<CycloneDDS><Domain Id=\"any\">"
          "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
          "<AllowMulticast>false</AllowMulticast></General>"
-         "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+         "<Discovery><ParticipantIndex>" +
+         index +
+         "</ParticipantIndex>"
          "<MaxAutoParticipantIndex>" +
          std::to_string(max_participants - 1) +
          "</MaxAutoParticipantIndex>"

@@ -120,6 +120,12 @@ class ControllerHost {
   /// per-controller dt is derived from input.time (0 right after a reset).
   HostOutput step(std::uint64_t k, const ControlInput& input);
 
+  /// step() in two halves, for a caller that sends the command before the shadows are computed: the
+  /// command of step k (shadows left empty), then the shadows of that same step, from the same input.
+  /// run_shadows() throws std::invalid_argument unless k is the step command() just computed.
+  HostOutput command(std::uint64_t k, const ControlInput& input);
+  std::vector<ShadowOutput> run_shadows(std::uint64_t k, const ControlInput& input);
+
   /// For a step whose state could not be used: the hold controller's torque at the last good measured state
   /// with zero velocity (zeros before any good state), flagged fallback; nothing else is updated.
   HostOutput skip_step(std::uint64_t k);
@@ -186,7 +192,7 @@ class ControllerHost {
   };
 
   Slot& slot(const std::string& name);
-  bool warm(const Slot& s, std::uint64_t k) const;
+  bool warm(const Slot& s) const;
   // Updates one controller; returns its torque or an empty vector (with `error` set) when it throws or the
   // torque is not finite.
   Eigen::VectorXd run(Slot& s, std::uint64_t k, const ControlInput& input, std::string& error);
@@ -213,7 +219,10 @@ class ControllerHost {
   EstimateCounters estimate_counters_;
   std::vector<HostEvent> events_;
   std::optional<std::uint64_t> last_step_;      // last step seen (computed or skipped)
-  std::optional<std::uint64_t> last_computed_;  // last step computed by step()
+  std::optional<std::uint64_t> last_computed_;  // last step computed by command()
+  // The computed step before the one being computed: a controller updated there is warm (its dt runs on).
+  std::optional<std::uint64_t> computed_before_;
+  std::optional<std::uint64_t> shadows_due_;  // the step command() computed and whose shadows have not run
   Eigen::VectorXd last_good_q_, last_applied_;
   // Take-over in progress: the law blended out, its length and the first step it applied to.
   TorqueLaw takeover_law_;

@@ -4,6 +4,8 @@
 // without it and reports what it got.
 #pragma once
 
+#include <pthread.h>
+
 #include <string>
 
 namespace ntvarm {
@@ -23,5 +25,11 @@ struct RealtimeGrant {
 /// gets (no trimming of the heap, no separate mappings for large blocks). Throws std::invalid_argument for a
 /// priority outside 0..99.
 RealtimeGrant enter_realtime(int fifo_priority, bool lock_memory, int cpu = -1);
+
+/// Moves one thread alone (not the threads it made before) to SCHED_FIFO `fifo_priority` (1..99, else
+/// std::invalid_argument): the calling thread, or `thread`. Returns the reason it was refused, empty on
+/// success.
+std::string set_thread_fifo_priority(int fifo_priority);
+std::string set_thread_fifo_priority(pthread_t thread, int fifo_priority);
 
 }  // namespace ntvarm

@@ -52,6 +52,11 @@ struct PlantOptions {
   // Realtime mode only: SCHED_FIFO priority for the node's threads (0: stay time-shared) and mlockall; each
   // is skipped quietly when the OS refuses it, and the summary says what was granted.
   int realtime_priority = 70;
+  // Realtime: the SCHED_FIFO priority the node's stepping thread writes the state at (0: the node's), back
+  // at the node's once the write returns. Below the wire's and the controller's, each of the state's
+  // receivers preempts the write as soon as its own copy is sent, so the command comes back before the
+  // observers' copies go out; DDS's threads, which take the commands, keep the node's priority.
+  int state_write_priority = 0;
   bool lock_memory = true;
   int realtime_cpu = -1;  // >= 0: bind the node's threads to this CPU (realtime mode)
   PlantEvents events;
@@ -75,9 +80,11 @@ struct PlantSummary {
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
   // Realtime mode: how much later than its slot on the wall-clock schedule each state was published.
   double state_lateness_p50_us = 0.0, state_lateness_p99_us = 0.0, state_lateness_max_us = 0.0;
-  int fifo_priority = 0;            // SCHED_FIFO priority the node ran at (0: time-shared)
-  bool memory_locked = false;       // mlockall granted
-  int cpu = -1;                     // the CPU its threads were bound to (-1: any)
+  int fifo_priority = 0;                      // SCHED_FIFO priority the node ran at (0: time-shared)
+  int state_write_priority = 0;               // ... and that it wrote the state at (realtime)
+  std::uint64_t receive_thread_commands = 0;  // realtime: commands accepted in DDS's receive thread
+  bool memory_locked = false;                 // mlockall granted
+  int cpu = -1;                               // the CPU its threads were bound to (-1: any)
   std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
   // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
   // that sent commands of a source other than the selected one; and the commands they sent that way.

@@ -1,13 +1,26 @@
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 namespace ntvarm::transport {
 
+inline constexpr int kLoopbackParticipants = 24;
+
 // Cyclone DDS XML configuration that keeps all traffic on the loopback interface: interface lo, no multicast
-// (lo has no multicast flag), unicast discovery of 127.0.0.1, automatic participant indices up to
-// max_participants - 1 (every participant on the host needs its own index), shared memory off.
-std::string loopback_config(int max_participants = 24);
+// (lo has no multicast flag), unicast discovery of 127.0.0.1, shared memory off. The participant index is
+// the lowest free one, or `participant_index` (0 .. max_participants - 1; domain creation fails when its
+// ports are taken). Cyclone sends a new participant's announcements to the ports of indices 0 ..
+// max_participants - 2: a participant at the top index is found late by those that start after it.
+std::string loopback_config(int max_participants = kLoopbackParticipants,
+                            std::optional<int> participant_index = std::nullopt);
+
+// The unicast discovery port of a participant index (Cyclone's default port mapping: 7400 + 250 domain + 10
+// + 2 index); its unicast data port is the next one.
+constexpr int loopback_discovery_port(std::uint32_t domain_id, int participant_index) {
+  return 7400 + 250 * static_cast<int>(domain_id) + 10 + 2 * participant_index;
+}
 
 // Domain ids for tests. Each `slot` (a test's own numbering of the domains it needs, 0 for the first) gets a
 // domain of its own for the life of the process: with NTVARM_DOMAIN_ID set (0..230, else

@@ -40,7 +40,16 @@ inline constexpr const char* kNodeUserDataPrefix = "ntvarm.node=";
 struct ParticipantSettings {
   std::string node_name;                  // empty: announce nothing
   std::optional<SecurityFiles> security;  // empty: no DDS Security
+  // A node that only listens to the loop (recorder, estimator). On loopback it takes the highest free
+  // participant index: a writer sends to its readers' ports in ascending order, so the loop's own readers
+  // get each sample before the observers' copies are sent.
+  bool observer = false;
 };
+
+inline ParticipantSettings as_observer(ParticipantSettings settings) {
+  settings.observer = true;
+  return settings;
+}
 
 /// A node's settings from its command line: announce `node_name`; with `security_dir` non-empty (a folder
 /// made by `ntv security init`) use the identity of that name from it, its files checked now
@@ -79,9 +88,10 @@ class Participant {
   TopicRemap remap_;
 };
 
-/// The participant every node makes: on the loopback-only configuration (loopback_config()) or, for runs
-/// across hosts, on Cyclone's default one (CYCLONEDDS_URI); its topics renamed by `remap`; announcing
-/// `settings.node_name` and secured with `settings.security` when given.
+/// The participant every node makes: on the loopback-only configuration (loopback_config(); an observer's
+/// at the highest free participant index) or, for runs across hosts, on Cyclone's default one
+/// (CYCLONEDDS_URI); its topics renamed by `remap`; announcing `settings.node_name` and secured with
+/// `settings.security` when given.
 Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap remap = {},
                              const ParticipantSettings& settings = {});
 
