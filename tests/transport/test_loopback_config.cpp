@@ -1,13 +1,10 @@
 // The loopback configuration is accepted by Cyclone DDS, domain creation errors are reported, and the test
 // domain id follows NTVARM_DOMAIN_ID.
 
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <stdlib.h>
 #include <sys/file.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -33,35 +30,23 @@ TEST(LoopbackConfig, FixedParticipantIndex) {
   EXPECT_THROW(loopback_config(12, -1), std::invalid_argument);
 }
 
-// Whether a process could bind this UDP port now.
-bool port_bindable(int port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_ANY);
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-  ::close(fd);
-  return bound;
-}
-
 // An observer binds the ports of index kLoopbackParticipants - 2 (the highest that discovery probes); a node
 // participant those of the lowest free index.
 TEST(LoopbackConfig, ObserverTakesTheHighestProbedIndex) {
   const auto id = static_cast<std::uint32_t>(test_domain_id());
   const int top = kLoopbackParticipants - 2;
-  ASSERT_TRUE(port_bindable(loopback_discovery_port(id, top)));
+  ASSERT_TRUE(udp_port_free(loopback_discovery_port(id, top)));
   {
     const Participant observer = node_participant(id, true, {}, as_observer({}));
-    EXPECT_FALSE(port_bindable(loopback_discovery_port(id, top)));
-    EXPECT_FALSE(port_bindable(loopback_discovery_port(id, top) + 1));
-    EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top - 1)));
-    EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top + 1)));
+    EXPECT_FALSE(udp_port_free(loopback_discovery_port(id, top)));
+    EXPECT_FALSE(udp_port_free(loopback_discovery_port(id, top) + 1));
+    EXPECT_TRUE(udp_port_free(loopback_discovery_port(id, top - 1)));
+    EXPECT_TRUE(udp_port_free(loopback_discovery_port(id, top + 1)));
   }
-  EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top)));  // released with the participant
+  EXPECT_TRUE(udp_port_free(loopback_discovery_port(id, top)));  // released with the participant
   const Participant node = node_participant(id, true, {}, {});
-  EXPECT_FALSE(port_bindable(loopback_discovery_port(id, 0)));
-  EXPECT_TRUE(port_bindable(loopback_discovery_port(id, top)));
+  EXPECT_FALSE(udp_port_free(loopback_discovery_port(id, 0)));
+  EXPECT_TRUE(udp_port_free(loopback_discovery_port(id, top)));
 }
 
 TEST(LoopbackConfig, TwelveParticipantsFitOnOneDomain) {

@@ -30,6 +30,19 @@ int reap(pid_t pid, milliseconds timeout) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Starts transport_echo_peer (answers `count` states, then exits); -1 if fork failed.
+pid_t start_echo_peer(const std::string& domain, const std::string& state_topic,
+                      const std::string& command_topic, const std::string& count) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // Only exec in the child: the parent's DDS threads do not exist here.
+    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
+          command_topic.c_str(), count.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 TEST(TwoProcess, LockstepRoundTrip) {
   constexpr int kSteps = 50;
   const std::string domain = std::to_string(test_domain_id());
@@ -45,14 +58,8 @@ TEST(TwoProcess, LockstepRoundTrip) {
   WaitSet waitset(participant);
   waitset.attach(command_reader, 0);
 
-  const pid_t pid = fork();
+  const pid_t pid = start_echo_peer(domain, state_topic, command_topic, count);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    // Only exec in the child: the parent's DDS threads do not exist here.
-    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
-          command_topic.c_str(), count.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
 
   const bool discovered = state_writer.wait_for_readers(1, std::chrono::seconds(4)) &&
                           command_reader.wait_for_writers(1, std::chrono::seconds(4));
@@ -104,13 +111,8 @@ TEST(TwoProcess, ObserverStartedFirstIsDiscoveredAtOnce) {
   Writer<msg::JointState> writer(observer, states, QosProfile::keep_all());
   // Past the observer's first announcements (a peer starting during them learns of it from those).
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const pid_t pid = fork();
+  const pid_t pid = start_echo_peer(domain, state_topic, command_topic, "1");
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
-          command_topic.c_str(), "1", static_cast<char*>(nullptr));
-    _exit(127);
-  }
   const auto start = std::chrono::steady_clock::now();
   const bool discovered = writer.wait_for_readers(1, std::chrono::seconds(3));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -129,13 +131,8 @@ TEST(TwoProcess, TryWriteCountsWhatAStoppedReaderHoldsUp) {
   Participant participant = testing::make_participant();
   Topic<msg::JointState> states(participant, state_topic);
   Writer<msg::JointState> writer(participant, states, QosProfile::keep_all());
-  const pid_t pid = fork();
+  const pid_t pid = start_echo_peer(domain, state_topic, command_topic, "1000000");
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(NTVARM_TRANSPORT_ECHO_PEER, NTVARM_TRANSPORT_ECHO_PEER, domain.c_str(), state_topic.c_str(),
-          command_topic.c_str(), "1000000", static_cast<char*>(nullptr));
-    _exit(127);
-  }
   if (!writer.wait_for_readers(1, std::chrono::seconds(4))) {
     reap(pid, milliseconds(0));
     FAIL() << "the peer process was not discovered within 4 s";

@@ -1,7 +1,10 @@
 #include "ntvarm/transport/loopback_config.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -75,6 +78,18 @@ bool try_hold(const std::string& folder, int domain) {
 }
 
 }  // namespace
+
+bool udp_port_free(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_ANY);
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  ::close(fd);
+  return bound;
+}
 
 int test_domain_id(int slot) {
   if (const std::optional<int> id = domain_from_environment()) return (*id + 37 * slot) % (kMaxDomain + 1);

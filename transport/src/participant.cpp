@@ -1,10 +1,6 @@
 #include "ntvarm/transport/participant.hpp"
 
-#include <arpa/inet.h>
 #include <dds/dds.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <string>
 #include <utility>
@@ -87,19 +83,6 @@ ParticipantSettings node_settings(const std::string& node_name, const std::strin
 
 namespace {
 
-// Whether this host's UDP port is free (bound by no one).
-bool port_free(int port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return false;
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_ANY);
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-  ::close(fd);
-  return bound;
-}
-
 // The domain at the highest participant index whose ports are free (creating it binds them). Not the top
 // index: Cyclone's unicast discovery probes the peer ports of indices 0 .. max - 2 only, so a participant at
 // max - 1 that starts first is found only by its periodic announcement, seconds later (measured: 7.6 s).
@@ -107,7 +90,7 @@ bool port_free(int port) {
 Domain observer_domain(std::uint32_t domain_id) {
   for (int index = kLoopbackParticipants - 2; index > 0; --index) {
     const int discovery_port = loopback_discovery_port(domain_id, index);
-    if (!port_free(discovery_port) || !port_free(discovery_port + 1)) continue;
+    if (!udp_port_free(discovery_port) || !udp_port_free(discovery_port + 1)) continue;
     try {
       return Domain(domain_id, loopback_config(kLoopbackParticipants, index));
     } catch (const DdsError&) {

@@ -22,6 +22,9 @@ constexpr int loopback_discovery_port(std::uint32_t domain_id, int participant_i
   return 7400 + 250 * static_cast<int>(domain_id) + 10 + 2 * participant_index;
 }
 
+// Whether a UDP port of this host is free: bound by no one (checked by binding it for a moment).
+bool udp_port_free(int port);
+
 // Domain ids for tests. Each `slot` (a test's own numbering of the domains it needs, 0 for the first) gets a
 // domain of its own for the life of the process: with NTVARM_DOMAIN_ID set (0..230, else
 // std::invalid_argument), that id for slot 0 and (id + 37 * slot) % 231 for the others; otherwise a domain in
