@@ -20,7 +20,9 @@
 //
 // --full: the realtime run is the full node set instead (plant, wire, controller with two shadows, estimator
 // at 100 Hz, recorder; see bench_runs.hpp for --plan, the CPU placement), with each node's CPU share and the
-// machine's stalls. --robots N: also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks).
+// machine's stalls (--stall-baseline-s S: first S s of the stall monitor alone, the machine's own rate), and
+// how many of the plant's deadline misses a stall explains. --robots N: also N arms in one domain in lockstep
+// (aggregate steps/s, cross-talk checks).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -195,6 +197,9 @@ int main(int argc, char** argv) {
   app.add_option("--stall-period-ms", full_options.stall_period_ms,
                  "--full: how often the monitor wakes (it sees every stall longer than this)")
       ->check(CLI::Range(0.05, 100.0));
+  app.add_option("--stall-baseline-s", full_options.stall_baseline_s,
+                 "--full: first time the machine's stalls this long with no node running (0: not)")
+      ->check(CLI::Range(0.0, 3600.0));
   int robots = 0;
   double robots_duration = 5.0, robots_dt = 1e-3;
   app.add_option("--robots", robots, "also run this many arms in one domain in lockstep (0: none)")

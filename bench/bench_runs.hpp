@@ -27,7 +27,8 @@ struct FullNodeSetOptions {
   std::string impair;         // wire impairment of the relayed state ("": none), e.g. "noise_q=0.0001"
   bool stall_monitor = true;  // a SCHED_FIFO 99 thread per CPU timing how long the CPU stalls
   double stall_threshold_ms = 1.0;
-  double stall_period_ms = 2.0;  // how often the stall monitor wakes (it sees every stall longer than this)
+  double stall_period_ms = 2.0;   // how often the stall monitor wakes (it sees every stall longer than this)
+  double stall_baseline_s = 0.0;  // the monitor alone this long before the nodes start (0: not)
 };
 
 /// Runs the full node set (plant, wire, controller with two shadow controllers, estimator every 10 steps,

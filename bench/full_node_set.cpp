@@ -5,11 +5,13 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "bench_runs.hpp"
@@ -23,6 +25,8 @@
 
 namespace ntvarm::bench {
 namespace {
+
+constexpr double kPeriodS = 0.001;  // 1 kHz
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
@@ -42,7 +46,9 @@ std::string scenario_text(const FullNodeSetOptions& o) {
   }
   return "name: bench_full\n"
          "robot: thesis2link\n"
-         "dt: 0.001\n"
+         "dt: " +
+         std::to_string(kPeriodS) +
+         "\n"
          "duration: " +
          std::to_string(o.seconds) +
          "\n"
@@ -176,6 +182,29 @@ Snapshot snapshot(NodeProcesses& procs) {
 
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
 
+// Per CPU: how many stalls the monitor saw in [from, to] (CLOCK_REALTIME ns), and the rate per minute.
+json stalls_by_cpu(const StallMonitor& monitor, std::uint64_t from, std::uint64_t to) {
+  std::map<int, std::vector<double>> by_cpu;
+  for (const StallMonitor::Stall& s : monitor.between(from, to)) {
+    by_cpu[s.cpu].push_back(static_cast<double>(s.end_ns - s.start_ns) * 1e-6);
+  }
+  const double minutes = static_cast<double>(to - from) * 1e-9 / 60.0;
+  json per_cpu = json::object();
+  for (auto& [cpu, ms] : by_cpu) {
+    std::sort(ms.begin(), ms.end());
+    double total = 0.0;
+    for (double m : ms) total += m;
+    const std::size_t over_10 =
+        static_cast<std::size_t>(ms.end() - std::lower_bound(ms.begin(), ms.end(), 10.0));
+    per_cpu[std::to_string(cpu)] = {{"count", ms.size()},
+                                    {"per_minute", round_to(static_cast<double>(ms.size()) / minutes, 0.1)},
+                                    {"over_10ms", over_10},
+                                    {"total_ms", round_to(total, 0.01)},
+                                    {"max_ms", round_to(ms.back(), 0.01)}};
+  }
+  return per_cpu;
+}
+
 }  // namespace
 
 json run_full_node_set(const FullNodeSetOptions& o) {
@@ -204,6 +233,14 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     monitor = std::make_unique<StallMonitor>(
         std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_threshold_ms * 1e6)),
         std::chrono::nanoseconds(static_cast<std::int64_t>(o.stall_period_ms * 1e6)));
+  }
+  // The machine's own stalls, with no node running: what the run's stalls and misses compare with.
+  std::optional<json> baseline;
+  if (monitor && o.stall_baseline_s > 0.0) {
+    const std::uint64_t from = realtime_ns();
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.stall_baseline_s));
+    baseline =
+        json{{"seconds", o.stall_baseline_s}, {"by_cpu", stalls_by_cpu(*monitor, from, realtime_ns())}};
   }
   NodeStatusWatch watch(o.domain);
   NodeProcesses procs(o.dir);
@@ -300,26 +337,11 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   }
   json stalls = json::object();
   if (monitor) {
-    std::map<int, std::vector<double>> by_cpu;
-    for (const StallMonitor::Stall& s : monitor->between(start.realtime, end->realtime)) {
-      by_cpu[s.cpu].push_back(static_cast<double>(s.end_ns - s.start_ns) * 1e-6);
-    }
-    json per_cpu = json::object();
-    for (auto& [cpu, ms] : by_cpu) {
-      std::sort(ms.begin(), ms.end());
-      double total = 0.0;
-      for (double m : ms) total += m;
-      const std::size_t over_10 =
-          static_cast<std::size_t>(ms.end() - std::lower_bound(ms.begin(), ms.end(), 10.0));
-      per_cpu[std::to_string(cpu)] = {{"count", ms.size()},
-                                      {"over_10ms", over_10},
-                                      {"total_ms", round_to(total, 0.01)},
-                                      {"max_ms", round_to(ms.back(), 0.01)}};
-    }
     stalls = {{"threshold_ms", o.stall_threshold_ms},
               {"period_ms", o.stall_period_ms},
               {"monitor_at_fifo_99", monitor->realtime()},
-              {"by_cpu", per_cpu}};
+              {"by_cpu", stalls_by_cpu(*monitor, start.realtime, end->realtime)}};
+    if (baseline) stalls["baseline"] = *baseline;
   }
   // Every node writes <name>_summary.json at its end (null when it wrote none).
   std::map<std::string, json> summaries;
@@ -341,18 +363,37 @@ json run_full_node_set(const FullNodeSetOptions& o) {
            {"exits", exits}};
   if (monitor && !plant_summary.is_null()) {
     // The plant's misses whose window overlaps a stall of the machine (any CPU: a stalled CPU holds up
-    // whatever it was about to run, and a copy bound for it holds up its sender).
+    // whatever it was about to run, and a copy bound for it holds up its sender), and of those, how many
+    // overlap a stall of the plant's own CPU (null when it is not bound to one). A deadline miss is
+    // `explained` when the plant's CPU was stalled for so much of its window (from when the state was due
+    // to when it went out) that, without the stalls, the state would have been less than a period late.
+    const int plant_cpu = plan.at(launch::NodeRole::plant).own_cpu;
+    const auto period_ns = static_cast<std::uint64_t>(kPeriodS * 1e9);
     for (const auto& [list, key] : {std::pair{"deadline_miss_windows", "deadline_misses_in_stalls"},
                                     std::pair{"missed_period_windows", "missed_periods_in_stalls"}}) {
-      std::size_t listed = 0, in_stalls = 0;
+      std::size_t listed = 0, in_stalls = 0, on_plant_cpu = 0, explained = 0;
       for (const json& w : plant_summary.value(list, json::array())) {
         ++listed;
         const auto from = w.at(1).get<std::int64_t>(), to = w.at(2).get<std::int64_t>();
-        if (from > 0 &&
-            !monitor->between(static_cast<std::uint64_t>(from), static_cast<std::uint64_t>(to)).empty())
-          ++in_stalls;
+        if (from <= 0 || to < from) continue;
+        const auto a = static_cast<std::uint64_t>(from), b = static_cast<std::uint64_t>(to);
+        const std::vector<StallMonitor::Stall> overlapping = monitor->between(a, b);
+        if (!overlapping.empty()) ++in_stalls;
+        std::uint64_t stalled_ns = 0;
+        bool on_plant = false;
+        for (const StallMonitor::Stall& st : overlapping) {
+          if (st.cpu != plant_cpu) continue;
+          on_plant = true;
+          stalled_ns += std::min(st.end_ns, b) - std::max(st.start_ns, a);
+        }
+        if (on_plant) ++on_plant_cpu;
+        if (on_plant && (b - a) - stalled_ns < period_ns) ++explained;
       }
-      out[key] = {{"listed", listed}, {"in_stalls", in_stalls}};
+      out[key] = {{"listed", listed},
+                  {"in_stalls", in_stalls},
+                  {"on_plant_cpu", plant_cpu >= 0 ? json(on_plant_cpu) : json(nullptr)}};
+      if (std::string(list) == "deadline_miss_windows")
+        out[key]["explained"] = plant_cpu >= 0 ? json(explained) : json(nullptr);
     }
   }
   if (!plant_summary.is_null()) {
