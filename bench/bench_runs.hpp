@@ -14,15 +14,8 @@ struct FullNodeSetOptions {
   std::uint32_t domain = 0;
   double seconds = 60.0;  // simulated = wall seconds at 1 kHz
   int rt_priority = 70;   // SCHED_FIFO priority of the loop's lowest node (1..96; 0: all time-shared)
-  // Where the nodes run (2 CPUs, the loop CPU is the last one). The loop's nodes run at SCHED_FIFO
-  // rt_priority + 2 (plant), + 1 (wire) and + 0 (controller); see cpu_plan in full_node_set.cpp for why.
-  //   one_cpu  every node on the loop CPU, estimator and recorder time-shared: no copy of a sample has to
-  //            wake another CPU (on this VM a cross-CPU wake-up costs 15-20 us in the sender)
-  //   shared   plant, wire, controller on the loop CPU; estimator, recorder time-shared on the others
-  //   split    plant on the loop CPU; wire and controller on the other CPU, with the estimator and the
-  //            recorder (time-shared) there
-  //   fifo_any the nodes of the loop at SCHED_FIFO, no node bound to a CPU
-  //   none     every node time-shared on any CPU
+  // Where the nodes run: a plan of launch::realtime_placement (launch/placement.hpp), the loop's nodes at
+  // SCHED_FIFO rt_priority + 2 (plant), + 1 (wire) and + 0 (controller) on the last CPU.
   std::string plan = "one_cpu";
   std::string impair;         // wire impairment of the relayed state ("": none), e.g. "noise_q=0.0001"
   bool stall_monitor = true;  // a SCHED_FIFO 99 thread per CPU timing how long the CPU stalls

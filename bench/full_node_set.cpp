@@ -20,6 +20,7 @@
 #include "ntvarm/launch/delivery.hpp"
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/launch/placement.hpp"
 #include "ntvarm/launch/scenario.hpp"
 #include "stall_monitor.hpp"
 
@@ -53,6 +54,9 @@ std::string scenario_text(const FullNodeSetOptions& o) {
          std::to_string(o.seconds) +
          "\n"
          "mode: realtime\n"
+         "scheduling: {priority: " +
+         std::to_string(o.rt_priority) + ", placement: " + o.plan +
+         "}\n"
          "seed: 1\n"
          "controller:\n"
          "  controllers:\n"
@@ -69,97 +73,6 @@ std::string scenario_text(const FullNodeSetOptions& o) {
          "estimator: {every: 10}\n"
          "recorder: {compression: zstd}\n" +
          wire;
-}
-
-// Where one node runs: its SCHED_FIFO priority (0: time-shared), the CPU it binds itself to with its own
-// --cpu option (-1: none), and the CPUs it starts on (it inherits them; empty: any).
-struct Placement {
-  int priority = 0;
-  int own_cpu = -1;
-  std::vector<int> start_cpus;
-  int state_write_priority = 0;  // the plant's, for its state writes (0: its priority)
-};
-
-// The loop's SCHED_FIFO priorities: plant > wire > controller > the plant while it writes the state (its
-// DDS threads take the commands at its priority). Each hop's receiver but one then preempts its sender as
-// soon as its own copy is sent, and a writer sends the loop's copy before the observers'
-// (ParticipantSettings::observer), so the observers' copies and the work a sender does after its write wait
-// until the command is in. The exception is the wired state (wire -> controller): the wire stays above the
-// controller, so that the command's hop into the wire does not wait for the controller's shadows and copies.
-// Measured against equal priorities: the command hop into the wire 130 -> 68 us (p50, one CPU).
-std::map<launch::NodeRole, Placement> cpu_plan(const std::string& plan, int priority) {
-  const int cpus = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int loop_cpu = cpus - 1;
-  std::vector<int> others;
-  for (int c = 0; c < loop_cpu; ++c) others.push_back(c);
-  if (others.empty()) others.push_back(loop_cpu);
-  if (priority == 1 || priority < 0 || priority > 96) {
-    throw std::invalid_argument(
-        "--rt-priority must be 0 or in 2..96 for --full (the loop takes it from it - 1 to it + 2, "
-        "below the stall monitor's 99), got " +
-        std::to_string(priority));
-  }
-  const int ladder = priority > 0 ? 1 : 0;  // priority 0: the loop's nodes time-shared too
-  const int plant = priority + 2 * ladder, wire = priority + ladder, controller = priority;
-  const int step = priority > 0 ? priority - 1 : 0;
-  using R = launch::NodeRole;
-  if (plan == "one_cpu") {
-    return {{R::plant, {plant, loop_cpu, {}, step}},
-            {R::controller, {controller, loop_cpu, {}}},
-            {R::wire, {wire, -1, {loop_cpu}}},
-            {R::estimator, {0, -1, {loop_cpu}}},
-            {R::recorder, {0, -1, {loop_cpu}}}};
-  }
-  if (plan == "shared") {
-    return {{R::plant, {plant, loop_cpu, {}, step}},
-            {R::controller, {controller, loop_cpu, {}}},
-            {R::wire, {wire, -1, {loop_cpu}}},
-            {R::estimator, {0, -1, others}},
-            {R::recorder, {0, -1, others}}};
-  }
-  if (plan == "split") {
-    return {{R::plant, {plant, loop_cpu, {}, step}},
-            {R::controller, {controller, others.front(), {}}},
-            {R::wire, {wire, -1, {others.front()}}},
-            {R::estimator, {0, -1, others}},
-            {R::recorder, {0, -1, others}}};
-  }
-  if (plan == "fifo_any") {
-    return {{R::plant, {plant, -1, {}, step}},
-            {R::controller, {controller, -1, {}}},
-            {R::wire, {wire, -1, {}}},
-            {R::estimator, {0, -1, {}}},
-            {R::recorder, {0, -1, {}}}};
-  }
-  if (plan == "none") {
-    return {{R::plant, {0, -1, {}}},
-            {R::controller, {0, -1, {}}},
-            {R::wire, {0, -1, {}}},
-            {R::estimator, {0, -1, {}}},
-            {R::recorder, {0, -1, {}}}};
-  }
-  throw std::invalid_argument("--plan must be one_cpu, shared, split, fifo_any or none, got '" + plan + "'");
-}
-
-// The options that put a node where its placement says (those it has: the launcher knows none of them).
-void add_placement_args(launch::NodeSpec& n, const Placement& p) {
-  const auto add = [&](std::initializer_list<std::string> a) { n.args.insert(n.args.end(), a); };
-  switch (n.role) {
-    case launch::NodeRole::plant:
-      add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
-      if (p.state_write_priority > 0) add({"--state-write-priority", std::to_string(p.state_write_priority)});
-      if (p.priority == 0) add({"--no-mlock"});
-      break;
-    case launch::NodeRole::controller:
-      if (p.priority > 0 || p.own_cpu >= 0)
-        add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
-      break;
-    case launch::NodeRole::wire:
-      if (p.priority > 0) add({"--rt-priority", std::to_string(p.priority)});
-      break;
-    default:
-      break;
-  }
 }
 
 struct Snapshot {
@@ -214,12 +127,13 @@ json run_full_node_set(const FullNodeSetOptions& o) {
       launch::parse_scenario(YAML::Load(scenario_text(o)), "<bench_loop --full>", o.dir);
   const launch::RunFiles files{fs::absolute(o.dir).string()};
   launch::write_node_files(scenario, files);
-  std::vector<launch::NodeSpec> specs = launch::node_set(scenario, files, o.bin_dir, o.domain);
-  const auto plan = cpu_plan(o.plan, o.rt_priority);
+  const std::vector<int> run_cpus = launch::usable_cpus();
+  const std::vector<launch::NodeSpec> specs =
+      launch::node_set(scenario, files, o.bin_dir, o.domain, run_cpus);
+  const auto plan = launch::realtime_placement(o.plan, o.rt_priority, run_cpus);  // as node_set placed them
   json placement = json::object();
-  for (launch::NodeSpec& n : specs) {
-    const Placement& p = plan.at(n.role);
-    add_placement_args(n, p);
+  for (const launch::NodeSpec& n : specs) {
+    const launch::Placement& p = plan.at(n.role);
     placement[n.name] = {{"fifo_priority", p.priority},
                          {"state_write_priority", p.state_write_priority},
                          {"cpu", p.own_cpu >= 0          ? json(std::vector<int>{p.own_cpu})
@@ -256,8 +170,7 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   };
   // In the launcher's order, each once the one before it is ready (see launch/launcher.hpp).
   for (const launch::NodeSpec& spec : specs) {
-    NodeProcesses::Node& node =
-        procs.start(spec.name, spec.program, spec.args, plan.at(spec.role).start_cpus);
+    NodeProcesses::Node& node = procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
     if (spec.role == launch::NodeRole::plant) break;
     const bool by_status = spec.role != launch::NodeRole::recorder;
     const bool ready = procs.pump_until(

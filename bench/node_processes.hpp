@@ -6,7 +6,6 @@
 #pragma once
 
 #include <poll.h>
-#include <sched.h>
 #include <signal.h>
 
 #include <chrono>
@@ -41,23 +40,12 @@ class NodeProcesses {
     std::filesystem::create_directories(log_dir_);
   }
 
-  /// Starts a node. `cpus` (empty: the CPUs this process may use) is the affinity it starts with: a child
-  /// inherits the affinity of the thread that forks it, so a node without a --cpu option of its own is
-  /// placed this way.
+  /// Starts a node. `cpus` (empty: the CPUs this process may use) is the affinity it starts with, which a
+  /// node without a --cpu option of its own keeps.
   Node& start(const std::string& name, const std::string& program, const std::vector<std::string>& args,
               const std::vector<int>& cpus = {}) {
-    cpu_set_t before;
-    CPU_ZERO(&before);
-    sched_getaffinity(0, sizeof before, &before);
-    if (!cpus.empty()) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      for (int c : cpus) CPU_SET(c, &set);
-      if (sched_setaffinity(0, sizeof set, &set) != 0)
-        throw std::runtime_error("cannot place node '" + name + "' on the requested CPUs");
-    }
-    auto node = std::make_unique<Node>(Node{name, launch::ChildProcess(program, args), {}, 0, {}, {}});
-    sched_setaffinity(0, sizeof before, &before);
+    auto node =
+        std::make_unique<Node>(Node{name, launch::ChildProcess(program, args, {}, cpus), {}, 0, {}, {}});
     node->log.open(log_dir_ + "/" + name + ".log");
     nodes_.push_back(std::move(node));
     return *nodes_.back();

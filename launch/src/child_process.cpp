@@ -1,6 +1,7 @@
 #include "ntvarm/launch/child_process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -21,9 +22,19 @@ std::string ExitStatus::describe() const {
 }
 
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
-                           const std::vector<std::string>& extra_env) {
+                           const std::vector<std::string>& extra_env, const std::vector<int>& cpus) {
   if (::access(program.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + program + ": " + std::strerror(errno));
+  cpu_set_t allowed, affinity;
+  CPU_ZERO(&allowed);
+  CPU_ZERO(&affinity);
+  ::sched_getaffinity(0, sizeof allowed, &allowed);
+  for (int c : cpus) {
+    if (c < 0 || c >= CPU_SETSIZE || !CPU_ISSET(c, &allowed))
+      throw std::runtime_error("cannot start " + program + " on CPU " + std::to_string(c) +
+                               ": not one this process may use");
+    CPU_SET(c, &affinity);
+  }
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -59,6 +70,7 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
     for (int sig : {SIGINT, SIGTERM, SIGPIPE, SIGHUP, SIGUSR1, SIGUSR2, SIGCHLD}) ::signal(sig, SIG_DFL);
     ::dup2(pipe_fds[1], 1);
     ::dup2(pipe_fds[1], 2);
+    if (!cpus.empty() && ::sched_setaffinity(0, sizeof affinity, &affinity) != 0) ::_exit(126);
     ::execve(program.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }

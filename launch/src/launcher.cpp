@@ -201,8 +201,11 @@ class NodeSetRun {
     for (NodeSpec& spec : specs) {
       const bool is_plant = spec.role == NodeRole::plant;
       try {
-        running_.push_back(RunningNode{spec, std::make_unique<ChildProcess>(spec.program, spec.args),
-                                       std::ofstream(), std::nullopt, false, spec.name, 0});
+        running_.push_back(
+            RunningNode{spec,
+                        std::make_unique<ChildProcess>(spec.program, spec.args, std::vector<std::string>{},
+                                                       spec.start_cpus),
+                        std::ofstream(), std::nullopt, false, spec.name, 0});
       } catch (const std::exception& e) {
         return "node '" + spec.name + "' could not start: " + e.what();
       }
@@ -315,7 +318,8 @@ class NodeSetRun {
     print("launch: " + died + " at t = " + number(sim_time_) + " s; restarting it (restart " +
           std::to_string(n.restarts) + " of " + std::to_string(s_.supervise.max_restarts) + ")");
     try {
-      n.process = std::make_unique<ChildProcess>(n.spec.program, args);
+      n.process =
+          std::make_unique<ChildProcess>(n.spec.program, args, std::vector<std::string>{}, n.spec.start_cpus);
     } catch (const std::exception& e) {
       return died + " and could not be restarted: " + e.what();
     }

@@ -1,8 +1,11 @@
 #include "ntvarm/launch/node_set.hpp"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "ntvarm/launch/placement.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -56,7 +59,7 @@ const char* role_name(NodeRole role) {
 }
 
 std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const std::string& bin_dir,
-                               std::uint32_t domain) {
+                               std::uint32_t domain, const std::vector<int>& cpus) {
   std::vector<NodeSpec> nodes;
   const std::string dom = std::to_string(domain);
   const std::string mode = s.lockstep ? "lockstep" : "realtime";
@@ -66,7 +69,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     if (!s.security_dir.empty()) a.insert(a.end(), {"--security", s.security_dir});
   };
   if (s.recorder) {
-    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false};
+    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false, {}};
     n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
                                  "--compression", s.recorder->compression, "--domain", dom, "--summary",
                                  files.path("recorder_summary.json")});
@@ -76,7 +79,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.wire) {
-    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true};  // ends when the plant finishes
+    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true, {}};  // ends when the plant finishes
     common(n.args);
     n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--dt", number(s.dt), "--config",
                                  files.path("wire.yaml"), "--seed", std::to_string(s.seed + 1000), "--prefix",
@@ -84,7 +87,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.estimator) {
-    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true};
+    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true, {}};
     common(n.args);
     n.args.insert(n.args.end(),
                   {"--name", "estimator", "--robot", s.robot, "--source", "controller", "--dt", number(s.dt),
@@ -95,7 +98,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   {
-    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true};
+    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true, {}};
     common(n.args);
     n.args.insert(
         n.args.end(),
@@ -109,7 +112,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   {
-    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true};
+    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true, {}};
     common(n.args);
     const PlantSpec& p = s.plant;
     n.args.insert(n.args.end(), {"--name",
@@ -147,6 +150,11 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     }
     if (!p.disturbances.empty()) n.args.insert(n.args.end(), {"--events", files.path("plant_events.yaml")});
     nodes.push_back(std::move(n));
+  }
+  if (s.scheduling) {
+    const std::map<NodeRole, Placement> plan = realtime_placement(
+        s.scheduling->placement, s.scheduling->priority, cpus.empty() ? usable_cpus() : cpus);
+    for (NodeSpec& n : nodes) apply_placement(n, plan.at(n.role));
   }
   return nodes;
 }

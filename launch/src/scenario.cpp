@@ -10,6 +10,7 @@
 
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/launch/placement.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
@@ -272,9 +273,26 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   s.document = YAML::Clone(root);
   if (!root.IsDefined() || root.IsNull()) f.fail(root, "robot", "the scenario is empty");
   f.only_keys(root, "",
-              {"name", "description", "robot", "dt", "duration", "mode", "seed", "domain", "loopback",
-               "transient", "initial_controller_state", "security", "plant", "controller", "estimator",
-               "recorder", "wire", "supervise", "faults"});
+              {"name",
+               "description",
+               "robot",
+               "dt",
+               "duration",
+               "mode",
+               "seed",
+               "domain",
+               "loopback",
+               "transient",
+               "initial_controller_state",
+               "security",
+               "scheduling",
+               "plant",
+               "controller",
+               "estimator",
+               "recorder",
+               "wire",
+               "supervise",
+               "faults"});
   s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
   for (const char c : s.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
@@ -290,6 +308,28 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     if (mode != "lockstep" && mode != "realtime")
       f.fail(root["mode"], "mode", "expected lockstep or realtime");
     s.lockstep = mode == "lockstep";
+  }
+  if (const YAML::Node sched = root["scheduling"]) {
+    if (s.lockstep) f.fail(sched, "scheduling", "only for mode: realtime (a lockstep run is not timed)");
+    f.only_keys(sched, "scheduling", {"priority", "placement"});
+    SchedulingSpec spec;
+    if (sched["priority"]) {
+      const std::uint64_t p = f.count(sched["priority"], "scheduling.priority");
+      if (p == 1 || p > 96)
+        f.fail(sched["priority"], "scheduling.priority",
+               "must be 0 (time-shared) or 2..96 (the loop runs from it - 1 to it + 2)");
+      spec.priority = static_cast<int>(p);
+    }
+    if (sched["placement"]) {
+      spec.placement = f.text(sched["placement"], "scheduling.placement");
+      const auto& plans = placement_plans();
+      if (std::find(plans.begin(), plans.end(), spec.placement) == plans.end()) {
+        std::string known;
+        for (const std::string& p : plans) known += (known.empty() ? "" : ", ") + p;
+        f.fail(sched["placement"], "scheduling.placement", "expected one of " + known);
+      }
+    }
+    s.scheduling = spec;
   }
   if (root["seed"]) s.seed = f.count(root["seed"], "seed");
   if (root["domain"]) {

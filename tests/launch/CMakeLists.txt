@@ -2,7 +2,7 @@ find_package(nlohmann_json REQUIRED)
 
 ntvarm_add_test(test_launch_config launch
   SOURCES test_scenario.cpp test_scenario_overrides.cpp test_node_set.cpp test_run_metrics.cpp
-          test_delivery.cpp
+          test_delivery.cpp test_placement.cpp
   LIBS ntvarm_launch
   TIMEOUT 60)
 target_compile_definitions(test_launch_config PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")

@@ -2,6 +2,7 @@
 // mid-run is named with its exit status and nothing is left running; Ctrl-C stops every node.
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <chrono>
@@ -83,6 +84,40 @@ TEST(Launch, DefaultScenarioWritesTheRunFolder) {
   std::ifstream scenario(dir + "/scenario.yaml");
   const std::string as_run((std::istreambuf_iterator<char>(scenario)), {});
   EXPECT_NE(as_run.find("domain: " + d), std::string::npos) << as_run;
+  EXPECT_EQ(processes_on_domain(d), 0);
+}
+
+// The last CPU this process may use: where a scheduled run puts its loop.
+int last_usable_cpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return -1;
+  int last = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) last = c;
+  }
+  return last;
+}
+
+// A realtime run with `scheduling:` runs the loop as bench_loop --full does: the plant bound to the last CPU
+// at priority + 2, writing its states at priority - 1 (when the machine grants SCHED_FIFO), and taking the
+// commands in its receive thread.
+TEST(Launch, SchedulingPlacesTheRealtimeLoop) {
+  const std::string dir = run_dir("scheduled"), d = domain(44);
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5",
+                                  "--set", "mode=realtime", "--set", "scheduling.priority=60", "--run-dir",
+                                  dir, "--domain", d, "--no-plot", "--quiet"});
+  ASSERT_EQ(launch.wait_for(std::chrono::seconds(60)), 0);
+  const json s = read_json(dir + "/summary.json");
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  const json plant = read_json(dir + "/plant_summary.json");
+  EXPECT_EQ(plant["cpu"].get<int>(), last_usable_cpu()) << plant.dump(1);
+  EXPECT_GT(plant["receive_thread_commands"].get<int>(), 400) << plant.dump(1);  // of 500
+  if (plant["fifo_priority"].get<int>() == 62) {
+    EXPECT_EQ(plant["state_write_priority"].get<int>(), 59) << plant.dump(1);
+  } else {
+    EXPECT_EQ(plant["fifo_priority"].get<int>(), 0) << plant.dump(1);  // refused: time-shared
+  }
   EXPECT_EQ(processes_on_domain(d), 0);
 }
 

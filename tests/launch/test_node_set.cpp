@@ -90,5 +90,31 @@ plant: {hold_mode: zero}
   fs::remove_all(files.dir);
 }
 
+// A realtime scenario's `scheduling` places the node set as bench_loop --full measured it; without it the
+// nodes keep their own defaults.
+TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
+  const std::string full = "estimator: {}\nrecorder: {}\nwire: {}\nmode: realtime\n";
+  const auto nodes = node_set(parse(full + "scheduling: {priority: 50, placement: shared}\n"), RunFiles{"/r"},
+                              "/b", 3, {0, 1});
+  ASSERT_EQ(nodes.size(), 5u);
+  const NodeSpec &recorder = nodes[0], &wire = nodes[1], &estimator = nodes[2], &controller = nodes[3],
+                 &plant = nodes[4];
+  EXPECT_TRUE(has_pair(plant.args, "--rt-priority", "52"));
+  EXPECT_TRUE(has_pair(plant.args, "--cpu", "1"));
+  EXPECT_TRUE(has_pair(plant.args, "--state-write-priority", "49"));
+  EXPECT_TRUE(has_pair(wire.args, "--rt-priority", "51"));
+  EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
+  EXPECT_TRUE(has_pair(controller.args, "--rt-priority", "50"));
+  EXPECT_TRUE(has_pair(controller.args, "--cpu", "1"));
+  EXPECT_EQ(estimator.start_cpus, std::vector<int>{0});
+  EXPECT_EQ(recorder.start_cpus, std::vector<int>{0});
+
+  for (const NodeSpec& n : node_set(parse(full), RunFiles{"/r"}, "/b", 3, {0, 1})) {
+    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--rt-priority"), 0) << n.name;
+    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--cpu"), 0) << n.name;
+    EXPECT_TRUE(n.start_cpus.empty()) << n.name;
+  }
+}
+
 }  // namespace
 }  // namespace ntvarm::launch

@@ -43,6 +43,18 @@ TEST(Scenario, ValidScenarioParses) {
   EXPECT_EQ(s.controller.host.controllers.at(0).type, "pd_gravity");
 }
 
+TEST(Scenario, SchedulingOfARealtimeRun) {
+  const std::string realtime = std::string(kValid) + "mode: realtime\n";
+  EXPECT_FALSE(parse(realtime).scheduling.has_value());
+  const Scenario defaults = parse(realtime + "scheduling: {}\n");
+  ASSERT_TRUE(defaults.scheduling.has_value());
+  EXPECT_EQ(defaults.scheduling->priority, 70);
+  EXPECT_EQ(defaults.scheduling->placement, "one_cpu");
+  const Scenario given = parse(realtime + "scheduling: {priority: 0, placement: split}\n");
+  EXPECT_EQ(given.scheduling->priority, 0);
+  EXPECT_EQ(given.scheduling->placement, "split");
+}
+
 TEST(Scenario, ShippedScenariosParse) {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(NTVARM_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
@@ -96,9 +108,24 @@ TEST(Scenario, ValuesAreCheckedAgainstTheRobot) {
   EXPECT_NE(refusal(std::string(kValid) + "plant: {payload_changes: [{time: 1, link: 1, mass: -1}]}\n")
                 .find("mass: must be positive"),
             std::string::npos);
-  EXPECT_NE(refusal(std::string(kValid) + "estimator: {unknown_links: [5]}\n").find("estimator.unknown_links[0]"),
+  EXPECT_NE(
+      refusal(std::string(kValid) + "estimator: {unknown_links: [5]}\n").find("estimator.unknown_links[0]"),
+      std::string::npos);
+  EXPECT_NE(
+      refusal(std::string(kValid) + "mode: fast\n").find("s.yaml:9: mode: expected lockstep or realtime"),
+      std::string::npos);
+  EXPECT_NE(refusal(std::string(kValid) + "scheduling: {priority: 70}\n")
+                .find("scheduling: only for mode: realtime"),
             std::string::npos);
-  EXPECT_NE(refusal(std::string(kValid) + "mode: fast\n").find("s.yaml:9: mode: expected lockstep or realtime"),
+  const std::string realtime = std::string(kValid) + "mode: realtime\n";
+  EXPECT_NE(refusal(realtime + "scheduling: {priority: 1}\n").find("scheduling.priority: must be 0"),
+            std::string::npos);
+  EXPECT_NE(refusal(realtime + "scheduling: {priority: 97}\n").find("scheduling.priority"),
+            std::string::npos);
+  EXPECT_NE(refusal(realtime + "scheduling: {placement: everywhere}\n")
+                .find("scheduling.placement: expected one of one_cpu, shared, split, fifo_any, none"),
+            std::string::npos);
+  EXPECT_NE(refusal(realtime + "scheduling: {cpu: 1}\n").find("scheduling.cpu: unknown key"),
             std::string::npos);
   EXPECT_NE(refusal(std::string(kValid) + "transient: 5\n").find("transient: must be in [0, duration)"),
             std::string::npos);

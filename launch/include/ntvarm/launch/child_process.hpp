@@ -21,9 +21,10 @@ class ChildProcess {
  public:
   /// Starts `program` with `args`; throws std::runtime_error when it cannot be started. The child gets its
   /// own process group, so a Ctrl-C at the terminal reaches only the launcher, which stops the children in
-  /// order.
+  /// order. `cpus` (empty: the launcher's) is the CPU affinity it starts with; a CPU this process may not
+  /// use is an error.
   ChildProcess(const std::string& program, const std::vector<std::string>& args,
-               const std::vector<std::string>& extra_env = {});
+               const std::vector<std::string>& extra_env = {}, const std::vector<int>& cpus = {});
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   ChildProcess(ChildProcess&& other) noexcept;

@@ -20,6 +20,8 @@ struct NodeSpec {
   // The run ends when the plant finishes; nodes that stop by themselves at the duration (controller,
   // estimator) are waited for, the others (recorder, wire) are stopped with SIGINT.
   bool stops_by_itself = false;
+  // The CPUs it starts on (empty: the launcher's); it keeps them unless it binds itself elsewhere.
+  std::vector<int> start_cpus;
 };
 
 // Where a run's files go (all inside one folder).
@@ -32,9 +34,11 @@ struct RunFiles {
 inline constexpr const char* kWirePrefix = "wire/";
 
 /// The nodes in start order: recorder, wire, estimator, controller, plant. `bin_dir` holds the executables.
-/// Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written, here.
+/// Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written, here. With
+/// the scenario's `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may use) by
+/// realtime_placement (placement.hpp).
 std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, const std::string& bin_dir,
-                               std::uint32_t domain);
+                               std::uint32_t domain, const std::vector<int>& cpus = {});
 
 /// The controller's configuration, the plant's events and the wire's configuration as files in the run
 /// folder.

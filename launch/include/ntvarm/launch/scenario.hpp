@@ -6,6 +6,10 @@
 //   dt: 0.002                      # plant step [s]
 //   duration: 10                   # simulated time [s]
 //   mode: lockstep                 # lockstep | realtime
+//   scheduling:                    # mode realtime only: real-time scheduling of the node set as
+//                                  # bench_loop --full runs it (launch/placement.hpp); default: none
+//     priority: 70                 # SCHED_FIFO of the controller; wire + 1, plant + 2 (0 or 2..96)
+//     placement: one_cpu           # one_cpu | shared | split | fifo_any | none
 //   seed: 1                        # noise and wire seeds derive from it
 //   domain: 42                     # DDS domain id (default: chosen by the launcher)
 //   loopback: true                 # loopback-only DDS (false: Cyclone's defaults, for runs across hosts)
@@ -103,6 +107,11 @@ struct WireSpec {
   YAML::Node config;  // passed to wire_node as its configuration file
 };
 
+struct SchedulingSpec {
+  int priority = 70;                  // the loop's lowest SCHED_FIFO priority (the controller's)
+  std::string placement = "one_cpu";  // a plan of realtime_placement
+};
+
 struct SuperviseSpec {
   std::vector<std::string> restart;   // node names
   std::uint64_t max_restarts = 3;     // per node
@@ -125,6 +134,7 @@ struct Scenario {
   double dt = 0.002;
   double duration = 10.0;
   bool lockstep = true;
+  std::optional<SchedulingSpec> scheduling;  // realtime only; none: the nodes' own defaults
   std::uint64_t seed = 1;
   std::optional<std::uint32_t> domain;
   bool loopback = true;

@@ -1,0 +1,47 @@
+// Where the nodes of a realtime run execute: each node's SCHED_FIFO priority and CPU. Shared by the
+// launcher (a scenario's `scheduling:` section) and bench_loop --full, so that a launched run is placed as
+// the benchmark measured it.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ntvarm/launch/node_set.hpp"
+
+namespace ntvarm::launch {
+
+// One node: its SCHED_FIFO priority (0: time-shared), the CPU it binds itself to with its own --cpu option
+// (-1: none), and the CPUs it starts on (it inherits them; empty: any).
+struct Placement {
+  int priority = 0;
+  int own_cpu = -1;
+  std::vector<int> start_cpus;
+  int state_write_priority = 0;  // the plant's, for its state writes (0: its priority)
+};
+
+/// The placements of the five roles. `priority` is the loop's lowest (the controller's): the plant runs at
+/// priority + 2, the wire at + 1, the plant's state writes at priority - 1; 0 runs the loop time-shared.
+/// `cpus` are the CPUs the run may use (the loop takes the last one). Plans:
+///   one_cpu  every node on the loop CPU, estimator and recorder time-shared: no copy of a sample has to
+///            wake another CPU (on the testbed VM a cross-CPU wake-up costs 15-20 us in the sender)
+///   shared   plant, wire, controller on the loop CPU; estimator, recorder time-shared on the others
+///   split    plant on the loop CPU; wire and controller on another CPU, with the estimator and the
+///            recorder (time-shared) there
+///   fifo_any the nodes of the loop at SCHED_FIFO, no node bound to a CPU
+///   none     every node time-shared on any CPU
+/// Throws std::invalid_argument for an unknown plan, a priority outside 0 and 2..96 (the top of the range
+/// is left to monitors such as bench_loop's stall monitor at 99) or no CPU.
+std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int priority,
+                                                 const std::vector<int>& cpus);
+
+/// The plan names realtime_placement knows.
+const std::vector<std::string>& placement_plans();
+
+/// Adds the options that put a node where `p` says (for the roles that have them) and sets its start CPUs.
+void apply_placement(NodeSpec& node, const Placement& p);
+
+/// The CPUs this process may run on, in increasing order.
+std::vector<int> usable_cpus();
+
+}  // namespace ntvarm::launch

@@ -1,0 +1,110 @@
+#include "ntvarm/launch/placement.hpp"
+
+#include <sched.h>
+
+#include <initializer_list>
+#include <stdexcept>
+
+namespace ntvarm::launch {
+
+const std::vector<std::string>& placement_plans() {
+  static const std::vector<std::string> plans{"one_cpu", "shared", "split", "fifo_any", "none"};
+  return plans;
+}
+
+// The ladder plant > wire > controller > the plant while it writes the state (its DDS threads take the
+// commands at its priority): each hop's receiver but one then preempts its sender as soon as its own copy
+// is sent, and a writer sends the loop's copy before the observers' (ParticipantSettings::observer), so the
+// observers' copies and the work a sender does after its write wait until the command is in. The exception
+// is the wired state (wire -> controller): the wire stays above the controller, so that the command's hop
+// into the wire does not wait for the controller's shadows and copies. Measured against equal priorities:
+// the command's hop into the wire 130 -> 68 us (p50, one CPU).
+std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int priority,
+                                                 const std::vector<int>& cpus) {
+  if (priority == 1 || priority < 0 || priority > 96) {
+    throw std::invalid_argument(
+        "the loop's priority must be 0 or in 2..96 (the loop takes it from it - 1 to it + 2), got " +
+        std::to_string(priority));
+  }
+  if (cpus.empty()) throw std::invalid_argument("no CPU to place the nodes on");
+  const int loop_cpu = cpus.back();
+  std::vector<int> others(cpus.begin(), cpus.end() - 1);
+  if (others.empty()) others.push_back(loop_cpu);
+  const int ladder = priority > 0 ? 1 : 0;
+  const int plant = priority + 2 * ladder, wire = priority + ladder, controller = priority;
+  const int write = priority > 0 ? priority - 1 : 0;
+  using R = NodeRole;
+  if (plan == "one_cpu") {
+    return {{R::plant, {plant, loop_cpu, {}, write}},
+            {R::controller, {controller, loop_cpu, {}}},
+            {R::wire, {wire, -1, {loop_cpu}}},
+            {R::estimator, {0, -1, {loop_cpu}}},
+            {R::recorder, {0, -1, {loop_cpu}}}};
+  }
+  if (plan == "shared") {
+    return {{R::plant, {plant, loop_cpu, {}, write}},
+            {R::controller, {controller, loop_cpu, {}}},
+            {R::wire, {wire, -1, {loop_cpu}}},
+            {R::estimator, {0, -1, others}},
+            {R::recorder, {0, -1, others}}};
+  }
+  if (plan == "split") {
+    return {{R::plant, {plant, loop_cpu, {}, write}},
+            {R::controller, {controller, others.front(), {}}},
+            {R::wire, {wire, -1, {others.front()}}},
+            {R::estimator, {0, -1, others}},
+            {R::recorder, {0, -1, others}}};
+  }
+  if (plan == "fifo_any") {
+    return {{R::plant, {plant, -1, {}, write}},
+            {R::controller, {controller, -1, {}}},
+            {R::wire, {wire, -1, {}}},
+            {R::estimator, {0, -1, {}}},
+            {R::recorder, {0, -1, {}}}};
+  }
+  if (plan == "none") {
+    return {{R::plant, {0, -1, {}}},
+            {R::controller, {0, -1, {}}},
+            {R::wire, {0, -1, {}}},
+            {R::estimator, {0, -1, {}}},
+            {R::recorder, {0, -1, {}}}};
+  }
+  std::string known;
+  for (const std::string& p : placement_plans()) known += (known.empty() ? "" : ", ") + p;
+  throw std::invalid_argument("unknown placement '" + plan + "' (known: " + known + ")");
+}
+
+void apply_placement(NodeSpec& n, const Placement& p) {
+  const auto add = [&](std::initializer_list<std::string> a) { n.args.insert(n.args.end(), a); };
+  switch (n.role) {
+    case NodeRole::plant:
+      add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      if (p.state_write_priority > 0) add({"--state-write-priority", std::to_string(p.state_write_priority)});
+      if (p.priority == 0) add({"--no-mlock"});  // locked memory is for a node that runs at SCHED_FIFO
+      break;
+    case NodeRole::controller:
+      if (p.priority > 0 || p.own_cpu >= 0)
+        add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      break;
+    case NodeRole::wire:
+      if (p.priority > 0) add({"--rt-priority", std::to_string(p.priority)});
+      break;
+    case NodeRole::estimator:
+    case NodeRole::recorder:
+      break;  // time-shared; placed by their start CPUs only
+  }
+  n.start_cpus = p.start_cpus;
+}
+
+std::vector<int> usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  }
+  return cpus;
+}
+
+}  // namespace ntvarm::launch
