@@ -161,12 +161,16 @@ int main(int argc, char** argv) {
       }
       c.trajectory = {ntvarm::controller::make_profile(trajectory, values)};
     }
+    ntvarm::RealtimeGrant grant;
     if (rt_priority > 0 || rt_cpu >= 0) {
       // Before the node makes its participant, so the DDS threads inherit the class and the CPU.
-      const ntvarm::RealtimeGrant grant = ntvarm::enter_realtime(rt_priority, rt_priority > 0, rt_cpu);
+      grant = ntvarm::enter_realtime(rt_priority, rt_priority > 0, rt_cpu);
       if (!grant.refused.empty()) spdlog::warn("{}: running without {}", o.node_name, grant.refused);
     }
-    const ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
+    ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
+    summary.fifo_priority = grant.fifo_priority;
+    summary.cpu = grant.cpu;
+    summary.memory_locked = grant.memory_locked;
     const std::string text = summary.to_json();
     std::printf("%s\n", text.c_str());
     if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, text);

@@ -671,6 +671,8 @@ std::string NodeSummary::to_json() const {
      << ", \"switch_count\": " << switch_count
      << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
      << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event)
+     << ", \"fifo_priority\": " << fifo_priority << ", \"cpu\": " << cpu
+     << ", \"memory_locked\": " << (memory_locked ? "true" : "false")
      << ", \"published\": " << published.to_json() << "}";
   return os.str();
 }

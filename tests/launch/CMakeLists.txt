@@ -14,4 +14,4 @@ ntvarm_add_test(test_launch_run launch
   TIMEOUT 180)
 target_compile_definitions(test_launch_run PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 target_include_directories(test_launch_run PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-add_dependencies(test_launch_run ntv plant_node controller_node estimator_node recorder)
+add_dependencies(test_launch_run ntv plant_node controller_node estimator_node recorder wire_node)

@@ -99,24 +99,32 @@ int last_usable_cpu() {
   return last;
 }
 
-// A realtime run with `scheduling:` runs the loop as bench_loop --full does: the plant bound to the last CPU
-// at priority + 2, writing its states at priority - 1 (when the machine grants SCHED_FIFO), and taking the
-// commands in its receive thread.
+// A realtime run with `scheduling:` runs the loop as bench_loop --full does: plant, wire and controller at
+// priority + 2, + 1 and + 0, the plant writing its states at priority - 1, plant and controller bound to the
+// last CPU (when the machine grants SCHED_FIFO; else all time-shared), and the plant taking the commands in
+// its receive thread.
 TEST(Launch, SchedulingPlacesTheRealtimeLoop) {
   const std::string dir = run_dir("scheduled"), d = domain(44);
   ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5",
-                                  "--set", "mode=realtime", "--set", "scheduling.priority=60", "--run-dir",
-                                  dir, "--domain", d, "--no-plot", "--quiet"});
+                                  "--set", "mode=realtime", "--set", "scheduling.priority=60", "--set",
+                                  "wire={}", "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
   ASSERT_EQ(launch.wait_for(std::chrono::seconds(60)), 0);
   const json s = read_json(dir + "/summary.json");
   EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
-  const json plant = read_json(dir + "/plant_summary.json");
+  const json plant = read_json(dir + "/plant_summary.json"),
+             controller = read_json(dir + "/controller_summary.json"),
+             wire = read_json(dir + "/wire_summary.json");
   EXPECT_EQ(plant["cpu"].get<int>(), last_usable_cpu()) << plant.dump(1);
+  EXPECT_EQ(controller["cpu"].get<int>(), last_usable_cpu()) << controller.dump(1);
   EXPECT_GT(plant["receive_thread_commands"].get<int>(), 400) << plant.dump(1);  // of 500
   if (plant["fifo_priority"].get<int>() == 62) {
     EXPECT_EQ(plant["state_write_priority"].get<int>(), 59) << plant.dump(1);
-  } else {
-    EXPECT_EQ(plant["fifo_priority"].get<int>(), 0) << plant.dump(1);  // refused: time-shared
+    EXPECT_EQ(wire["fifo_priority"].get<int>(), 61) << wire.dump(1);
+    EXPECT_EQ(controller["fifo_priority"].get<int>(), 60) << controller.dump(1);
+  } else {  // refused: time-shared
+    EXPECT_EQ(plant["fifo_priority"].get<int>(), 0) << plant.dump(1);
+    EXPECT_EQ(wire["fifo_priority"].get<int>(), 0) << wire.dump(1);
+    EXPECT_EQ(controller["fifo_priority"].get<int>(), 0) << controller.dump(1);
   }
   EXPECT_EQ(processes_on_domain(d), 0);
 }

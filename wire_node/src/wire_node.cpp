@@ -384,23 +384,31 @@ std::string WireSummary::to_json() const {
                            {"late_releases", late_json(r.status.late_releases)},
                            {"last_change", r.status.last_change}});
   }
-  const nlohmann::json j = {
-      {"node", node},       {"mode", to_string(mode)},    {"seed", seed},
-      {"dt", dt},           {"wall_time_s", wall_time_s}, {"far_side_ready", far_side_ready},
-      {"wakeups", wakeups}, {"relays", relays_json},      {"published", published.by_topic()}};
+  const nlohmann::json j = {{"node", node},
+                            {"mode", to_string(mode)},
+                            {"seed", seed},
+                            {"dt", dt},
+                            {"wall_time_s", wall_time_s},
+                            {"far_side_ready", far_side_ready},
+                            {"wakeups", wakeups},
+                            {"fifo_priority", fifo_priority},
+                            {"relays", relays_json},
+                            {"published", published.by_topic()}};
   return j.dump();
 }
 
 WireSummary run_wire_node(const WireNodeOptions& options) {
   // Realtime samples leave at their due time from this thread's timed waits, with no timer slack (see
   // enter_realtime). Before the participant exists, so DDS's receive threads inherit the policy too.
+  RealtimeGrant grant;
   if (options.config.mode == Mode::realtime) {
     const int priority = options.config.realtime_priority;
-    const RealtimeGrant grant = enter_realtime(priority, priority > 0);
+    grant = enter_realtime(priority, priority > 0);
     if (!grant.refused.empty()) spdlog::warn("{}: running without {}", options.config.name, grant.refused);
   }
   WireNode node(options);
   WireSummary summary = node.run(StopFlag::process());
+  summary.fifo_priority = grant.fifo_priority;
   if (!options.summary_path.empty()) write_summary_file(options.summary_path, summary.to_json());
   return summary;
 }

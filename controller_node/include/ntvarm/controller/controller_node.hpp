@@ -59,6 +59,10 @@ struct NodeSummary {
   std::string active;
   std::string last_event;
   transport::PublishedCounts published;  // samples written per topic
+  // The scheduling granted (set by the program, which asks for it before the node starts).
+  int fifo_priority = 0;  // 0: time-shared
+  int cpu = -1;           // -1: not bound
+  bool memory_locked = false;
   std::string to_json() const;
 };
 

@@ -44,9 +44,10 @@ struct WireSummary {
   std::uint64_t wakeups = 0;
   std::vector<RelayReport> relays;
   transport::PublishedCounts published;  // samples written per topic (relay outputs and status)
+  int fifo_priority = 0;                 // realtime: the SCHED_FIFO priority granted (0: time-shared)
 
-  /// {"node", "mode", "seed", "dt", "wall_time_s", "far_side_ready", "wakeups", "relays": [{"topic",
-  /// "direction",
+  /// {"node", "mode", "seed", "dt", "wall_time_s", "far_side_ready", "wakeups", "fifo_priority", "relays":
+  /// [{"topic", "direction",
   ///  "type", "input", "output", "counts": {received, forwarded, dropped, duplicated, reordered, delayed,
   ///  noised, rate_limited, held, superseded, ignored, pending}, "impairments": "key=value,...",
   ///  "changes", "last_change"}], "published": {"topic": count}}
