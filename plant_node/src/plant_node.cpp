@@ -730,13 +730,14 @@ class Plant {
       // When the state went out: the write itself returns only after the loop's hops it set off, which
       // preempt this thread.
       const auto now = Clock::now();
+      const std::int64_t now_wall = wall_time_ns();  // the miss window ends here, not after the write
       unlocked([&] { write_state_at_its_priority(); });
       slot = slot + period;
       lateness_us_.add(std::chrono::duration<double, std::micro>(now - slot).count());
       if (now > slot + period) {  // the loop fell more than a period behind the wall clock
         ++deadline_misses_;
-        const std::int64_t wall = wall_time_ns();
-        note_window(deadline_miss_windows_, wall - std::chrono::nanoseconds(now - slot).count(), wall);
+        note_window(deadline_miss_windows_, now_wall - std::chrono::nanoseconds(now - slot).count(),
+                    now_wall);
         slot = now;
       }
     }
