@@ -56,6 +56,21 @@ std::string load_average() {
   return one + " " + five + " " + fifteen;
 }
 
+// The state ("on", "off") of each DAMON monitor of the kernel (none: no DAMON). On the testbed VM, DAMON's
+// proactive reclaim samples memory every 0.5 s, and while it runs the loop's CPU runs several times slower
+// for about a millisecond (see README, Under load): a run's deadline misses depend on it.
+json damon_states() {
+  json states = json::array();
+  const std::filesystem::path root("/sys/kernel/mm/damon/admin/kdamonds");
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(root, error)) {
+    std::ifstream in(entry.path() / "state");
+    std::string state;
+    if (in >> state) states.push_back(state);
+  }
+  return states;
+}
+
 json run_loop(const std::string& bin, unsigned domain, const std::string& mode, double duration,
               const std::string& dir, int rt_priority, int cpu, const std::string& tag) {
   const std::string summary = dir + "/plant_" + tag + ".json";
@@ -246,7 +261,7 @@ int main(int argc, char** argv) {
         measure_pingpong();
       }
     }
-    json out{{"load_average_before", load_before}};
+    json out{{"load_average_before", load_before}, {"damon", damon_states()}};
     if (!skip_lockstep) {
       // Each round's ratio pairs measurements made a few seconds apart; their median resists a load spike
       // that hits one round.

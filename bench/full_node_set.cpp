@@ -118,6 +118,24 @@ json stalls_by_cpu(const StallMonitor& monitor, std::uint64_t from, std::uint64_
   return per_cpu;
 }
 
+// Per CPU: the slowdowns the monitor's probe saw in [from, to], the rate per minute and the worst factor.
+json slowdowns_by_cpu(const StallMonitor& monitor, std::uint64_t from, std::uint64_t to) {
+  std::map<int, std::pair<std::size_t, double>> by_cpu;  // count, worst factor
+  for (const StallMonitor::Slowdown& s : monitor.slowdowns_between(from, to)) {
+    auto& [count, worst] = by_cpu[s.cpu];
+    ++count;
+    worst = std::max(worst, s.factor);
+  }
+  const double minutes = static_cast<double>(to - from) * 1e-9 / 60.0;
+  json per_cpu = json::object();
+  for (const auto& [cpu, c] : by_cpu) {
+    per_cpu[std::to_string(cpu)] = {{"count", c.first},
+                                    {"per_minute", round_to(static_cast<double>(c.first) / minutes, 0.1)},
+                                    {"max_factor", round_to(c.second, 0.1)}};
+  }
+  return per_cpu;
+}
+
 }  // namespace
 
 json run_full_node_set(const FullNodeSetOptions& o) {
@@ -153,8 +171,10 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   if (monitor && o.stall_baseline_s > 0.0) {
     const std::uint64_t from = realtime_ns();
     std::this_thread::sleep_for(std::chrono::duration<double>(o.stall_baseline_s));
-    baseline =
-        json{{"seconds", o.stall_baseline_s}, {"by_cpu", stalls_by_cpu(*monitor, from, realtime_ns())}};
+    const std::uint64_t to = realtime_ns();
+    baseline = json{{"seconds", o.stall_baseline_s},
+                    {"by_cpu", stalls_by_cpu(*monitor, from, to)},
+                    {"slowdowns_by_cpu", slowdowns_by_cpu(*monitor, from, to)}};
   }
   NodeStatusWatch watch(o.domain);
   NodeProcesses procs(o.dir);
@@ -253,7 +273,8 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     stalls = {{"threshold_ms", o.stall_threshold_ms},
               {"period_ms", o.stall_period_ms},
               {"monitor_at_fifo_99", monitor->realtime()},
-              {"by_cpu", stalls_by_cpu(*monitor, start.realtime, end->realtime)}};
+              {"by_cpu", stalls_by_cpu(*monitor, start.realtime, end->realtime)},
+              {"slowdowns_by_cpu", slowdowns_by_cpu(*monitor, start.realtime, end->realtime)}};
     if (baseline) stalls["baseline"] = *baseline;
   }
   // Every node writes <name>_summary.json at its end (null when it wrote none).
@@ -280,11 +301,12 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     // overlap a stall of the plant's own CPU (null when it is not bound to one). A deadline miss is
     // `explained` when the plant's CPU was stalled for so much of its window (from when the state was due
     // to when it went out) that, without the stalls, the state would have been less than a period late.
+    // `in_stalls_or_slowdowns`: overlapping a stall of any CPU or a slowdown of the plant's CPU.
     const int plant_cpu = plan.at(launch::NodeRole::plant).own_cpu;
     const auto period_ns = static_cast<std::uint64_t>(kPeriodS * 1e9);
     for (const auto& [list, key] : {std::pair{"deadline_miss_windows", "deadline_misses_in_stalls"},
                                     std::pair{"missed_period_windows", "missed_periods_in_stalls"}}) {
-      std::size_t listed = 0, in_stalls = 0, on_plant_cpu = 0, explained = 0;
+      std::size_t listed = 0, in_stalls = 0, on_plant_cpu = 0, explained = 0, in_stalls_or_slowdowns = 0;
       for (const json& w : plant_summary.value(list, json::array())) {
         ++listed;
         const auto from = w.at(1).get<std::int64_t>(), to = w.at(2).get<std::int64_t>();
@@ -301,10 +323,16 @@ json run_full_node_set(const FullNodeSetOptions& o) {
         }
         if (on_plant) ++on_plant_cpu;
         if (on_plant && (b - a) - stalled_ns < period_ns) ++explained;
+        const std::vector<StallMonitor::Slowdown> slow = monitor->slowdowns_between(a, b);
+        if (!overlapping.empty() ||
+            std::any_of(slow.begin(), slow.end(),
+                        [&](const StallMonitor::Slowdown& sd) { return sd.cpu == plant_cpu; }))
+          ++in_stalls_or_slowdowns;
       }
       out[key] = {{"listed", listed},
                   {"in_stalls", in_stalls},
-                  {"on_plant_cpu", plant_cpu >= 0 ? json(on_plant_cpu) : json(nullptr)}};
+                  {"on_plant_cpu", plant_cpu >= 0 ? json(on_plant_cpu) : json(nullptr)},
+                  {"in_stalls_or_slowdowns", in_stalls_or_slowdowns}};
       if (std::string(list) == "deadline_miss_windows")
         out[key]["explained"] = plant_cpu >= 0 ? json(explained) : json(nullptr);
     }
