@@ -13,7 +13,7 @@ struct FullNodeSetOptions {
   std::string dir;      // the run's files (node files, logs, plant.csv, recording.mcap)
   std::uint32_t domain = 0;
   double seconds = 60.0;  // simulated = wall seconds at 1 kHz
-  int rt_priority = 70;   // SCHED_FIFO priority of the loop's lowest node (1..96; 0: all time-shared)
+  int rt_priority = 70;   // SCHED_FIFO priority of the loop's lowest node (2..96; 0: all time-shared)
   // Where the nodes run: a plan of launch::realtime_placement (launch/placement.hpp), the loop's nodes at
   // SCHED_FIFO rt_priority + 2 (plant), + 1 (wire) and + 0 (controller) on the last CPU.
   std::string plan = "one_cpu";

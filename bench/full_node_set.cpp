@@ -304,10 +304,15 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     // `in_stalls_or_slowdowns`: overlapping a stall of any CPU or a slowdown of the plant's CPU.
     const int plant_cpu = plan.at(launch::NodeRole::plant).own_cpu;
     const auto period_ns = static_cast<std::uint64_t>(kPeriodS * 1e9);
-    for (const auto& [list, key] : {std::pair{"deadline_miss_windows", "deadline_misses_in_stalls"},
-                                    std::pair{"missed_period_windows", "missed_periods_in_stalls"}}) {
+    struct Attributed {
+      const char* list;
+      const char* key;
+      bool explain;  // a missed period's window is a period long by construction: nothing to explain
+    };
+    for (const Attributed& kind : {Attributed{"deadline_miss_windows", "deadline_misses_in_stalls", true},
+                                   Attributed{"missed_period_windows", "missed_periods_in_stalls", false}}) {
       std::size_t listed = 0, in_stalls = 0, on_plant_cpu = 0, explained = 0, in_stalls_or_slowdowns = 0;
-      for (const json& w : plant_summary.value(list, json::array())) {
+      for (const json& w : plant_summary.value(kind.list, json::array())) {
         ++listed;
         const auto from = w.at(1).get<std::int64_t>(), to = w.at(2).get<std::int64_t>();
         if (from <= 0 || to < from) continue;
@@ -329,12 +334,13 @@ json run_full_node_set(const FullNodeSetOptions& o) {
                         [&](const StallMonitor::Slowdown& sd) { return sd.cpu == plant_cpu; }))
           ++in_stalls_or_slowdowns;
       }
-      out[key] = {{"listed", listed},
-                  {"in_stalls", in_stalls},
-                  {"on_plant_cpu", plant_cpu >= 0 ? json(on_plant_cpu) : json(nullptr)},
-                  {"in_stalls_or_slowdowns", in_stalls_or_slowdowns}};
-      if (std::string(list) == "deadline_miss_windows")
-        out[key]["explained"] = plant_cpu >= 0 ? json(explained) : json(nullptr);
+      const auto for_plant_cpu = [&](std::size_t n) { return plant_cpu >= 0 ? json(n) : json(nullptr); };
+      json& counts = out[kind.key];
+      counts = {{"listed", listed},
+                {"in_stalls", in_stalls},
+                {"on_plant_cpu", for_plant_cpu(on_plant_cpu)},
+                {"in_stalls_or_slowdowns", in_stalls_or_slowdowns}};
+      if (kind.explain) counts["explained"] = for_plant_cpu(explained);
     }
   }
   if (!plant_summary.is_null()) {

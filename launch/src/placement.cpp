@@ -2,15 +2,28 @@
 
 #include <sched.h>
 
+#include <algorithm>
 #include <initializer_list>
+#include <iterator>
 #include <stdexcept>
 
 namespace ntvarm::launch {
 
-const std::vector<std::string>& placement_plans() {
-  static const std::vector<std::string> plans{"one_cpu", "shared", "split", "fifo_any", "none"};
-  return plans;
+namespace {
+const char* const kPlans[] = {"one_cpu", "shared", "split", "fifo_any", "none"};
+}  // namespace
+
+bool is_placement_plan(const std::string& plan) {
+  return std::find(std::begin(kPlans), std::end(kPlans), plan) != std::end(kPlans);
 }
+
+std::string placement_plan_list() {
+  std::string list;
+  for (const char* p : kPlans) list += (list.empty() ? "" : ", ") + std::string(p);
+  return list;
+}
+
+bool is_loop_priority(int priority) { return priority == 0 || (priority >= 2 && priority <= 96); }
 
 // The ladder plant > wire > controller > the plant while it writes the state (its DDS threads take the
 // commands at its priority): each hop's receiver but one then preempts its sender as soon as its own copy
@@ -21,7 +34,7 @@ const std::vector<std::string>& placement_plans() {
 // the command's hop into the wire 130 -> 68 us (p50, one CPU).
 std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int priority,
                                                  const std::vector<int>& cpus) {
-  if (priority == 1 || priority < 0 || priority > 96) {
+  if (!is_loop_priority(priority)) {
     throw std::invalid_argument(
         "the loop's priority must be 0 or in 2..96 (the loop takes it from it - 1 to it + 2), got " +
         std::to_string(priority));
@@ -69,9 +82,7 @@ std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int pr
             {R::estimator, {0, -1, {}}},
             {R::recorder, {0, -1, {}}}};
   }
-  std::string known;
-  for (const std::string& p : placement_plans()) known += (known.empty() ? "" : ", ") + p;
-  throw std::invalid_argument("unknown placement '" + plan + "' (known: " + known + ")");
+  throw std::invalid_argument("unknown placement '" + plan + "' (known: " + placement_plan_list() + ")");
 }
 
 void apply_placement(NodeSpec& n, const Placement& p) {

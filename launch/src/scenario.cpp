@@ -314,20 +314,16 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     f.only_keys(sched, "scheduling", {"priority", "placement"});
     SchedulingSpec spec;
     if (sched["priority"]) {
-      const std::uint64_t p = f.count(sched["priority"], "scheduling.priority");
-      if (p == 1 || p > 96)
+      spec.priority =
+          static_cast<int>(std::min<std::uint64_t>(f.count(sched["priority"], "scheduling.priority"), 1000));
+      if (!is_loop_priority(spec.priority))
         f.fail(sched["priority"], "scheduling.priority",
                "must be 0 (time-shared) or 2..96 (the loop runs from it - 1 to it + 2)");
-      spec.priority = static_cast<int>(p);
     }
     if (sched["placement"]) {
       spec.placement = f.text(sched["placement"], "scheduling.placement");
-      const auto& plans = placement_plans();
-      if (std::find(plans.begin(), plans.end(), spec.placement) == plans.end()) {
-        std::string known;
-        for (const std::string& p : plans) known += (known.empty() ? "" : ", ") + p;
-        f.fail(sched["placement"], "scheduling.placement", "expected one of " + known);
-      }
+      if (!is_placement_plan(spec.placement))
+        f.fail(sched["placement"], "scheduling.placement", "expected one of " + placement_plan_list());
     }
     s.scheduling = spec;
   }

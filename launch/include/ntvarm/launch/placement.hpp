@@ -35,8 +35,13 @@ struct Placement {
 std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int priority,
                                                  const std::vector<int>& cpus);
 
-/// The plan names realtime_placement knows.
-const std::vector<std::string>& placement_plans();
+/// Whether realtime_placement takes `plan`, and the plans it takes, listed ("one_cpu, shared, ...").
+bool is_placement_plan(const std::string& plan);
+std::string placement_plan_list();
+
+/// Whether `priority` can be the loop's lowest: 0 (time-shared) or 2..96, so that the loop's priorities,
+/// from priority - 1 to priority + 2, stay in 1..98.
+bool is_loop_priority(int priority);
 
 /// Adds the options that put a node where `p` says (for the roles that have them) and sets its start CPUs.
 void apply_placement(NodeSpec& node, const Placement& p);
