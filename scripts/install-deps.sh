@@ -9,6 +9,13 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib python3-numpy
   iproute2
+  # This wave: the live view (websocketpp + asio), Python bindings, cluster sweeps, browser tests, MuJoCo peer.
+  libwebsocketpp-dev libasio-dev
+  pybind11-dev python3-pybind11 python3-pytest python3-pandas
+  slurm-wlm munge
+  chromium
+  libmujoco-dev
+  valgrind
 )
 # Node.js and npm are only needed by the tests that check files with the official TypeScript readers; a machine
 # may have them from elsewhere than Debian (then Debian's npm package conflicts), so look for the commands.
@@ -25,12 +32,20 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The independent npm clients the tests check against (tests/js/package-lock.json pins them). They are part of
+# the suite, not optional: a failed install stops here with npm's reason.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+js="$root/tests/js"
+if [ ! -f "$js/node_modules/.package-lock.json" ] || [ "$js/package-lock.json" -nt "$js/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in tests/js"
+  npm ci --prefix "$js" --no-audit --no-fund --loglevel=error
+fi
