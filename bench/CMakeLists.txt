@@ -16,3 +16,7 @@ add_dependencies(bench_loop plant_node ntvarm_pd_peer controller_node estimator_
 add_executable(bench_recorder bench_recorder.cpp)
 target_link_libraries(bench_recorder PRIVATE ntvarm_recorder CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(bench_recorder recorder)
+
+# bench_plant: one Bullet step per robot (the timing the plant tests used to print without checking it).
+add_executable(bench_plant bench_plant.cpp)
+target_link_libraries(bench_plant PRIVATE ntvarm_sim ntvarm_io benchmark::benchmark)

@@ -1,12 +1,8 @@
 #include "ntvarm/recorder/replay_pacer.hpp"
 
-#include <time.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
 namespace ntvarm::recorder {
 
@@ -16,30 +12,23 @@ constexpr std::chrono::milliseconds kMaxSleep{20};
 constexpr std::chrono::milliseconds kPausedPoll{2};
 }  // namespace
 
-ReplayPacer::ReplayPacer(double rate, std::chrono::nanoseconds spin) : rate_(rate), spin_(spin) {
+ReplayPacer::ReplayPacer(double rate, std::chrono::nanoseconds spin, const PacerClock& clock)
+    : rate_(rate), spin_(spin), clock_(&clock) {
   if (!(rate >= 0.0) || !std::isfinite(rate)) throw std::invalid_argument("play: --rate must be >= 0");
   if (spin < std::chrono::nanoseconds::zero()) throw std::invalid_argument("play: --spin-us must be >= 0");
 }
 
-ReplayPacer::Clock::time_point ReplayPacer::due(std::uint64_t log_time_ns) const {
+ReplayPacer::time_point ReplayPacer::due(std::uint64_t log_time_ns) const {
   if (rate_ == 0.0) return base_;
   const std::uint64_t since_first = log_time_ns - std::min(log_time_ns, *first_log_);
-  return base_ + std::chrono::duration_cast<Clock::duration>(
+  return base_ + std::chrono::duration_cast<time_point::duration>(
                      std::chrono::duration<double, std::nano>(static_cast<double>(since_first) / rate_));
-}
-
-void ReplayPacer::sleep_until(Clock::time_point t) const {
-  // steady_clock is CLOCK_MONOTONIC (libstdc++); an absolute deadline does not drift with wake-up delays.
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
-  const timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
 }
 
 ReplayPacer::Outcome ReplayPacer::wait(std::uint64_t log_time_ns, RunControl& control) {
   if (!first_log_) {
     first_log_ = log_time_ns;
-    base_ = Clock::now();
+    base_ = clock_->now();
   }
   bool stepped = false, held = false;
   while (!control.stop_requested()) {
@@ -49,20 +38,20 @@ ReplayPacer::Outcome ReplayPacer::wait(std::uint64_t log_time_ns, RunControl& co
         stepped = true;
         break;
       }
-      std::this_thread::sleep_for(kPausedPoll);
+      clock_->sleep_until(clock_->now() + kPausedPoll);
       continue;
     }
     if (rate_ == 0.0) break;
     const auto when = due(log_time_ns);
-    const auto now = Clock::now();
+    const auto now = clock_->now();
     if (now >= when) break;
     if (when - now > spin_) {
-      sleep_until(std::min(when - spin_, now + kMaxSleep));
+      clock_->sleep_until(std::min(when - spin_, now + kMaxSleep));
     }
     // else: busy-wait the last `spin_` (the loop re-reads the clock).
   }
   if (control.stop_requested()) return Outcome::kStopped;
-  const auto now = Clock::now();
+  const auto now = clock_->now();
   if (rate_ > 0.0 && held && now > due(log_time_ns)) {
     // Keep the recorded gaps from this message on rather than catch up.
     base_ = now - (due(log_time_ns) - base_);

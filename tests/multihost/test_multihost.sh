@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The loop across two "hosts": network namespaces A (plant) and B (controller) joined by a veth pair, Cyclone
-# bound to the veth addresses with unicast discovery (no loopback). With tc netem (when the kernel has
-# sch_netem) a 5 ms delay on A's egress must show in the plant's state-to-command latency; without it the
-# test says so and checks the loop alone.
-#   test_multihost.sh BIN_DIR
+# bound to the veth addresses with unicast discovery (no loopback).
+#   test_multihost.sh BIN_DIR            the loop closes over the veth
+#   test_multihost.sh BIN_DIR --netem    and a 5 ms tc netem delay on A's egress shows in the plant's
+#                                        state-to-command latency; skipped (77) where the kernel has no sch_netem
 set -u
 bin="$1"
+want_netem=0
+[ "${2:-}" = "--netem" ] && want_netem=1
 id=$$
 A="ntvA$id" B="ntvB$id" va="nva$((id % 100000))" vb="nvb$((id % 100000))"
 if ! ip netns add "$A" 2>/dev/null; then
@@ -26,12 +28,14 @@ ip -n "$A" link set "$va" up && ip -n "$B" link set "$vb" up || fail "links up"
 
 delay_ms=5
 netem=0
-if ip netns exec "$A" tc qdisc add dev "$va" root netem delay "${delay_ms}ms" 2>/dev/null; then
-  netem=1
-  echo "netem: ${delay_ms} ms delay on the plant's egress"
-else
-  echo "NOTE: tc netem is not available in this kernel (sch_netem missing): the loop is checked over the veth" \
-       "without the impairment"
+if [ "$want_netem" = 1 ]; then
+  if ip netns exec "$A" tc qdisc add dev "$va" root netem delay "${delay_ms}ms" 2>/dev/null; then
+    netem=1
+    echo "netem: ${delay_ms} ms delay on the plant's egress"
+  else
+    echo "SKIP: tc netem is not available in this kernel (sch_netem missing): the delay cannot be put on the link"
+    exit 77
+  fi
 fi
 
 config() {  # $1 interface address, $2 peer address

@@ -6,7 +6,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -278,17 +277,4 @@ TEST(BulletArmChain, EnergyDriftOfFreeSwingIsFirstOrderAndBounded) {
   EXPECT_LE(fine.max_drift, fine.bound);
   EXPECT_NEAR(coarse.max_drift_early / fine.max_drift_early, 2.0, 0.2);
   EXPECT_LE(coarse.max_prediction_error, 10.0 * 1e-3 * coarse.omega * coarse.bound);
-}
-
-// Not a pass/fail check: the cost of one step of the six-link chain, for the report.
-TEST(BulletArmChain, StepCost) {
-  BulletArm sim(six_link_chain(), 1e-3);
-  const int steps = 20000;
-  const VectorXd tau = VectorXd::Constant(6, 0.1);
-  // CPU time of this thread, not wall time: the machine is shared, and a preempted step is not a slow one.
-  const std::clock_t start = std::clock();
-  for (int k = 0; k < steps; ++k) sim.step(tau);
-  const double us = 1e6 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-  std::printf("six-link Bullet step: %.2f us (CPU time)\n", us / steps);
-  EXPECT_TRUE(sim.state().q.allFinite());
 }

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <numbers>
 
 #include "ntvarm/dynamics/algorithms.hpp"
@@ -196,16 +195,4 @@ TEST(BulletArmTwoLink, JointConventionMatchesForwardKinematics) {
   EXPECT_LT((sim.tool_position() - ntvarm::Vec3(1.2, 0.0, 0.0)).norm(), 1e-12);
   sim.set_state(Vec2(half_pi, 0.0), Vec2::Zero());
   EXPECT_LT((sim.tool_position() - ntvarm::Vec3(0.0, 1.2, 0.0)).norm(), 1e-12);
-}
-
-// Not a pass/fail check: the cost of one step, for the report.
-TEST(BulletArmTwoLink, StepCost) {
-  BulletArm sim(ntvarm::builtin_robot("thesis2link"), 1e-3);
-  const int steps = 20000;
-  // CPU time of this thread, not wall time: the machine is shared, and a preempted step is not a slow one.
-  const std::clock_t start = std::clock();
-  for (int k = 0; k < steps; ++k) sim.step(Vec2(std::sin(1e-3 * k), 0.0));
-  const double us = 1e6 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-  std::printf("two-link Bullet step: %.2f us (CPU time)\n", us / steps);
-  EXPECT_TRUE(sim.state().q.allFinite());
 }

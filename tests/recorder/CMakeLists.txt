@@ -12,17 +12,34 @@ target_compile_definitions(test_mcap_fuzz_corpus PRIVATE
 add_executable(mcap_corpus_writer mcap_corpus_writer.cpp)
 target_link_libraries(mcap_corpus_writer PRIVATE ntvarm_mcap)
 
-# Independent check with the reference TypeScript implementation (@mcap/core, @mcap/support), installed with
-# npm into the build directory. Skipped (exit 77) when npm or its registry is unreachable.
+# Independent checks with the reference TypeScript implementation (@mcap/core, @mcap/support and the
+# compressors, pinned in tests/js and installed there by scripts/install-deps.sh). They are oracles, not
+# extras: without node or tests/js/node_modules they fail with the reason.
+set(NTVARM_JS_DIR ${CMAKE_SOURCE_DIR}/tests/js)
+find_program(NTVARM_NODE node)
 add_executable(mcap_js_sample mcap_js_sample.cpp)
 target_link_libraries(mcap_js_sample PRIVATE ntvarm_mcap)
-find_program(NTVARM_NODE node)
-find_program(NTVARM_NPM npm)
 add_test(NAME mcap_reference_reader_js
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_js_check.sh $<TARGET_FILE:mcap_js_sample>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/check_mcap_js.mjs ${CMAKE_BINARY_DIR}/npm
-                 ${CMAKE_CURRENT_BINARY_DIR}/js_check "${NTVARM_NODE}" "${NTVARM_NPM}")
-set_tests_properties(mcap_reference_reader_js PROPERTIES LABELS recorder SKIP_RETURN_CODE 77 TIMEOUT 300)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_mcap_js.mjs ${NTVARM_JS_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/js_check "${NTVARM_NODE}")
+set_tests_properties(mcap_reference_reader_js PROPERTIES LABELS recorder TIMEOUT 300)
+
+# Our reader on files the reference writer wrote (write_mcap_js.mjs runs first, as a CTest fixture).
+set(NTVARM_JS_MCAP_DIR ${CMAKE_CURRENT_BINARY_DIR}/js_written)
+add_test(NAME mcap_reference_writer_js
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh "${NTVARM_NODE}" ${NTVARM_JS_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/write_mcap_js.mjs ${NTVARM_JS_DIR} ${NTVARM_JS_MCAP_DIR})
+set_tests_properties(mcap_reference_writer_js PROPERTIES LABELS recorder TIMEOUT 120
+                     FIXTURES_SETUP mcap_js_written)
+find_package(nlohmann_json REQUIRED)
+add_executable(test_mcap_js_written test_mcap_js_written.cpp)
+target_link_libraries(test_mcap_js_written PRIVATE GTest::gtest_main ntvarm_mcap nlohmann_json::nlohmann_json)
+set_target_properties(test_mcap_js_written PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_definitions(test_mcap_js_written PRIVATE NTVARM_JS_MCAP_DIR="${NTVARM_JS_MCAP_DIR}")
+add_test(NAME mcap_js_written_read_back COMMAND test_mcap_js_written)
+set_tests_properties(mcap_js_written_read_back PROPERTIES LABELS recorder TIMEOUT 120
+                     FIXTURES_REQUIRED mcap_js_written)
 
 # libFuzzer target: configure with CXX=clang++ -DNTVARM_FUZZ=ON. The library is rebuilt with the sanitizers.
 # Run it on a copy of the corpus (libFuzzer adds the inputs it finds to the first directory it is given):

@@ -1,21 +1,10 @@
 #!/bin/sh
-# CTest driver of the reference-reader check: installs @mcap/core and @mcap/support into the build tree,
-# writes the samples, runs the check. Exits 77 (CTest skip) when node/npm or the npm registry is unavailable.
-# usage: run_mcap_js_check.sh <mcap_js_sample> <check_mcap_js.mjs> <npm prefix dir> <work dir> <node> <npm>
+# CTest driver of the reference-reader check: writes the samples with our writer, then has @mcap/core and
+# @mcap/support (pinned in tests/js) read them. Fails, never skips, without node or the npm clients.
+# usage: run_mcap_js_check.sh <mcap_js_sample> <check_mcap_js.mjs> <tests/js dir> <work dir> <node>
 set -u
-sample=$1 script=$2 npmdir=$3 workdir=$4 node=$5 npm=$6
-if [ ! -x "$node" ] || [ ! -x "$npm" ]; then
-  echo "node or npm not found: skipping"
-  exit 77
-fi
-mkdir -p "$npmdir" "$workdir"
-if [ ! -d "$npmdir/node_modules/@mcap/core" ] || [ ! -d "$npmdir/node_modules/@mcap/support" ]; then
-  if ! timeout 240 "$npm" install --prefix "$npmdir" --no-audit --no-fund --loglevel=error \
-      --fetch-retries=1 --fetch-timeout=30000 @mcap/core @mcap/support; then
-    echo "npm install of @mcap/core @mcap/support failed (registry unreachable?): skipping"
-    exit 77
-  fi
-fi
+sample=$1 script=$2 jsdir=$3 workdir=$4 node=$5
+mkdir -p "$workdir"
 rm -f "$workdir"/sample_*
 "$sample" "$workdir" || exit 1
-exec "$node" "$script" "$npmdir" "$workdir"
+exec "$(dirname "$0")/run_node.sh" "$node" "$jsdir" "$script" "$jsdir" "$workdir"

@@ -6,14 +6,14 @@ add_dependencies(test_recorder_files recorder)
 ntvarm_add_test(test_recorder_dds recorder SOURCES test_recorder_dds.cpp LIBS ntvarm_recorder TIMEOUT 400)
 add_dependencies(test_recorder_dds recorder plant_node ntvarm_pd_peer)
 
-# Decoding a recording from the bus with the official TypeScript omgidl deserializer (npm, into the build dir).
+# Decoding a recording from the bus with the official TypeScript omgidl deserializer (pinned in tests/js; an
+# oracle, so it fails without node or the npm clients).
 find_program(NTVARM_NODE node)
-find_program(NTVARM_NPM npm)
 add_test(NAME recorder_omgidl_reader_js
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_omgidl_check.sh ${CMAKE_BINARY_DIR}/bin
-                 ${CMAKE_CURRENT_SOURCE_DIR}/check_omgidl_js.mjs ${CMAKE_BINARY_DIR}/npm
-                 ${CMAKE_CURRENT_BINARY_DIR}/omgidl_check "${NTVARM_NODE}" "${NTVARM_NPM}")
-set_tests_properties(recorder_omgidl_reader_js PROPERTIES LABELS recorder SKIP_RETURN_CODE 77 TIMEOUT 300)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_omgidl_js.mjs ${CMAKE_SOURCE_DIR}/tests/js
+                 ${CMAKE_CURRENT_BINARY_DIR}/omgidl_check "${NTVARM_NODE}")
+set_tests_properties(recorder_omgidl_reader_js PROPERTIES LABELS recorder TIMEOUT 300)
 
 # The player's schedule (pause, step, rate, catch-up) without DDS.
 ntvarm_add_test(test_replay_pacer recorder SOURCES test_replay_pacer.cpp LIBS ntvarm_recorder)

@@ -1,32 +1,29 @@
 #!/bin/sh
 # CTest driver of the omgidl check: records a short lockstep run (plant_node + ntvarm_pd_peer) from the bus with
 # `recorder record`, exports it to CSV with `recorder export`, and has the reference TypeScript implementation
-# (@mcap/core + @foxglove/omgidl-parser + @foxglove/omgidl-serialization, installed with npm into the build
-# tree) decode every message with the schema embedded in the file and compare it with the export.
-# Exits 77 (CTest skip) when node/npm or the npm registry is unavailable.
-# usage: run_omgidl_check.sh <bin dir> <check_omgidl_js.mjs> <npm prefix dir> <work dir> <node> <npm>
+# (@mcap/core + @foxglove/omgidl-parser + @foxglove/omgidl-serialization, pinned in tests/js) decode every message with the schema embedded in the file and compare it with the export.
+# The npm clients are pinned in tests/js (scripts/install-deps.sh); without them the check fails, never skips.
+# usage: run_omgidl_check.sh <bin dir> <check_omgidl_js.mjs> <tests/js dir> <work dir> <node>
 set -u
-bindir=$1 script=$2 npmdir=$3 workdir=$4 node=$5 npm=$6
-if [ ! -x "$node" ] || [ ! -x "$npm" ]; then
-  echo "node or npm not found: skipping"
-  exit 77
-fi
-mkdir -p "$npmdir" "$workdir"
-need=""
-for p in @mcap/core @mcap/support @foxglove/omgidl-parser @foxglove/omgidl-serialization; do
-  [ -d "$npmdir/node_modules/$p" ] || need="$need $p"
-done
-if [ -n "$need" ]; then
-  # shellcheck disable=SC2086
-  if ! timeout 240 "$npm" install --prefix "$npmdir" --no-audit --no-fund --loglevel=error \
-      --fetch-retries=1 --fetch-timeout=30000 $need; then
-    echo "npm install of$need failed (registry unreachable?): skipping"
-    exit 77
-  fi
-fi
+bindir=$1 script=$2 jsdir=$3 workdir=$4 node=$5
+mkdir -p "$workdir"
 
-# A private domain (ports 7400 + 250 * id, ids 1..230), from this shell's pid as transport::test_domain_id does.
-domain=${NTVARM_DOMAIN_ID:-$(( $$ % 230 + 1 ))}
+# A private domain (ports 7400 + 250 * id, ids 1..230), held as transport::test_domain_id holds one: an flock
+# on $TMPDIR/ntvarm-test-domains/<id>.lock, on descriptor 9, kept until this shell ends.
+if [ -n "${NTVARM_DOMAIN_ID:-}" ]; then
+  domain=$NTVARM_DOMAIN_ID
+else
+  locks="${TMPDIR:-/tmp}/ntvarm-test-domains"
+  mkdir -p "$locks" && chmod 1777 "$locks" 2>/dev/null
+  start=$(( $$ % 230 )) domain="" i=0
+  while [ $i -lt 230 ]; do
+    d=$(( 1 + (start + i) % 230 ))
+    exec 9>"$locks/$d.lock"
+    if flock -n 9; then domain=$d; break; fi
+    i=$((i + 1))
+  done
+  [ -n "$domain" ] || { echo "FAIL: no free test domain in $locks"; exit 1; }
+fi
 rm -rf "$workdir/csv" "$workdir"/bus.mcap "$workdir"/*.log
 wait_log() {  # file text seconds
   i=0
@@ -50,4 +47,4 @@ kill -INT $rec
 wait $rec || { echo "recorder failed:"; cat "$workdir/record.log"; exit 1; }
 wait $peer
 "$bindir/recorder" export "$workdir/bus.mcap" --csv "$workdir/csv" || { echo "export failed"; exit 1; }
-exec "$node" "$script" "$npmdir" "$workdir/bus.mcap" "$workdir/csv"
+exec "$(dirname "$0")/../recorder/run_node.sh" "$node" "$jsdir" "$script" "$jsdir" "$workdir/bus.mcap" "$workdir/csv"

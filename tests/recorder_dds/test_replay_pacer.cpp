@@ -1,27 +1,71 @@
 // The schedule of `recorder play` (ReplayPacer): never early, the recorded gaps divided by the rate, catch-up
 // after lateness (the timeline is kept), a new schedule after a pause, one message per step while paused.
 //
-// Bounds: a message is never released before its due time (exact: the pacer only returns once the clock has
-// passed it). Upper bounds only separate the right behaviour from the wrong one by a wide margin (>= 150 ms),
-// since on the 2 loaded cores of the testbed a thread can be descheduled for ~100 ms.
+// The pacer runs on a simulated clock: a sleep moves simulated time to its deadline, and each read of the
+// clock costs 1 µs (so a busy-wait, which only reads the clock, advances too). Pauses, steps and stops happen
+// at chosen simulated times. Every bound is then exact up to those reads: a release is never before its due
+// time, and at most kSlack after it (a few reads per loop round; far below the 2 ms pause poll).
+// One test on the real clock checks the monotonic clock's sleeps are never early.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <functional>
 #include <limits>
-#include <thread>
+#include <map>
 
 #include "ntvarm/recorder/replay_pacer.hpp"
 
 namespace ntvarm::recorder {
 namespace {
 
-using Clock = ReplayPacer::Clock;
+using std::chrono::microseconds;
 using std::chrono::milliseconds;
+using time_point = PacerClock::time_point;
 
 constexpr std::uint64_t kT0 = 1700000000000000000ull;
 constexpr std::uint64_t kMs = 1000000ull;
+constexpr auto kRead = microseconds(1);    // the simulated cost of one clock read
+constexpr auto kSlack = microseconds(20);  // a handful of reads after the due time
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+class SimulatedClock final : public PacerClock {
+ public:
+  time_point now() const override {
+    const time_point t = t_;
+    t_ += kRead;
+    fire();
+    return t;
+  }
+  void sleep_until(time_point t) const override {
+    if (t > t_) t_ = t;
+    fire();
+  }
+  // `action` runs once simulated time has reached `t` (as a signal handler would act on RunControl).
+  void at(std::chrono::nanoseconds since_start, std::function<void()> action) {
+    actions_.emplace(start() + since_start, std::move(action));
+  }
+  void advance(std::chrono::nanoseconds d) { t_ += d; }
+  static time_point start() { return time_point(std::chrono::hours(1)); }
+  std::chrono::duration<double> elapsed() const { return t_ - start(); }
+
+ private:
+  void fire() const {
+    while (!actions_.empty() && actions_.begin()->first <= t_) {
+      auto action = std::move(actions_.begin()->second);
+      actions_.erase(actions_.begin());
+      action();
+    }
+  }
+  mutable time_point t_ = start();
+  mutable std::multimap<time_point, std::function<void()>> actions_;
+};
+
+double ms(std::chrono::duration<double> d) { return 1e3 * d.count(); }
+
+// The simulated time of a release is at or after `due` and at most kSlack after it.
+void expect_released_at(const SimulatedClock& clock, std::chrono::duration<double> due) {
+  EXPECT_GE(clock.elapsed(), due) << "released early";
+  EXPECT_LE(clock.elapsed(), due + kSlack)
+      << "released late: " << ms(clock.elapsed()) << " ms, due " << ms(due) << " ms";
+}
 
 TEST(ReplayPacer, RejectsBadRatesAndSpins) {
   EXPECT_THROW(ReplayPacer(-1.0), std::invalid_argument);
@@ -31,108 +75,122 @@ TEST(ReplayPacer, RejectsBadRatesAndSpins) {
 }
 
 TEST(ReplayPacer, KeepsTheRecordedGapsDividedByTheRate) {
-  for (const double rate : {1.0, 2.0}) {
-    for (const auto spin : {std::chrono::microseconds(0), std::chrono::microseconds(2000)}) {
+  for (const double rate : {1.0, 2.0, 0.25}) {
+    for (const auto spin : {microseconds(0), microseconds(2000)}) {
       SCOPED_TRACE(testing::Message() << "rate " << rate << " spin " << spin.count() << " us");
-      ReplayPacer pacer(rate, spin);
+      SimulatedClock clock;
+      ReplayPacer pacer(rate, spin, clock);
       RunControl control;
-      // The first message sets the schedule, between these two clock reads.
-      const auto before = Clock::now();
       ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
-      const auto after = Clock::now();
-      for (const std::uint64_t log_ms : {10u, 50u, 300u}) {
+      expect_released_at(clock, std::chrono::duration<double>(0));
+      // The schedule's origin is the first clock read of the first wait.
+      for (const std::uint64_t log_ms : {10u, 50u, 300u, 2000u}) {
         ASSERT_EQ(pacer.wait(kT0 + log_ms * kMs, control), ReplayPacer::Outcome::kDue);
-        const double due = 1e-3 * static_cast<double>(log_ms) / rate;
-        EXPECT_GE(seconds_since(before), due) << "released early";
-        EXPECT_LT(seconds_since(after), due + 0.15);
+        expect_released_at(clock, std::chrono::duration<double>(1e-3 * static_cast<double>(log_ms) / rate));
       }
     }
   }
 }
 
 TEST(ReplayPacer, RateZeroDoesNotWait) {
-  ReplayPacer pacer(0.0);
+  SimulatedClock clock;
+  ReplayPacer pacer(0.0, microseconds(0), clock);
   RunControl control;
-  const auto t0 = Clock::now();
   // 100 messages a second apart: at rate 1 this would take 99 s.
   for (std::uint64_t k = 0; k < 100; ++k)
     ASSERT_EQ(pacer.wait(kT0 + k * 1000 * kMs, control), ReplayPacer::Outcome::kDue);
-  EXPECT_LT(seconds_since(t0), 1.0);
+  EXPECT_LE(clock.elapsed(), 100 * kSlack);
 }
 
 TEST(ReplayPacer, CatchesUpAfterBeingLateAndKeepsTheTimeline) {
-  ReplayPacer pacer(1.0);
+  SimulatedClock clock;
+  ReplayPacer pacer(1.0, microseconds(0), clock);
   RunControl control;
-  const auto before = Clock::now();
   ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
-  const auto after = Clock::now();
-  std::this_thread::sleep_until(after + milliseconds(800));  // the player was held up for 0.8 s
+  clock.advance(milliseconds(800));  // the player was held up for 0.8 s
   // Due at 0.5 s: already late, released at once.
-  const auto late = Clock::now();
+  const auto late = clock.elapsed();
   ASSERT_EQ(pacer.wait(kT0 + 500 * kMs, control), ReplayPacer::Outcome::kDue);
-  EXPECT_LT(seconds_since(late), 0.15);
+  expect_released_at(clock, late);
   // Due at 1.0 s on the recorded timeline (a schedule restarted at the late message would say 1.3 s).
   ASSERT_EQ(pacer.wait(kT0 + 1000 * kMs, control), ReplayPacer::Outcome::kDue);
-  EXPECT_GE(seconds_since(before), 1.0);
-  EXPECT_LT(seconds_since(after), 1.0 + 0.2);
+  expect_released_at(clock, milliseconds(1000));
 }
 
 TEST(ReplayPacer, AResumeRestartsTheScheduleFromTheHeldMessage) {
-  ReplayPacer pacer(1.0);
+  SimulatedClock clock;
+  ReplayPacer pacer(1.0, microseconds(0), clock);
   RunControl control;
   ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
   control.pause();
-  Clock::time_point resumed;
-  std::thread resumer([&] {
-    std::this_thread::sleep_for(milliseconds(400));
-    resumed = Clock::now();
-    control.resume();
-  });
-  // Due at 0.1 s, held by the pause until ~0.4 s.
+  clock.at(milliseconds(400), [&] { control.resume(); });
+  // Due at 0.1 s, held by the pause until 0.4 s; the paused pacer looks every 2 ms.
   ASSERT_EQ(pacer.wait(kT0 + 100 * kMs, control), ReplayPacer::Outcome::kDue);
-  resumer.join();
-  const auto released = Clock::now();
-  EXPECT_GE(released, resumed);
-  // The next one keeps its recorded gap of 0.2 s to the held message, which the pacer released after the
-  // resume (and before `released`).
+  EXPECT_GE(clock.elapsed(), milliseconds(400));
+  EXPECT_LE(clock.elapsed(), milliseconds(402) + kSlack);
+  const auto released = clock.elapsed();
+  // The next one keeps its recorded gap of 0.2 s to the held message, from the held message's release.
   ASSERT_EQ(pacer.wait(kT0 + 300 * kMs, control), ReplayPacer::Outcome::kDue);
-  EXPECT_GE(seconds_since(resumed), 0.2);
-  EXPECT_LT(seconds_since(released), 0.2 + 0.15);
+  EXPECT_GE(clock.elapsed(), released + milliseconds(200) - kSlack);
+  EXPECT_LE(clock.elapsed(), released + milliseconds(200) + kSlack);
 }
 
 TEST(ReplayPacer, StepsReleaseOneMessageEachWhilePausedAndStopEndsAWait) {
-  ReplayPacer pacer(1.0);
+  SimulatedClock clock;
+  ReplayPacer pacer(1.0, microseconds(0), clock);
   RunControl control;
   control.pause();
   control.request_step();
   control.request_step();
   // Two steps: two messages, however far apart they were recorded, at once.
-  const auto t0 = Clock::now();
   EXPECT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kStepped);
   EXPECT_EQ(pacer.wait(kT0 + 5000 * kMs, control), ReplayPacer::Outcome::kStepped);
-  EXPECT_LT(seconds_since(t0), 1.0);
-  // No step left: the third is held until the stop.
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(milliseconds(300));
-    control.request_stop();
-  });
+  EXPECT_LE(clock.elapsed(), 2 * kSlack);
+  // No step left: the third is held until the stop at 0.3 s.
+  clock.at(milliseconds(300), [&] { control.request_stop(); });
   EXPECT_EQ(pacer.wait(kT0 + 5001 * kMs, control), ReplayPacer::Outcome::kStopped);
-  EXPECT_GE(seconds_since(t0), 0.3);
-  stopper.join();
+  EXPECT_GE(clock.elapsed(), milliseconds(300));
+  EXPECT_LE(clock.elapsed(), milliseconds(302) + kSlack);
+}
+
+TEST(ReplayPacer, AStopEndsAWaitForAFarMessage) {
+  SimulatedClock clock;
+  ReplayPacer pacer(1.0, microseconds(0), clock);
+  RunControl control;
+  ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
+  // Due in an hour; the pacer sleeps at most 20 ms at a time, so a stop at 50 ms ends it by 60 ms.
+  clock.at(milliseconds(50), [&] { control.request_stop(); });
+  EXPECT_EQ(pacer.wait(kT0 + 3600ull * 1000 * kMs, control), ReplayPacer::Outcome::kStopped);
+  EXPECT_LE(clock.elapsed(), milliseconds(60) + kSlack);
 }
 
 TEST(ReplayPacer, RestartBeginsANewScheduleForTheNextPass) {
-  ReplayPacer pacer(1.0);
+  SimulatedClock clock;
+  ReplayPacer pacer(1.0, microseconds(0), clock);
   RunControl control;
   ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
   ASSERT_EQ(pacer.wait(kT0 + 200 * kMs, control), ReplayPacer::Outcome::kDue);
   pacer.restart();
   // The second pass starts at the file's first log time again: due at once, and the next 0.2 s later.
-  const auto before = Clock::now();
+  const auto pass = clock.elapsed();
   ASSERT_EQ(pacer.wait(kT0, control), ReplayPacer::Outcome::kDue);
-  EXPECT_LT(seconds_since(before), 0.15);
+  expect_released_at(clock, pass);
   ASSERT_EQ(pacer.wait(kT0 + 200 * kMs, control), ReplayPacer::Outcome::kDue);
-  EXPECT_GE(seconds_since(before), 0.2);
+  EXPECT_GE(clock.elapsed(), pass + milliseconds(200));
+  EXPECT_LE(clock.elapsed(), pass + milliseconds(200) + 2 * kSlack);
+}
+
+// The real clock: a monotonic sleep to an absolute deadline never returns before it.
+TEST(MonotonicClock, SleepsAreNeverEarly) {
+  const PacerClock& clock = monotonic_clock();
+  for (const auto d : {microseconds(1), microseconds(300), microseconds(5000)}) {
+    const auto deadline = clock.now() + d;
+    clock.sleep_until(deadline);
+    EXPECT_GE(clock.now(), deadline);
+  }
+  const auto before = clock.now();
+  clock.sleep_until(before - milliseconds(1));  // a deadline in the past returns at once
+  EXPECT_GE(clock.now(), before);
 }
 
 }  // namespace

@@ -66,6 +66,7 @@ struct Reader::Impl {
   std::vector<ChunkIndex> chunks;
   std::vector<LooseMessage> loose;
   std::vector<MetadataIndex> metadata_indexes;
+  std::map<std::uint64_t, std::uint64_t> walked_metadata;  // offset -> record length, indexed reads only
   std::vector<AttachmentIndex> attachment_indexes;
 
   std::vector<Issue> issues;
@@ -261,6 +262,7 @@ struct Reader::Impl {
     schemas = std::move(s_schemas);
     channels = std::move(s_channels);
     chunks = std::move(s_chunks);
+    index_loose_messages(data_end);
     if (s_stats) {
       stats = *s_stats;
     } else {
@@ -269,6 +271,12 @@ struct Reader::Impl {
       stats.chunk_count = static_cast<std::uint32_t>(chunks.size());
       stats.metadata_count = static_cast<std::uint32_t>(metadata_indexes.size());
       stats.attachment_count = static_cast<std::uint32_t>(attachment_indexes.size());
+      for (const auto& m : loose) {
+        if (stats.message_count++ == 0 || m.log_time < stats.message_start_time) {
+          stats.message_start_time = m.log_time;
+        }
+        stats.message_end_time = std::max(stats.message_end_time, m.log_time);
+      }
       for (const auto& c : chunks) {
         if (&c == &chunks.front() || c.message_start_time < stats.message_start_time) {
           stats.message_start_time = c.message_start_time;
@@ -277,6 +285,57 @@ struct Reader::Impl {
       }
     }
     return true;
+  }
+
+  // The summary indexes chunks only: a file may also hold messages outside chunks (an unchunked writer's, or
+  // a mix). Walk the data section's top-level records by their prefixes (one small read per record, skipping
+  // each chunk's body) to find them; a length that runs past the data section ends the walk with an issue.
+  void index_loose_messages(std::uint64_t data_end) {
+    constexpr std::uint64_t kMessageHeaderBytes = 2 + 4 + 8 + 8;  // channel, sequence, log and publish time
+    std::uint64_t pos = data_start;
+    while (pos < data_end && data_end - pos >= kRecordPrefixSize) {
+      const Bytes prefix = src->read(pos, kRecordPrefixSize);
+      const std::uint8_t op = prefix[0];
+      const std::uint64_t len = detail::load_u64(prefix.data() + 1);
+      if (op == 0 || len > data_end - pos - kRecordPrefixSize) {
+        issue(pos, std::string(detail::opcode_name(op)) + " record" + at(pos) +
+                       " runs past the data section; messages outside chunks after it are not indexed");
+        return;
+      }
+      if (static_cast<Opcode>(op) == Opcode::kDataEnd) break;
+      if (static_cast<Opcode>(op) == Opcode::kMessage && len >= kMessageHeaderBytes) {
+        const Bytes head = src->read(pos + kRecordPrefixSize, kMessageHeaderBytes);
+        loose.push_back({pos, kRecordPrefixSize + len, detail::load_u64(head.data() + 6)});
+      } else if (static_cast<Opcode>(op) == Opcode::kMetadata) {
+        walked_metadata.emplace(pos, kRecordPrefixSize + len);
+      }
+      pos += kRecordPrefixSize + len;
+    }
+    check_metadata_index();
+  }
+
+  // A metadata index that does not point at a Metadata record of the data section (seen in files of a
+  // reference writer) would lose the record: the walk above found them all, so those are used instead.
+  void check_metadata_index() {
+    bool matches = metadata_indexes.size() == walked_metadata.size();
+    for (const auto& m : metadata_indexes) {
+      const auto it = walked_metadata.find(m.offset);
+      matches = matches && it != walked_metadata.end() && it->second == m.length;
+    }
+    if (matches) return;
+    issue(metadata_indexes.empty() ? data_start : metadata_indexes.front().offset,
+          "the summary's metadata index (" + std::to_string(metadata_indexes.size()) +
+              " entries) does not match the " + std::to_string(walked_metadata.size()) +
+              " Metadata records of the data section; using those records");
+    metadata_indexes.clear();
+    for (const auto& [offset, length] : walked_metadata) {
+      const Bytes content = src->read(offset + kRecordPrefixSize, length - kRecordPrefixSize);
+      try {
+        metadata_indexes.push_back({offset, length, detail::parse_metadata(content).name});
+      } catch (const FormatError& e) {
+        issue(offset, std::string("metadata record") + at(offset) + ": " + e.what());
+      }
+    }
   }
 
   // ---- linear scan ----

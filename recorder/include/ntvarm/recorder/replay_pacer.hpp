@@ -6,20 +6,21 @@
 // there on. A message late for any other reason (the player was not scheduled in time) is published at
 // once and the schedule kept, so the recorded timeline is kept too.
 //
-// Waiting sleeps on an absolute CLOCK_MONOTONIC deadline (clock_nanosleep, no drift); with `spin` > 0 the
-// last `spin` before a deadline is a busy wait, which avoids the timer wake-up latency (tens of µs idle,
-// up to milliseconds on a loaded machine) at the cost of that much CPU per message.
+// Waiting sleeps on an absolute deadline of the given clock (CLOCK_MONOTONIC unless a test gives another);
+// with `spin` > 0 the last `spin` before a deadline is a busy wait, which avoids the timer wake-up latency
+// (tens of µs idle, up to milliseconds on a loaded machine) at the cost of that much CPU per message.
 #include <chrono>
 #include <cstdint>
 #include <optional>
 
+#include "ntvarm/recorder/pacer_clock.hpp"
 #include "ntvarm/recorder/run_control.hpp"
 
 namespace ntvarm::recorder {
 
 class ReplayPacer {
  public:
-  using Clock = std::chrono::steady_clock;
+  using time_point = PacerClock::time_point;
 
   enum class Outcome {
     kDue,      // publish now (on schedule, or late)
@@ -28,7 +29,8 @@ class ReplayPacer {
   };
 
   // Throws std::invalid_argument for a negative or NaN rate or a negative spin.
-  explicit ReplayPacer(double rate, std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero());
+  explicit ReplayPacer(double rate, std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero(),
+                       const PacerClock& clock = monotonic_clock());
 
   // Blocks until the message logged at `log_time_ns` is due (see above).
   Outcome wait(std::uint64_t log_time_ns, RunControl& control);
@@ -36,13 +38,13 @@ class ReplayPacer {
   void restart() { first_log_.reset(); }
 
  private:
-  Clock::time_point due(std::uint64_t log_time_ns) const;
-  void sleep_until(Clock::time_point t) const;
+  time_point due(std::uint64_t log_time_ns) const;
 
   double rate_;
   std::chrono::nanoseconds spin_;
+  const PacerClock* clock_;  // not owned; outlives the pacer
   std::optional<std::uint64_t> first_log_;
-  Clock::time_point base_;
+  time_point base_;
 };
 
 }  // namespace ntvarm::recorder
