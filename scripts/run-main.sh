@@ -8,7 +8,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+# Only what the default scenario runs: the front tool and the three nodes (not the tests and benchmarks).
+NTVARM_TARGETS="ntv plant_node controller_node recorder" "$root/scripts/build.sh"
 cd "$root"
 summary="$(build/bin/ntv launch scenarios/default.yaml "$@")"
 /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); t = s["tracking"]
