@@ -3,9 +3,13 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -49,8 +53,17 @@ Placement to_placement(const urdf::Pose& pose) {
   return p;
 }
 
-// Mass properties of one URDF link in its own frame (all zero for a frame without an inertial).
-RigidBodyInertia link_inertia(const std::string& path, const urdf::Link& link) {
+std::string number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Mass properties of one URDF link in its own frame (all zero for a frame without an inertial). Refuses a
+// negative or non-finite mass and a negative principal moment (no body has them); an inertia that breaks
+// the triangle inequality is reported to `warnings` (refused under strict).
+RigidBodyInertia link_inertia(const std::string& path, const urdf::Link& link, bool strict,
+                              std::vector<std::string>& warnings) {
   RigidBodyInertia body;
   if (!link.inertial) return body;
   const urdf::Inertial& in = *link.inertial;
@@ -61,21 +74,23 @@ RigidBodyInertia link_inertia(const std::string& path, const urdf::Link& link) {
   body.com = frame.translation;
   body.inertia_com = frame.rotation * inertia * frame.rotation.transpose();
   if (!std::isfinite(in.mass) || in.mass < 0.0) {
-    fail(path, link.name, "mass", "must be positive and finite, got " + std::to_string(in.mass));
+    fail(path, link.name, "mass", "must be positive and finite, got " + number(in.mass));
   }
-  if (in.mass == 0.0) {
-    if (!inertia.allFinite() || inertia.norm() != 0.0) {
-      fail(path, link.name, "inertia", "a link with zero mass must have zero inertia");
-    }
-    return body;
+  if (!inertia.allFinite() || !body.com.allFinite()) fail(path, link.name, "inertia", "not finite");
+  if (in.mass == 0.0) return body;  // a frame; refused below if it is a moving body with no other mass
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia, Eigen::EigenvaluesOnly);
+  const Vec3 ev = eig.eigenvalues();
+  if (ev(0) < -1e-12 * std::max(1.0, ev.cwiseAbs().maxCoeff())) {
+    fail(path, link.name, "inertia", "a principal moment is negative (" + number(ev(0)) + " kg m^2)");
   }
-  // The same physical checks as for a model link, reported with this URDF link's name.
-  Model single;
-  Link as_link;
-  as_link.name = link.name;
-  as_link.inertia = body;
-  single.links = {as_link};
-  validate(single, path);
+  const double violation = triangle_violation(body);
+  if (violation > 1e-9 * std::max(1.0, ev(2))) {
+    const std::string what =
+        "principal moments violate the triangle inequality: I3 - I1 - I2 = " + number(violation) +
+        " kg m^2 (" + number(100.0 * violation / ev(2)) + " % of I3)";
+    if (strict) fail(path, link.name, "inertia", what + "; refused under strict");
+    warnings.push_back("link '" + link.name + "': inertia: " + what);
+  }
   return body;
 }
 
@@ -103,67 +118,7 @@ RigidBodyInertia expressed_in_parent(const RigidBodyInertia& body, const Placeme
   return r;
 }
 
-struct MovingJoint {
-  const urdf::Joint* joint;
-  Placement origin;  // joint frame in the frame of the body it leaves
-};
-
-// The links welded together by fixed joints starting at `primary`, and the moving joints leaving them.
-struct Body {
-  std::vector<const urdf::Link*> members;
-  std::vector<Placement> member_frames;  // in the primary link's frame
-  std::vector<MovingJoint> moving;
-  bool is_chain = true;  // every member has at most one fixed child
-};
-
-Body collect_body(const std::string& path, const urdf::ModelInterface& urdf, const urdf::Link& primary) {
-  Body body;
-  std::vector<std::pair<const urdf::Link*, Placement>> stack = {{&primary, Placement::identity()}};
-  while (!stack.empty()) {
-    const auto [link, frame] = stack.back();
-    stack.pop_back();
-    body.members.push_back(link);
-    body.member_frames.push_back(frame);
-    int fixed_children = 0;
-    for (const auto& joint : link->child_joints) {
-      const Placement origin = frame * to_placement(joint->parent_to_joint_origin_transform);
-      switch (joint->type) {
-        case urdf::Joint::FIXED: {
-          ++fixed_children;
-          const auto child = urdf.getLink(joint->child_link_name);
-          if (!child)
-            fail(path, joint->child_link_name, "joint '" + joint->name + "'", "child link not found");
-          stack.emplace_back(child.get(), origin);
-          break;
-        }
-        case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-        case urdf::Joint::PRISMATIC:
-          body.moving.push_back({joint.get(), origin});
-          break;
-        case urdf::Joint::FLOATING:
-          fail(path, joint->child_link_name, "joint '" + joint->name + "' type",
-               "floating joints are not supported (only revolute, continuous, prismatic, fixed)");
-        case urdf::Joint::PLANAR:
-          fail(path, joint->child_link_name, "joint '" + joint->name + "' type",
-               "planar joints are not supported (only revolute, continuous, prismatic, fixed)");
-        default:
-          fail(path, joint->child_link_name, "joint '" + joint->name + "' type", "unknown joint type");
-      }
-    }
-    if (fixed_children > 1) body.is_chain = false;
-  }
-  if (body.moving.size() > 1) {
-    std::string names;
-    for (const auto& m : body.moving) names += (names.empty() ? "'" : ", '") + m.joint->name + "'";
-    fail(path, primary.name, "joint",
-         "the kinematic tree branches (moving joints " + names +
-             " leave this body); only serial chains are supported");
-  }
-  return body;
-}
-
-JointLimits joint_limits(const std::string& path, const urdf::Joint& joint) {
+JointLimits joint_limits(const std::string& path, const urdf::Joint& joint, std::vector<std::string>& notes) {
   JointLimits limits;
   if (!joint.limits) return limits;
   const urdf::JointLimits& l = *joint.limits;
@@ -172,67 +127,184 @@ JointLimits joint_limits(const std::string& path, const urdf::Joint& joint) {
   if (joint.type != urdf::Joint::CONTINUOUS) {
     if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || l.lower > l.upper) {
       fail(path, link, field,
-           "lower (" + std::to_string(l.lower) + ") must not exceed upper (" + std::to_string(l.upper) + ")");
+           "lower (" + number(l.lower) + ") must not exceed upper (" + number(l.upper) + ")");
     }
     limits.lower = l.lower;
     limits.upper = l.upper;
   }
-  if (!(l.velocity > 0.0)) fail(path, link, field, "velocity must be positive");
-  if (!(l.effort > 0.0)) fail(path, link, field, "effort must be positive");
-  limits.velocity = l.velocity;
-  limits.effort = l.effort;
+  if (!std::isfinite(l.velocity) || l.velocity < 0.0)
+    fail(path, link, field, "velocity must not be negative");
+  if (!std::isfinite(l.effort) || l.effort < 0.0) fail(path, link, field, "effort must not be negative");
+  // effort="0" / velocity="0" is how many files say "not stated".
+  if (l.effort > 0.0) {
+    limits.effort = l.effort;
+  } else {
+    notes.push_back("joint '" + joint.name +
+                    "': effort 0 taken as no limit from the file (the scenario's torque_limit applies)");
+  }
+  if (l.velocity > 0.0) {
+    limits.velocity = l.velocity;
+  } else {
+    notes.push_back("joint '" + joint.name + "': velocity 0 taken as no limit from the file");
+  }
   return limits;
 }
 
-Model chain_from_urdf(const std::string& path, const urdf::ModelInterface& urdf) {
+bool moving(const urdf::Joint& joint) {
+  return joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
+         joint.type == urdf::Joint::PRISMATIC;
+}
+
+// Structure checks on the whole file before anything walks it: each link the child of at most one joint
+// (a second parent closes a cycle, which a walk from the root would follow for ever) and the joint count
+// within the bound.
+void check_structure(const std::string& path, const urdf::ModelInterface& urdf, const UrdfOptions& options) {
+  std::map<std::string, std::string> parent_joint;
+  std::size_t moving_joints = 0;
+  for (const auto& [name, joint] : urdf.joints_) {
+    if (!joint) continue;
+    if (moving(*joint)) ++moving_joints;
+    const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);
+    if (!fresh) {
+      fail(path, joint->child_link_name, "joint",
+           "is the child of two joints ('" + it->second + "' and '" + name +
+               "'): the links form a cycle or a link has two parents; a URDF must be a tree");
+    }
+    if (joint->child_link_name == joint->parent_link_name) {
+      fail(path, joint->child_link_name, "joint '" + name + "'", "joins the link to itself (a cycle)");
+    }
+  }
+  if (moving_joints > options.max_joints) {
+    throw std::invalid_argument(path + ": " + std::to_string(moving_joints) +
+                                " moving joints, more than the " + std::to_string(options.max_joints) +
+                                " a robot may have");
+  }
+}
+
+// A depth-first walk from the root: the stack holds the URDF links still to visit with the model link they
+// belong to; a moving joint's child starts a new model link when it is taken off the stack, so links are
+// numbered in preorder and each parent comes before its children.
+UrdfRobot tree_from_urdf(const std::string& path, const urdf::ModelInterface& urdf,
+                         const UrdfOptions& options) {
   const auto root = urdf.getRoot();
   if (!root) throw std::invalid_argument(path + ": URDF has no root link");
+  check_structure(path, urdf, options);
 
-  Model model;
+  UrdfRobot out;
+  out.root = root->name;
+  Model& model = out.model;
   model.name = urdf.getName();
   model.gravity = Vec3(0.0, 0.0, -9.81);
 
-  Body body = collect_body(path, urdf, *root);
-  for (const auto* member : body.members) link_inertia(path, *member);  // the base's links are checked too
-  while (!body.moving.empty()) {
-    const MovingJoint moving = body.moving.front();
-    const urdf::Joint& joint = *moving.joint;
-    const auto child = urdf.getLink(joint.child_link_name);
-    if (!child) fail(path, joint.child_link_name, "joint '" + joint.name + "'", "child link not found");
-
-    Link link;
-    link.name = child->name;
-    link.joint_name = joint.name;
-    link.joint_type = joint.type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
-    link.placement = moving.origin;
-    const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
-    if (!axis.allFinite() || axis.norm() < 1e-12) {
-      fail(path, child->name, "joint '" + joint.name + "' axis", "must be a non-zero finite vector");
+  struct Pending {
+    const urdf::Link* link;
+    const urdf::Joint* joint;  // the moving joint into link (nullptr: welded to `owner`)
+    int owner;                 // model link (or kBaseParent) this link is welded to or hangs from
+    Placement frame;           // link frame (for a moving joint: the joint frame) in the owner's frame
+  };
+  std::vector<Pending> stack = {{root.get(), nullptr, kBaseParent, Placement::identity()}};
+  std::vector<std::vector<RigidBodyInertia>> parts;
+  std::set<std::string> visited;
+  while (!stack.empty()) {
+    Pending item = stack.back();
+    stack.pop_back();
+    const urdf::Link& link = *item.link;
+    if (!visited.insert(link.name).second) {
+      fail(path, link.name, "joint", "reached twice from the root (a cycle)");
     }
-    link.axis = axis.normalized();
-    link.limits = joint_limits(path, joint);
-
-    body = collect_body(path, urdf, *child);
-    std::vector<RigidBodyInertia> parts;
-    for (std::size_t k = 0; k < body.members.size(); ++k) {
-      parts.push_back(expressed_in_parent(link_inertia(path, *body.members[k]), body.member_frames[k]));
+    int owner = item.owner;
+    Placement frame = item.frame;
+    if (item.joint) {
+      const urdf::Joint& joint = *item.joint;
+      Link l;
+      l.name = link.name;
+      l.joint_name = joint.name;
+      l.joint_type = joint.type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
+      l.parent = item.owner;
+      l.placement = item.frame;
+      const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-12) {
+        fail(path, link.name, "joint '" + joint.name + "' axis", "must be a non-zero finite vector");
+      }
+      l.axis = axis.normalized();
+      l.limits = joint_limits(path, joint, out.notes);
+      if (joint.mimic) out.mimic.push_back({joint.name, joint.mimic->joint_name});
+      owner = static_cast<int>(model.links.size());
+      model.links.push_back(l);
+      parts.emplace_back();
+      frame = Placement::identity();
     }
-    link.inertia = combine(parts);
-    model.links.push_back(link);
-
-    if (body.moving.empty() && body.is_chain) model.tool = body.member_frames.back();
+    out.frames.push_back({link.name, owner, frame});
+    const RigidBodyInertia body = link_inertia(path, link, options.strict, out.warnings);
+    if (owner >= 0) {
+      parts[static_cast<std::size_t>(owner)].push_back(expressed_in_parent(body, frame));
+    } else if (link.inertial && (body.mass != 0.0 || body.inertia_com.norm() != 0.0)) {
+      out.notes.push_back("link '" + link.name +
+                          "': inertial ignored (it is part of the fixed base, which does not move)");
+    }
+    // Children pushed in reverse so that they are visited in urdfdom's order.
+    for (auto it = link.child_joints.rbegin(); it != link.child_joints.rend(); ++it) {
+      const urdf::Joint& joint = **it;
+      const auto child = urdf.getLink(joint.child_link_name);
+      if (!child) fail(path, joint.child_link_name, "joint '" + joint.name + "'", "child link not found");
+      const Placement origin = frame * to_placement(joint.parent_to_joint_origin_transform);
+      switch (joint.type) {
+        case urdf::Joint::FIXED:
+          stack.push_back({child.get(), nullptr, owner, origin});
+          break;
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS:
+        case urdf::Joint::PRISMATIC:
+          stack.push_back({child.get(), &joint, owner, origin});
+          break;
+        case urdf::Joint::FLOATING:
+          fail(path, joint.child_link_name, "joint '" + joint.name + "' type",
+               "floating joints are not supported (only revolute, continuous, prismatic, fixed)");
+        case urdf::Joint::PLANAR:
+          fail(path, joint.child_link_name, "joint '" + joint.name + "' type",
+               "planar joints are not supported (only revolute, continuous, prismatic, fixed)");
+        default:
+          fail(path, joint.child_link_name, "joint '" + joint.name + "' type", "unknown joint type");
+      }
+    }
   }
   if (model.links.empty()) {
     throw std::invalid_argument(path + ": link '" + root->name +
                                 "': joint: no revolute, continuous or prismatic joint below the root");
   }
-  validate(model, path);
-  return model;
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    model.links[i].inertia = combine(parts[i]);
+    if (model.links[i].inertia.mass <= 0.0) {
+      fail(path, model.links[i].name, "mass",
+           "the body moved by joint '" + model.links[i].joint_name +
+               "' has zero mass (with nothing to move, its joint has no inertia)");
+    }
+  }
+  // Fixed frames welded to the last link give the tool when they form a single chain (the deepest frame).
+  const int last = static_cast<int>(model.links.size()) - 1;
+  int welded = 0;
+  for (const UrdfFrame& f : out.frames) {
+    if (f.model_link == last) {
+      ++welded;
+      model.tool = f.frame;
+    }
+  }
+  bool single_chain = true;
+  for (const UrdfFrame& f : out.frames) {
+    if (f.model_link != last) continue;
+    const auto l = urdf.getLink(f.name);
+    int fixed_children = 0;
+    for (const auto& j : l->child_joints) fixed_children += j->type == urdf::Joint::FIXED ? 1 : 0;
+    if (fixed_children > 1) single_chain = false;
+  }
+  if (!single_chain || welded == 0) model.tool = Placement::identity();
+  validate(model, path, /*allow_triangle_violation=*/!options.strict);
+  return out;
 }
 
 }  // namespace
 
-Model load_urdf(const std::string& path) {
+UrdfRobot read_urdf(const std::string& path, const UrdfOptions& options) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw std::invalid_argument(path + ": URDF file not found");
@@ -253,7 +325,18 @@ Model load_urdf(const std::string& path) {
     throw std::invalid_argument(path + ": malformed XML or invalid URDF" +
                                 (messages.empty() ? std::string() : ": " + messages));
   }
-  return chain_from_urdf(path, *urdf);
+  return tree_from_urdf(path, *urdf, options);
+}
+
+Model load_urdf(const std::string& path) {
+  UrdfRobot robot = read_urdf(path);
+  if (!robot.mimic.empty()) {
+    const UrdfMimic& m = robot.mimic.front();
+    throw std::invalid_argument(path + ": joint '" + m.joint + "' mimics joint '" + m.follows +
+                                "': mimic joints are not supported (lock it: lock: {" + m.joint +
+                                ": VALUE})");
+  }
+  return std::move(robot.model);
 }
 
 }  // namespace ntvarm

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/treeidsolver_recursive_newton_euler.hpp>
 #include <random>
 
 #include "../support/kdl_chain.hpp"
@@ -94,6 +95,10 @@ std::vector<Model> all_models() {
     for (const auto& m : models) present = present || m.name == extra;
     if (!present) models.push_back(load_robot(extra));
   }
+  // Kinematic trees and the other joint kinds (robots/test/).
+  for (const char* file : {"gripper_arm.urdf", "fixed_between.urdf", "continuous_prismatic.urdf"}) {
+    models.push_back(load_robot(std::string(NTVARM_TEST_ROBOTS_DIR) + "/" + file));
+  }
   return models;
 }
 
@@ -114,7 +119,9 @@ TEST_P(EveryRobot, NewtonEulerEqualsLagrangeForm) {
     const MatrixXd v = coriolis_matrix(model, data, q, qd);
     const VectorXd g = gravity_torque(model, data, q);
     const VectorXd lagrange = m * qdd + v * qd + g;
-    EXPECT_LT((tau - lagrange).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
+    // Two of our constructions of the same sum: round-off of a few hundred operations on O(scale) terms
+    // (test_dynamics_fast_paths.cpp's derivation), 1e-12 relative.
+    EXPECT_LT((tau - lagrange).cwiseAbs().maxCoeff(), 1e-12 * scale_of(tau)) << model.name;
     // CRBA against the Jacobian sum (7.20): two independent constructions of M.
     EXPECT_LT((m - inertia_matrix_jacobian_sum(model, data, q)).cwiseAbs().maxCoeff(),
               1e-12 * scale_of(m.diagonal()));
@@ -188,7 +195,7 @@ TEST_P(EveryRobot, PassivityRneaIsMaPlusVvPlusG) {
     const VectorXd expected = inertia_matrix(model, data, q) * ar + coriolis_matrix(model, data, q, qd) * vr +
                               gravity_torque(model, data, q);
     const VectorXd got = passivity_rnea(model, data, q, qd, vr, ar);
-    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-9 * scale_of(expected)) << model.name;
+    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-12 * scale_of(expected)) << model.name;  // as above
   }
 }
 
@@ -203,7 +210,7 @@ TEST_P(EveryRobot, RegressorTimesParametersIsNewtonEuler) {
                    qdd = random_vector(rng, n, 5.0);
     const VectorXd tau = rnea(model, data, q, qd, qdd);
     const VectorXd y_zeta = regressor(model, data, q, qd, qdd) * zeta;
-    EXPECT_LT((tau - y_zeta).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
+    EXPECT_LT((tau - y_zeta).cwiseAbs().maxCoeff(), 1e-12 * scale_of(tau)) << model.name;  // as above
     // Momentum split (7.32): Y_p zeta = M qd, and d/dt(M qd) - b = tau with d/dt along (qd, qdd).
     momentum_regressors(model, data, q, qd);
     const MatrixXd yp = data.Y_momentum, yb = data.Y_remainder;
@@ -220,26 +227,50 @@ TEST_P(EveryRobot, RegressorTimesParametersIsNewtonEuler) {
 }
 
 TEST_P(EveryRobot, MatchesKdl) {
+  // KDL's tree solver for every robot (a chain is a tree), its chain solvers where the robot is a chain:
+  // inverse dynamics, M (JntToMass), the Coriolis vector V(qd, q) qd (JntToCoriolis, which checks V and
+  // V_m against code that does not share ours) and G (JntToGravity). Tolerance: two independent O(n)
+  // recursions in double precision, each a few hundred ulps of the largest term; 1e-9 relative leaves
+  // room for KDL's different operation order.
   const Model& model = GetParam();
   Data data(model);
   const auto n = static_cast<Eigen::Index>(model.dof());
-  const KDL::Chain chain = testing::kdl_chain(model);
+  const KDL::Tree tree = testing::kdl_tree(model);
+  ASSERT_EQ(tree.getNrOfJoints(), static_cast<unsigned>(n));
+  KDL::TreeIdSolver_RNE tree_id(tree, testing::to_kdl(model.gravity));
+  const bool chain_robot = model.is_chain();
+  const KDL::Chain chain = chain_robot ? testing::kdl_chain(model) : KDL::Chain();
   KDL::ChainIdSolver_RNE id(chain, testing::to_kdl(model.gravity));
   KDL::ChainDynParam dyn(chain, testing::to_kdl(model.gravity));
   std::mt19937 rng(7);
   for (int trial = 0; trial < 30; ++trial) {
     const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
                    qdd = random_vector(rng, n, 5.0);
+    const VectorXd tau = rnea(model, data, q, qd, qdd);
+    KDL::JntArray tau_tree(static_cast<unsigned>(n));
+    ASSERT_GE(tree_id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd),
+                                KDL::WrenchMap(), tau_tree),
+              0);
+    EXPECT_LT((tau - tau_tree.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
+    if (!chain_robot) continue;
     KDL::JntArray tau_kdl(static_cast<unsigned>(n));
     KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
     ASSERT_GE(
         id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl), 0);
-    const VectorXd tau = rnea(model, data, q, qd, qdd);
     EXPECT_LT((tau - tau_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
     KDL::JntSpaceInertiaMatrix m_kdl(static_cast<unsigned>(n));
     ASSERT_GE(dyn.JntToMass(testing::to_kdl(q), m_kdl), 0);
     const MatrixXd m = inertia_matrix(model, data, q);
     EXPECT_LT((m - m_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(m.diagonal())) << model.name;
+    KDL::JntArray coriolis_kdl(static_cast<unsigned>(n)), gravity_kdl(static_cast<unsigned>(n));
+    ASSERT_GE(dyn.JntToCoriolis(testing::to_kdl(q), testing::to_kdl(qd), coriolis_kdl), 0);
+    ASSERT_GE(dyn.JntToGravity(testing::to_kdl(q), gravity_kdl), 0);
+    const VectorXd vqd = coriolis_matrix(model, data, q, qd) * qd;
+    EXPECT_LT((vqd - coriolis_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(vqd)) << model.name;
+    const VectorXd vm_qd = coriolis_tensor_matrix(model, data, q) * kronecker(qd, qd);  // Property 6.3
+    EXPECT_LT((vm_qd - coriolis_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(vm_qd)) << model.name;
+    const VectorXd g = gravity_torque(model, data, q);
+    EXPECT_LT((g - gravity_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(g)) << model.name;
   }
 }
 

@@ -386,8 +386,16 @@ TEST_F(UrdfFiles, BadInertialsNameFileLinkAndField) {
   expect_mentions(error_of([&] { load_urdf(massless); }), {massless, "upper_arm", "mass"});
   const std::string indefinite = arm("indefinite.urdf", inertial("1", "-0.01 0.01 0.01"));
   expect_mentions(error_of([&] { load_urdf(indefinite); }), {indefinite, "upper_arm", "inertia"});
+  // Breaking the triangle inequality loads with a warning naming the link and the amount, and is refused
+  // under strict.
   const std::string triangle = arm("triangle.urdf", inertial("1", "0.01 0.01 0.03"));
-  expect_mentions(error_of([&] { load_urdf(triangle); }), {triangle, "upper_arm", "inertia", "triangle"});
+  const UrdfRobot loaded = read_urdf(triangle);
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  expect_mentions(loaded.warnings[0], {"upper_arm", "inertia", "triangle", "0.01 kg m^2"});
+  UrdfOptions strict;
+  strict.strict = true;
+  expect_mentions(error_of([&] { read_urdf(triangle, strict); }),
+                  {triangle, "upper_arm", "inertia", "triangle", "strict"});
 
   // A bad part welded on by a fixed joint is reported by its own name even when the sum would look fine.
   const std::string welded =
@@ -406,15 +414,8 @@ TEST_F(UrdfFiles, BadJointsNameFileLinkAndField) {
     expect_mentions(error_of([&] { load_urdf(path); }), {path, "body", "type", type});
   }
 
-  const std::string branching = write(
-      "branching.urdf", "<link name=\"torso\"/>" + joint("left", "revolute", "torso", "left_arm", kLimit) +
-                            "<link name=\"left_arm\">" + inertial("1") + "</link>" +
-                            joint("right", "revolute", "torso", "right_arm", kLimit) +
-                            "<link name=\"right_arm\">" + inertial("1") + "</link>");
-  expect_mentions(error_of([&] { load_urdf(branching); }),
-                  {branching, "torso", "joint", "branches", "left", "right"});
-
-  // Branching behind a fixed joint is still branching of the same body.
+  // A body with two moving joints leaving it is a branch of the tree: both become children of it, numbered
+  // depth first, also when the second leaves through a fixed joint.
   const std::string hidden = write(
       "hidden_branch.urdf",
       "<link name=\"base\"/>" + joint("j1", "revolute", "base", "arm", kLimit) + "<link name=\"arm\">" +
@@ -422,7 +423,11 @@ TEST_F(UrdfFiles, BadJointsNameFileLinkAndField) {
           "<link name=\"finger_a\">" + inertial("1") + "</link>" + joint("weld", "fixed", "arm", "plate") +
           "<link name=\"plate\"/>" + joint("j3", "revolute", "plate", "finger_b", kLimit) +
           "<link name=\"finger_b\">" + inertial("1") + "</link>");
-  expect_mentions(error_of([&] { load_urdf(hidden); }), {hidden, "arm", "joint", "branches"});
+  const Model tree = load_urdf(hidden);
+  ASSERT_EQ(tree.dof(), 3u);
+  EXPECT_EQ(tree.parent(0), kBaseParent);
+  EXPECT_EQ(tree.parent(1), 0);
+  EXPECT_EQ(tree.parent(2), 0);
 
   const std::string bad_limits =
       write("bad_limits.urdf", "<link name=\"base\"/>" +

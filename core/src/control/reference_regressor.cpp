@@ -50,11 +50,12 @@ const Eigen::MatrixXd& ReferenceRegressor::compute(const Model& model, Data& dat
     const auto ii = static_cast<Eigen::Index>(i);
     const Placement& x = data.parent_to_link[i];
     const Vec6& s = data.joint_motion[i];
-    velocity_[i] = (i == 0 ? Vec6::Zero() : x.act_inv_motion(velocity_[i - 1])) + s * qd(ii);
-    reference_velocity_[i] =
-        (i == 0 ? Vec6::Zero() : x.act_inv_motion(reference_velocity_[i - 1])) + s * v_r(ii);
-    acceleration_[i] = (i == 0 ? x.act_inv_motion(a0) : x.act_inv_motion(acceleration_[i - 1])) +
-                       s * a_r(ii) + cross_motion(velocity_[i], s * v_r(ii));
+    const int p = model.parent(i);
+    const auto pp = static_cast<std::size_t>(p);
+    velocity_[i] = (p < 0 ? Vec6::Zero() : x.act_inv_motion(velocity_[pp])) + s * qd(ii);
+    reference_velocity_[i] = (p < 0 ? Vec6::Zero() : x.act_inv_motion(reference_velocity_[pp])) + s * v_r(ii);
+    acceleration_[i] = x.act_inv_motion(p < 0 ? a0 : acceleration_[pp]) + s * a_r(ii) +
+                       cross_motion(velocity_[i], s * v_r(ii));
     // The same body-level factorization as passivity_rnea:
     // f = I a + 1/2 [v x* (I v_r) + v_r x* (I v) - I (v x v_r)], each term linear in the parameters.
     const Vec6& v = velocity_[i];
@@ -63,13 +64,14 @@ const Eigen::MatrixXd& ReferenceRegressor::compute(const Model& model, Data& dat
                0.5 * (cross_force_columns(v, body_regressor(vr)) +
                       cross_force_columns(vr, body_regressor(v)) - body_regressor(cross_motion(v, vr)));
   }
+  // Row j, block k: S_j carried out to link k's frame, for every k in j's subtree (zero elsewhere).
   y_.setZero();
-  for (std::size_t j = 0; j < n; ++j) {
-    Vec6 axis = data.joint_motion[j];
-    for (std::size_t k = j; k < n; ++k) {
-      if (k > j) axis = data.parent_to_link[k].act_inv_motion(axis);
-      y_.block<1, 10>(static_cast<Eigen::Index>(j), kParametersPerLink * static_cast<Eigen::Index>(k)) =
-          axis.transpose() * body_[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const Placement to_k = data.base_to_link[k].inverse();
+    for (int j = static_cast<int>(k); j >= 0; j = model.parent(static_cast<std::size_t>(j))) {
+      const auto jj = static_cast<std::size_t>(j);
+      const Vec6 axis = to_k.act_motion(data.world_motion[jj]);
+      y_.block<1, 10>(j, kParametersPerLink * static_cast<Eigen::Index>(k)) = axis.transpose() * body_[k];
     }
   }
   return y_;

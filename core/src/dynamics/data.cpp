@@ -18,9 +18,11 @@ Data::Data(const Model& model) {
   composite_mass.assign(n, 0.0);
   composite_first_moment.assign(n, Vec3::Zero());
   composite_rotational_inertia.assign(n, Mat3::Zero());
+  subtree_ends(model, subtree_end);
   joint_sin = Eigen::VectorXd::Zero(ni);
   joint_cos = Eigen::VectorXd::Ones(ni);
   axis_scratch = Eigen::MatrixXd::Zero(ni, 12);
+  tree_axes = Eigen::MatrixXd::Zero(ni, 12 * ni);
   tau = Eigen::VectorXd::Zero(ni);
   M = Eigen::MatrixXd::Zero(ni, ni);
   G = Eigen::VectorXd::Zero(ni);

@@ -57,7 +57,10 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const Vect
     data.composite_first_moment[i] = link.inertia.mass * link.inertia.com;
     data.composite_rotational_inertia[i] = link.inertia.inertia_origin();
   }
-  for (std::size_t i = n; i-- > 1;) {
+  for (std::size_t i = n; i-- > 0;) {
+    const int p = model.parent(i);
+    if (p < 0) continue;
+    const auto pp = static_cast<std::size_t>(p);
     const Placement& x = data.parent_to_link[i];
     const double m = data.composite_mass[i];
     const Vec3& t = x.translation;
@@ -65,13 +68,17 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const Vect
     Mat3 inertia = x.rotation * data.composite_rotational_inertia[i] * x.rotation.transpose();
     inertia.noalias() -= m * (t * t.transpose()) + g * t.transpose() + t * g.transpose();
     inertia.diagonal().array() += m * t.squaredNorm() + 2.0 * t.dot(g);
-    data.composite_mass[i - 1] += m;
-    data.composite_first_moment[i - 1] += g + m * t;
-    data.composite_rotational_inertia[i - 1] += inertia;
+    data.composite_mass[pp] += m;
+    data.composite_first_moment[pp] += g + m * t;
+    data.composite_rotational_inertia[pp] += inertia;
   }
-  // Column i of M: the force F_i = Ic_i S_i that accelerating joint i alone needs, carried down the chain;
-  // M_ji = S_j^T F_i in frame j. For a body (m, h, I) and motion [w; v], I [w; v] = [I w + h x v; m v - h x
-  // w]. Going down from the tip, the forces of all columns i > j are carried into frame j together.
+  // Column i of M: the force F_i = Ic_i S_i that accelerating joint i alone needs, carried down towards the
+  // base; M_ji = S_j^T F_i in frame j for every ancestor j of i, and 0 when neither supports the other.
+  // For a body (m, h, I) and motion [w; v], I [w; v] = [I w + h x v; m v - h x w]. Going down from the
+  // tips, the forces of all columns in a child's subtree (a contiguous range, depth-first order) are
+  // carried into frame j together.
+  subtree_ends(model, data.subtree_end);
+  if (!model.is_chain()) data.M.setZero();  // pairs in different branches stay zero
   const Eigen::Index ld = data.axis_scratch.rows();
   double* const f = data.axis_scratch.data();
   double* const nx = f;
@@ -83,12 +90,15 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const Vect
   for (std::size_t j = n; j-- > 0;) {
     const auto jj = static_cast<Eigen::Index>(j);
     const Link& link = model.links[j];
-    const Eigen::Index outboard = static_cast<Eigen::Index>(n) - jj - 1;  // columns i = j + 1 .. n - 1
+    const auto end = static_cast<Eigen::Index>(data.subtree_end[j]);
+    const Eigen::Index outboard = end - jj - 1;  // columns i = j + 1 .. end - 1, the links j supports
     if (outboard > 0) {
-      const Placement& x = data.parent_to_link[j + 1];
+      for (Eigen::Index c = jj + 1; c < end; c = data.subtree_end[static_cast<std::size_t>(c)]) {
+        const Placement& x = data.parent_to_link[static_cast<std::size_t>(c)];
+        const Eigen::Index count = data.subtree_end[static_cast<std::size_t>(c)] - c;
+        forces_to_parent(x.rotation, x.translation, count, nx + c, ny + c, nz + c, fx + c, fy + c, fz + c);
+      }
       const Eigen::Index i0 = jj + 1;
-      forces_to_parent(x.rotation, x.translation, outboard, nx + i0, ny + i0, nz + i0, fx + i0, fy + i0,
-                       fz + i0);
       double* const column = data.M.col(jj).data() + i0;
       if (detail::joint_kind(link) == detail::JointKind::RevoluteZ) {
         for (Eigen::Index i = 0; i < outboard; ++i) column[i] = nz[i0 + i];
@@ -97,7 +107,7 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const Vect
         project_forces(s.head<3>(), s.tail<3>(), outboard, nx + i0, ny + i0, nz + i0, fx + i0, fy + i0,
                        fz + i0, column);
       }
-      for (Eigen::Index i = i0; i < static_cast<Eigen::Index>(n); ++i) data.M(jj, i) = data.M(i, jj);
+      for (Eigen::Index i = i0; i < end; ++i) data.M(jj, i) = data.M(i, jj);
     }
     const Vec3& h = data.composite_first_moment[j];
     Vec3 moment, force;
@@ -125,13 +135,14 @@ const Eigen::MatrixXd& inertia_matrix_jacobian_sum(const Model& model, Data& dat
   forward_kinematics(model, data, q);
   const std::size_t n = model.dof();
   data.M.setZero();
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n; ++k) {  // the joints that move link k: k and its ancestors
     const RigidBodyInertia& in = model.links[k].inertia;
     const Vec3 com = data.base_to_link[k].act_point(in.com);
     const Mat3 r = data.base_to_link[k].rotation;
     const Mat3 inertia_world = r * in.inertia_com * r.transpose();
     data.jacobian.setZero();
-    for (std::size_t j = 0; j <= k; ++j) {
+    for (int a = static_cast<int>(k); a >= 0; a = model.parent(static_cast<std::size_t>(a))) {
+      const auto j = static_cast<std::size_t>(a);
       const Vec3 z = data.base_to_link[j].rotation * model.links[j].axis;
       const auto jj = static_cast<Eigen::Index>(j);
       if (model.links[j].joint_type == JointType::Revolute) {
@@ -151,28 +162,36 @@ const Eigen::MatrixXd& inertia_matrix_jacobian_sum(const Model& model, Data& dat
 }
 
 void inertia_matrix_derivatives(const Model& model, Data& data, const VectorRef& q) {
-  // With M_ij = S_i^T Ic_max(i,j) S_j in the base frame (Ic_k: composite inertia of links k..n-1),
-  // dS_j/dq_m = S_m x S_j and dI_l/dq_m = S_m x* I_l - I_l S_m x for m <= l. For i <= j this gives
-  //   m <  i:      0
-  //   i <= m <= j: (S_i x S_m)^T Ic_j S_j
-  //   m >  j:      (S_i x S_m)^T Ic_m S_j + S_i^T Ic_m (S_j x S_m)
+  // With M_ij = S_i^T Ic_j S_j in the base frame when i supports j (is j or one of its ancestors; Ic_j:
+  // composite inertia of j's subtree) and M_ij = 0 when neither supports the other,
+  // dS_j/dq_m = S_m x S_j and dI_l/dq_m = S_m x* I_l - I_l S_m x when m supports l. For i supporting j:
+  //   m on the path from i to j:   (S_i x S_m)^T Ic_j S_j
+  //   m in j's subtree, m != j:    (S_i x S_m)^T Ic_m S_j + S_i^T Ic_m (S_j x S_m)
+  //   otherwise:                   0
   forward_kinematics(model, data, q);
+  subtree_ends(model, data.subtree_end);
+  const std::vector<int>& end = data.subtree_end;
   const std::size_t n = model.dof();
   for (std::size_t k = 0; k < n; ++k) {
     const Mat6 x_inv = data.base_to_link[k].inverse().motion_matrix();
     data.world_inertia[k] = x_inv.transpose() * model.links[k].inertia.matrix() * x_inv;
   }
-  for (std::size_t k = n; k-- > 1;) data.world_inertia[k - 1] += data.world_inertia[k];  // now composite
+  for (std::size_t k = n; k-- > 0;) {  // now composite
+    const int p = model.parent(k);
+    if (p >= 0) data.world_inertia[static_cast<std::size_t>(p)] += data.world_inertia[k];
+  }
   const auto& s = data.world_motion;
   const auto& ic = data.world_inertia;
   for (std::size_t m = 0; m < n; ++m) {
     Eigen::MatrixXd& d = data.dM[m];
+    d.setZero();
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i; j < n; ++j) {
+        if (!supports(end, i, j)) continue;
         double value = 0.0;
-        if (m >= i && m <= j) {
+        if (supports(end, i, m) && supports(end, m, j)) {
           value = cross_motion(s[i], s[m]).dot(ic[j] * s[j]);
-        } else if (m > j) {
+        } else if (m != j && supports(end, j, m)) {
           value = cross_motion(s[i], s[m]).dot(ic[m] * s[j]) + s[i].dot(ic[m] * cross_motion(s[j], s[m]));
         }
         const auto ii = static_cast<Eigen::Index>(i);

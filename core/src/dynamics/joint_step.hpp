@@ -109,7 +109,8 @@ NTVARM_HOT_INLINE void add_force_to_parent(const Placement& x, const Vec6& f, Ve
 
 /// The forward pass of Newton-Euler in the link frames with 3-vectors (Luh, Walker and Paul's form of
 /// 3.6-3.9): fills data.parent_to_link and, per link, the angular velocity w, angular acceleration dw and the
-/// acceleration of the link-frame origin, with gravity as an upward acceleration of the base (3.2.2).
+/// acceleration of the link-frame origin, with gravity as an upward acceleration of the base (3.2.2). Each
+/// link takes its parent's motion (links are in depth-first order, so the parent is already done).
 /// Spatial quantities follow from these (the spatial acceleration is [dw; a - w x v]), and the body forces
 /// computed from them are those of the 6-D recursion up to round-off, with fewer operations.
 /// kMoving = false is the static case qd = qdd = 0. Needs data.joint_sin/cos (joint_sin_cos).
@@ -117,17 +118,24 @@ template <bool kMoving, class Q>
 NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const Q& q, const Q& qd,
                                           const Q& qdd) {
   const std::size_t n = model.dof();
-  Vec3 w = Vec3::Zero(), dw = Vec3::Zero(), a = -model.gravity;  // of the parent, in the parent frame
+  const Vec3 zero = Vec3::Zero();
+  const Vec3 base_acceleration = -model.gravity;
   for (std::size_t i = 0; i < n; ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
     const Link& link = model.links[i];
     const JointKind kind = joint_kind(link);
+    const int p = model.parent(i);
+    // Motion of the parent, in the parent frame (the base is at rest, accelerating upwards against gravity).
+    const auto parent = static_cast<std::size_t>(p);
+    const Vec3& w = p >= 0 && kMoving ? data.angular_velocity[parent] : zero;
+    const Vec3& dw = p >= 0 && kMoving ? data.angular_acceleration[parent] : zero;
+    const Vec3& a = p >= 0 ? data.origin_acceleration[parent] : base_acceleration;
     Placement& x = data.parent_to_link[i];
     joint_placement(link, kind, q(ii), data.joint_sin(ii), data.joint_cos(ii), x);
     const Mat3& r = x.rotation;
     // Origin acceleration carried from the parent: a + dw x t + w x (w x t), parent frame.
     Vec3 a_i;
-    if (kMoving && i > 0 && !zero_offset(x)) {
+    if (kMoving && p >= 0 && !zero_offset(x)) {
       const Vec3& t = x.translation;
       a_i.noalias() = r.transpose() * (a + dw.cross(t) + w.cross(w.cross(t)));
     } else {
@@ -135,7 +143,7 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
     }
     if (kMoving) {
       Vec3 w_i, dw_i;
-      if (i > 0) {
+      if (p >= 0) {
         w_i.noalias() = r.transpose() * w;
         dw_i.noalias() = r.transpose() * dw;
       } else {
@@ -160,11 +168,8 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
       }
       data.angular_velocity[i] = w_i;
       data.angular_acceleration[i] = dw_i;
-      w = w_i;
-      dw = dw_i;
     }
     data.origin_acceleration[i] = a_i;
-    a = a_i;
   }
 }
 

@@ -23,8 +23,9 @@ void joint_placements(const Model& model, Data& data, const VectorRef& q) {
 void forward_kinematics(const Model& model, Data& data, const VectorRef& q) {
   detail::joint_placements(model, data, q);
   for (std::size_t i = 0; i < model.dof(); ++i) {
-    data.base_to_link[i] =
-        i == 0 ? data.parent_to_link[i] : data.base_to_link[i - 1] * data.parent_to_link[i];
+    const int p = model.parent(i);
+    data.base_to_link[i] = p < 0 ? data.parent_to_link[i]
+                                 : data.base_to_link[static_cast<std::size_t>(p)] * data.parent_to_link[i];
     data.world_motion[i] = data.base_to_link[i].act_motion(data.joint_motion[i]);
   }
 }

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "joint_step.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "size_check.hpp"
@@ -130,6 +132,37 @@ void remainder_block(const Vec3& w_, const Vec3& v_, const Vec3& g_, Eigen::Inde
   }
 }
 
+// The joint axes of link k and its ancestors in link k's frame, as `arrays` arrays over the joint index j
+// (groups of six: angular x, y, z, linear x, y, z) with zeros for the joints that do not support link k;
+// entry k is left for the caller. A chain carries one set of arrays outwards in place. In a tree each link
+// starts from a copy of its parent's, which a later sibling needs unchanged.
+double* ancestor_axes(const Model& model, Data& data, bool chain, std::size_t k, int arrays) {
+  const Eigen::Index ld = data.axis_scratch.rows();
+  const auto kk = static_cast<Eigen::Index>(k);
+  const Placement& x = data.parent_to_link[k];
+  if (chain) {
+    double* const u = data.axis_scratch.data();
+    for (int g = 0; k > 0 && g < arrays; g += 6) {
+      double* const a = u + g * ld;
+      axes_to_child(x.rotation, x.translation, kk, a, a + ld, a + 2 * ld, a + 3 * ld, a + 4 * ld, a + 5 * ld);
+    }
+    return u;
+  }
+  double* const u = data.tree_axes.data() + arrays * ld * kk;
+  const int p = model.parent(k);
+  const Eigen::Index kept = p + 1;  // entries 0..p: the parent's ancestors (zeros for the others)
+  for (int c = 0; c < arrays; ++c) {
+    double* const column = u + c * ld;
+    if (p >= 0) std::copy_n(data.tree_axes.data() + arrays * ld * p + c * ld, kept, column);
+    std::fill(column + kept, column + kk, 0.0);
+  }
+  for (int g = 0; p >= 0 && g < arrays; g += 6) {
+    double* const a = u + g * ld;
+    axes_to_child(x.rotation, x.translation, kept, a, a + ld, a + 2 * ld, a + 3 * ld, a + 4 * ld, a + 5 * ld);
+  }
+  return u;
+}
+
 }  // namespace
 
 BodyRegressor body_regressor(const Vec6& m) {
@@ -170,15 +203,13 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   // which regressor_block contracts with u_j in closed form: no 6 x 10 matrix is formed. The axes of all
   // joints j <= k are kept as arrays over j, so each step is a vectorizable loop over j that writes
   // contiguous runs of Y's columns.
-  double* const u = data.axis_scratch.data();
+  // In a tree, only the joints that support link k (its ancestors) have non-zero rows in block k.
+  const bool chain = model.is_chain();
   const Eigen::Index ld = data.axis_scratch.rows();
   data.Y.setZero();  // rows j > k of block k stay zero; one fill is cheaper than many short ones
   for (std::size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
-    if (k > 0) {
-      const Placement& x = data.parent_to_link[k];
-      axes_to_child(x.rotation, x.translation, kk, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld, u + 5 * ld);
-    }
+    double* const u = ancestor_axes(model, data, chain, k, 6);
     const Link& link = model.links[k];
     const bool revolute = link.joint_type == JointType::Revolute;
     for (Eigen::Index c = 0; c < 3; ++c) {
@@ -195,8 +226,8 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
 }
 
 void momentum_regressors(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd) {
-  // p_i = S_i^T H_i with H_i the spatial momentum of links i..n-1 in frame i, and
-  // b_i = dK/dq_i - G_i = -S_i^T (v_i x* H_i) - S_i^T (gravity force of links i..n-1); both linear in the
+  // p_i = S_i^T H_i with H_i the spatial momentum of the subtree of link i in frame i, and
+  // b_i = dK/dq_i - G_i = -S_i^T (v_i x* H_i) - S_i^T (gravity force of that subtree); both linear in the
   // parameters, so that tau = d/dt p - b (7.32). As in regressor(), with s = X_(k<-j) S_j and
   // r = X_(k<-j) (v_j x S_j),
   //   Y_momentum(j, k) = s^T Yb(v_k),  Y_remainder(j, k) = r^T Yb(v_k) - s^T Yb([0; -g_k])
@@ -205,11 +236,15 @@ void momentum_regressors(const Model& model, Data& data, const VectorRef& q, con
   detail::check_size(model, qd, "qd");
   detail::joint_sin_cos(model, data, q);
   const std::size_t n = model.dof();
-  // Velocities and gravity in the link frames.
-  Vec3 w = Vec3::Zero(), v = Vec3::Zero(), g = model.gravity;
+  // Velocities and gravity in the link frames, each from the parent's.
   for (std::size_t i = 0; i < n; ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
     const Link& link = model.links[i];
+    const int p = model.parent(i);
+    const auto pp = static_cast<std::size_t>(p);
+    Vec3 w = p < 0 ? Vec3(Vec3::Zero()) : data.angular_velocity[pp];
+    Vec3 v = p < 0 ? Vec3(Vec3::Zero()) : data.origin_velocity[pp];
+    Vec3 g = p < 0 ? model.gravity : data.origin_acceleration[pp];
     Placement& x = data.parent_to_link[i];
     detail::joint_placement(link, detail::joint_kind(link), q(ii), data.joint_sin(ii), data.joint_cos(ii), x);
     const Vec3 lever = v - x.translation.cross(w);
@@ -226,18 +261,14 @@ void momentum_regressors(const Model& model, Data& data, const VectorRef& q, con
     data.origin_acceleration[i] = g;  // here: gravity in link i frame
   }
   const Eigen::Index rows = data.Y_momentum.rows();
-  double* const s = data.axis_scratch.data();  // columns 0-5: s_j, 6-11: r_j
   const Eigen::Index ld = data.axis_scratch.rows();
-  double* const r = s + 6 * ld;
+  const bool chain = model.is_chain();
   data.Y_momentum.setZero();  // rows j > k of block k stay zero
   data.Y_remainder.setZero();
   for (std::size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
-    if (k > 0) {
-      const Placement& x = data.parent_to_link[k];
-      axes_to_child(x.rotation, x.translation, kk, s, s + ld, s + 2 * ld, s + 3 * ld, s + 4 * ld, s + 5 * ld);
-      axes_to_child(x.rotation, x.translation, kk, r, r + ld, r + 2 * ld, r + 3 * ld, r + 4 * ld, r + 5 * ld);
-    }
+    double* const s = ancestor_axes(model, data, chain, k, 12);  // columns 0-5: s_j, 6-11: r_j
+    double* const r = s + 6 * ld;
     Vec3 s_w, s_v;
     joint_axis(model.links[k], s_w, s_v);
     const Vec3& wk = data.angular_velocity[k];

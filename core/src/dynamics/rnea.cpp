@@ -39,20 +39,27 @@ void newton_euler(const Model& model, Data& data, const VectorRef& q, const Vect
       f.head<3>() = in.com.cross(force);
     }
   }
-  // Backward: each joint carries its link's force plus what the child's joint transmits (3.13-3.14), and
-  // tau_i = S_i^T f_i.
+  // Backward: each joint carries its link's force plus what the children's joints transmit (3.13-3.14),
+  // and tau_i = S_i^T f_i. Children come after their parent, so a reverse sweep finishes each subtree first.
   for (std::size_t k = n; k-- > 0;) {
     const Link& link = model.links[k];
     data.tau(static_cast<Eigen::Index>(k)) =
         detail::project_force(link, detail::joint_kind(link), data.force[k]);
-    if (k > 0) detail::add_force_to_parent(data.parent_to_link[k], data.force[k], data.force[k - 1]);
+    const int p = model.parent(k);
+    if (p >= 0) {
+      detail::add_force_to_parent(data.parent_to_link[k], data.force[k],
+                                  data.force[static_cast<std::size_t>(p)]);
+    }
   }
 }
 
 void backward_pass(const Model& model, Data& data) {
   for (std::size_t k = model.dof(); k-- > 0;) {
     data.tau(static_cast<Eigen::Index>(k)) = data.joint_motion[k].dot(data.force[k]);
-    if (k > 0) data.force[k - 1] += data.parent_to_link[k].act_force(data.force[k]);  // (3.13-3.14)
+    const int p = model.parent(k);
+    if (p >= 0)
+      data.force[static_cast<std::size_t>(p)] +=
+          data.parent_to_link[k].act_force(data.force[k]);  // (3.13-3.14)
   }
 }
 
@@ -78,11 +85,13 @@ const Eigen::VectorXd& passivity_rnea(const Model& model, Data& data, const Vect
     const auto ii = static_cast<Eigen::Index>(i);
     const Placement& x = data.parent_to_link[i];
     const Vec6& s = data.joint_motion[i];
-    data.velocity[i] = (i == 0 ? Vec6::Zero() : x.act_inv_motion(data.velocity[i - 1])) + s * qd(ii);
+    const int p = model.parent(i);
+    const auto pp = static_cast<std::size_t>(p);
+    data.velocity[i] = (p < 0 ? Vec6::Zero() : x.act_inv_motion(data.velocity[pp])) + s * qd(ii);
     data.reference_velocity[i] =
-        (i == 0 ? Vec6::Zero() : x.act_inv_motion(data.reference_velocity[i - 1])) + s * v_r(ii);
-    data.acceleration[i] = (i == 0 ? x.act_inv_motion(a0) : x.act_inv_motion(data.acceleration[i - 1])) +
-                           s * a_r(ii) + cross_motion(data.velocity[i], s * v_r(ii));
+        (p < 0 ? Vec6::Zero() : x.act_inv_motion(data.reference_velocity[pp])) + s * v_r(ii);
+    data.acceleration[i] = x.act_inv_motion(p < 0 ? a0 : data.acceleration[pp]) + s * a_r(ii) +
+                           cross_motion(data.velocity[i], s * v_r(ii));
     // Body-level Christoffel-consistent factorization B(I, v) v_r =
     // 1/2 [v x* (I v_r) + v_r x* (I v) - I (v x v_r)] (Echeandia and Wensing, 2021), which reduces to
     // v x* I v when v_r = v and makes the assembled V satisfy the skew property (6.8).

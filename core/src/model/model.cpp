@@ -1,6 +1,7 @@
 #include "ntvarm/model/model.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -58,12 +59,47 @@ namespace {
 
 }  // namespace
 
-void validate(const Model& model, const std::string& source) {
+void subtree_ends(const Model& model, std::vector<int>& out) {
+  const std::size_t n = model.dof();
+  if (out.size() != n) out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<int>(i) + 1;
+  for (std::size_t i = n; i-- > 0;) {
+    const int p = model.parent(i);
+    if (p >= 0 && p < static_cast<int>(i)) {
+      out[static_cast<std::size_t>(p)] = std::max(out[static_cast<std::size_t>(p)], out[i]);
+    }
+  }
+}
+
+double triangle_violation(const RigidBodyInertia& inertia) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia.inertia_com, Eigen::EigenvaluesOnly);
+  const Vec3 ev = eig.eigenvalues();
+  return std::max(0.0, ev(2) - ev(0) - ev(1));
+}
+
+void validate(const Model& model, const std::string& source, bool allow_triangle_violation) {
   if (model.links.empty()) {
     throw std::invalid_argument(source + ": model '" + model.name + "' has no moving links");
   }
   if (!model.gravity.allFinite()) {
     throw std::invalid_argument(source + ": gravity is not finite");
+  }
+  // Depth-first order: the parent of link i is the base, link i-1 or one of link i-1's ancestors (so that
+  // every subtree is a contiguous range, which the recursions rely on).
+  for (std::size_t i = 0; i < model.dof(); ++i) {
+    const int p = model.links[i].parent;
+    if (p != kPreviousLink && (p < kBaseParent || p >= static_cast<int>(i))) {
+      fail(source, model.links[i], "parent",
+           "index " + std::to_string(p) + " must be below the link's own index " + std::to_string(i));
+    }
+    int a = static_cast<int>(i) - 1;
+    const int parent = model.parent(i);
+    while (a != parent && a >= 0) a = model.parent(static_cast<std::size_t>(a));
+    if (a != parent) {
+      fail(source, model.links[i], "parent",
+           "links are not in depth-first order (parent " + std::to_string(parent) +
+               " is not an ancestor of link " + std::to_string(i - 1) + ")");
+    }
   }
   for (const Link& link : model.links) {
     const RigidBodyInertia& in = link.inertia;
@@ -83,8 +119,11 @@ void validate(const Model& model, const std::string& source) {
       fail(source, link, "inertia",
            "not positive semi-definite (smallest principal moment " + std::to_string(ev.minCoeff()) + ")");
     }
-    if (ev(0) + ev(1) < ev(2) - 1e-9 * scale) {
-      fail(source, link, "inertia", "principal moments violate the triangle inequality");
+    if (!allow_triangle_violation && ev(0) + ev(1) < ev(2) - 1e-9 * scale) {
+      std::ostringstream what;
+      what << "principal moments violate the triangle inequality (I3 - I1 - I2 = " << ev(2) - ev(0) - ev(1)
+           << " kg m^2)";
+      fail(source, link, "inertia", what.str());
     }
     if (!link.axis.allFinite() || std::abs(link.axis.norm() - 1.0) > 1e-9) {
       fail(source, link, "axis", "must be a unit vector");

@@ -49,6 +49,8 @@ struct Data {
   Eigen::VectorXd qdd;  // forward_dynamics
 
   // Internal scratch.
+  std::vector<int> subtree_end;          // subtree_ends() of the model (CRBA, dM, regressors)
+  Eigen::MatrixXd tree_axes;             // n x 12n: per link, its ancestors' axes in its frame (regressors)
   Eigen::VectorXd joint_sin, joint_cos;  // sin q_i, cos q_i of the last call
   Eigen::MatrixXd axis_scratch;  // n x 12: joint axes (regressors) or forces (CRBA) as arrays over links
   std::vector<Vec6> reference_velocity;
