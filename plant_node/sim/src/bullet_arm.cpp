@@ -79,11 +79,13 @@ struct BulletArm::Impl {
     body->setBaseWorldTransform(btTransform::getIdentity());
     for (int i = 0; i < n; ++i) {
       const BulletLinkGeometry g = geometry(static_cast<std::size_t>(i));
+      // Bullet takes a parent index per link (-1: the base), the same tree as the model's.
+      const int parent = model.parent(static_cast<std::size_t>(i));
       if (model.links[static_cast<std::size_t>(i)].joint_type == JointType::Revolute) {
-        body->setupRevolute(i, g.mass, g.principal_moments, i - 1, g.parent_to_this, g.axis,
+        body->setupRevolute(i, g.mass, g.principal_moments, parent, g.parent_to_this, g.axis,
                             g.parent_com_to_pivot, g.pivot_to_com, /*disableParentCollision=*/true);
       } else {
-        body->setupPrismatic(i, g.mass, g.principal_moments, i - 1, g.parent_to_this, g.axis,
+        body->setupPrismatic(i, g.mass, g.principal_moments, parent, g.parent_to_this, g.axis,
                              g.parent_com_to_pivot, g.pivot_to_com, /*disableParentCollision=*/true);
       }
     }
@@ -107,8 +109,10 @@ struct BulletArm::Impl {
   BulletLinkGeometry geometry(std::size_t i) const {
     const Link& link = model.links[i];
     const Mat3& p_this = principal[i].axes;
-    const Mat3 p_parent = i == 0 ? Mat3::Identity() : principal[i - 1].axes;
-    const Vec3 com_parent = i == 0 ? Vec3::Zero() : model.links[i - 1].inertia.com;
+    const int parent = model.parent(i);
+    const auto pp = static_cast<std::size_t>(parent);
+    const Mat3 p_parent = parent < 0 ? Mat3::Identity() : principal[pp].axes;
+    const Vec3 com_parent = parent < 0 ? Vec3::Zero() : model.links[pp].inertia.com;
     // Bullet frame of link i in the model's link frame is (P_i, com_i). At q = 0 the rotation from the Bullet
     // frame of this link to the parent's Bullet frame is P_parent^T R_placement P_this; Bullet wants its
     // inverse.
@@ -153,7 +157,8 @@ struct BulletArm::Impl {
 };
 
 BulletArm::BulletArm(const Model& model, double dt) {
-  validate(model, "BulletArm");
+  // An inertia that breaks the triangle inequality still makes a Bullet body (principal moments > 0).
+  validate(model, "BulletArm", /*allow_triangle_violation=*/true);
   if (!std::isfinite(dt) || dt <= 0.0) {
     throw std::invalid_argument("BulletArm: step size dt must be positive and finite, got " +
                                 std::to_string(dt));
@@ -236,14 +241,16 @@ void BulletArm::set_link_inertia(std::size_t link, const RigidBodyInertia& inert
   s.check_link(link, "set_link_inertia");
   Model candidate = s.model;
   candidate.links[link].inertia = inertia;
-  validate(candidate, "BulletArm::set_link_inertia");
+  validate(candidate, "BulletArm::set_link_inertia", /*allow_triangle_violation=*/true);
   const PrincipalInertia principal = principal_inertia(inertia.inertia_com);
   s.model = std::move(candidate);
   s.principal[link] = principal;
-  // This link's Bullet frame may have moved (centre of mass) or turned (principal axes); the child's offsets
-  // and rotation are expressed in it.
+  // This link's Bullet frame may have moved (centre of mass) or turned (principal axes); the children's
+  // offsets and rotations are expressed in it.
   s.apply_geometry(link);
-  if (link + 1 < s.model.dof()) s.apply_geometry(link + 1);
+  for (std::size_t child = link + 1; child < s.model.dof(); ++child) {
+    if (s.model.parent(child) == static_cast<int>(link)) s.apply_geometry(child);
+  }
 }
 
 Placement BulletArm::link_placement(std::size_t link) const {
