@@ -24,6 +24,7 @@
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/process_memory.hpp"
+#include "ntvarm/launch/recording_contents.hpp"
 #include "ntvarm/launch/run_metrics.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -531,6 +532,13 @@ class NodeSetRun {
       }
       json delivery = delivery_report(published_by, read_json_file(files_.path("recorder_summary.json")));
       delivery["complete"] = delivery["complete"].get<bool>() && restarts_.empty();
+      // The counters say what the nodes believe they wrote; the recording's own step and sequence numbers
+      // say what arrived, independently of them.
+      try {
+        delivery["contents"] = recording_contents(files_.path("recording.mcap"));
+      } catch (const std::exception& e) {
+        delivery["contents"] = {{"error", e.what()}};
+      }
       j["delivery"] = delivery;
     }
     j["memory"] = memory_.summary();

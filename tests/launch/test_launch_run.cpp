@@ -81,6 +81,17 @@ TEST(Launch, DefaultScenarioWritesTheRunFolder) {
   for (const auto& e : s["tracking"]["max_abs_error"]) EXPECT_TRUE(e.is_number()) << s.dump(1);
   EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
   EXPECT_GT(fs::file_size(dir + "/recording.mcap"), 1000u);
+  // The recording holds every state and command once, by their own step and sequence numbers (not the
+  // nodes' counters): steps 0..500 (the plant also publishes the state after its last step).
+  const json& states = s["delivery"]["contents"]["states"]["ntvarm/joint_state"]["0"];
+  EXPECT_EQ(states["first_step"], 0) << states;
+  EXPECT_EQ(states["last_step"], 500) << states;
+  EXPECT_EQ(states["missing"], 0) << states;
+  EXPECT_EQ(states["repeated"], 0) << states;
+  const json& commands = s["delivery"]["contents"]["commands"]["ntvarm/joint_command"]["0"]["controller"];
+  EXPECT_GE(commands["samples"].get<int>(), 500) << commands;
+  EXPECT_EQ(commands["missing"], 0) << commands;
+  EXPECT_EQ(commands["repeated"], 0) << commands;
   std::ifstream scenario(dir + "/scenario.yaml");
   const std::string as_run((std::istreambuf_iterator<char>(scenario)), {});
   EXPECT_NE(as_run.find("domain: " + d), std::string::npos) << as_run;
