@@ -1,9 +1,26 @@
 add_subdirectory(sim)
 
-# ntvarm_plant: the plant node's logic (command gate, safe hold, noise, events, the loop); the executable is a
-# thin command-line front.
-add_library(ntvarm_plant STATIC src/command_gate.cpp src/measurement_noise.cpp src/safe_hold.cpp
-                                src/plant_events.cpp src/plant_node.cpp)
+# ntvarm_plant: the plant node's logic (command gate and intake, rogue writers, safe hold, noise, events, the
+# bus, the two loops, the log and the summary); the executable is a thin command-line front.
+add_library(ntvarm_plant STATIC
+  src/command_gate.cpp
+  src/rogue_writer_monitor.cpp
+  src/command_intake.cpp
+  src/measurement_noise.cpp
+  src/measured_state.cpp
+  src/safe_hold.cpp
+  src/hold_supervisor.cpp
+  src/plant_events.cpp
+  src/event_schedule.cpp
+  src/plant_bus.cpp
+  src/plant_log.cpp
+  src/plant_summary.cpp
+  src/realtime_schedule.cpp
+  src/state_write_priority.cpp
+  src/plant.cpp
+  src/lockstep_loop.cpp
+  src/realtime_loop.cpp
+  src/plant_node.cpp)
 target_include_directories(ntvarm_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_plant PUBLIC ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common
                                    PRIVATE yaml-cpp spdlog::spdlog)

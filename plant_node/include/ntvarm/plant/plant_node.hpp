@@ -10,9 +10,9 @@
 
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/plant/plant_events.hpp"
+#include "ntvarm/plant/plant_summary.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
 #include "ntvarm/transport/participant.hpp"
-#include "ntvarm/transport/published_counts.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
 namespace ntvarm::plant {
@@ -62,52 +62,6 @@ struct PlantOptions {
   PlantEvents events;
   std::string summary_path;  // write the run summary (JSON) here as well as to the log
   std::string log_path;      // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
-};
-
-struct PlantSummary {
-  std::uint64_t steps = 0;
-  double wall_time_s = 0.0;  // from step 0 to the end of the run
-  std::uint64_t commands_applied = 0;
-  std::uint64_t rejected[6] = {};  // by Verdict (index 0 unused)
-  std::uint64_t late_commands = 0;
-  std::uint64_t missed_periods = 0;
-  std::uint64_t deadline_misses = 0;
-  std::uint64_t hold_engagements = 0;
-  std::uint64_t saturated_commands = 0;
-  std::uint64_t failed_writes =
-      0;  // states and statuses a writer could not write (a reader's history stayed full)
-  // State published -> the command answering it received by the plant.
-  double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
-  // Realtime mode: how much later than its slot on the wall-clock schedule each state was published.
-  double state_lateness_p50_us = 0.0, state_lateness_p99_us = 0.0, state_lateness_max_us = 0.0;
-  int fifo_priority = 0;                      // SCHED_FIFO priority the node ran at (0: time-shared)
-  int state_write_priority = 0;               // ... and that it wrote the state at (realtime)
-  std::uint64_t receive_thread_commands = 0;  // realtime: commands accepted in DDS's receive thread
-  bool memory_locked = false;                 // mlockall granted
-  int cpu = -1;                               // the CPU its threads were bound to (-1: any)
-  std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
-  // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
-  // that sent commands of a source other than the selected one; and the commands they sent that way.
-  std::uint64_t rogue_writers = 0, rogue_commands = 0;
-  Eigen::VectorXd final_q, final_qd;
-  // Each safe-hold episode: the last step answered by a valid command before it, the step it engaged at, and
-  // the step it was released at (0 if still engaged at the end).
-  struct HoldEpisode {
-    std::uint64_t last_commanded_step = 0, engaged_step = 0, released_step = 0;
-  };
-  std::vector<HoldEpisode> hold_episodes;
-  // Realtime: the wall-clock window (CLOCK_REALTIME ns) of each deadline miss (from the slot to the late
-  // state) and of each missed period (from the state to the period's end without its command), the first
-  // kMaxListedMisses of each, so that a benchmark can tell those during a stall of the machine from the
-  // node set's own.
-  struct MissWindow {
-    std::uint64_t step = 0;
-    std::int64_t from_ns = 0, to_ns = 0;
-  };
-  static constexpr std::size_t kMaxListedMisses = 1000;
-  std::vector<MissWindow> deadline_miss_windows, missed_period_windows;
-  transport::PublishedCounts published;  // samples written per topic
-  std::string to_json() const;
 };
 
 /// Runs the plant until the duration is over or a SIM_STOP arrives. Throws on set-up errors (bad model, DDS);

@@ -1,0 +1,99 @@
+// The plant node's loop: steps the Bullet arm once per period with the torque of the latest accepted command
+// (or the safe hold's) and publishes the state. plant.cpp holds what both clock modes share (start, the step,
+// the state and status writes, control requests and events), lockstep_loop.cpp and realtime_loop.cpp the two
+// loops. Everything is built once; the per-step path reuses its buffers and allocates nothing.
+#pragma once
+
+#include <pthread.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cstdint>
+
+#include "ntvarm/node/priority_inheritance_mutex.hpp"
+#include "ntvarm/node/realtime_setup.hpp"
+#include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/plant/command_intake.hpp"
+#include "ntvarm/plant/event_schedule.hpp"
+#include "ntvarm/plant/hold_supervisor.hpp"
+#include "ntvarm/plant/measured_state.hpp"
+#include "ntvarm/plant/plant_bus.hpp"
+#include "ntvarm/plant/plant_log.hpp"
+#include "ntvarm/plant/plant_node.hpp"
+#include "ntvarm/plant/realtime_schedule.hpp"
+#include "ntvarm/plant/safe_hold.hpp"
+#include "ntvarm/plant/state_write_priority.hpp"
+#include "ntvarm/sim/bullet_arm.hpp"
+
+namespace ntvarm::plant {
+
+class Plant {
+ public:
+  /// `grant`: what enter_realtime obtained (realtime mode), before the participant was made.
+  Plant(const PlantOptions& o, const RealtimeGrant& grant);
+
+  /// Runs until the duration is over, a SIM_STOP arrives or `stop` is requested.
+  PlantSummary run(const StopFlag& stop);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  // plant.cpp
+  void wait_for_controllers();
+  bool publish_state();  // prepare_state and write_state
+  void prepare_state();
+  bool write_state();
+  void publish_status();
+  CommandIntake::Taken take_commands(bool exact_step);
+  CommandIntake::Taken wait_and_take(Clock::time_point until, bool exact_step);
+  void take_control();
+  void take_events();
+  void wait_while_paused(const StopFlag& stop);
+  void missed_period();
+  void command_arrived();
+  void advance();
+  PlantSummary summary() const;
+
+  // lockstep_loop.cpp
+  bool await_command(const StopFlag& stop, bool written);
+  bool resend_first_state(const StopFlag& stop);
+  void run_lockstep(const StopFlag& stop);
+
+  // realtime_loop.cpp
+  void take_commands_in_receive_thread();
+  void run_realtime(const StopFlag& stop);
+
+  const PlantOptions& o_;
+  RealtimeGrant grant_;
+  // Realtime: what the receive thread (taking commands) and the stepping thread share. Declared before the
+  // readers, so that it outlives a listener call in progress when they go.
+  PriorityInheritanceMutex command_mutex_;
+  EventSchedule events_;
+  sim::BulletArm arm_;
+  SafeHold hold_;
+  PlantBus bus_;
+  CommandIntake intake_;
+  MeasuredState state_;
+  HoldSupervisor hold_supervisor_;
+  PlantLog log_;
+  RealtimeSchedule schedule_;
+  StateWritePriority write_priority_;
+
+  // Per-step buffers.
+  sim::JointState truth_;
+  Eigen::VectorXd tau_;  // the latest accepted command, or the hold's torque
+  Eigen::VectorXd disturbance_, applied_tau_;
+
+  std::uint64_t steps_ = 0, step_ = 0;
+  std::uint64_t failed_writes_ = 0;  // states and statuses a writer could not write
+  std::uint64_t start_resends_ = 0;
+  double wall_time_s_ = 0.0;
+  bool controllers_seen_ = false;  // the expected command writers were matched before step 0
+  bool stop_requested_ = false, paused_ = false;
+  // Realtime: a valid command was accepted by the receive thread in the current period; commands it
+  // accepted in all.
+  bool received_ = false;
+  std::uint64_t receive_thread_commands_ = 0;
+};
+
+}  // namespace ntvarm::plant

@@ -1,0 +1,245 @@
+#include "ntvarm/plant/plant.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "ntvarm/node/publish_or_count.hpp"
+
+namespace ntvarm::plant {
+
+namespace tp = ntvarm::transport;
+
+namespace {
+
+// Samples taken per call of a control or event reader; a full batch is followed by another take.
+constexpr std::size_t kTakeBatch = 8;
+
+std::chrono::nanoseconds to_ns(double seconds) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
+}
+
+}  // namespace
+
+Plant::Plant(const PlantOptions& o, const RealtimeGrant& grant)
+    : o_(o),
+      grant_(grant),
+      events_(o.events, o.model.dof(), o.node_name),
+      arm_(o.model, o.dt),
+      hold_(o.model, o.hold_mode, o.hold_damping),
+      bus_(o),
+      intake_(o, bus_.participant, bus_.command_topic.name()),
+      state_(o.robot_id, static_cast<Eigen::Index>(o.model.dof()), o.events.noise),
+      hold_supervisor_(o.hold_after, o.node_name),
+      log_(o.log_path, static_cast<Eigen::Index>(o.model.dof())),
+      schedule_(to_ns(o.dt)),
+      write_priority_(grant.fifo_priority, o.state_write_priority, o.node_name) {
+  const auto n = static_cast<Eigen::Index>(o.model.dof());
+  const Eigen::VectorXd q0 = o.q0.size() ? o.q0 : Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd qd0 = o.qd0.size() ? o.qd0 : Eigen::VectorXd::Zero(n);
+  arm_.set_state(q0, qd0);
+  tau_ = hold_.torque(q0, qd0);  // until the first command: hold where we are
+  steps_ = static_cast<std::uint64_t>(std::llround(o.duration / o.dt));
+  arm_.read_state(truth_);
+  disturbance_ = Eigen::VectorXd::Zero(n);
+  applied_tau_ = Eigen::VectorXd::Zero(n);
+}
+
+PlantSummary Plant::run(const StopFlag& stop) {
+  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_READY}, step_, "waiting for a controller");
+  wait_for_controllers();
+  intake_.rogues().watch();
+  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_RUNNING}, step_, "running");
+  spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,
+               o_.mode == ClockMode::lockstep ? "lockstep" : "realtime", o_.dt, steps_);
+  const auto started = Clock::now();
+  if (o_.mode == ClockMode::lockstep) {
+    run_lockstep(stop);
+  } else {
+    run_realtime(stop);
+  }
+  wall_time_s_ = std::chrono::duration<double>(Clock::now() - started).count();
+  intake_.rogues().watch(true);
+  publish_status();
+  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_FINISHED}, step_, "finished");
+  bus_.state_writer.wait_for_acknowledgments(std::chrono::seconds(2));
+  return summary();
+}
+
+void Plant::wait_for_controllers() {
+  const int expected = std::max(1, o_.expect_controllers);
+  if (!bus_.command_reader.wait_for_writers(expected, to_ns(o_.start_timeout))) {
+    spdlog::warn("{}: fewer than {} command writers after {} s; starting anyway (safe hold)", o_.node_name,
+                 expected, o_.start_timeout);
+    return;
+  }
+  controllers_seen_ = true;
+  // Discovery is per endpoint: a controller whose command writer we see may not see our state writer yet,
+  // and would miss state 0. Every command writer belongs to a process that also reads the state, so wait
+  // until there are at least as many state readers as command writers.
+  const auto until = Clock::now() + to_ns(o_.start_timeout);
+  while (bus_.state_writer.matched_readers() < bus_.command_reader.matched_writers() &&
+         Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  // Matching is seen first on one side: a reader we already count may not know our writer yet and would
+  // drop state 0. A short settle lets the other side finish (a launcher gating on NodeStatus is the real
+  // fix).
+  std::this_thread::sleep_for(to_ns(o_.start_settle));
+}
+
+// Returns whether the state went out (see write_state).
+bool Plant::publish_state() {
+  prepare_state();
+  return write_state();
+}
+
+void Plant::prepare_state() {
+  arm_.read_state(truth_);
+  state_.prepare(truth_, step_, static_cast<double>(step_) * o_.dt, hold_supervisor_.active());
+}
+
+// The plant must outlive any peer: a write a lagging or dead reader blocks is counted, and the run goes on
+// (see publish_or_count).
+bool Plant::write_state() {
+  return publish_or_count(bus_.state_writer, state_.sample(), o_.node_name, failed_writes_);
+}
+
+void Plant::publish_status() {
+  tp::Sample<msg::PlantStatus> s;
+  s->robot_id = o_.robot_id;
+  s->step = step_;
+  s->sim_time = static_cast<double>(step_) * o_.dt;
+  s->mode = o_.mode == ClockMode::lockstep ? ntvarm_msg_LOCKSTEP : ntvarm_msg_REALTIME;
+  s->hold_active = hold_supervisor_.active();
+  s->commands_applied = intake_.applied();
+  s->rejected_bad_size = intake_.rejected(Verdict::bad_size);
+  s->rejected_not_finite = intake_.rejected(Verdict::not_finite);
+  s->rejected_out_of_limits = intake_.rejected(Verdict::out_of_limits);
+  s->rejected_wrong_source = intake_.rejected(Verdict::wrong_source);
+  s->rejected_wrong_step = intake_.rejected(Verdict::wrong_step);
+  s->late_commands = intake_.late();
+  s->deadline_misses = schedule_.deadline_misses();
+  s->rogue_writers = intake_.rogues().rogue_writers();
+  s->rogue_commands = intake_.rogues().rogue_commands();
+  publish_or_count(bus_.status_writer, s, o_.node_name, failed_writes_);
+}
+
+CommandIntake::Taken Plant::take_commands(bool exact_step) {
+  return intake_.take(bus_.command_reader, step_, exact_step, state_.wall_time_ns(), tau_);
+}
+
+// Blocks until a command, a control request or a plant event is waiting, or until `until`; takes what came.
+// Control requests and events are taken at once (they only set flags or queue changes for a step boundary),
+// so their readers never keep the waitset triggered.
+CommandIntake::Taken Plant::wait_and_take(Clock::time_point until, bool exact_step) {
+  CommandIntake::Taken taken;
+  for (const std::int64_t token : bus_.waitset.wait(until - Clock::now())) {
+    if (token == PlantBus::kCommandToken) {
+      taken |= take_commands(exact_step);
+    } else if (token == PlantBus::kControlToken) {
+      take_control();
+    } else if (token == PlantBus::kEventToken) {
+      take_events();
+    }
+  }
+  return taken;
+}
+
+void Plant::take_control() {
+  const auto handle = [&](const msg::SimControl& c, const tp::SampleInfo&) {
+    if (c.robot_id != o_.robot_id) return;
+    if (c.command == ntvarm_msg_SIM_STOP) stop_requested_ = true;
+    if (c.command == ntvarm_msg_SIM_PAUSE) paused_ = true;
+    if (c.command == ntvarm_msg_SIM_RESUME) paused_ = false;
+  };
+  while (bus_.control_reader.take_each(handle, kTakeBatch) == kTakeBatch) {
+  }
+}
+
+void Plant::take_events() {
+  const auto handle = [&](const msg::PlantEvent& e, const tp::SampleInfo&) {
+    if (e.robot_id != o_.robot_id) return;
+    events_.receive(e, state_.noise());
+  };
+  while (bus_.event_reader.take_each(handle, kTakeBatch) == kTakeBatch) {
+  }
+}
+
+// At a step boundary: no step is taken while a SIM_PAUSE holds (until SIM_RESUME, SIM_STOP or a signal).
+void Plant::wait_while_paused(const StopFlag& stop) {
+  while (paused_ && !stop_requested_ && !stop.requested()) {
+    bus_.pause_waitset.wait(std::chrono::milliseconds(50));
+    take_control();
+  }
+}
+
+void Plant::missed_period() {
+  if (hold_supervisor_.period_missed(step_) == HoldSupervisor::Change::engaged) publish_status();
+  if (hold_supervisor_.active()) {
+    arm_.read_state(truth_);
+    tau_ = hold_.torque(truth_.q, truth_.qd);
+  }
+}
+
+void Plant::command_arrived() {
+  if (hold_supervisor_.command_arrived(step_) == HoldSupervisor::Change::released) publish_status();
+}
+
+// The Bullet step: the torque applied over this step is logged with the state published for it, then the arm
+// moves on by dt.
+void Plant::advance() {
+  const double t = static_cast<double>(step_) * o_.dt;
+  events_.applied_torque(t, tau_, disturbance_, applied_tau_);
+  if (log_.enabled()) {
+    arm_.read_state(truth_);
+    log_.write(step_, t, state_.q(), state_.qd(), truth_.q, truth_.qd, applied_tau_,
+               hold_supervisor_.active());
+  }
+  arm_.step(applied_tau_);
+  ++step_;
+  if (o_.status_every > 0 && step_ % static_cast<std::uint64_t>(o_.status_every) == 0) {
+    intake_.rogues().watch();
+    publish_status();
+  }
+}
+
+PlantSummary Plant::summary() const {
+  PlantSummary s;
+  s.steps = step_;
+  s.wall_time_s = wall_time_s_;
+  s.commands_applied = intake_.applied();
+  for (int i = 1; i < 6; ++i) s.rejected[i] = intake_.rejected(static_cast<Verdict>(i));
+  s.late_commands = intake_.late();
+  s.missed_periods = hold_supervisor_.missed_periods();
+  s.deadline_misses = schedule_.deadline_misses();
+  s.hold_engagements = hold_supervisor_.engagements();
+  s.saturated_commands = intake_.saturated();
+  s.failed_writes = failed_writes_;
+  s.latency_p50_us = intake_.latencies_us().percentile(0.5);
+  s.latency_p99_us = intake_.latencies_us().percentile(0.99);
+  s.latency_max_us = intake_.latencies_us().max();
+  s.state_lateness_p50_us = schedule_.lateness_us().percentile(0.5);
+  s.state_lateness_p99_us = schedule_.lateness_us().percentile(0.99);
+  s.state_lateness_max_us = schedule_.lateness_us().max();
+  s.fifo_priority = grant_.fifo_priority;
+  s.state_write_priority = write_priority_.effective();
+  s.receive_thread_commands = receive_thread_commands_;
+  s.memory_locked = grant_.memory_locked;
+  s.cpu = grant_.cpu;
+  s.start_resends = start_resends_;
+  s.rogue_writers = intake_.rogues().rogue_writers();
+  s.rogue_commands = intake_.rogues().rogue_commands();
+  const sim::JointState st = arm_.state();
+  s.final_q = st.q;
+  s.final_qd = st.qd;
+  s.hold_episodes = hold_supervisor_.episodes();
+  s.deadline_miss_windows = schedule_.deadline_miss_windows();
+  s.missed_period_windows = schedule_.missed_period_windows();
+  s.published.add(bus_.state_writer).add(bus_.status_writer).add(bus_.node_writer);
+  return s;
+}
+
+}  // namespace ntvarm::plant
