@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add(ntvarm::cli::add_experiment_verb);
   add(ntvarm::cli::add_compare_verb);
   add(ntvarm::cli::add_security_verb);
+  add(ntvarm::cli::add_sweep_verb);
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& [sub, run] : verbs) {

@@ -1,8 +1,9 @@
-// ntv compare [--short] [--output DIR] [--league FILE] [--no-plot]
-// Runs every manipulator controller on the same conditions (experiments/league/league.yaml: the conditions
-// are its settings, the controllers its runs) and writes OUT/league/league.md and league.html: max and RMS
-// tracking error after the transient, torque RMS, and whether the run stayed stable. --short: the slow and
-// fast conditions only, 3 s each (the test suite's version).
+// ntv compare [--short] [--output DIR] [--league FILE] [--no-plot] [--resume] [-j N]
+// Runs every manipulator controller on the same conditions: experiments/league/league.yaml is a sweep over
+// conditions x controllers (docs/sweeps.md), run by the local executor into OUT/league/ (sweep.csv, a point
+// folder per run), and writes OUT/league/league.md and league.html from it: max and RMS tracking error after
+// the transient, torque RMS, and whether the run stayed stable. --short: the slow and fast conditions only,
+// 3 s each (the test suite's version). The league starts afresh unless --resume.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +16,9 @@
 #include <sstream>
 #include <string>
 
-#include "ntvarm/launch/experiment.hpp"
+#include "ntvarm/launch/json_file.hpp"
+#include "ntvarm/launch/sweep.hpp"
+#include "ntvarm/launch/sweep_run.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "verbs.hpp"
 
@@ -30,6 +33,8 @@ struct CompareOptions {
   std::string output = "runs/compare";
   bool short_version = false;
   bool no_plot = false;
+  bool resume = false;
+  int concurrency = 0;
 };
 
 // A run is stable when it completed, the plant applied every command and max |e| after the transient stayed
@@ -69,35 +74,54 @@ std::string today() {
   return buffer;
 }
 
+// The sweep axis of this name (the league file names its two).
+const launch::SweepAxis& axis(const launch::Sweep& s, const std::string& name) {
+  for (const auto& a : s.axes)
+    if (a.name == name && a.kind == launch::SweepAxis::Kind::cases) return a;
+  throw std::runtime_error(s.source + ": the league needs a cases axis '" + name + "'");
+}
+
 int run_compare(const CompareOptions& o) {
-  launch::Experiment league;
+  launch::Sweep league;
   try {
-    league = launch::load_experiment(o.league);
+    league = launch::load_sweep(o.league);
+    if (league.axes.size() != 2)
+      throw std::runtime_error(o.league + ": expected the axes condition and controller");
+    axis(league, "condition");
+    axis(league, "controller");
   } catch (const std::exception& e) {
     std::cerr << "ntv compare: " << e.what() << "\n";
     return 2;
   }
   if (o.short_version) {
-    std::vector<launch::ExperimentSetting> kept;
-    for (auto s : league.settings) {
-      if (s.name != "slow" && s.name != "fast") continue;
-      s.overrides.insert(s.overrides.end(), {"duration=3", "transient=1"});
-      kept.push_back(std::move(s));
+    for (auto& a : league.axes) {
+      if (a.name != "condition") continue;
+      launch::SweepAxis kept = a;
+      kept.values.clear();
+      kept.labels.clear();
+      kept.case_sets.clear();
+      for (std::size_t i = 0; i < a.values.size(); ++i) {
+        if (a.values[i] != "slow" && a.values[i] != "fast") continue;
+        kept.values.push_back(a.values[i]);
+        kept.labels.push_back(a.labels[i]);
+        kept.case_sets.push_back(a.case_sets[i]);
+      }
+      a = kept;
     }
-    league.settings = kept;
+    league.set.insert(league.set.end(), {"duration=3", "transient=1"});
   }
-  launch::ExperimentOptions eo;
-  eo.output_dir = o.output;
-  eo.launch.bin_dir = executable_dir();
-  eo.launch.print = [](const std::string& line) {
-    if (line.rfind("experiment ", 0) == 0 && line.find(": claim") == std::string::npos)
-      std::cerr << line << "\n";
-  };
+  const fs::path dir = fs::path(o.output) / league.name;
+  if (!o.resume) fs::remove_all(dir / "points");
+  launch::SweepRunOptions ro;
+  ro.output_dir = dir.string();
+  ro.ntv = executable_dir() + "/ntv";
+  ro.concurrency = o.concurrency;
   StopFlag& stop = StopFlag::process();
-  eo.launch.stop_requested = [&stop] { return stop.requested(); };
-  const launch::ExperimentOutcome out = launch::run_experiment(league, eo);
-  std::ifstream in(fs::path(out.dir) / "experiment.json");
-  const json e = json::parse(in);
+  ro.stop_requested = [&stop] { return stop.requested(); };
+  const launch::SweepOutcome out = launch::run_sweep_local(league, ro);
+  const launch::SweepAxis& conditions = axis(league, "condition");
+  const launch::SweepAxis& controllers = axis(league, "controller");
+  const bool condition_first = league.axes[0].name == "condition";
 
   std::ostringstream md, html;
   const std::string command = std::string("build/bin/ntv compare") + (o.short_version ? " --short" : "");
@@ -111,42 +135,43 @@ int run_compare(const CompareOptions& o) {
        << "td,th{border:1px solid #999;padding:4px 8px;text-align:right}td:first-child{text-align:left}"
        << ".bad{background:#fdd}img{width:45%;margin:4px}</style></head><body><h1>" << league.title
        << "</h1><p>Made " << today() << " by <code>" << command << "</code>.</p>";
-  for (const auto& setting : league.settings) {
-    md << "\n## " << setting.label << "\n\n| controller | max \\|e\\| | RMS \\|e\\| | torque RMS | stable |\n"
+  for (std::size_t c = 0; c < conditions.values.size(); ++c) {
+    md << "\n## " << conditions.labels[c]
+       << "\n\n| controller | max \\|e\\| | RMS \\|e\\| | torque RMS | stable |\n"
        << "| --- | --- | --- | --- | --- |\n";
-    html << "<h2>" << setting.label << "</h2><table><tr><th>controller</th><th>max |e|</th><th>RMS |e|</th>"
+    html << "<h2>" << conditions.labels[c]
+         << "</h2><table><tr><th>controller</th><th>max |e|</th><th>RMS |e|</th>"
          << "<th>torque RMS</th><th>stable</th></tr>";
     std::string images;
-    for (const auto& r : e["runs"]) {
-      if (r["setting"] != setting.name) continue;
-      const fs::path dir = fs::path(out.dir) / r["dir"].get<std::string>();
-      json s;
-      if (std::ifstream f(dir / "summary.json"); f) s = json::parse(f, nullptr, false);
+    for (std::size_t k = 0; k < controllers.values.size(); ++k) {
+      const std::size_t id =
+          condition_first ? c * controllers.values.size() + k : k * conditions.values.size() + c;
+      const std::string run = "points/" + launch::point_folder(id) + "/run";
+      const json s = launch::read_json_file((dir / run / "summary.json").string());
       const json t = s.is_object() && s.contains("tracking") ? s["tracking"] : json();
       const bool ok = stable(s);
-      const std::string name = r["run"].get<std::string>();
+      const std::string& name = controllers.labels[k];
       md << "| " << name << " | " << joints(t, "max_abs_error") << " | " << joints(t, "rms_error") << " | "
          << joints(t, "torque_rms") << " | " << (ok ? "yes" : "**no**") << " |\n";
       html << "<tr" << (ok ? "" : " class='bad'") << "><td>" << name << "</td><td>"
            << joints(t, "max_abs_error") << "</td><td>" << joints(t, "rms_error") << "</td><td>"
            << joints(t, "torque_rms") << "</td><td>" << (ok ? "yes" : "no") << "</td></tr>";
-      if (!o.no_plot) {
+      if (!o.no_plot && fs::exists(dir / run / "plant.csv")) {
         const std::string cmd = "/usr/bin/python3 '" + std::string(NTVARM_SOURCE_DIR) +
-                                "/scripts/plot_run.py' '" + dir.string() + "' --title '" + name + ", " +
-                                setting.label + "' > /dev/null";
-        if (std::system(cmd.c_str()) == 0) {
-          images += "<img src='" + r["dir"].get<std::string>() + "/run.png' alt='" + name + "'>";
-        }
+                                "/scripts/plot_run.py' '" + (dir / run).string() + "' --title '" + name +
+                                ", " + conditions.labels[c] + "' > /dev/null";
+        if (std::system(cmd.c_str()) == 0) images += "<img src='" + run + "/run.png' alt='" + name + "'>";
       }
     }
     html << "</table>" << images;
   }
   html << "</body></html>\n";
-  std::ofstream(fs::path(out.dir) / "league.md") << md.str();
-  std::ofstream(fs::path(out.dir) / "league.html") << html.str();
+  std::ofstream(dir / "league.md") << md.str();
+  std::ofstream(dir / "league.html") << html.str();
   std::printf("%s", md.str().c_str());
-  std::fprintf(stderr, "ntv compare: %s/league.md, league.html (%.1f s)\n", out.dir.c_str(), out.wall_time_s);
-  return out.runs_completed && !stop.requested() ? 0 : 1;
+  std::fprintf(stderr, "ntv compare: %s/league.md, league.html, sweep.csv (%.1f s)\n", dir.c_str(),
+               out.wall_time_s);
+  return out.missing == 0 && out.error == 0 && !out.stopped ? 0 : 1;
 }
 
 }  // namespace
@@ -159,6 +184,10 @@ Run add_compare_verb(CLI::App& app) {
   sub->add_option("--output", o->output, "folder for the league folder")->capture_default_str();
   sub->add_flag("--short", o->short_version, "slow and fast only, 3 s each");
   sub->add_flag("--no-plot", o->no_plot, "do not draw a figure per run");
+  sub->add_flag("--resume", o->resume,
+                "keep the runs of an earlier league in the folder (else start afresh)");
+  sub->add_option("-j,--concurrency", o->concurrency, "runs at once (default: one per CPU)")
+      ->check(CLI::PositiveNumber);
   return [o] { return run_compare(*o); };
 }
 

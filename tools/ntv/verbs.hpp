@@ -19,5 +19,6 @@ Run add_launch_verb(CLI::App& app);
 Run add_experiment_verb(CLI::App& app);
 Run add_compare_verb(CLI::App& app);
 Run add_security_verb(CLI::App& app);
+Run add_sweep_verb(CLI::App& app);
 
 }  // namespace ntvarm::cli

@@ -1,0 +1,70 @@
+"""The slurm executor on a real single-node Slurm cluster: a 12-point sweep runs as one job array (one task
+per point) and gives the same sweep.csv as the local executor (the runs are lockstep: identical metrics).
+
+    test_sweep_slurm.py BUILD/bin/ntv
+
+The cluster (munged, slurmctld, slurmd, all in a temporary folder) is started here and stopped at the end.
+Exit 77 (CTest: skipped) with the reason when Slurm cannot run on this machine.
+"""
+
+import csv
+import glob
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from slurm_cluster import ClusterUnavailable, SlurmCluster  # noqa: E402
+
+SKIP = 77
+
+
+def sweep(ntv, out, executor, env):
+    r = subprocess.run([ntv, "sweep", os.path.join(HERE, "gains.yaml"), "--output", out, "--executor", executor,
+                        "--no-plot"], env=env, capture_output=True, text=True, timeout=240)
+    if r.returncode != 0:
+        sys.exit(f"ntv sweep --executor {executor} failed ({r.returncode}):\n{r.stderr}")
+    return r.stderr
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    ntv = os.path.abspath(sys.argv[1])
+    work = tempfile.mkdtemp(prefix="sweep_slurm_", dir=os.path.abspath("test_scratch") if os.path.isdir("test_scratch") else None)
+    try:
+        cluster = SlurmCluster(cpus=2)
+        cluster.__enter__()
+    except ClusterUnavailable as e:
+        print(f"SKIPPED: Slurm cannot run here: {e}")
+        return SKIP
+    try:
+        log = sweep(ntv, os.path.join(work, "slurm"), "slurm", cluster.env)
+        print(log)
+        assert "submitting 12 as a Slurm array" in log, log
+        tasks = sorted(glob.glob(os.path.join(work, "slurm", "slurm", "task-*.out")))
+        assert len(tasks) == 12, f"expected one Slurm task output per point, got {tasks}"
+    finally:
+        cluster.stop()
+    sweep(ntv, os.path.join(work, "local"), "local", dict(os.environ))
+    with open(os.path.join(work, "slurm", "sweep.csv")) as f:
+        slurm_csv = f.read()
+    with open(os.path.join(work, "local", "sweep.csv")) as f:
+        local_csv = f.read()
+    table = rows(os.path.join(work, "slurm", "sweep.csv"))
+    assert len(table) == 12, slurm_csv
+    bad = [r for r in table if r["status"] != "ok" or not r["e_max"]]
+    assert not bad, f"points without a result: {bad}"
+    if slurm_csv != local_csv:
+        sys.exit(f"sweep.csv differs between the executors:\n--- slurm\n{slurm_csv}\n--- local\n{local_csv}")
+    print(f"the slurm and local sweep.csv are identical (12 points):\n{slurm_csv}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
