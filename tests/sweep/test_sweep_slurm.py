@@ -10,9 +10,12 @@ Exit 77 (CTest: skipped) with the reason when Slurm cannot run on this machine.
 import csv
 import glob
 import os
+import re
+import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -21,9 +24,9 @@ from slurm_cluster import ClusterUnavailable, SlurmCluster  # noqa: E402
 SKIP = 77
 
 
-def sweep(ntv, out, executor, env):
+def sweep(ntv, out, executor, env, *more):
     r = subprocess.run([ntv, "sweep", os.path.join(HERE, "gains.yaml"), "--output", out, "--executor", executor,
-                        "--no-plot"], env=env, capture_output=True, text=True, timeout=240)
+                        "--no-plot", *more], env=env, capture_output=True, text=True, timeout=240)
     if r.returncode != 0:
         sys.exit(f"ntv sweep --executor {executor} failed ({r.returncode}):\n{r.stderr}")
     return r.stderr
@@ -49,6 +52,30 @@ def main():
         assert "submitting 12 as a Slurm array" in log, log
         tasks = sorted(glob.glob(os.path.join(work, "slurm", "slurm", "task-*.out")))
         assert len(tasks) == 12, f"expected one Slurm task output per point, got {tasks}"
+        with open(os.path.join(work, "slurm", "sweep.csv")) as f:
+            first_csv = f.read()
+
+        # Resume on Slurm, submitted without waiting: three points lose their results, the rerun submits only
+        # those three, and --gather after the job has ended gives the same sweep.csv.
+        for point in ("0002", "0005", "0011"):
+            shutil.rmtree(os.path.join(work, "slurm", "points", point))
+        log = sweep(ntv, os.path.join(work, "slurm"), "slurm", cluster.env, "--no-wait")
+        print(log)
+        assert "9 done already; submitting 3 as a Slurm array" in log, log
+        job = re.search(r"Slurm job (\d+) submitted", log).group(1)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            q = subprocess.run(["squeue", "-h", "-j", job], env=cluster.env, capture_output=True, text=True)
+            if q.returncode == 0 and not q.stdout.strip():
+                break
+            time.sleep(1)
+        else:
+            sys.exit(f"Slurm job {job} did not end within 120 s")
+        sweep(ntv, os.path.join(work, "slurm"), "slurm", cluster.env, "--gather")
+        with open(os.path.join(work, "slurm", "sweep.csv")) as f:
+            resumed_csv = f.read()
+        if resumed_csv != first_csv:
+            sys.exit(f"sweep.csv after the resume differs:\n{resumed_csv}\n--- before\n{first_csv}")
     finally:
         cluster.stop()
     sweep(ntv, os.path.join(work, "local"), "local", dict(os.environ))
