@@ -19,6 +19,7 @@ import math
 import os
 import re
 import sys
+import textwrap
 
 import matplotlib
 
@@ -71,8 +72,8 @@ def mean_over_seeds(rows, metric, fixed):
     return values, statuses
 
 
-def title_of(sweep, extra=""):
-    return sweep.get("title") or sweep["name"] + (extra and f" ({extra})")
+def title_of(sweep):
+    return "\n".join(textwrap.wrap(sweep.get("title") or sweep["name"], 90))
 
 
 def heat_map(sweep, rows, plot, out):
@@ -82,7 +83,8 @@ def heat_map(sweep, rows, plot, out):
     combos = list(itertools.product(*[a["values"] for a in rest]))[:MAX_PANELS]
     cols = min(3, len(combos))
     nrows = math.ceil(len(combos) / cols)
-    fig, grid = plt.subplots(nrows, cols, figsize=(5.2 * cols, 4.2 * nrows), squeeze=False, layout="constrained")
+    width = max(5.2, 0.8 * len(ax_x["values"]) + 2.5)
+    fig, grid = plt.subplots(nrows, cols, figsize=(width * cols, 4.2 * nrows), squeeze=False, layout="constrained")
     finite = [number(r.get(plot["metric"])) for r in rows]
     finite = [v for v in finite if v is not None]
     vmin, vmax = (min(finite), max(finite)) if finite else (0.0, 1.0)
@@ -99,7 +101,9 @@ def heat_map(sweep, rows, plot, out):
                 if values and len(values) == len(statuses):
                     data[yi][xi] = sum(values) / len(values)
                     if len(ax_x["values"]) * len(ax_y["values"]) <= 100:
-                        ax.text(xi, yi, f"{data[yi][xi]:.3g}", ha="center", va="center", fontsize=7, color="w")
+                        dark = norm(data[yi][xi]) < 0.6  # viridis is dark below about 60 %
+                        ax.text(xi, yi, f"{data[yi][xi]:.3g}", ha="center", va="center", fontsize=7,
+                                color="w" if dark else "k")
                 else:
                     bad = [s for s in statuses if s != "ok"] or ["no value"]
                     ax.text(xi, yi, "\n".join(sorted(set(bad))), ha="center", va="center", fontsize=7, color="k")
@@ -132,18 +136,25 @@ def curves(sweep, rows, plot, out):
     for combo in list(itertools.product(*[a["values"] for a in rest]))[:MAX_PANELS]:
         fixed_rest = {a["name"]: v for a, v in zip(rest, combo)}
         mean, low, high = [], [], []
-        for xv in ax_x["values"]:
+        for position, xv in zip(positions, ax_x["values"]):
             values, statuses = mean_over_seeds(rows, plot["metric"], dict(fixed_rest, **{plot["x"]: xv}))
             ok = values and len(values) == len(statuses)
             mean.append(sum(values) / len(values) if ok else math.nan)
             low.append(min(values) if ok else math.nan)
             high.append(max(values) if ok else math.nan)
+            bad = sorted({st for st in statuses if st != "ok"})
+            if bad:  # marked at the bottom of the plot: a gap in a curve is not a small value
+                ax.annotate("\n".join(bad), (position, 0.02), xycoords=("data", "axes fraction"), color="red",
+                            ha="center", va="bottom", fontsize=7)
         label = ", ".join(f"{k}={v}" for k, v in fixed_rest.items()) or plot["metric"]
         line, = ax.plot(positions, mean, marker="o", label=label)
         if low != high:
             ax.fill_between(positions, low, high, color=line.get_color(), alpha=0.2)
     if ax_x["kind"] == "log":
         ax.set_xscale("log")
+    finite = [v for v in (number(r.get(plot["metric"])) for r in rows) if v is not None]
+    if finite and min(finite) > 0 and max(finite) / min(finite) > 1000:
+        ax.set_yscale("log")
     if not numeric:
         ax.set_xticks(positions, ax_x["labels"], rotation=30, ha="right", fontsize=7)
     ax.set_xlabel(plot["x"])
