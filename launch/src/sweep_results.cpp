@@ -144,8 +144,8 @@ std::string sweep_csv(const Sweep& sweep, const std::string& output_dir) {
     for (const SweepMetric& m : sweep.metrics)
       out << ',' << csv_field(csv_cell(summary.is_object() ? metric_value(summary, m) : json()));
     if (current) {
-      out << ',' << r->status << ',' << csv_field(r->error) << ',' << (r->status == "refused" ? "" : folder + "/run")
-          << "\n";
+      out << ',' << r->status << ',' << csv_field(r->error) << ','
+          << (r->status == "refused" ? "" : folder + "/run") << "\n";
     } else {
       out << ",missing," << csv_field(r ? "the result is of other settings" : "no result") << ",\n";
     }

@@ -280,7 +280,7 @@ SweepOutcome run_sweep_local(const Sweep& sweep, const SweepRunOptions& o) {
     std::deque<std::string> last_lines;
   };
   std::vector<Running> running;
-  std::size_t next = 0, finished = 0;
+  std::size_t next = 0, finished = 0, with_result = 0;
   bool stopping = false;
   const std::string abs_out = fs::absolute(o.output_dir).string();
   while (next < todo.size() || !running.empty()) {
@@ -322,6 +322,7 @@ SweepOutcome run_sweep_local(const Sweep& sweep, const SweepRunOptions& o) {
         record_lost_point(sweep, o.output_dir, r.id, why);
       }
       const auto rec = point_record_from_json(read_json_file(dir + "/point.json"));
+      if (rec) ++with_result;
       char wall[32];
       std::snprintf(wall, sizeof wall, "%.1f", seconds_since(r.started));
       print("sweep: point " + std::to_string(r.id) + " " + (rec ? rec->status : "stopped") + " (" +
@@ -332,7 +333,7 @@ SweepOutcome run_sweep_local(const Sweep& sweep, const SweepRunOptions& o) {
     }
   }
   SweepOutcome out = gather_sweep(sweep, o.output_dir);
-  out.ran = finished;
+  out.ran = with_result;  // the stopped points did not run to a result
   out.skipped = n - todo.size();
   out.stopped = stopping;
   out.wall_time_s = seconds_since(started);
