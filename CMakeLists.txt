@@ -42,6 +42,11 @@ add_subdirectory(wire_node)
 add_subdirectory(launch)
 add_subdirectory(tools)
 
+option(NTVARM_BUILD_PYTHON "Build the Python package (pybind11)" ON)
+if(NTVARM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(NTVARM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -11,7 +11,7 @@ PACKAGES=(
   iproute2
   # This wave: the live view (websocketpp + asio), Python bindings, cluster sweeps, browser tests, MuJoCo peer.
   libwebsocketpp-dev libasio-dev
-  pybind11-dev python3-pybind11 python3-pytest python3-pandas
+  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-pandas
   slurm-wlm munge
   chromium
   libmujoco-dev

@@ -22,21 +22,21 @@ class Fields {
   template <class V>
   void operator()(const char* name, const V& v) {
     if constexpr (std::is_same_v<V, dds_sequence_double>) {
-      Field f{name, true, {}};
+      Field f{name, true, {}, FieldKind::real};
       for (std::uint32_t i = 0; v._buffer != nullptr && i < v._length; ++i)
         f.values.push_back(number(v._buffer[i]));
       out.push_back(std::move(f));
     } else if constexpr (std::is_array_v<V>) {  // bounded string: char[N + 1], NUL-terminated
-      out.push_back({name, false, {std::string(v, strnlen(v, sizeof v))}});
+      out.push_back({name, false, {std::string(v, strnlen(v, sizeof v))}, FieldKind::text});
     } else if constexpr (std::is_same_v<V, bool>) {
-      out.push_back({name, false, {v ? "1" : "0"}});
+      out.push_back({name, false, {v ? "1" : "0"}, FieldKind::integer});
     } else if constexpr (std::is_floating_point_v<V>) {
-      out.push_back({name, false, {number(v)}});
+      out.push_back({name, false, {number(v)}, FieldKind::real});
     } else if constexpr (std::is_enum_v<V>) {
-      out.push_back({name, false, {std::to_string(static_cast<long long>(v))}});
+      out.push_back({name, false, {std::to_string(static_cast<long long>(v))}, FieldKind::integer});
     } else {
       static_assert(std::is_integral_v<V>);
-      out.push_back({name, false, {std::to_string(v)}});
+      out.push_back({name, false, {std::to_string(v)}, FieldKind::integer});
     }
   }
   std::vector<Field> out;

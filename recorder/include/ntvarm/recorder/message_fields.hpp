@@ -12,10 +12,15 @@
 
 namespace ntvarm::recorder {
 
+// What the text of a value stands for, so that a numeric consumer (the Python reader) parses it back
+// exactly: reals were written with 17 significant digits, integers (booleans, enums) in decimal.
+enum class FieldKind { real, integer, text };
+
 struct Field {
   std::string name;
   bool sequence = false;
   std::vector<std::string> values;
+  FieldKind kind = FieldKind::text;
 };
 
 // Throws std::invalid_argument when the bytes are not a valid sample of the type.
