@@ -3,11 +3,13 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/sweep.hpp"
+#include "ntvarm/launch/sweep_run.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -151,6 +153,54 @@ std::string sweep_csv(const Sweep& sweep, const std::string& output_dir) {
     }
   }
   return out.str();
+}
+
+std::vector<std::size_t> points_to_run(const Sweep& sweep, const std::string& output_dir, bool rerun_failed) {
+  const std::string digest = scenario_digest(sweep.scenario);
+  std::vector<std::size_t> todo;
+  for (const SweepPoint& p : sweep_points(sweep)) {
+    const std::string dir = (fs::path(output_dir) / "points" / point_folder(p.id)).string();
+    bool done = point_done(dir, p, digest);
+    if (done && rerun_failed) {
+      const auto r = point_record_from_json(read_json_file(dir + "/point.json"));
+      done = r && r->status == "ok";
+    }
+    if (!done) todo.push_back(p.id);
+  }
+  return todo;
+}
+
+SweepOutcome gather_sweep(const Sweep& sweep, const std::string& output_dir) {
+  SweepOutcome o;
+  o.points = point_count(sweep);
+  o.csv_path = (fs::path(output_dir) / "sweep.csv").string();
+  const std::string csv = sweep_csv(sweep, output_dir);
+  {
+    std::ofstream out(o.csv_path + ".tmp");
+    out << csv;
+  }
+  fs::rename(o.csv_path + ".tmp", o.csv_path);
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);  // header
+  const std::string digest = scenario_digest(sweep.scenario);
+  for (const SweepPoint& p : sweep_points(sweep)) {
+    const auto r = point_record_from_json(
+        read_json_file((fs::path(output_dir) / "points" / point_folder(p.id)).string() + "/point.json"));
+    const bool current = r && r->overrides == p.overrides && r->digest == digest;
+    const std::string status = current ? r->status : "missing";
+    if (status == "ok")
+      ++o.ok;
+    else if (status == "failed")
+      ++o.failed;
+    else if (status == "refused")
+      ++o.refused;
+    else if (status == "error")
+      ++o.error;
+    else
+      ++o.missing;
+  }
+  return o;
 }
 
 }  // namespace ntvarm::launch
