@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ntvarm/launch/scenario.hpp"
+#include "ntvarm/launch/scenario_overrides.hpp"
 #include "ntvarm/launch/sweep.hpp"
 #include "ntvarm/launch/sweep_run.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
@@ -167,6 +169,26 @@ TEST(SweepResume, PointDoneChecksTheRecordAgainstTheSummary) {
             "point,kp,x,status,error,run\n0,1,,missing,no result,\n1,2,7,ok,,points/0001/run\n");
   EXPECT_EQ(points_to_run(s, out, false), (std::vector<std::size_t>{0}));
   fs::remove_all(out);
+}
+
+// The sweeps the repository ships parse, and every point's scenario (base file plus the point's overrides)
+// is accepted, so none of them has a point refused by a typo (tests/sweep/failing.yaml refuses one on
+// purpose).
+TEST(SweepFile, TheShippedSweepsHaveNoRefusedPoint) {
+  const std::string root = NTVARM_SOURCE_DIR;
+  for (const std::string& file :
+       {root + "/experiments/league/league.yaml", root + "/experiments/sweeps/step_rate.yaml",
+        root + "/tests/sweep/gains.yaml", root + "/bench/bench_sweep_long.yaml"}) {
+    const Sweep s = load_sweep(file);
+    for (const SweepPoint& p : sweep_points(s)) {
+      YAML::Node doc = ntvarm::load_yaml_file(s.scenario);
+      EXPECT_NO_THROW({
+        apply_overrides(doc, p.overrides);
+        parse_scenario(doc, s.scenario, fs::path(s.scenario).parent_path().string());
+      }) << file
+         << " point " << p.id;
+    }
+  }
 }
 
 // The example in docs/sweeps.md is a sweep file this parser accepts (its scenario resolved here).
