@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "ntvarm/launch/child_process.hpp"
 #include "ntvarm/launch/sweep_run.hpp"
@@ -34,6 +37,43 @@ std::string shell_quote(const std::string& s) {
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
+
+struct CommandResult {
+  ExitStatus exit;
+  std::vector<std::string> lines;  // stdout and stderr, non-empty lines
+};
+
+// Runs a Slurm client command to its end.
+CommandResult run_command(const std::string& program, const std::vector<std::string>& args) {
+  ChildProcess p(find_program(program), args);
+  CommandResult r;
+  std::optional<ExitStatus> exit;
+  while (!(exit = p.poll_exit()) || p.output_fd() >= 0) {
+    if (p.output_fd() >= 0) {
+      pollfd fd{p.output_fd(), POLLIN, 0};
+      ::poll(&fd, 1, 100);
+    } else {
+      ::usleep(10000);
+    }
+    for (std::string& line : p.read_lines())
+      if (!line.empty()) r.lines.push_back(std::move(line));
+  }
+  r.exit = *exit;
+  return r;
+}
+
+// Whether the job has left the queue: squeue lists pending, running and completing jobs only, and forgets
+// a job some time after its end ("Invalid job id"). Empty when squeue failed otherwise (ask again).
+std::optional<bool> job_ended(const std::string& job) {
+  const CommandResult r = run_command("squeue", {"-h", "-j", job, "-o", "%i"});
+  if (r.exit.success()) return r.lines.empty();
+  for (const std::string& line : r.lines)
+    if (line.find("Invalid job id") != std::string::npos) return true;
+  return std::nullopt;
+}
+
+// How often the queue is asked whether the array has ended.
+constexpr double kQueuePollPeriod = 2.0;
 
 }  // namespace
 
@@ -89,49 +129,49 @@ SweepOutcome run_sweep_slurm(const Sweep& sweep, const SweepRunOptions& o) {
                                 "--cpus-per-task=" + std::to_string(sweep.slurm.cpus_per_task),
                                 "--output=" + (slurm_dir / "task-%a.out").string(),
                                 "--chdir=" + out_dir.string()};
-  if (o.wait) args.insert(args.begin(), "--wait");
   if (!sweep.slurm.partition.empty()) args.push_back("--partition=" + sweep.slurm.partition);
   if (!sweep.slurm.time.empty()) args.push_back("--time=" + sweep.slurm.time);
   args.insert(args.end(), sweep.slurm.options.begin(), sweep.slurm.options.end());
   args.push_back(script);
   print("sweep " + sweep.name + ": " + std::to_string(n) + " points, " + std::to_string(n - todo.size()) +
         " done already; submitting " + std::to_string(todo.size()) + " as a Slurm array (" + script + ")");
-  ChildProcess sbatch(find_program("sbatch"), args);
-  std::string job, last;
-  auto last_report = Clock::now();
-  bool cancelled = false;
-  std::optional<ExitStatus> exit;
-  while (!(exit = sbatch.poll_exit()) || sbatch.output_fd() >= 0) {
-    pollfd fd{sbatch.output_fd(), POLLIN, 0};
-    if (fd.fd >= 0)
-      ::poll(&fd, 1, 200);
+  const CommandResult submitted = run_command("sbatch", args);
+  std::string job;
+  for (const std::string& line : submitted.lines) {
+    if (job.empty() && std::isdigit(static_cast<unsigned char>(line[0])))
+      job = line.substr(0, line.find(';'));
     else
-      ::usleep(100000);
-    for (const std::string& line : sbatch.read_lines()) {
-      if (job.empty() && !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]))) {
-        job = line.substr(0, line.find(';'));
-        print("sweep: Slurm job " + job + " submitted");
-      } else if (!line.empty()) {
-        last = line;
-        print("sbatch: " + line);
+      print("sbatch: " + line);
+  }
+  if (!submitted.exit.success() || job.empty()) {
+    throw std::runtime_error("sbatch refused the array: " +
+                             (submitted.lines.empty() ? submitted.exit.describe() : submitted.lines.back()));
+  }
+  print("sweep: Slurm job " + job + " submitted");
+  bool cancelled = false;
+  if (o.wait) {
+    // The array has ended when the job has left the queue; its tasks wrote their results by then.
+    auto last_report = Clock::now();
+    for (;;) {
+      const auto asked = Clock::now();
+      while (seconds_since(asked) < kQueuePollPeriod) {
+        if (!cancelled && stop_requested(o)) {
+          cancelled = true;
+          print("sweep: cancelling Slurm job " + job);
+          run_command("scancel", {job});
+        }
+        ::usleep(100000);
+      }
+      if (const std::optional<bool> ended = job_ended(job); ended && *ended) break;
+      if (seconds_since(last_report) > 5.0) {
+        last_report = Clock::now();
+        std::size_t done = 0;
+        for (const std::size_t id : todo) done += fs::exists(point_dir(o.output_dir, id) + "/point.json");
+        print("sweep: Slurm job " + job + ": " + std::to_string(done) + "/" + std::to_string(todo.size()) +
+              " points done");
       }
     }
-    if (!cancelled && stop_requested(o) && !job.empty()) {
-      cancelled = true;
-      print("sweep: cancelling Slurm job " + job);
-      ChildProcess scancel(find_program("scancel"), {job});
-      while (scancel.running()) ::usleep(50000);
-    }
-    if (o.wait && seconds_since(last_report) > 5.0) {
-      last_report = Clock::now();
-      std::size_t done = 0;
-      for (const std::size_t id : todo) done += fs::exists(point_dir(o.output_dir, id) + "/point.json");
-      print("sweep: Slurm job " + job + ": " + std::to_string(done) + "/" + std::to_string(todo.size()) +
-            " points done");
-    }
   }
-  if (job.empty())
-    throw std::runtime_error("sbatch refused the array: " + (last.empty() ? exit->describe() : last));
   SweepOutcome out;
   if (o.wait) {
     for (const std::size_t id : todo) {
