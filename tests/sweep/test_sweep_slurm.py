@@ -24,8 +24,8 @@ from slurm_cluster import ClusterUnavailable, SlurmCluster  # noqa: E402
 SKIP = 77
 
 
-def sweep(ntv, out, executor, env, *more):
-    r = subprocess.run([ntv, "sweep", os.path.join(HERE, "gains.yaml"), "--output", out, "--executor", executor,
+def sweep(ntv, out, executor, env, *more, file="gains.yaml"):
+    r = subprocess.run([ntv, "sweep", os.path.join(HERE, file), "--output", out, "--executor", executor,
                         "--no-plot", *more], env=env, capture_output=True, text=True, timeout=240)
     if r.returncode != 0:
         sys.exit(f"ntv sweep --executor {executor} failed ({r.returncode}):\n{r.stderr}")
@@ -76,6 +76,9 @@ def main():
             resumed_csv = f.read()
         if resumed_csv != first_csv:
             sys.exit(f"sweep.csv after the resume differs:\n{resumed_csv}\n--- before\n{first_csv}")
+
+        # Failing points (a node killed, a refused value, a diverging law) are rows on Slurm as locally.
+        sweep(ntv, os.path.join(work, "failing_slurm"), "slurm", cluster.env, file="failing.yaml")
     finally:
         cluster.stop()
     sweep(ntv, os.path.join(work, "local"), "local", dict(os.environ))
@@ -90,6 +93,16 @@ def main():
     if slurm_csv != local_csv:
         sys.exit(f"sweep.csv differs between the executors:\n--- slurm\n{slurm_csv}\n--- local\n{local_csv}")
     print(f"the slurm and local sweep.csv are identical (12 points):\n{slurm_csv}")
+    sweep(ntv, os.path.join(work, "failing_local"), "local", dict(os.environ), file="failing.yaml")
+    with open(os.path.join(work, "failing_slurm", "sweep.csv")) as f:
+        failing_slurm = f.read()
+    with open(os.path.join(work, "failing_local", "sweep.csv")) as f:
+        failing_local = f.read()
+    statuses = [r["status"] for r in rows(os.path.join(work, "failing_slurm", "sweep.csv"))]
+    assert "failed" in statuses and "refused" in statuses, failing_slurm
+    if failing_slurm != failing_local:
+        sys.exit(f"failing sweep.csv differs:\n--- slurm\n{failing_slurm}\n--- local\n{failing_local}")
+    print(f"failing points, the same rows on both executors:\n{failing_slurm}")
     return 0
 
 
