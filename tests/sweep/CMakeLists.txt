@@ -23,3 +23,8 @@ add_test(NAME sweep_slurm_array
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_slurm.py $<TARGET_FILE:ntv>
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(sweep_slurm_array PROPERTIES LABELS sweep SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The figure script on synthetic sweep folders (no simulation needed).
+add_test(NAME plot_sweep COMMAND /usr/bin/python3 -m unittest tests/sweep/test_plot_sweep.py
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(plot_sweep PROPERTIES LABELS sweep TIMEOUT 120)
