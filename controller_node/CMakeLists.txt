@@ -4,9 +4,10 @@ target_include_directories(ntvarm_controller_host PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(ntvarm_controller_host PUBLIC ntvarm_core)
 
 # ntvarm_controller_node: configuration (YAML), command log and the DDS loop; the executable is a thin front.
-add_library(ntvarm_controller_node STATIC src/node_config.cpp src/command_log.cpp src/controller_node.cpp)
+find_package(nlohmann_json REQUIRED)
+add_library(ntvarm_controller_node STATIC src/node_config.cpp src/command_log.cpp src/controller_node.cpp src/node_summary.cpp)
 target_link_libraries(ntvarm_controller_node PUBLIC ntvarm_controller_host ntvarm_transport ntvarm_node_common
-                                             PRIVATE spdlog::spdlog)
+                                             PRIVATE ntvarm_node_bus spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(controller_node main.cpp)
-target_link_libraries(controller_node PRIVATE ntvarm_controller_node ntvarm_io CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(controller_node PRIVATE ntvarm_controller_node ntvarm_io ntvarm_node_bus CLI11::CLI11 spdlog::spdlog)

@@ -8,6 +8,7 @@
 
 #include "ntvarm/controller/controller_node.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/summary_file.hpp"
@@ -68,26 +69,20 @@ void apply_param_flag(const std::string& text, NodeConfig& config) {
 
 int main(int argc, char** argv) {
   CLI::App app{"controller_node: hosts the controllers of one robot on the DDS bus"};
-  std::string robot = "thesis2link", config_file, log_level = "info", mode = "lockstep", active;
+  std::string robot = "thesis2link", config_file, mode = "lockstep", active;
   std::vector<std::string> controllers, params, shadow;
   std::string trajectory;
   std::map<std::string, double> profile_values;
   double frequency = 1.0, amplitude = 1.0, offset = 0.0;
-  bool offset_given = false, no_loopback = false;
-  std::vector<std::string> remap_rules;
+  bool offset_given = false;
   int blend = -1;
   long long latency = -1, every = -1;
-  unsigned domain = 0;
   ntvarm::controller::NodeOptions o;
-  app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
-  app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  app.add_flag("--no-loopback", no_loopback,
-               "use Cyclone's default network configuration instead of loopback");
-  app.add_option("--name", o.node_name, "node name, also the commands' source")->capture_default_str();
-  std::string security_dir;
-  app.add_option("--security", security_dir,
-                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
+  ntvarm::CommonNodeOptions common;
+  common.name = o.node_name;
+  common.name_help = "node name, also the commands' source";
+  ntvarm::add_robot_options(app, robot, o.robot_id);
+  ntvarm::add_common_node_options(app, common);
   app.add_option("--config", config_file, "YAML configuration (see ntvarm/controller/node_config.hpp)");
   app.add_option("--controller", controllers, "TYPE or NAME=TYPE (repeatable; added to the configuration)");
   app.add_option("--param", params, "NAME.KEY=v1,v2,.. parameter of a configured controller (repeatable)");
@@ -116,8 +111,6 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
   app.add_option("--log-commands", o.command_log,
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
-  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   int rt_priority = 0, rt_cpu = -1;
   app.add_option("--rt-priority", rt_priority,
                  "SCHED_FIFO priority of the node's threads, with memory locked (0: time-shared)")
@@ -127,11 +120,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    ntvarm::setup_node_logging(o.node_name, log_level);
-    o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
-    o.loopback = !no_loopback;
-    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
-    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
+    o.node_name = common.name;
+    ntvarm::setup_node_logging(o.node_name, common.log_level);
+    o.domain_id = common.domain_id(app);
+    o.loopback = common.loopback();
+    o.topic_remap = common.topic_remap();
+    o.participant = common.participant();
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode must be lockstep or realtime");
     o.lockstep = mode == "lockstep";

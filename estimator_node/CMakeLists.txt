@@ -4,9 +4,10 @@ add_library(ntvarm_estimator_pairing STATIC src/sample_pairing.cpp)
 target_include_directories(ntvarm_estimator_pairing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_estimator_pairing PUBLIC ntvarm_core)
 
-add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp)
+find_package(nlohmann_json REQUIRED)
+add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp src/node_summary.cpp)
 target_link_libraries(ntvarm_estimator_node PUBLIC ntvarm_estimator_pairing ntvarm_transport ntvarm_node_common
-                                            PRIVATE spdlog::spdlog)
+                                            PRIVATE ntvarm_node_bus spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(estimator_node main.cpp)
-target_link_libraries(estimator_node PRIVATE ntvarm_estimator_node ntvarm_io CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(estimator_node PRIVATE ntvarm_estimator_node ntvarm_io ntvarm_node_bus CLI11::CLI11 spdlog::spdlog)

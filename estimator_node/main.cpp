@@ -8,26 +8,20 @@
 
 #include "ntvarm/estimator/estimator_node.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/summary_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"estimator_node: estimates the inertial parameters of a robot's unknown links on the DDS bus"};
   ntvarm::estimator::NodeOptions o;
-  std::string robot = "thesis2link", log_level = "info", forgetting = "directional";
-  unsigned domain = 0;
-  bool no_loopback = false, planar = false, no_planar = false;
-  std::vector<std::string> remap_rules;
-  app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
-  app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  app.add_flag("--no-loopback", no_loopback,
-               "use Cyclone's default network configuration instead of loopback");
-  std::string security_dir;
-  app.add_option("--security", security_dir,
-                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
-  app.add_option("--name", o.node_name, "node name, also the estimates' estimator field")
-      ->capture_default_str();
+  std::string robot = "thesis2link", forgetting = "directional";
+  bool planar = false, no_planar = false;
+  ntvarm::CommonNodeOptions common;
+  common.name = o.node_name;
+  common.name_help = "node name, also the estimates' estimator field";
+  ntvarm::add_robot_options(app, robot, o.robot_id);
+  ntvarm::add_common_node_options(app, common);
   app.add_option("--source", o.source, "the command source whose torques the plant applies")
       ->capture_default_str();
   app.add_option("--dt", o.dt, "plant step [s]")->capture_default_str();
@@ -55,20 +49,19 @@ int main(int argc, char** argv) {
   app.add_option("--log", o.log_path, "write a CSV of every published estimate here");
   std::string summary_path;
   app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
-  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
-    ntvarm::setup_node_logging(o.node_name, log_level);
+    o.node_name = common.name;
+    ntvarm::setup_node_logging(o.node_name, common.log_level);
     if (planar && no_planar) throw std::invalid_argument("--planar and --no-planar exclude each other");
     if (forgetting != "directional" && forgetting != "exponential")
       throw std::invalid_argument("--forgetting must be directional or exponential");
     o.directional = forgetting == "directional";
-    o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
-    o.loopback = !no_loopback;
-    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
-    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
+    o.domain_id = common.domain_id(app);
+    o.loopback = common.loopback();
+    o.topic_remap = common.topic_remap();
+    o.participant = common.participant();
     o.model = ntvarm::load_robot(robot);
     o.planar = planar || (!no_planar && robot == "thesis2link");
     const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);

@@ -5,3 +5,8 @@ add_library(ntvarm_node_common STATIC src/stop_flag.cpp src/node_logging.cpp src
                                       src/priority_inheritance_mutex.cpp)
 target_include_directories(ntvarm_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_node_common PUBLIC spdlog::spdlog yaml-cpp)
+
+# ntvarm_node_bus: what the node executables share on top of the transport (which the DDS-free users of
+# ntvarm_node_common do not link): the common command-line options and the NodeStatus writer.
+add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_writer.cpp)
+target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport CLI11::CLI11)

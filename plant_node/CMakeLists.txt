@@ -1,4 +1,5 @@
 add_subdirectory(sim)
+find_package(nlohmann_json REQUIRED)
 
 # ntvarm_plant: the plant node's logic (command gate and intake, rogue writers, safe hold, noise, events, the
 # bus, the two loops, the log and the summary); the executable is a thin command-line front.
@@ -22,8 +23,8 @@ add_library(ntvarm_plant STATIC
   src/realtime_loop.cpp
   src/plant_node.cpp)
 target_include_directories(ntvarm_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ntvarm_plant PUBLIC ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common
-                                   PRIVATE yaml-cpp spdlog::spdlog)
+target_link_libraries(ntvarm_plant PUBLIC ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common ntvarm_node_bus
+                                   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(plant_node main.cpp)
-target_link_libraries(plant_node PRIVATE ntvarm_plant ntvarm_io CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(plant_node PRIVATE ntvarm_plant ntvarm_io ntvarm_node_bus CLI11::CLI11 spdlog::spdlog)

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/plant/plant_node.hpp"
 
@@ -20,24 +21,15 @@ Eigen::VectorXd to_vector(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   CLI::App app{"plant_node: Bullet-simulated manipulator publishing joint state and applying joint commands"};
   std::string robot = "thesis2link", mode = "lockstep", hold_mode = "gravity", events_file, noise = "none";
-  std::string log_level = "info";
   std::vector<double> q0, qd0, torque_limit;
   std::vector<std::string> payload_changes;
   double noise_q = 0.0, noise_qd = 0.0;
   std::uint64_t seed = 1;
-  unsigned domain = ntvarm::domain_from_environment(0);
-  bool no_loopback = false;
-  std::vector<std::string> remap_rules;
   ntvarm::plant::PlantOptions o;
-  app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
-  app.add_option("--robot-id", o.robot_id, "robot id (DDS key)")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)")->capture_default_str();
-  app.add_flag("--no-loopback", no_loopback,
-               "use Cyclone's default network configuration instead of loopback");
-  app.add_option("--name", o.node_name, "node name (logs, status)")->capture_default_str();
-  std::string security_dir;
-  app.add_option("--security", security_dir,
-                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
+  ntvarm::CommonNodeOptions common;
+  common.name = o.node_name;
+  ntvarm::add_robot_options(app, robot, o.robot_id);
+  ntvarm::add_common_node_options(app, common);
   app.add_option("--command-relay", o.command_relays,
                  "node names that may relay the selected source's commands (repeatable; default: wire)");
   app.add_option("--mode", mode, "lockstep or realtime")->capture_default_str();
@@ -82,18 +74,17 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "noise seed")->capture_default_str();
   app.add_option("--summary", o.summary_path, "write the run summary JSON here");
   app.add_option("--log", o.log_path, "write a CSV of every step here");
-  app.add_option("--remap", remap_rules, "FROM=TO: use topic TO where the node would use FROM (repeatable)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
-    ntvarm::setup_node_logging(o.node_name, log_level);
+    o.node_name = common.name;
+    ntvarm::setup_node_logging(o.node_name, common.log_level);
     o.model = ntvarm::load_robot(robot);
-    o.domain_id = domain;
-    o.loopback = !no_loopback;
+    o.domain_id = common.domain_id(app);
+    o.loopback = common.loopback();
     o.lock_memory = !no_mlock;
-    o.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
-    o.participant = ntvarm::transport::node_settings(o.node_name, security_dir);
+    o.topic_remap = common.topic_remap();
+    o.participant = common.participant();
     o.mode = ntvarm::plant::parse_clock_mode(mode);
     o.hold_mode = ntvarm::plant::parse_hold_mode(hold_mode);
     o.q0 = to_vector(q0);

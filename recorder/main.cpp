@@ -19,6 +19,7 @@
 #include "ntvarm/mcap/info.hpp"
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/recover.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
@@ -87,19 +88,18 @@ int print_info(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"recorder: record, play, inspect, export and recover MCAP recordings of the ntvarm DDS bus"};
   app.require_subcommand(1);
-  unsigned domain = ntvarm::domain_from_environment(0);
-  bool no_loopback = false;
-  std::vector<std::string> remap_rules;
-  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  app.add_flag("--no-loopback", no_loopback, "Cyclone's default network configuration instead of loopback");
-  std::string node_name = "recorder", security_dir;
+  ntvarm::CommonNodeOptions common;  // the recorder's log is its own (no --log-level)
+  common.name = "recorder";
+  common.name_help = "node name (announced in discovery; the DDS Security identity)";
+  common.domain = ntvarm::domain_from_environment(0);
+  ntvarm::add_bus_options(app, common);
 
   rec::RecordOptions ro;
   std::string compression = "zstd";
   bool no_default_topics = false;
   CLI::App* record = app.add_subcommand("record", "record the domain's topics into MCAP");
   record->add_option("-o,--output", ro.output, "output file (a stem when splitting)")->required();
-  record->add_option("--domain", domain, "DDS domain id");
+  record->add_option("--domain", common.domain, "DDS domain id");
   record->add_option("--topics", ro.topics_regex, "record only topics matching this regex (whole name)");
   record->add_option("--compression", compression, "zstd, lz4 or none")->capture_default_str();
   record->add_option("--split-size", ro.split_bytes, "start a new file after this many bytes");
@@ -118,12 +118,12 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   CLI::App* play = app.add_subcommand("play", "publish a recording");
   play->add_option("file", po.input)->required();
-  play->add_option("--domain", domain, "DDS domain id");
+  play->add_option("--domain", common.domain, "DDS domain id");
   play->add_option("--rate", po.rate, "1 = recorded timing, 0 = as fast as possible")->capture_default_str();
   play->add_flag("--loop", po.loop, "start over at the end");
   play->add_option("--start-offset", po.start_offset_s, "skip the first S seconds");
   play->add_option("--topics", po.topics_regex, "play only topics matching this regex");
-  play->add_option("--remap", remap_rules, "FROM=TO: publish topic FROM as TO (repeatable)");
+  ntvarm::add_remap_option(*play, common);
   play->add_flag("--paused", po.start_paused, "start paused (SIGUSR2 / space resumes, SIGHUP / s steps)");
   play->add_option("--realtime-priority", po.realtime_priority,
                    "run under SCHED_FIFO at this priority (1..99; 0: normal scheduling)")
@@ -159,21 +159,16 @@ int main(int argc, char** argv) {
   recover->add_option("input", recover_in)->required();
   recover->add_option("output", recover_out)->required();
 
-  for (CLI::App* sub : {record, play}) {
-    sub->add_option("--name", node_name, "node name (announced in discovery; the DDS Security identity)")
-        ->capture_default_str();
-    sub->add_option("--security", security_dir,
-                    "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
-  }
+  for (CLI::App* sub : {record, play}) ntvarm::add_identity_options(*sub, common);
   CLI11_PARSE(app, argc, argv);
 
   try {
     rec::RunControl control;
     rec::install_signal_handlers(control);
     if (*record) {
-      ro.domain_id = domain;
-      ro.loopback = !no_loopback;
-      ro.participant = ntvarm::transport::node_settings(node_name, security_dir);
+      ro.domain_id = common.domain;
+      ro.loopback = common.loopback();
+      ro.participant = common.participant();
       ro.compression = compression_from(compression);
       ro.subscribe_default_topics = !no_default_topics;
       ro.log = log_line;
@@ -185,9 +180,9 @@ int main(int argc, char** argv) {
     }
     if (*play) {
       if (lockstep) {
-        lo.domain_id = domain;
-        lo.loopback = !no_loopback;
-        lo.participant = ntvarm::transport::node_settings(node_name, security_dir);
+        lo.domain_id = common.domain;
+        lo.loopback = common.loopback();
+        lo.participant = common.participant();
         lo.input = po.input;
         lo.log = log_line;
         const rec::LockstepReplaySummary s = rec::lockstep_replay(lo, control);
@@ -199,10 +194,10 @@ int main(int argc, char** argv) {
             static_cast<unsigned long long>(s.unanswered_steps), s.wall_time_s);
         return s.unanswered_steps == 0 ? 0 : 1;
       }
-      po.domain_id = domain;
-      po.loopback = !no_loopback;
-      po.participant = ntvarm::transport::node_settings(node_name, security_dir);
-      po.topic_remap = ntvarm::transport::TopicRemap::parse(remap_rules);
+      po.domain_id = common.domain;
+      po.loopback = common.loopback();
+      po.participant = common.participant();
+      po.topic_remap = common.topic_remap();
       po.spin = std::chrono::microseconds(spin_us);
       po.log = log_line;
       const rec::PlaySummary s = rec::play(po, control);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/wire/wire_node.hpp"
 
@@ -60,21 +61,17 @@ int main(int argc, char** argv) {
       "wire_node: relays topics between the plant side and the nodes behind the wire, with seeded "
       "impairments (delay/jitter, loss, burst loss, duplication, reordering, noise, rate limit)"};
   app.footer(kFooter);
-  std::string config_file, log_level = "info", mode, name, prefix;
+  std::string config_file, mode, prefix;
   std::vector<std::string> relay_options, impair_options, state_settings, command_settings;
   double dt = 0.0, status_period = 0.0, start_timeout = -1.0, start_settle = -1.0, duration = -1.0;
   long long seed = -1, status_every = -1, expect_far = -1, rt_priority = -1;
-  unsigned domain = 0;
-  bool no_loopback = false, check_only = false;
+  bool check_only = false;
   ntvarm::wire::WireNodeOptions o;
   app.add_option("--config", config_file, "YAML configuration (keys: see ntvarm/wire/wire_config.hpp)");
-  app.add_option("--name", name, "node name (default wire)");
-  std::string security_dir;
-  app.add_option("--security", security_dir,
-                 "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
-  app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  app.add_flag("--no-loopback", no_loopback,
-               "use Cyclone's default network configuration instead of loopback");
+  ntvarm::CommonNodeOptions common;  // no --remap: the wire's topics are its configuration's
+  common.name_help = "node name (default wire)";
+  ntvarm::add_identity_options(app, common);
+  ntvarm::add_bus_options(app, common);
   app.add_option("--mode", mode,
                  "lockstep (delays in steps, deterministic) or realtime (wall clock); default "
                  "lockstep");
@@ -99,7 +96,7 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority, "realtime mode: run at SCHED_FIFO priority 1..99 (0: normal)");
   app.add_option("--summary", o.summary_path, "write the summary JSON (counts per relay) here too");
   app.add_flag("--check", check_only, "validate the configuration, print it resolved (JSON) and exit");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  ntvarm::add_log_level_option(app, common);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -111,7 +108,7 @@ int main(int argc, char** argv) {
     } else if (dt_override) {
       c.dt = *dt_override;
     }
-    if (!name.empty()) c.name = name;
+    if (!common.name.empty()) c.name = common.name;
     if (!mode.empty()) c.mode = w::parse_mode(mode);
     if (seed >= 0) c.seed = static_cast<std::uint64_t>(seed);
     if (!prefix.empty()) c.prefix = prefix;
@@ -127,10 +124,10 @@ int main(int argc, char** argv) {
     for (const auto& s : command_settings) w::apply_impair_option(c, "ntvarm/joint_command@command:" + s);
     for (const auto& i : impair_options) w::apply_impair_option(c, i);
     c.resolve();
-    ntvarm::setup_node_logging(c.name, log_level);
-    o.domain_id = app.count("--domain") ? domain : ntvarm::domain_from_environment(0);
-    o.loopback = !no_loopback;
-    o.participant = ntvarm::transport::node_settings(c.name, security_dir);
+    ntvarm::setup_node_logging(c.name, common.log_level);
+    o.domain_id = common.domain_id(app);
+    o.loopback = common.loopback();
+    o.participant = common.participant(c.name);
     if (check_only) {
       w::WireSummary s;
       s.node = c.name;

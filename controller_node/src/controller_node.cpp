@@ -12,13 +12,13 @@
 #include <mutex>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "ntvarm/controller/command_log.hpp"
 #include "ntvarm/controller/controller_host.hpp"
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/data.hpp"
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
@@ -49,16 +49,6 @@ std::string fit(const std::string& s, std::size_t bound) {
   return s.size() <= bound ? s : s.substr(0, bound);
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-
 class Node {
  public:
   explicit Node(const NodeOptions& o)
@@ -85,7 +75,7 @@ class Node {
         status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
         estimate_reader_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
-        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        node_status_(participant_, node_topic_, o.node_name, "controller", o.robot_id),
         waitset_(participant_),
         estimate_waitset_(participant_),
         hold_data_(o.model) {
@@ -131,7 +121,7 @@ class Node {
     publish_status(last_step_.value_or(0));
     if (!plant_lost_.empty()) {
       publish_node(ntvarm_msg_NODE_FAILED, plant_lost_);
-      node_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
       if (!o_.save_state.empty()) save_state();
       throw std::runtime_error(plant_lost_);
     }
@@ -155,14 +145,7 @@ class Node {
   }
 
   void publish_node(msg::NodeState state, const std::string& detail) {
-    tp::Sample<msg::NodeStatus> s;
-    tp::assign_string(s->node, o_.node_name, "node");
-    tp::assign_string(s->role, "controller", "role");
-    s->robot_id = o_.robot_id;
-    s->state = state;
-    s->step = last_step_.value_or(0);
-    tp::assign_string(s->detail, fit(detail, 128), "detail");
-    publish(node_writer_, s);
+    node_status_.publish(state, last_step_.value_or(0), detail, failed_writes_);
   }
 
   void publish_status(std::uint64_t step) {
@@ -602,7 +585,7 @@ class Node {
     s.fallback_active = h.fallback_active;
     s.active = h.active;
     s.last_event = h.last_event ? h.last_event->text : "";
-    s.published.add(command_writer_).add(shadow_writer_).add(status_writer_).add(node_writer_);
+    s.published.add(command_writer_).add(shadow_writer_).add(status_writer_).add(node_status_.writer());
     return s;
   }
 
@@ -628,7 +611,7 @@ class Node {
   tp::Writer<msg::ControllerStatus> status_writer_;
   tp::Reader<msg::ParameterEstimate> estimate_reader_;
   tp::Reader<msg::NodeStatus> node_reader_;
-  tp::Writer<msg::NodeStatus> node_writer_;
+  NodeStatusWriter node_status_;
   tp::WaitSet waitset_;
   tp::WaitSet estimate_waitset_;
   std::unique_ptr<CommandLog> log_;
@@ -659,23 +642,6 @@ class Node {
 };
 
 }  // namespace
-
-std::string NodeSummary::to_json() const {
-  std::ostringstream os;
-  os << "{\"states\": " << states << ", \"commands\": " << commands
-     << ", \"shadow_commands\": " << shadow_commands << ", \"failed_writes\": " << failed_writes
-     << ", \"receive_thread_states\": " << receive_thread_states << ", \"bad_states\": " << bad_states
-     << ", \"duplicate_states\": " << duplicate_states << ", \"other_robot_states\": " << other_robot_states
-     << ", \"foreign_states\": " << foreign_states << ", \"selects\": " << selects
-     << ", \"estimates\": " << estimates << ", \"estimate_timeouts\": " << estimate_timeouts
-     << ", \"switch_count\": " << switch_count
-     << ", \"fallback_active\": " << (fallback_active ? "true" : "false")
-     << ", \"active\": " << json_string(active) << ", \"last_event\": " << json_string(last_event)
-     << ", \"fifo_priority\": " << fifo_priority << ", \"cpu\": " << cpu
-     << ", \"memory_locked\": " << (memory_locked ? "true" : "false")
-     << ", \"published\": " << published.to_json() << "}";
-  return os.str();
-}
 
 NodeSummary run_controller_node(const NodeOptions& options) {
   Node node(options);

@@ -8,7 +8,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include "ntvarm/estimation/gradient_estimator.hpp"
@@ -16,6 +15,7 @@
 #include "ntvarm/estimation/recursive_qr_estimator.hpp"
 #include "ntvarm/estimation/self_tuning_estimator.hpp"
 #include "ntvarm/estimator/sample_pairing.hpp"
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -106,7 +106,7 @@ class Node {
         command_reader_(participant_, command_topic_, input_qos(o)),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
         estimate_writer_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
-        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        node_status_(participant_, node_topic_, o.node_name, "estimator", o.robot_id),
         waitset_(participant_) {
     if (o.node_name.empty() || o.node_name.size() > 31)
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
@@ -142,20 +142,13 @@ class Node {
     }
     publish_node(ntvarm_msg_NODE_FINISHED, "finished");
     estimate_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
-    node_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+    node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
     return summary();
   }
 
  private:
   void publish_node(msg::NodeState state, const std::string& detail) {
-    tp::Sample<msg::NodeStatus> s;
-    tp::assign_string(s->node, o_.node_name, "node");
-    tp::assign_string(s->role, "estimator", "role");
-    s->robot_id = o_.robot_id;
-    s->state = state;
-    s->step = last_step_.value_or(0);
-    tp::assign_string(s->detail, detail.substr(0, 128), "detail");
-    publish_or_count(node_writer_, s, o_.node_name, failed_writes_);
+    node_status_.publish(state, last_step_.value_or(0), detail, failed_writes_);
   }
 
   void handle_node_status() {
@@ -255,7 +248,7 @@ class Node {
     s.rejected_samples = rejected_;
     s.first_step = first_step_;
     s.last_step = last_step_.value_or(0);
-    s.published.add(estimate_writer_).add(node_writer_);
+    s.published.add(estimate_writer_).add(node_status_.writer());
     return s;
   }
 
@@ -271,7 +264,7 @@ class Node {
   tp::Reader<msg::JointCommand> command_reader_;
   tp::Reader<msg::NodeStatus> node_reader_;
   tp::Writer<msg::ParameterEstimate> estimate_writer_;
-  tp::Writer<msg::NodeStatus> node_writer_;
+  NodeStatusWriter node_status_;
   tp::WaitSet waitset_;
   std::ofstream log_;
 
@@ -282,18 +275,6 @@ class Node {
 };
 
 }  // namespace
-
-std::string NodeSummary::to_json() const {
-  std::ostringstream os;
-  os << "{\"states\": " << states << ", \"commands\": " << commands << ", \"pairs\": " << pairs
-     << ", \"other_source_commands\": " << other_source_commands << ", \"duplicates\": " << duplicates
-     << ", \"old\": " << old << ", \"bad_size\": " << bad_size << ", \"not_finite\": " << not_finite
-     << ", \"missing\": " << missing << ", \"estimates\": " << estimates
-     << ", \"valid_estimates\": " << valid_estimates << ", \"failed_writes\": " << failed_writes
-     << ", \"rejected_samples\": " << rejected_samples << ", \"first_step\": " << first_step
-     << ", \"last_step\": " << last_step << ", \"published\": " << published.to_json() << "}";
-  return os.str();
-}
 
 NodeSummary run_estimator_node(const NodeOptions& options) {
   Node node(options);

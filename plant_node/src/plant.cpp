@@ -48,10 +48,11 @@ Plant::Plant(const PlantOptions& o, const RealtimeGrant& grant)
 }
 
 PlantSummary Plant::run(const StopFlag& stop) {
-  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_READY}, step_, "waiting for a controller");
+  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_READY}, step_, "waiting for a controller",
+                           failed_writes_);
   wait_for_controllers();
   intake_.rogues().watch();
-  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_RUNNING}, step_, "running");
+  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_RUNNING}, step_, "running", failed_writes_);
   spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,
                o_.mode == ClockMode::lockstep ? "lockstep" : "realtime", o_.dt, steps_);
   const auto started = Clock::now();
@@ -63,7 +64,7 @@ PlantSummary Plant::run(const StopFlag& stop) {
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - started).count();
   intake_.rogues().watch(true);
   publish_status();
-  bus_.publish_node(o_, msg::NodeState{ntvarm_msg_NODE_FINISHED}, step_, "finished");
+  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_FINISHED}, step_, "finished", failed_writes_);
   bus_.state_writer.wait_for_acknowledgments(std::chrono::seconds(2));
   return summary();
 }
@@ -238,7 +239,7 @@ PlantSummary Plant::summary() const {
   s.hold_episodes = hold_supervisor_.episodes();
   s.deadline_miss_windows = schedule_.deadline_miss_windows();
   s.missed_period_windows = schedule_.missed_period_windows();
-  s.published.add(bus_.state_writer).add(bus_.status_writer).add(bus_.node_writer);
+  s.published.add(bus_.state_writer).add(bus_.status_writer).add(bus_.node_status.writer());
   return s;
 }
 

@@ -17,25 +17,13 @@ PlantBus::PlantBus(const PlantOptions& o)
       status_writer(participant, status_topic, tp::QosProfile::latched()),
       event_reader(participant, event_topic, tp::QosProfile::keep_all()),
       control_reader(participant, control_topic, tp::QosProfile::keep_all()),
-      node_writer(participant, node_topic, tp::QosProfile::latched()),
+      node_status(participant, node_topic, o.node_name, "plant", o.robot_id),
       waitset(participant),
       pause_waitset(participant) {
   waitset.attach(command_reader, kCommandToken);
   waitset.attach(control_reader, kControlToken);
   waitset.attach(event_reader, kEventToken);
   pause_waitset.attach(control_reader, kControlToken);
-}
-
-void PlantBus::publish_node(const PlantOptions& o, msg::NodeState state, std::uint64_t step,
-                            const std::string& detail) {
-  tp::Sample<msg::NodeStatus> s;
-  tp::assign_string(s->node, o.node_name, "node");
-  tp::assign_string(s->role, "plant", "role");
-  s->robot_id = o.robot_id;
-  s->state = state;
-  s->step = step;
-  tp::assign_string(s->detail, detail.substr(0, 120), "detail");
-  node_writer.write(s);
 }
 
 }  // namespace ntvarm::plant

@@ -70,7 +70,7 @@ std::vector<CommandRow> read_command_log(const std::string& path) {
 
 // A JSON number array field "key": [a, b] of the plant's summary.
 std::vector<double> json_array(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": \\[([^\\]]*)\\]");
+  const std::regex re("\"" + key + "\":\\s*\\[([^\\]]*)\\]");
   std::smatch m;
   std::vector<double> out;
   if (!std::regex_search(json, m, re)) return out;
@@ -81,7 +81,7 @@ std::vector<double> json_array(const std::string& json, const std::string& key) 
 }
 
 double json_number(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([-0-9.eE+]+)");
+  const std::regex re("\"" + key + "\":\\s*([-0-9.eE+]+)");
   std::smatch m;
   return std::regex_search(json, m, re) ? std::stod(m[1].str()) : std::nan("");
 }
@@ -318,7 +318,7 @@ TEST(ControllerNodeDds, NanControllerIsReplacedByHold) {
     EXPECT_NEAR(q[i], caught[i], 0.1) << "joint " << i;
     EXPECT_LT(std::abs(qd[i]), 0.5) << "joint " << i;
   }
-  EXPECT_NE(r.node_stdout.find("\"fallback_active\": true"), std::string::npos) << r.node_stdout;
+  EXPECT_TRUE(std::regex_search(r.node_stdout, std::regex("\"fallback_active\":\\s*true"))) << r.node_stdout;
   EXPECT_NE(r.node_stdout.find("non-finite"), std::string::npos) << r.node_stdout;
 }
 

@@ -32,7 +32,7 @@ std::string temp_path(const std::string& name) {
 }
 
 double json_number(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([-0-9.eE+]+)");
+  const std::regex re("\"" + key + "\":\\s*([-0-9.eE+]+)");
   std::smatch m;
   return std::regex_search(json, m, re) ? std::stod(m[1].str()) : std::nan("");
 }

@@ -6,3 +6,6 @@ ntvarm_add_test(test_plant_node plant SOURCES test_plant_node_dds.cpp
 add_dependencies(test_plant_node plant_node ntvarm_pd_peer)
 
 ntvarm_add_test(test_plant_logic plant SOURCES test_plant_logic.cpp LIBS ntvarm_plant)
+
+ntvarm_add_test(test_plant_summary plant SOURCES test_plant_summary.cpp
+                LIBS ntvarm_plant nlohmann_json::nlohmann_json)

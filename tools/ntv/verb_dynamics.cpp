@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -36,22 +37,17 @@ Eigen::VectorXd as_vector(const std::vector<double>& values, std::size_t n, cons
   return v;
 }
 
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+// nlohmann writes a non-finite number as null.
+nlohmann::ordered_json json_vector(const Eigen::VectorXd& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
 }
 
-std::string json_vector(const Eigen::VectorXd& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v(i));
-  return s + "]";
-}
-
-std::string json_matrix(const Eigen::MatrixXd& m) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < m.rows(); ++i) s += (i ? ", " : "") + json_vector(m.row(i).transpose());
-  return s + "]";
+nlohmann::ordered_json json_matrix(const Eigen::MatrixXd& m) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(json_vector(m.row(i).transpose()));
+  return a;
 }
 
 int run_dynamics(const DynamicsOptions& o) {
@@ -65,8 +61,12 @@ int run_dynamics(const DynamicsOptions& o) {
   const Eigen::VectorXd g = gravity_torque(model, data, q);
   const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
   if (o.json) {
-    std::printf("{\"M\": %s, \"Vqd\": %s, \"G\": %s, \"tau\": %s}\n", json_matrix(m).c_str(),
-                json_vector(v_qd).c_str(), json_vector(g).c_str(), json_vector(tau).c_str());
+    nlohmann::ordered_json j;
+    j["M"] = json_matrix(m);
+    j["Vqd"] = json_vector(v_qd);
+    j["G"] = json_vector(g);
+    j["tau"] = json_vector(tau);
+    std::printf("%s\n", j.dump().c_str());
   } else {
     std::ostringstream os;
     os << "robot " << model.name << " (" << model.dof() << " joints)\nM(q) =\n"

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -168,15 +169,6 @@ int run_set(WireOptions o) {
   return 3;
 }
 
-std::string json_escape(std::string_view s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (static_cast<unsigned char>(ch) >= 0x20) out += ch;
-  }
-  return out;
-}
-
 int run_show(const WireOptions& o) {
   tp::Participant participant = tp::node_participant(domain_of(o), !o.no_loopback);
   tp::Topic<msg::WireStatus> status_topic(participant);
@@ -199,33 +191,36 @@ int run_show(const WireOptions& o) {
     std::fprintf(stderr, "ntv wire: no wire status on domain %u within %g s\n", domain_of(o), o.timeout);
     return 3;
   }
-  if (o.json) std::printf("[");
-  bool first = true;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const auto& [key, sample] : latest) {
     const msg::WireStatus& s = *sample;
     const std::string direction = wire::to_string(from_message(s.direction));
     if (o.json) {
-      std::printf(
-          "%s{\"node\": \"%s\", \"topic\": \"%s\", \"direction\": \"%s\", \"input\": \"%s\", \"output\": "
-          "\"%s\", "
-          "\"type\": \"%s\", \"mode\": \"%s\", \"step\": %llu, \"received\": %llu, \"forwarded\": %llu, "
-          "\"dropped\": %llu, \"duplicated\": %llu, \"reordered\": %llu, \"delayed\": %llu, \"noised\": "
-          "%llu, "
-          "\"rate_limited\": %llu, \"held\": %llu, \"superseded\": %llu, \"impairments\": \"%s\", "
-          "\"changes\": %u, "
-          "\"last_request_id\": %llu, \"last_request_accepted\": %s, \"last_change\": \"%s\"}",
-          first ? "" : ", ", json_escape(std::get<0>(key)).c_str(), json_escape(std::get<1>(key)).c_str(),
-          direction.c_str(), json_escape(tp::to_string_view(s.input_topic)).c_str(),
-          json_escape(tp::to_string_view(s.output_topic)).c_str(),
-          json_escape(tp::to_string_view(s.type_name)).c_str(),
-          s.mode == ntvarm_msg_LOCKSTEP ? "lockstep" : "realtime", static_cast<unsigned long long>(s.step),
-          static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.forwarded),
-          static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.duplicated),
-          static_cast<unsigned long long>(s.reordered), static_cast<unsigned long long>(s.delayed),
-          static_cast<unsigned long long>(s.noised), static_cast<unsigned long long>(s.rate_limited),
-          static_cast<unsigned long long>(s.held), static_cast<unsigned long long>(s.superseded),
-          settings_text(s.active).c_str(), s.change_count, static_cast<unsigned long long>(s.last_request_id),
-          s.last_request_accepted ? "true" : "false", json_escape(tp::to_string_view(s.last_change)).c_str());
+      nlohmann::ordered_json j;
+      j["node"] = std::get<0>(key);
+      j["topic"] = std::get<1>(key);
+      j["direction"] = direction;
+      j["input"] = std::string(tp::to_string_view(s.input_topic));
+      j["output"] = std::string(tp::to_string_view(s.output_topic));
+      j["type"] = std::string(tp::to_string_view(s.type_name));
+      j["mode"] = s.mode == ntvarm_msg_LOCKSTEP ? "lockstep" : "realtime";
+      j["step"] = s.step;
+      j["received"] = s.received;
+      j["forwarded"] = s.forwarded;
+      j["dropped"] = s.dropped;
+      j["duplicated"] = s.duplicated;
+      j["reordered"] = s.reordered;
+      j["delayed"] = s.delayed;
+      j["noised"] = s.noised;
+      j["rate_limited"] = s.rate_limited;
+      j["held"] = s.held;
+      j["superseded"] = s.superseded;
+      j["impairments"] = settings_text(s.active);
+      j["changes"] = s.change_count;
+      j["last_request_id"] = s.last_request_id;
+      j["last_request_accepted"] = static_cast<bool>(s.last_request_accepted);
+      j["last_change"] = std::string(tp::to_string_view(s.last_change));
+      list.push_back(std::move(j));
     } else {
       std::printf("%s %s@%s (%s -> %s, %s, %s) step %llu\n  impairments: %s\n", std::get<0>(key).c_str(),
                   std::get<1>(key).c_str(), direction.c_str(),
@@ -245,9 +240,11 @@ int run_show(const WireOptions& o) {
           static_cast<unsigned long long>(s.held), static_cast<unsigned long long>(s.superseded),
           s.change_count, std::string(tp::to_string_view(s.last_change)).c_str());
     }
-    first = false;
   }
-  if (o.json) std::printf("]\n");
+  // The strings come off the bus: a byte that is not UTF-8 is replaced, not refused.
+  if (o.json) {
+    std::printf("%s\n", list.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
+  }
   return 0;
 }
 

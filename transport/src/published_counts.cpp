@@ -1,6 +1,6 @@
 #include "ntvarm/transport/published_counts.hpp"
 
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 namespace ntvarm::transport {
 
@@ -10,20 +10,8 @@ PublishedCounts& PublishedCounts::add(const WriterBase& writer) {
 }
 
 std::string PublishedCounts::to_json() const {
-  std::ostringstream os;
-  os << "{";
-  bool first = true;
-  for (const auto& [topic, count] : by_topic_) {
-    os << (first ? "" : ", ") << "\"";
-    for (const char c : topic) {
-      if (c == '"' || c == '\\') os << '\\';
-      os << c;
-    }
-    os << "\": " << count;
-    first = false;
-  }
-  os << "}";
-  return os.str();
+  // A topic name is not checked for UTF-8: an invalid byte is replaced rather than refused.
+  return nlohmann::json(by_topic_).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace ntvarm::transport

@@ -9,6 +9,7 @@
 #include <thread>
 #include <unordered_set>
 
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
@@ -97,7 +98,7 @@ class WireNode {
         control_reader_(participant_, control_topic_, tp::QosProfile::keep_all()),
         status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
-        node_writer_(participant_, node_topic_, tp::QosProfile::latched()),
+        node_status_(participant_, node_topic_, o.config.name, "wire"),
         waitset_(participant_) {
     for (const RelaySpec& spec : c_.relays) relays_.push_back(make_relay(participant_, c_, spec));
     for (std::size_t i = 0; i < relays_.size(); ++i) {
@@ -178,7 +179,7 @@ class WireNode {
     for (const auto& r : relays_)
       s.relays.push_back({r->spec(), r->input_topic(), r->output_topic(), r->status()});
     for (const auto& r : relays_) r->count_published(s.published);
-    s.published.add(status_writer_).add(node_writer_);
+    s.published.add(status_writer_).add(node_status_.writer());
     return s;
   }
 
@@ -332,15 +333,9 @@ class WireNode {
   }
 
   void publish_node(msg::NodeState state, const std::string& detail) {
-    tp::Sample<msg::NodeStatus> s;
-    tp::assign_string(s->node, c_.name, "node");
-    tp::assign_string(s->role, "wire", "role");
-    s->state = state;
     std::uint64_t step = 0;
     for (const auto& r : relays_) step = std::max(step, r->status().newest_step);
-    s->step = step;
-    tp::assign_string(s->detail, fit(detail, 128), "detail");
-    node_writer_.write(s);
+    node_status_.publish(state, step, detail, failed_node_status_writes_);
   }
 
   const WireNodeOptions& o_;
@@ -352,7 +347,9 @@ class WireNode {
   tp::Reader<msg::WireControl> control_reader_;
   tp::Writer<msg::WireStatus> status_writer_;
   tp::Reader<msg::NodeStatus> node_reader_;
-  tp::Writer<msg::NodeStatus> node_writer_;
+  NodeStatusWriter node_status_;
+  std::uint64_t failed_node_status_writes_ =
+      0;  // counted and logged, not thrown: the wire outlives its readers
   tp::WaitSet waitset_;
   std::mutex relays_mutex_;  // realtime: between this thread and the receive thread's relaying
   std::vector<std::unique_ptr<Relay>> relays_;

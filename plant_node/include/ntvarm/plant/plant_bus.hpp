@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/plant/plant_node.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -18,10 +19,6 @@ struct PlantBus {
 
   explicit PlantBus(const PlantOptions& o);
 
-  /// The node's NodeStatus (latched), at `step`.
-  void publish_node(const PlantOptions& o, msg::NodeState state, std::uint64_t step,
-                    const std::string& detail);
-
   transport::Participant participant;
   transport::Topic<msg::JointState> state_topic;
   transport::Topic<msg::JointCommand> command_topic;
@@ -34,7 +31,7 @@ struct PlantBus {
   transport::Writer<msg::PlantStatus> status_writer;
   transport::Reader<msg::PlantEvent> event_reader;
   transport::Reader<msg::SimControl> control_reader;
-  transport::Writer<msg::NodeStatus> node_writer;
+  NodeStatusWriter node_status;
   // Everything the loop reacts to, so a step blocks once and learns in the same call whether a command, a
   // control request or a plant event came in: nothing is polled per step.
   transport::WaitSet waitset;

@@ -1,0 +1,51 @@
+// The command-line options every node executable takes the same way: where it is on the bus (--domain,
+// --no-loopback), who it is (--name, --security), topic remapping (--remap), the log level (--log-level) and,
+// for the nodes of one robot, --robot and --robot-id. Declared once here so that the flags, their defaults
+// and their help stay the same in every node.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/topic_remap.hpp"
+
+namespace ntvarm {
+
+struct CommonNodeOptions {
+  std::string name;  // --name; the node's default before parsing (empty: the node decides later)
+  std::string name_help = "node name (logs, status)";
+  unsigned domain = 0;  // --domain; 0 until parsed (see domain_id)
+  bool no_loopback = false;
+  std::string security_dir;
+  std::vector<std::string> remap_rules;
+  std::string log_level = "info";
+
+  /// The domain given with --domain, else NTVARM_DOMAIN_ID, else 0. `app` is the one the options were added
+  /// to.
+  unsigned domain_id(const CLI::App& app) const;
+  bool loopback() const { return !no_loopback; }
+  /// Throws std::invalid_argument for a malformed --remap rule.
+  transport::TopicRemap topic_remap() const;
+  /// The participant's settings for `node_name` (announced; with --security, its identity).
+  transport::ParticipantSettings participant(const std::string& node_name) const;
+  transport::ParticipantSettings participant() const { return participant(name); }
+};
+
+/// --domain and --no-loopback.
+void add_bus_options(CLI::App& app, CommonNodeOptions& o);
+/// --name (with o.name_help) and --security.
+void add_identity_options(CLI::App& app, CommonNodeOptions& o);
+/// --remap FROM=TO (repeatable).
+void add_remap_option(CLI::App& app, CommonNodeOptions& o);
+/// --log-level.
+void add_log_level_option(CLI::App& app, CommonNodeOptions& o);
+/// All of the above, in that order.
+void add_common_node_options(CLI::App& app, CommonNodeOptions& o);
+
+/// --robot (a built-in robot's name or a URDF path) and --robot-id (the DDS key of the robot's samples).
+void add_robot_options(CLI::App& app, std::string& robot, std::uint32_t& robot_id);
+
+}  // namespace ntvarm

@@ -1,0 +1,36 @@
+#include "ntvarm/node/node_status_writer.hpp"
+
+#include "ntvarm/node/publish_or_count.hpp"
+
+namespace ntvarm {
+
+namespace tp = ntvarm::transport;
+
+namespace {
+
+// The bound of NodeStatus::detail (string<128> in idl/ntvarm.idl).
+constexpr std::size_t kDetailBound = 128;
+
+}  // namespace
+
+NodeStatusWriter::NodeStatusWriter(const tp::Participant& participant,
+                                   const tp::Topic<msg::NodeStatus>& topic, std::string node,
+                                   std::string role, std::uint32_t robot_id)
+    : writer_(participant, topic, tp::QosProfile::latched()),
+      node_(std::move(node)),
+      role_(std::move(role)),
+      robot_id_(robot_id) {}
+
+bool NodeStatusWriter::publish(msg::NodeState state, std::uint64_t step, std::string_view detail,
+                               std::uint64_t& failures) {
+  tp::Sample<msg::NodeStatus> s;
+  tp::assign_string(s->node, node_, "node");
+  tp::assign_string(s->role, role_, "role");
+  s->robot_id = robot_id_;
+  s->state = state;
+  s->step = step;
+  tp::assign_string(s->detail, detail.substr(0, kDetailBound), "detail");
+  return publish_or_count(writer_, s, node_, failures);
+}
+
+}  // namespace ntvarm
