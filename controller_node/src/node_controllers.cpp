@@ -106,10 +106,11 @@ std::unique_ptr<Controller> make_performance_adaptive(const Model& model, const 
   keys.scalar("sigma_1", p.sigma_1);
   double integration = 0.0;
   keys.scalar("integration", integration);
-  if (integration != 0.0 && integration != 1.0 && integration != 2.0) {
-    keys.fail("integration", "expects 0 (forward_euler), 1 (implicit_euler) or 2 (exact_hold)");
+  try {
+    p.integration = adaptive_law_integration_from_code(integration);
+  } catch (const std::invalid_argument& e) {
+    keys.fail("integration", e.what());
   }
-  p.integration = static_cast<AdaptiveLawIntegration>(static_cast<int>(integration));
   keys.scalar("zeta_reference", p.zeta_reference);
   keys.scalar("torque_limit", p.torque_limit);
   if (const auto* a = keys.get("initial_A", {n * (n + n * n + 1)})) {

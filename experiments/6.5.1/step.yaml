@@ -1,6 +1,6 @@
 # Section 6.5.1: step from q = 0 to q_d = 45 degrees on both joints, the adaptive law (6.12)-(6.13), K = 30 I,
-# Lambda = 20 I, alpha_g = 0.0025, sigma = |q'|, all initial values 0, 500 Hz. The torque limit is lifted:
-# the thesis states none.
+# Lambda = 20 I, alpha_g = 0.0025, sigma = |q'|, all initial values 0, 500 Hz (implied by Section 6.4, not
+# stated for 6.5.1-6.5.2). The torque limit is lifted: the thesis states none.
 name: step
 robot: thesis2link
 dt: 0.002

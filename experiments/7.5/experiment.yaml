@@ -4,6 +4,17 @@ figures: ["Section 7.5"]
 plot: estimates
 kind: robot
 scenario: stct.yaml
+conditions:
+  - {what: sampling rate, value: "1 kHz", source: chosen,
+     why: "Section 7.5 states no rate; the stability map of 7.5 (docs/results/stability-maps.md) shows from which rate the claims hold"}
+  - {what: law integration, value: "none: (7.2) has no adaptive differential equation; the RLS of (7.64)-(7.66) is discrete, the filters of (7.57) exact for held torques", source: stated,
+     why: "(7.2), (7.64)-(7.66)"}
+  - {what: estimator, value: "RLS with directional forgetting 0.999 per step, filter pole 10 1/s, an estimate every 10 steps used 1 step after its stamp", source: chosen,
+     why: "the thesis gives no numbers for the estimator's schedule or forgetting"}
+  - {what: judging window, value: "t >= 3 s", source: chosen, why: "'converges very fast': the estimate settles within 1 s; the whole-run figure is printed beside"}
+  - {what: plant, value: "Bullet btMultiBody (semi-implicit Euler), one step per control period, over DDS in lockstep", source: chosen,
+     why: "the project's distributed plant"}
+  - {what: torque limit, value: "none", source: assumed, why: "the thesis states none"}
 runs:
   - {label: "estimator on", set: []}
 claims:

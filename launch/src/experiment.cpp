@@ -1,5 +1,6 @@
 #include "ntvarm/launch/experiment.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,10 +30,46 @@ std::vector<std::string> texts(const YamlFields& f, const YAML::Node& node, cons
   return out;
 }
 
+std::vector<Condition> parse_conditions(const YamlFields& f, const YAML::Node& node, const std::string& key) {
+  std::vector<Condition> out;
+  if (!node) return out;
+  if (!node.IsSequence()) f.fail(node, key, "expected a list of {what, value, source, why}");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string where = key + "[" + std::to_string(i) + "]";
+    f.only_keys(node[i], where, {"what", "value", "source", "why"});
+    Condition c;
+    c.what = f.text(f.required(node[i], where, "what"), where + ".what");
+    c.value = f.text(f.required(node[i], where, "value"), where + ".value");
+    c.source = f.text(f.required(node[i], where, "source"), where + ".source");
+    if (c.source != "stated" && c.source != "implied" && c.source != "assumed" && c.source != "chosen")
+      f.fail(node[i]["source"], where + ".source", "expected stated, implied, assumed or chosen");
+    c.why = f.text(f.required(node[i], where, "why"), where + ".why");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+void merge(std::vector<Condition>& into, const std::vector<Condition>& more) {
+  for (const Condition& c : more) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const Condition& x) { return x.what == c.what; });
+    if (it == into.end())
+      into.push_back(c);
+    else
+      *it = c;
+  }
+}
+
+double band_end(const YamlFields& f, const YAML::Node& node, const std::string& key) {
+  double v = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || std::isnan(v))
+    f.fail(node, key, "expected a number (.inf allowed)");
+  return v;
+}
+
 Claim parse_claim(const YamlFields& f, const YAML::Node& node, const std::string& where) {
   f.only_keys(node, where,
               {"text", "setting", "check", "runs", "than", "metric", "joint", "value", "factor", "parameters",
-               "indices", "tolerance", "expected"});
+               "indices", "tolerance", "expected", "band", "window", "conditions"});
   Claim c;
   c.text = f.text(f.required(node, where, "text"), where + ".text");
   c.check = f.text(f.required(node, where, "check"), where + ".check");
@@ -68,6 +105,24 @@ Claim parse_claim(const YamlFields& f, const YAML::Node& node, const std::string
   if (expected != "holds" && expected != "fails")
     f.fail(node["expected"], where + ".expected", "expected holds or fails");
   c.expected_to_hold = expected == "holds";
+  if (const YAML::Node band = node["band"]) {
+    if (!band.IsSequence() || band.size() != 2) f.fail(band, where + ".band", "expected [low, high]");
+    c.band_low = band_end(f, band[0], where + ".band[0]");
+    c.band_high = band_end(f, band[1], where + ".band[1]");
+    if (!(c.band_low <= c.band_high)) f.fail(band, where + ".band", "needs low <= high");
+    c.has_band = true;
+  }
+  if (!c.expected_to_hold && !c.has_band)
+    f.fail(node, where, "expected: fails needs a band: [low, high] that the measured figure stays in");
+  if (node["window"]) {
+    const std::string w = f.text(node["window"], where + ".window");
+    if (w != "whole_run" && w != "after_transient")
+      f.fail(node["window"], where + ".window", "expected whole_run or after_transient");
+    c.whole_run = w == "whole_run";
+    if (c.whole_run && c.metric != "max_abs_error")
+      f.fail(node["window"], where + ".window", "whole_run is available for max_abs_error only");
+  }
+  c.conditions = parse_conditions(f, node["conditions"], where + ".conditions");
   return c;
 }
 
@@ -93,19 +148,21 @@ void write_series(const mrac::MracRun& run, const std::string& path) {
 json mrac_summary(const mrac::MracRun& run) {
   const mrac::MracSummary& s = run.summary;
   const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  return {{"success", true},
-          {"tracking",
-           {{"max_abs_error", json::array({finite(s.diverged ? INFINITY : s.max_abs_error)})},
-            {"transient_s", s.transient_end},
-            {"finite", !s.diverged}}},
-          {"mrac",
-           {{"claim", s.claim},
-            {"max_abs_error", finite(s.max_abs_error)},
-            {"max_abs_error_whole_run", finite(s.max_abs_error_whole_run)},
-            {"mean_abs_model_output", s.mean_abs_model_output},
-            {"claimed_bound", finite(s.claimed_bound)},
-            {"diverged", s.diverged},
-            {"divergence_time", finite(s.divergence_time)}}}};
+  return {
+      {"success", true},
+      {"tracking",
+       {{"max_abs_error", json::array({finite(s.diverged ? INFINITY : s.max_abs_error)})},
+        {"max_abs_error_whole_run", json::array({finite(s.diverged ? INFINITY : s.max_abs_error_whole_run)})},
+        {"transient_s", s.transient_end},
+        {"finite", !s.diverged}}},
+      {"mrac",
+       {{"claim", s.claim},
+        {"max_abs_error", finite(s.max_abs_error)},
+        {"max_abs_error_whole_run", finite(s.max_abs_error_whole_run)},
+        {"mean_abs_model_output", s.mean_abs_model_output},
+        {"claimed_bound", finite(s.claimed_bound)},
+        {"diverged", s.diverged},
+        {"divergence_time", finite(s.divergence_time)}}}};
 }
 
 // YAML scalars become numbers where they read as numbers, else strings.
@@ -131,9 +188,19 @@ json to_json(const YAML::Node& node) {
 bool ExperimentOutcome::as_expected() const {
   if (!runs_completed) return false;
   for (const ClaimOutcome& c : claims) {
-    if (c.holds != c.expected_to_hold) return false;
+    if (!c.as_expected()) return false;
   }
   return true;
+}
+
+std::vector<Condition> claim_conditions(const Experiment& e, std::size_t index) {
+  const Claim& claim = e.claims.at(index);
+  std::vector<Condition> out = e.conditions;
+  for (const ExperimentSetting& s : e.settings) {
+    if (claim.setting.empty() || s.name == claim.setting) merge(out, s.conditions);
+  }
+  merge(out, claim.conditions);
+  return out;
 }
 
 Experiment load_experiment(const std::string& path) {
@@ -142,9 +209,10 @@ Experiment load_experiment(const std::string& path) {
   Experiment e;
   e.source = path;
   e.dir = fs::path(path).parent_path().string();
-  f.only_keys(
-      root, "",
-      {"id", "title", "figures", "plot", "kind", "scenario", "settings", "runs", "claims", "plot_options"});
+  f.only_keys(root, "",
+              {"id", "title", "figures", "plot", "kind", "scenario", "settings", "runs", "claims",
+               "plot_options", "conditions"});
+  e.conditions = parse_conditions(f, root["conditions"], "conditions");
   if (root["plot_options"]) {
     if (!root["plot_options"].IsMap()) f.fail(root["plot_options"], "plot_options", "expected a mapping");
     e.plot_options = YAML::Clone(root["plot_options"]);
@@ -164,11 +232,12 @@ Experiment load_experiment(const std::string& path) {
     if (!settings.IsSequence()) f.fail(settings, "settings", "expected a list");
     for (std::size_t i = 0; i < settings.size(); ++i) {
       const std::string where = "settings[" + std::to_string(i) + "]";
-      f.only_keys(settings[i], where, {"name", "label", "set"});
+      f.only_keys(settings[i], where, {"name", "label", "set", "conditions"});
       ExperimentSetting s;
       s.name = f.text(f.required(settings[i], where, "name"), where + ".name");
       s.label = settings[i]["label"] ? f.text(settings[i]["label"], where + ".label") : s.name;
       s.overrides = texts(f, settings[i]["set"], where + ".set");
+      s.conditions = parse_conditions(f, settings[i]["conditions"], where + ".conditions");
       e.settings.push_back(std::move(s));
     }
   }
@@ -200,6 +269,18 @@ Experiment load_experiment(const std::string& path) {
     for (std::size_t i = 0; i < claims.size(); ++i) {
       e.claims.push_back(parse_claim(f, claims[i], "claims[" + std::to_string(i) + "]"));
       const Claim& c = e.claims.back();
+      if (!c.setting.empty()) {
+        bool known = false;
+        for (const ExperimentSetting& s : e.settings) known = known || s.name == c.setting;
+        if (!known)
+          f.fail(claims[i], "claims[" + std::to_string(i) + "].setting", "no setting '" + c.setting + "'");
+      }
+      const std::vector<Condition> all = claim_conditions(e, e.claims.size() - 1);
+      for (const char* needed : {"sampling rate", "law integration", "judging window"}) {
+        if (std::none_of(all.begin(), all.end(), [&](const Condition& x) { return x.what == needed; }))
+          f.fail(claims[i], "claims[" + std::to_string(i) + "]",
+                 std::string("no condition '") + needed + "' (experiment, setting or claim conditions)");
+      }
       for (const std::string& label : c.runs) {
         bool known = false;
         for (const ExperimentRun& r : e.runs) known = known || r.label == label;
@@ -280,14 +361,26 @@ ExperimentOutcome run_experiment(const Experiment& e, const ExperimentOptions& o
     }
   }
   json claims = json::array();
-  for (const Claim& c : e.claims) {
+  for (std::size_t ci = 0; ci < e.claims.size(); ++ci) {
+    const Claim& c = e.claims[ci];
     ClaimOutcome co = judge(c, results);
-    claims.push_back({{"text", c.text},
-                      {"setting", c.setting},
-                      {"holds", co.holds},
-                      {"expected", c.expected_to_hold ? "holds" : "fails"},
-                      {"as_expected", co.holds == c.expected_to_hold},
-                      {"measured", co.measured}});
+    json conditions = json::array();
+    for (const Condition& k : claim_conditions(e, ci))
+      conditions.push_back({{"what", k.what}, {"value", k.value}, {"source", k.source}, {"why", k.why}});
+    json entry = {{"text", c.text},
+                  {"setting", c.setting},
+                  {"conditions", conditions},
+                  {"holds", co.holds},
+                  {"expected", c.expected_to_hold ? "holds" : "fails"},
+                  {"as_expected", co.as_expected()},
+                  {"figure", std::isfinite(co.figure) ? json(co.figure) : json("diverged")},
+                  {"measured", co.measured}};
+    if (c.has_band) {
+      entry["band"] = {std::isfinite(c.band_low) ? json(c.band_low) : json("-inf"),
+                       std::isfinite(c.band_high) ? json(c.band_high) : json("inf")};
+      entry["in_band"] = co.in_band;
+    }
+    claims.push_back(entry);
     print(std::string("experiment ") + e.id + ": claim " + (co.holds ? "HOLDS" : "does NOT hold") + ": " +
           c.text + " (" + co.measured + ")");
     out.claims.push_back(std::move(co));

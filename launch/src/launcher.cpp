@@ -494,6 +494,7 @@ class NodeSetRun {
       write_reference_csv(m, reference, files_.path("reference.csv"));
       j["tracking"] = {{"transient_s", m.transient},
                        {"max_abs_error", finite_or_null(m.max_abs_error)},
+                       {"max_abs_error_whole_run", finite_or_null(m.max_abs_error_whole_run)},
                        {"rms_error", finite_or_null(m.rms_error)},
                        {"torque_rms", finite_or_null(m.torque_rms)},
                        {"max_abs_torque", finite_or_null(m.max_abs_torque)},

@@ -40,6 +40,7 @@ TrackingMetrics tracking_metrics(const std::string& path, const Trajectory& refe
   TrackingMetrics m;
   m.transient = transient;
   m.max_abs_error.assign(n, 0.0);
+  m.max_abs_error_whole_run.assign(n, 0.0);
   m.rms_error.assign(n, 0.0);
   m.torque_rms.assign(n, 0.0);
   m.max_abs_torque.assign(n, 0.0);
@@ -70,8 +71,9 @@ TrackingMetrics tracking_metrics(const std::string& path, const Trajectory& refe
       if (!std::isfinite(q) || !std::isfinite(tau)) m.finite = false;
       m.torque_rms[j] += tau * tau;
       m.max_abs_torque[j] = std::max(m.max_abs_torque[j], std::abs(tau));
+      const double e = ref.q(static_cast<Eigen::Index>(j)) - q;
+      m.max_abs_error_whole_run[j] = std::max(m.max_abs_error_whole_run[j], std::abs(e));
       if (t >= transient) {
-        const double e = ref.q(static_cast<Eigen::Index>(j)) - q;
         m.max_abs_error[j] = std::max(m.max_abs_error[j], std::abs(e));
         m.rms_error[j] += e * e;
       }
@@ -82,7 +84,8 @@ TrackingMetrics tracking_metrics(const std::string& path, const Trajectory& refe
   for (std::size_t j = 0; j < n; ++j) {
     m.torque_rms[j] = std::sqrt(m.torque_rms[j] / static_cast<double>(m.samples));
     m.rms_error[j] = after > 0 ? std::sqrt(m.rms_error[j] / static_cast<double>(after)) : 0.0;
-    if (!m.finite) m.max_abs_error[j] = std::numeric_limits<double>::infinity();
+    if (!m.finite)
+      m.max_abs_error[j] = m.max_abs_error_whole_run[j] = std::numeric_limits<double>::infinity();
   }
   return m;
 }

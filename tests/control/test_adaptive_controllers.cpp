@@ -89,14 +89,21 @@ TEST(RobotMrac, Section53TrackingAndTraining) {
   }
   ASSERT_TRUE(longer.theta.allFinite());
   ASSERT_EQ(longer.theta.size(), 2 * 7);
-  // Measured (see the report): the error stays below 11 % of the 2 rad motion, training lowers the peak
-  // torque in both task lengths, and lowers the error over the 10 s task (over the 2 s task it raises it).
-  for (double e : shortest.error) EXPECT_LT(e, 0.2);
+  // "Bounded": the thesis gives no number for 5.3. 0.25 rad (1/8 of the 2 rad motion) is our reading, the
+  // same as experiments/5.3 (not derived; a diverging law leaves it by orders of magnitude).
+  for (double e : shortest.error) EXPECT_LT(e, 0.25);
   for (double e : longer.error) EXPECT_LT(e, 0.25);
+  // The thesis claims that training reduces the error and significantly reduces the torque (task length not
+  // given). The torque claim holds for both task lengths.
   EXPECT_LT(shortest.torque[1], shortest.torque[0]);
   EXPECT_LT(longer.torque[1], longer.torque[0]);
+  // The error claim holds over 10 s tasks, task after task.
   EXPECT_LT(longer.error[1], longer.error[0]);
   EXPECT_LT(longer.error[2], longer.error[1]);
+  // Over 2 s tasks it does not: the error rises with training (measured 0.130, 0.162, 0.175 rad). Asserted,
+  // so that a change which makes the 2 s task reproduce the claim is noticed too.
+  EXPECT_GT(shortest.error[1], shortest.error[0]);
+  EXPECT_GT(shortest.error[2], shortest.error[1]);
 
   // clear_adaptation returns Theta to 0.
   RobotMrac trained(2);

@@ -204,7 +204,8 @@ TEST(PerformanceAdaptive, LargerFeedbackGainIsBetter) {
 }
 
 TEST(PerformanceAdaptive, PayloadChangeStaysStable) {
-  // 6.5.4 literal: m2 5 -> 10 kg at 3 s. Judged from 2 s on; measured 0.061 / 0.018 rad. Bound 0.1 rad.
+  // 6.5.4 literal: m2 5 -> 10 kg at 2 s ("the beginning of the third second"), judged from 2 s on. Bound
+  // 0.1 rad, the claim's (5 % of the 2 rad motion).
   Section65Scenario sc = scenario(Section65Setting::literal, "6.5.4");
   sc.duration = 5.0;
   const auto run = simulate_section_6_5(sc);
@@ -336,11 +337,10 @@ TEST(PerformanceAdaptive, ControlLawAndTorqueLimit) {
 }
 
 TEST(PerformanceAdaptive, DiscretizationsAgreeAtAHighRate) {
-  // The three integrations of (6.13) differ by O(h) per unit time; at 20 kHz over 0.5 s of slow tracking
+  // The four integrations of (6.13) differ by O(h) per unit time; at 20 kHz over 0.5 s of slow tracking
   // they must give the same trajectory to well under the error scale (~0.1 rad during the transient).
   std::vector<double> final_errors;
-  for (auto integration : {AdaptiveLawIntegration::forward_euler, AdaptiveLawIntegration::implicit_euler,
-                           AdaptiveLawIntegration::exact_hold}) {
+  for (auto integration : adaptive_law_integrations()) {
     Section65Scenario sc = scenario(Section65Setting::literal, "6.5.3 tracking 1+sin(2 pi f t) f=0.5");
     sc.controller.integration = integration;
     sc.control_rate = 20000.0;
@@ -350,8 +350,64 @@ TEST(PerformanceAdaptive, DiscretizationsAgreeAtAHighRate) {
     ASSERT_TRUE(run.summary.stable);
     final_errors.push_back(run.column("error_0").back());
   }
-  EXPECT_NEAR(final_errors[0], final_errors[2], 2e-3);
-  EXPECT_NEAR(final_errors[1], final_errors[2], 2e-3);
+  for (std::size_t i = 0; i + 1 < final_errors.size(); ++i)
+    EXPECT_NEAR(final_errors[i], final_errors.back(), 2e-3);
+}
+
+TEST(AdaptiveLawIntegration, OneStepAgainstTheClosedForms) {
+  // X' = -c X + F from X0 with c, F held: X(h) = e^{-ch} X0 + (1 - e^{-ch})/c F (the oracle). Exact hold
+  // matches it to rounding; implicit Euler is (X0 + h F)/(1 + h c); the explicit Euler steps are X0 + h(F - c
+  // X0).
+  const double h = 0.01, c = 30.0, x0 = 2.0, f = -5.0;
+  const double exact = std::exp(-c * h) * x0 + (1.0 - std::exp(-c * h)) / c * f;
+  const auto step = [&](AdaptiveLawIntegration i) {
+    Eigen::MatrixXd x = Eigen::MatrixXd::Constant(1, 1, x0);
+    step_leaky_law(i, h, c, Eigen::MatrixXd::Constant(1, 1, f), x);
+    Eigen::VectorXd v = Eigen::VectorXd::Constant(1, x0);
+    step_leaky_law(i, h, Eigen::VectorXd::Constant(1, c), Eigen::VectorXd::Constant(1, f), v);
+    EXPECT_DOUBLE_EQ(x(0, 0), v(0));  // the per-entry form is the same step
+    return x(0, 0);
+  };
+  EXPECT_NEAR(step(AdaptiveLawIntegration::exact_hold), exact, 1e-14);
+  EXPECT_NEAR(step(AdaptiveLawIntegration::implicit_euler), (x0 + h * f) / (1.0 + h * c), 1e-14);
+  EXPECT_NEAR(step(AdaptiveLawIntegration::current_sample_euler), x0 + h * (f - c * x0), 1e-14);
+  EXPECT_NEAR(step(AdaptiveLawIntegration::previous_sample_euler), x0 + h * (f - c * x0), 1e-14);
+  EXPECT_EQ(parse_adaptive_law_integration("forward_euler"), AdaptiveLawIntegration::previous_sample_euler);
+  EXPECT_EQ(adaptive_law_integration_from_code(3), AdaptiveLawIntegration::current_sample_euler);
+  EXPECT_THROW(adaptive_law_integration_from_code(4), std::invalid_argument);
+  for (auto i : adaptive_law_integrations()) EXPECT_EQ(parse_adaptive_law_integration(to_string(i)), i);
+}
+
+TEST(PerformanceAdaptive, PreviousSampleEulerLagsTheCurrentSampleByOneSample) {
+  // Without leakage and from A = 0, after updates at samples a and b the single integrating step has used
+  // sample a's s, zeta (previous-sample Euler) or sample b's (current-sample Euler): A = -h s zeta^T of that
+  // sample, computed here from performance_adaptive_signals (checked by hand in ControlLawAndTorqueLimit).
+  ControlInput a;
+  a.q = Eigen::Vector2d(0.1, -0.2);
+  a.qd = Eigen::Vector2d(0.0, 0.0);
+  a.q_desired = a.qd_desired = a.qdd_desired = Eigen::Vector2d::Zero();
+  ControlInput b = a;
+  b.q = Eigen::Vector2d(-0.3, 0.5);
+  b.time = a.time + 0.002;
+  b.dt = 0.002;
+  PerformanceAdaptiveParams p;
+  p.alpha_m = p.alpha_v = p.alpha_g = AdaptationWeight::constant(1.0);
+  p.sigma_1 = 0.0;  // no leakage: each step adds -h s zeta^T exactly
+  p.integration = AdaptiveLawIntegration::previous_sample_euler;
+  PerformanceAdaptive previous(2, p);
+  p.integration = AdaptiveLawIntegration::current_sample_euler;
+  PerformanceAdaptive current(2, p);
+  for (PerformanceAdaptive* c : {&previous, &current}) {
+    c->update(a);
+    c->update(b);
+  }
+  const auto drive = [&](const ControlInput& in) {
+    const PerformanceAdaptiveSignals sig =
+        performance_adaptive_signals(in, 20.0 * Eigen::MatrixXd::Identity(2, 2));
+    return Eigen::MatrixXd(-0.002 * sig.s * sig.zeta.transpose());
+  };
+  EXPECT_LT((previous.adaptive_matrix() - drive(a)).norm(), 1e-14);
+  EXPECT_LT((current.adaptive_matrix() - drive(b)).norm(), 1e-14);
 }
 
 }  // namespace

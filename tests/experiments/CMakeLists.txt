@@ -9,6 +9,8 @@ target_compile_definitions(test_experiments PRIVATE NTVARM_SOURCE_DIR="${CMAKE_S
 target_include_directories(test_experiments PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 add_dependencies(test_experiments ntv plant_node controller_node estimator_node recorder)
 
+ntvarm_add_test(test_claims experiments SOURCES test_claims.cpp LIBS ntvarm_launch nlohmann_json::nlohmann_json)
+
 # The figure script on synthetic experiment folders of every kind (no simulation needed).
 add_test(NAME plot_experiment COMMAND /usr/bin/python3 -m unittest tests/experiments/test_plot_experiment.py
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "child_process.hpp"
 #include "ntvarm/launch/experiment.hpp"
@@ -51,8 +52,22 @@ TEST(Experiments, AllCompleteInUnderTenMinutesAsDocumentedWithFigures) {
     ASSERT_EQ(s["claims"].size(), e.claims.size()) << e.id;
     for (std::size_t i = 0; i < e.claims.size(); ++i) {
       const json& c = s["claims"][i];
-      EXPECT_EQ(c["holds"].get<bool>(), e.claims[i].expected_to_hold)
-          << e.id << ": " << c["text"].get<std::string>() << " -- " << c["measured"].get<std::string>();
+      const std::string what =
+          e.id + ": " + c["text"].get<std::string>() + " -- " + c["measured"].get<std::string>();
+      // Each claim's outcome: holds or fails as the file says, and a documented failure inside its band (a
+      // failure that got worse or better is noticed).
+      EXPECT_EQ(c["holds"].get<bool>(), e.claims[i].expected_to_hold) << what;
+      if (e.claims[i].has_band) EXPECT_TRUE(c["in_band"].get<bool>()) << what;
+      EXPECT_EQ(e.claims[i].has_band, c.contains("band")) << what;
+      EXPECT_TRUE(c["as_expected"].get<bool>()) << what;
+      // The summary names the setting the claim was judged in, each part with its source.
+      std::set<std::string> named;
+      for (const json& k : c["conditions"]) {
+        named.insert(k["what"].get<std::string>());
+        EXPECT_FALSE(k["source"].get<std::string>().empty()) << what;
+      }
+      for (const char* needed : {"sampling rate", "law integration", "judging window"})
+        EXPECT_TRUE(named.contains(needed)) << what << ": no " << needed;
     }
     std::vector<std::string> pngs;
     for (const auto& f : fs::directory_iterator(dir)) {

@@ -1,9 +1,10 @@
-// ntv experiment ID|all [--output DIR] [--no-plot] [--list]
+// ntv experiment ID|all [--output DIR] [--no-plot] [--list] [--map|--maps [--per-octave N] [--jobs N]]
 // Runs thesis experiments (experiments/<id>/experiment.yaml, see
 // launch/include/ntvarm/launch/experiment.hpp), writes OUT/<id>/ with the runs, summary.json (each claim and
 // whether it holds) and the figures. Exit code 0: every run completed and every claim came out as the
 // repository expects (holds, or the documented non-reproduction); 1: otherwise; 2: a malformed experiment
-// file.
+// file. With --map (or --maps) the stability maps of the experiment's law are computed in process instead
+// (experiment_maps.hpp).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <iostream>
 #include <string>
 
+#include "experiment_maps.hpp"
 #include "ntvarm/launch/experiment.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "verbs.hpp"
@@ -26,6 +28,9 @@ struct ExperimentVerbOptions {
   std::string experiments_dir = std::string(NTVARM_SOURCE_DIR) + "/experiments";
   bool no_plot = false;
   bool list = false;
+  bool maps = false;
+  int per_octave = 2;
+  int jobs = 2;
 };
 
 std::vector<std::string> experiment_files(const ExperimentVerbOptions& o) {
@@ -77,9 +82,19 @@ int run_experiments(const ExperimentVerbOptions& o) {
       }
     }
     all_as_expected = all_as_expected && out.as_expected();
-    for (const auto& c : out.claims) {
+    for (std::size_t i = 0; i < out.claims.size(); ++i) {
+      const launch::ClaimOutcome& c = out.claims[i];
+      std::string setting;
+      for (const launch::Condition& k : launch::claim_conditions(e, i)) {
+        if (k.what == "sampling rate" || k.what == "law integration" || k.what == "judging window")
+          setting += (setting.empty() ? "" : "; ") + k.what + " " + k.value.substr(0, k.value.find(':')) +
+                     " (" + k.source + ")";
+      }
       table += e.id + " | " + (c.holds ? "holds" : "does not hold") +
-               (c.holds == c.expected_to_hold ? "" : " (UNEXPECTED)") + " | " + c.text + "\n";
+               (c.as_expected() ? ""
+                : c.in_band     ? " (UNEXPECTED)"
+                                : " (UNEXPECTED: outside its band)") +
+               " | " + c.text + " | " + setting + "\n";
     }
     if (!out.runs_completed) table += e.id + " | a run did not complete\n";
     std::fprintf(stderr, "experiment %s: %.1f s, %s\n", e.id.c_str(), out.wall_time_s, out.dir.c_str());
@@ -102,11 +117,33 @@ Run add_experiment_verb(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-plot", o->no_plot, "do not draw the figures");
   sub->add_flag("--list", o->list, "list the experiments and exit");
+  sub->add_flag(
+      "--map,--maps", o->maps,
+      "compute and draw the stability maps (rate x discretization, rate x 1/alpha, rate x f, rate x "
+      "state delay) in process instead of running the experiment; names: 5.3, 6.5.1 ... 7.5, "
+      "slotine_li, all");
+  sub->add_option("--per-octave", o->per_octave, "maps: rate grid points per factor 2 (250 Hz - 20 kHz)")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  sub->add_option("--jobs", o->jobs, "maps: simulations in parallel")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   sub->callback([o, sub] {
     if (o->which.empty() && !o->list) throw CLI::RequiredError("which");
     (void)sub;
   });
-  return [o] { return run_experiments(*o); };
+  return [o] {
+    if (o->maps) {
+      ExperimentMapsOptions m;
+      m.which = o->which;
+      m.output = o->output;
+      m.per_octave = o->per_octave;
+      m.jobs = o->jobs;
+      m.no_plot = o->no_plot;
+      return run_experiment_maps(m);
+    }
+    return run_experiments(*o);
+  };
 }
 
 }  // namespace ntvarm::cli

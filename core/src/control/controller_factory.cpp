@@ -106,6 +106,8 @@ class ParamReader {
 
   const std::vector<std::string>& keys() const { return keys_; }
 
+  [[noreturn]] void fail_key(const std::string& key, const std::string& what) const { fail(key, what); }
+
  private:
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw std::invalid_argument("make_controller(" + type_ + "): parameter '" + key + "' " + what);
@@ -116,6 +118,18 @@ class ParamReader {
   Eigen::Index dof_;
   std::vector<std::string> keys_;
 };
+
+// `integration`: the code of control/adaptive_law_integration.hpp (0 previous_sample_euler, 1 implicit_euler,
+// 2 exact_hold, 3 current_sample_euler).
+void integration_code(ParamReader& r, AdaptiveLawIntegration& out) {
+  double code = static_cast<double>(static_cast<int>(out));
+  r.scalar("integration", code);
+  try {
+    out = adaptive_law_integration_from_code(code);
+  } catch (const std::invalid_argument& e) {
+    r.fail_key("integration", e.what());
+  }
+}
 
 using Builder = std::function<std::unique_ptr<Controller>(ParamReader&, const Model&)>;
 
@@ -165,6 +179,7 @@ const std::vector<std::pair<std::string, Builder>>& builders() {
          r.scalar("sigma_offset", p.sigma_offset);
          r.scalar("sigma_constant", p.sigma_constant);
          r.scalar("q_weight", p.q_weight);
+         integration_code(r, p.integration);
          r.finish();
          return std::make_unique<RobotMrac>(m.dof(), p);
        }},
@@ -177,6 +192,7 @@ const std::vector<std::pair<std::string, Builder>>& builders() {
          r.scalar("sigma", p.sigma);
          r.scalar("nu", p.nu);
          r.vector("initial_parameters", p.initial_parameters, {kParametersPerLink * r.dof()});
+         integration_code(r, p.integration);
          r.finish();
          return std::make_unique<SlotineLi>(m, p);
        }},

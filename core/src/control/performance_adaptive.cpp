@@ -31,9 +31,6 @@ void check_vector(const Eigen::VectorXd& v, std::size_t n, const std::string& na
   if (!v.allFinite()) throw std::invalid_argument(where(name + " is not finite"));
 }
 
-// (1 - e^-x)/x, accurate near 0.
-double phi(double x) { return x < 1e-8 ? 1.0 - 0.5 * x : -std::expm1(-x) / x; }
-
 }  // namespace
 
 double AdaptationWeight::value(double t) const {
@@ -42,27 +39,6 @@ double AdaptationWeight::value(double t) const {
 
 double AdaptationWeight::derivative(double t) const {
   return transient == 0.0 ? 0.0 : -transient / time_constant * std::exp(-t / time_constant);
-}
-
-std::string to_string(AdaptiveLawIntegration integration) {
-  switch (integration) {
-    case AdaptiveLawIntegration::forward_euler:
-      return "forward_euler";
-    case AdaptiveLawIntegration::implicit_euler:
-      return "implicit_euler";
-    case AdaptiveLawIntegration::exact_hold:
-      return "exact_hold";
-  }
-  throw std::invalid_argument(where("unknown AdaptiveLawIntegration value"));
-}
-
-AdaptiveLawIntegration parse_adaptive_law_integration(const std::string& name) {
-  for (auto i : {AdaptiveLawIntegration::forward_euler, AdaptiveLawIntegration::implicit_euler,
-                 AdaptiveLawIntegration::exact_hold}) {
-    if (to_string(i) == name) return i;
-  }
-  throw std::invalid_argument(
-      where("unknown law integration '" + name + "' (known: forward_euler, implicit_euler, exact_hold)"));
 }
 
 PerformanceAdaptiveSignals performance_adaptive_signals(const ControlInput& input,
@@ -158,17 +134,7 @@ void PerformanceAdaptive::integrate_law(double h, const PerformanceAdaptiveSigna
   if (std::isfinite(params_.zeta_reference)) {
     weighted /= 1.0 + sig.zeta.squaredNorm() / (params_.zeta_reference * params_.zeta_reference);
   }
-  switch (params_.integration) {
-    case AdaptiveLawIntegration::forward_euler:
-      A_ += h * (-sigma * A_ - sig.s * weighted);
-      break;
-    case AdaptiveLawIntegration::implicit_euler:
-      A_ = (A_ - h * sig.s * weighted) / (1.0 + h * sigma);
-      break;
-    case AdaptiveLawIntegration::exact_hold:
-      A_ = std::exp(-h * sigma) * A_ - h * phi(h * sigma) * sig.s * weighted;
-      break;
-  }
+  step_leaky_law(params_.integration, h, sigma, -sig.s * weighted, A_);
 }
 
 Eigen::VectorXd PerformanceAdaptive::update(const ControlInput& input) {
@@ -185,7 +151,7 @@ Eigen::VectorXd PerformanceAdaptive::update(const ControlInput& input) {
       throw std::invalid_argument(where("time did not advance although dt > 0"));
     }
     elapsed_ = input.time - start_time_;
-    if (params_.integration == AdaptiveLawIntegration::forward_euler) {
+    if (uses_previous_sample(params_.integration)) {
       integrate_law(input.dt, last_, last_sigma_, last_elapsed_);
     } else {
       integrate_law(input.dt, sig, sigma, elapsed_);

@@ -13,7 +13,8 @@ RobotMrac::RobotMrac(std::size_t dof, const RobotMracParams& params)
       alpha_(params.alpha),
       sigma_scale_(params.sigma_scale),
       sigma_offset_(params.sigma_offset),
-      sigma_constant_(params.sigma_constant) {
+      sigma_constant_(params.sigma_constant),
+      integration_(params.integration) {
   const std::string name = "robot_mrac";
   if (dof == 0) throw std::invalid_argument(name + ": needs at least one joint");
   const auto n = static_cast<Eigen::Index>(dof);
@@ -30,11 +31,13 @@ RobotMrac::RobotMrac(std::size_t dof, const RobotMracParams& params)
                       params.q_weight * Eigen::MatrixXd::Identity(2 * n, 2 * n));
   p_star_t_ = p_.leftCols(n).transpose();
   theta_ = Eigen::MatrixXd::Zero(n, 3 * n + 1);
+  to_string(integration_);  // rejects an out-of-range enum value
 }
 
 void RobotMrac::reset(const ControlInput& measured, bool clear_adaptation) {
   check_measured_state(measured, dof_, type());
   if (clear_adaptation) theta_.setZero();
+  has_previous_ = false;
 }
 
 Eigen::VectorXd RobotMrac::update(const ControlInput& in) {
@@ -44,12 +47,20 @@ Eigen::VectorXd RobotMrac::update(const ControlInput& in) {
   const Eigen::VectorXd r = in.qdd_desired + kv_.cwiseProduct(in.qd_desired) + kp_.cwiseProduct(in.q_desired);
   Eigen::VectorXd omega(3 * n + 1);
   omega << 1.0, in.qd * std::sqrt(speed_squared + 1.0), in.q, r;
+  Eigen::VectorXd e(2 * n);
+  e << in.qd - in.qd_desired, in.q - in.q_desired;
+  const double sigma = sigma_constant_ + sigma_scale_ * std::sqrt(sigma_offset_ + speed_squared);
+  Eigen::MatrixXd forcing = -(1.0 / alpha_) * (p_star_t_ * e) * omega.transpose();  // (5.30)
   if (in.dt > 0.0) {
-    Eigen::VectorXd e(2 * n);
-    e << in.qd - in.qd_desired, in.q - in.q_desired;
-    const double sigma = sigma_constant_ + sigma_scale_ * std::sqrt(sigma_offset_ + speed_squared);
-    theta_ = (1.0 - sigma * in.dt) * theta_ - (in.dt / alpha_) * (p_star_t_ * e) * omega.transpose();
+    if (!uses_previous_sample(integration_)) {
+      step_leaky_law(integration_, in.dt, sigma, forcing, theta_);
+    } else if (has_previous_) {
+      step_leaky_law(integration_, in.dt, previous_sigma_, previous_forcing_, theta_);
+    }
   }
+  previous_forcing_ = std::move(forcing);
+  previous_sigma_ = sigma;
+  has_previous_ = true;
   return theta_ * omega;
 }
 

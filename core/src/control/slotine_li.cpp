@@ -22,7 +22,12 @@ Eigen::VectorXd parameter_gain(const Eigen::VectorXd& gamma, Eigen::Index size) 
 }  // namespace
 
 SlotineLi::SlotineLi(const Model& model, const SlotineLiParams& params)
-    : model_(model), data_(model_), regressor_(model_), sigma_(params.sigma), nu_(params.nu) {
+    : model_(model),
+      data_(model_),
+      regressor_(model_),
+      sigma_(params.sigma),
+      nu_(params.nu),
+      integration_(params.integration) {
   const std::string name = "slotine_li";
   const auto n = static_cast<Eigen::Index>(model_.dof());
   const Eigen::Index np = kParametersPerLink * n;
@@ -44,11 +49,13 @@ SlotineLi::SlotineLi(const Model& model, const SlotineLiParams& params)
     prior_ = params.initial_parameters;
   }
   estimate_ = prior_;
+  to_string(integration_);  // rejects an out-of-range enum value
 }
 
 void SlotineLi::reset(const ControlInput& measured, bool clear_adaptation) {
   check_measured_state(measured, model_.dof(), type());
   if (clear_adaptation) estimate_ = prior_;
+  has_previous_ = false;
 }
 
 Eigen::VectorXd SlotineLi::update(const ControlInput& in) {
@@ -59,10 +66,18 @@ Eigen::VectorXd SlotineLi::update(const ControlInput& in) {
   const Eigen::VectorXd v_r = in.qd_desired - lambda_.cwiseProduct(e);
   const Eigen::VectorXd a_r = in.qdd_desired - lambda_.cwiseProduct(ed);
   const Eigen::MatrixXd& y = regressor_.compute(model_, data_, in.q, in.qd, v_r, a_r);
-  if (in.dt > 0.0) {
-    const Eigen::VectorXd leak = (sigma_ + nu_ * s.norm()) * (estimate_ - prior_);
-    estimate_ -= in.dt * gamma_.cwiseProduct(y.transpose() * s + leak);
+  Eigen::VectorXd leak = (sigma_ + nu_ * s.norm()) * gamma_;
+  Eigen::VectorXd forcing = -gamma_.cwiseProduct(y.transpose() * s);  // (4.17)
+  if (in.dt > 0.0 && (!uses_previous_sample(integration_) || has_previous_)) {
+    const bool previous = uses_previous_sample(integration_);
+    Eigen::VectorXd deviation = estimate_ - prior_;
+    step_leaky_law(integration_, in.dt, previous ? previous_leak_ : leak,
+                   previous ? previous_forcing_ : forcing, deviation);
+    estimate_ = prior_ + deviation;
   }
+  previous_leak_ = std::move(leak);
+  previous_forcing_ = std::move(forcing);
+  has_previous_ = true;
   return -k_.cwiseProduct(s) + y * estimate_;
 }
 

@@ -12,34 +12,11 @@
 namespace ntvarm::experiments {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 std::string where(const std::string& what) { return "section 6.5: " + what; }
 
 void desired(const Section65Scenario& sc, double t, Eigen::VectorXd& q, Eigen::VectorXd& qd,
              Eigen::VectorXd& qdd) {
-  switch (sc.path) {
-    case DesiredPath::step:
-      q.setConstant(sc.step_target);
-      qd.setZero();
-      qdd.setZero();
-      return;
-    case DesiredPath::sine: {
-      const double w = 2.0 * kPi * sc.frequency;
-      q.setConstant(1.0 + std::sin(w * t));
-      qd.setConstant(w * std::cos(w * t));
-      qdd.setConstant(-w * w * std::sin(w * t));
-      return;
-    }
-    case DesiredPath::one_minus_cosine: {
-      const double w = kPi * sc.frequency;
-      q.setConstant(1.0 - std::cos(w * t));
-      qd.setConstant(w * std::sin(w * t));
-      qdd.setConstant(w * w * std::cos(w * t));
-      return;
-    }
-  }
-  throw std::invalid_argument(where("unknown desired path"));
+  desired_motion(sc.path, sc.step_target, sc.frequency, t, q, qd, qdd);
 }
 
 void check(const Section65Scenario& sc) {
@@ -209,10 +186,8 @@ Section65Run simulate_section_6_5(const Section65Scenario& sc) {
   return run;
 }
 
-namespace {
-
 // The stated setting of Section 6.5.1: K = 30 I, Lambda = 20 I, alpha_g = 0.0025, sigma = |q'|.
-PerformanceAdaptiveParams step_controller(double inverse_alpha, double k_gain) {
+PerformanceAdaptiveParams section_6_5_step_controller(double inverse_alpha, double k_gain) {
   PerformanceAdaptiveParams p;
   p.K = k_gain * Eigen::MatrixXd::Identity(2, 2);
   p.Lambda = 20.0 * Eigen::MatrixXd::Identity(2, 2);
@@ -224,14 +199,12 @@ PerformanceAdaptiveParams step_controller(double inverse_alpha, double k_gain) {
 }
 
 // 6.5.3-6.5.5: alpha_m = alpha_v = 0.1 + 100 exp(-t/0.1), 1/alpha_g = 400.
-PerformanceAdaptiveParams tracking_controller(double sigma_0) {
-  PerformanceAdaptiveParams p = step_controller(1.0, 30.0);
+PerformanceAdaptiveParams section_6_5_tracking_controller(double sigma_0) {
+  PerformanceAdaptiveParams p = section_6_5_step_controller(1.0, 30.0);
   p.alpha_m = p.alpha_v = AdaptationWeight{0.1, 100.0, 0.1};
   p.sigma_0 = sigma_0;
   return p;
 }
-
-}  // namespace
 
 std::vector<Section65Scenario> section_6_5_scenarios(Section65Setting setting) {
   std::vector<Section65Scenario> all;
@@ -244,7 +217,7 @@ std::vector<Section65Scenario> section_6_5_scenarios(Section65Setting setting) {
     Section65Scenario sc;
     sc.section = "6.5.1";
     sc.name = "6.5.1 step 1/alpha_m=1/alpha_v=" + std::to_string(inv).substr(0, 4);
-    sc.controller = step_controller(inv, 30.0);
+    sc.controller = section_6_5_step_controller(inv, 30.0);
     sc.path = DesiredPath::step;
     sc.duration = 3.0;
     sc.transient_end = 1.0;
@@ -255,11 +228,12 @@ std::vector<Section65Scenario> section_6_5_scenarios(Section65Setting setting) {
     sc.section = "6.5.2";
     sc.name = "6.5.2 step K=" + std::to_string(static_cast<int>(k)) + "I";
     // The thesis repeats 6.5.1 "with the same initial values" and does not restate alpha_m, alpha_v.
-    // 1/alpha = 0.5 is used: at the stated 500 Hz it is the only member of the 6.5.1 family that gives the
-    // stated result (K = 10 unstable, error falling with K); with 1/alpha >= 1 every K diverges, with 0.1
-    // every K converges (K = 10 worst). This choice is itself a reading, reported as such.
-    sc.controller = step_controller(0.5, k);
-    sc.deviation = "alpha_m = alpha_v not stated in 6.5.2: 1/alpha = 0.5 chosen";
+    // 1/alpha = 0.5 is chosen by us because it is the member of the 6.5.1 family that gives the stated
+    // result at 500 Hz (K = 10 unstable, error falling with K); with 1/alpha >= 1 every K diverges there,
+    // with 0.1 every K converges (K = 10 worst). The stability maps show the K family at the thesis's own
+    // values of 1/alpha.
+    sc.controller = section_6_5_step_controller(0.5, k);
+    sc.deviation = "alpha_m = alpha_v not stated in 6.5.2: 1/alpha = 0.5 chosen by us (it passes at 500 Hz)";
     sc.path = DesiredPath::step;
     sc.duration = 3.0;
     sc.transient_end = 1.0;
@@ -269,7 +243,7 @@ std::vector<Section65Scenario> section_6_5_scenarios(Section65Setting setting) {
     Section65Scenario sc;
     sc.section = "6.5.3";
     sc.name = std::string("6.5.3 tracking 1+sin(2 pi f t) f=") + (f == 0.5 ? "0.5" : "2");
-    sc.controller = tracking_controller(0.0);
+    sc.controller = section_6_5_tracking_controller(0.0);
     sc.path = DesiredPath::sine;
     sc.frequency = f;
     sc.duration = 6.0;
@@ -278,19 +252,19 @@ std::vector<Section65Scenario> section_6_5_scenarios(Section65Setting setting) {
   {
     Section65Scenario sc;
     sc.section = "6.5.4";
-    sc.name = "6.5.4 payload m2 5->10 kg at 3 s, f=0.5";
-    sc.controller = tracking_controller(0.0);
+    sc.name = "6.5.4 payload m2 5->10 kg at 2 s, f=0.5";
+    sc.controller = section_6_5_tracking_controller(0.0);
     sc.path = DesiredPath::sine;
     sc.frequency = 0.5;
     sc.duration = 6.0;
-    sc.payload_change_time = 3.0;
+    sc.payload_change_time = 2.0;  // "at the beginning of the third second"
     add(sc);
   }
   for (double f : {0.5, 2.0}) {
     Section65Scenario sc;
     sc.section = "6.5.5";
     sc.name = std::string("6.5.5 noise +-0.1, 1-cos(f pi t) f=") + (f == 0.5 ? "0.5" : "2");
-    sc.controller = tracking_controller(0.001);
+    sc.controller = section_6_5_tracking_controller(0.001);
     sc.path = DesiredPath::one_minus_cosine;
     sc.frequency = f;
     sc.duration = 8.0;

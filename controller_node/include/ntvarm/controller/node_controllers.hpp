@@ -6,7 +6,8 @@
 //   k, lambda:            1 or n values, the diagonals of K and Lambda (6.12)
 //   alpha_m, alpha_v, alpha_g: 1 value (constant alpha) or 3 (steady, transient, time constant; Section 6.4)
 //   sigma_0, sigma_1:     sigma = sigma_0 + sigma_1 |q'| (6.13)
-//   integration:          0 forward_euler, 1 implicit_euler, 2 exact_hold
+//   integration:          0 previous_sample_euler (default), 1 implicit_euler, 2 exact_hold,
+//                         3 current_sample_euler (control/adaptive_law_integration.hpp)
 //   zeta_reference, torque_limit: 1 value each
 //   initial_A:            n (n + n^2 + 1) values, column-major
 // Test-only type (allow_test_types): nan_after {after: N, plus pd_gravity's keys}: a PD + gravity law whose

@@ -12,16 +12,10 @@
 // the same equations run on the measured q_n, q'_n (6.29-6.30): nothing changes in the controller.
 //
 // Discretization (the law is continuous; the thesis samples it at 500 Hz and does not say how it was
-// integrated). Between two samples the torque is held; three integrations of (6.13) over the sample
-// period h are offered:
-//  - forward_euler:  A_k = A_{k-1} + h (-sigma_{k-1} A_{k-1} - s_{k-1} zeta_{k-1}^T alpha_{k-1}^-1); the
-//    torque of sample k uses A_k, which has not yet seen s_k. This is a fixed-step Euler simulation of the
-//    closed loop, the literal reading of "the law sampled at 500 Hz".
-//  - implicit_euler: A_k = (A_{k-1} - h s_k zeta_k^T alpha_k^-1) / (1 + h sigma_k); backward Euler, so
-//    the leakage is unconditionally stable and the torque of sample k already uses the newest error s_k
-//    (one sample less delay in the adaptive loop).
-//  - exact_hold:     A_k = exp(-h sigma_k) A_{k-1} - h phi(h sigma_k) s_k zeta_k^T alpha_k^-1 with
-//    phi(x) = (1 - e^-x)/x: the exact solution of (6.13) with s, zeta, sigma, alpha held over the sample.
+// integrated). Between two samples the torque is held; (6.13) is X' = -sigma A - s zeta^T alpha^-1, stepped
+// by one of the four readings of control/adaptive_law_integration.hpp (default previous_sample_euler, a
+// fixed-step Euler simulation of the closed loop in which the torque of sample k uses A_k, which has not yet
+// seen s_k; current_sample_euler, implicit_euler and exact_hold all use sample k's s, zeta, sigma, alpha).
 // The adaptive loop behaves like an integral action of gain |zeta|^2 / (alpha m) (m an inertia): its
 // natural frequency sqrt(|zeta|^2/(alpha m)) reaches 10^3 rad/s in a 45 degree step, beyond what a
 // 500 Hz sample-and-hold can follow. The optional normalization divides the gradient term by
@@ -34,6 +28,7 @@
 #include <limits>
 #include <string>
 
+#include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/model/model.hpp"
 
@@ -50,12 +45,6 @@ struct AdaptationWeight {
   double derivative(double t) const;
 };
 
-enum class AdaptiveLawIntegration { forward_euler, implicit_euler, exact_hold };
-
-/// "forward_euler", "implicit_euler", "exact_hold"; parse throws std::invalid_argument for another name.
-std::string to_string(AdaptiveLawIntegration integration);
-AdaptiveLawIntegration parse_adaptive_law_integration(const std::string& name);
-
 struct PerformanceAdaptiveParams {
   // Gains; an empty matrix means the thesis's default 30 I (K) and 20 I (Lambda) of Section 6.5.
   // Both must be symmetric positive definite.
@@ -71,7 +60,7 @@ struct PerformanceAdaptiveParams {
   double sigma_1 = 1.0;
   // Initial A = [A_M, A_V, A_G], n x (n + n^2 + 1); empty means all zeros (Section 6.5).
   Eigen::MatrixXd initial_A;
-  AdaptiveLawIntegration integration = AdaptiveLawIntegration::forward_euler;
+  AdaptiveLawIntegration integration = AdaptiveLawIntegration::previous_sample_euler;
   double zeta_reference = std::numeric_limits<double>::infinity();  // normalization off by default
   double torque_limit = std::numeric_limits<double>::infinity();    // per joint [N m], off by default
 };
@@ -125,7 +114,7 @@ class PerformanceAdaptive : public Controller {
   double start_time_ = 0.0;
   double last_time_ = 0.0;
   double elapsed_ = 0.0;
-  // Kept for forward Euler, which integrates over [t_{k-1}, t_k] with the values of sample k-1.
+  // Kept for previous-sample Euler, which integrates over [t_{k-1}, t_k] with the values of sample k-1.
   PerformanceAdaptiveSignals last_;
   double last_sigma_ = 0.0;
   double last_elapsed_ = 0.0;

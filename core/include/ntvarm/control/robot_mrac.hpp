@@ -13,9 +13,9 @@
 // Normalization: sigma = sigma_constant + sigma_scale sqrt(sigma_offset + q'^T q'); the thesis's setting
 // 0.001 sqrt(0.1 + q'^T q') lies between sigma_0 + sigma_1 |q'| bounds (sigma_0 = 0.001 sqrt 0.1,
 // sigma_1 = 0.001) as the proof requires.
-// Discretization: explicit Euler in Theta over the sample period dt of the input, using the signals of the
-// current sample: Theta_k = (1 - sigma_k dt) Theta_(k-1) - dt/alpha P*^T e_k omega_k^T, then tau_k = Theta_k
-// omega_k.
+// Discretization: the law is Theta' = -sigma Theta + F with F = -(1/alpha) P*^T e omega^T, stepped over the
+// input's dt by one of control/adaptive_law_integration.hpp; the default current_sample_euler is
+// Theta_k = (1 - sigma_k dt) Theta_(k-1) - dt/alpha P*^T e_k omega_k^T, then tau_k = Theta_k omega_k.
 // Measured on the two-link arm (tests/control): max |e| 0.13 rad over a 2 s task with peak torques ~2200 N m,
 // the torque oscillating at ~60 Hz (the adaptive loop acts like a stiff proportional gain); the same numbers
 // at 0.1 ms, so this is the law and not its discretization. Training lowers the peak torque; it lowers the
@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 
 namespace ntvarm {
@@ -37,6 +38,7 @@ struct RobotMracParams {
   double sigma_offset = 0.1;
   double sigma_constant = 0.0;
   double q_weight = 1.0;  // Q = q_weight I; the thesis does not say which Q it used
+  AdaptiveLawIntegration integration = AdaptiveLawIntegration::current_sample_euler;
 };
 
 class RobotMrac final : public Controller {
@@ -62,6 +64,11 @@ class RobotMrac final : public Controller {
   Eigen::MatrixXd p_;         // 2n x 2n
   Eigen::MatrixXd p_star_t_;  // P*^T, n x 2n
   Eigen::MatrixXd theta_;     // n x (3n + 1)
+  AdaptiveLawIntegration integration_;
+  // The previous sample's drive and leakage, for previous_sample_euler.
+  bool has_previous_ = false;
+  Eigen::MatrixXd previous_forcing_;
+  double previous_sigma_ = 0.0;
 };
 
 }  // namespace ntvarm

@@ -6,12 +6,15 @@
 // With sigma = nu = 0 (the thesis's law, with Gamma = I there) L = 1/2 s^T M s + 1/2 p~^T Gamma^-1 p~ has
 // L' = -s^T K s. sigma is the sigma-modification and nu the e1-modification (Narendra and Annaswamy), both
 // pulling towards the prior p0 = the initial parameters, for robustness to disturbances.
-// Discretization: explicit Euler in p^ with the current sample's Y and s over the input's dt, then the torque
-// with the updated estimate (as RobotMrac).
+// Discretization: p^ - p0 follows X' = -Gamma c X + F (c = sigma + nu |s|, F = -Gamma Y^T s), stepped over
+// the input's dt by one of control/adaptive_law_integration.hpp (default current_sample_euler: explicit Euler
+// with the current sample's Y and s), then the torque with the updated estimate (as RobotMrac). With
+// sigma = nu = 0 (the thesis's law) current_sample_euler, implicit_euler and exact_hold coincide.
 #pragma once
 
 #include <Eigen/Core>
 
+#include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/control/reference_regressor.hpp"
 #include "ntvarm/dynamics/data.hpp"
@@ -30,6 +33,7 @@ struct SlotineLiParams {
   /// Initial estimate (and prior p0), 10n entries; empty = the parameters of the model given to the
   /// controller.
   Eigen::VectorXd initial_parameters;
+  AdaptiveLawIntegration integration = AdaptiveLawIntegration::current_sample_euler;
 };
 
 class SlotineLi final : public Controller {
@@ -55,6 +59,10 @@ class SlotineLi final : public Controller {
   Eigen::VectorXd lambda_, k_, gamma_;
   double sigma_, nu_;
   Eigen::VectorXd prior_, estimate_;
+  AdaptiveLawIntegration integration_;
+  // The previous sample's leakage and drive, for previous_sample_euler.
+  bool has_previous_ = false;
+  Eigen::VectorXd previous_leak_, previous_forcing_;
 };
 
 }  // namespace ntvarm

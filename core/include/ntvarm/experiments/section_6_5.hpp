@@ -29,14 +29,9 @@
 #include <vector>
 
 #include "ntvarm/control/performance_adaptive.hpp"
+#include "ntvarm/experiments/robot_loop.hpp"
 
 namespace ntvarm::experiments {
-
-enum class DesiredPath {
-  step,              // q_d = step_target from t = 0 (6.5.1, 6.5.2), the arm starts at rest at q = 0
-  sine,              // q_d = 1 + sin(2 pi f t) (6.5.3, 6.5.4)
-  one_minus_cosine,  // q_d = 1 - cos(f pi t) (6.5.5)
-};
 
 struct Section65Scenario {
   std::string name;       // e.g. "6.5.1 1/alpha=10 [literal]"
@@ -89,6 +84,13 @@ struct Section65Run {
 /// One closed-loop simulation. Throws std::invalid_argument for bad scenario values (non-positive rate,
 /// duration or substeps, negative noise, ...); a diverging loop is a result (summary.stable = false).
 Section65Run simulate_section_6_5(const Section65Scenario& scenario);
+
+/// The stated controller of 6.5.1: K = k_gain I, Lambda = 20 I, alpha_m = alpha_v = 1/inverse_alpha,
+/// alpha_g = 0.0025, sigma = |q'|.
+PerformanceAdaptiveParams section_6_5_step_controller(double inverse_alpha, double k_gain);
+/// The stated controller of 6.5.3-6.5.5: as 6.5.1 with K = 30 I and alpha_m = alpha_v = 0.1 + 100
+/// exp(-t/0.1); sigma = sigma_0 + |q'| (sigma_0 = 0.001 with noise, 6.5.5).
+PerformanceAdaptiveParams section_6_5_tracking_controller(double sigma_0);
 
 enum class Section65Setting { literal, reproducing, normalized_500hz };
 std::string to_string(Section65Setting setting);

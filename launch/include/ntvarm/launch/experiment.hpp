@@ -9,9 +9,11 @@
 //                                # phase, estimates
 //   kind: robot                  # robot | mrac_5_1 | mrac_5_4
 //   scenario: step.yaml          # robot: the base scenario, in this folder
+//   conditions:                  # the setting every claim is judged in, with its source (see below)
+//     - {what: sampling rate, value: "500 Hz", source: implied, why: "6.4: '...'"}
 //   settings:                    # robot, optional: every run in each setting (more overrides)
-//     - {name: stated, label: "500 Hz, as stated", set: []}
-//     - {name: reproducing, label: "5 kHz", set: ["dt=0.0002"]}
+//     - {name: stated, label: "500 Hz, as stated", set: [], conditions: [...]}
+//     - {name: reproducing, label: "5 kHz", set: ["dt=0.0002"], conditions: [...]}
 //   runs:
 //     - {label: "K = 10", set: ["controller.controllers[0].params.k=10"]}   # robot: scenario overrides
 //     - {label: "experiment 1", which: 1, projection: true}                 # mrac_5_1
@@ -32,7 +34,19 @@
 //       metric(than) parameters: [5, 2.5]       # estimate: the true values of the estimated parameters ...
 //       indices: [1, 2]            # ... at these 0-based entries of the estimate (default: 0, 1, ...)
 //       tolerance: 0.01            # ... each within this relative error at the end
+//       window: whole_run          # max_abs_error over the whole run instead of after the transient
+//       conditions: [...]          # more (or replaced, by `what`) conditions for this claim
 //       expected: holds            # holds | fails: what this repository measured, so a change is noticed
+//       band: [0.038, 0.045]       # optional (required with expected: fails): the claim's figure must stay
+//                                  # in [lo, hi] (.inf allowed), else the outcome is unexpected either way.
+//                                  # The figure: bound/stable the worst metric, worse/less the ratio
+//                                  # run / than, estimate the worst relative error.
+//
+// Conditions: {what, value, source, why}; source is stated (the thesis says so: why names where), implied
+// (the thesis suggests it without saying it for this experiment: why quotes it), assumed (the thesis says
+// nothing and this is the natural reading) or chosen (by us: why says why). A claim is judged under the
+// experiment's conditions, those of its setting (of every setting when it has none) and its own; every claim
+// must end up with a "sampling rate", a "law integration" and a "judging window".
 //
 // `ntv experiment ID` writes OUT/<id>/ with one run folder per run, summary.json (the claims and whether
 // each holds) and the PNGs of scripts/plot_experiment.py.
@@ -47,9 +61,14 @@
 
 namespace ntvarm::launch {
 
+struct Condition {
+  std::string what, value, source, why;
+};
+
 struct ExperimentSetting {
   std::string name, label;
   std::vector<std::string> overrides;
+  std::vector<Condition> conditions;
 };
 
 struct ExperimentRun {
@@ -67,7 +86,11 @@ struct Claim {
   double value = 10.0, factor = 1.0, tolerance = 0.01;
   std::vector<double> parameters;
   std::vector<std::size_t> indices;  // estimate: which entries of the estimate (default 0, 1, ...)
+  bool whole_run = false;            // window: whole_run
+  std::vector<Condition> conditions;
   bool expected_to_hold = true;
+  bool has_band = false;
+  double band_low = 0.0, band_high = 0.0;
 };
 
 struct Experiment {
@@ -77,6 +100,7 @@ struct Experiment {
   std::vector<ExperimentSetting> settings;
   std::vector<ExperimentRun> runs;
   std::vector<Claim> claims;
+  std::vector<Condition> conditions;
   YAML::Node plot_options;  // copied into experiment.json for the figures (parameter_names, events, ...)
 };
 
@@ -84,11 +108,18 @@ struct Experiment {
 /// with its overrides, so a bad run is refused before the first one starts).
 Experiment load_experiment(const std::string& path);
 
+/// The conditions claim `index` is judged under (experiment, setting(s), claim; later ones replace earlier
+/// ones of the same `what`).
+std::vector<Condition> claim_conditions(const Experiment& experiment, std::size_t index);
+
 struct ClaimOutcome {
   std::string text;
   bool holds = false;
   bool expected_to_hold = true;
   std::string measured;  // the figures the judgement used
+  double figure = 0.0;   // what a band checks (see `band:` above); +inf for a diverged run
+  bool in_band = true;   // true when the claim has no band
+  bool as_expected() const { return holds == expected_to_hold && in_band; }
 };
 
 struct ExperimentOutcome {

@@ -11,14 +11,15 @@
 namespace ntvarm::launch {
 
 struct TrackingMetrics {
-  std::size_t samples = 0;             // rows of the log
-  double transient = 0.0;              // errors are taken for t >= transient
-  std::vector<double> max_abs_error;   // per joint, |q_d - q_true| after the transient [rad]
-  std::vector<double> rms_error;       // per joint, after the transient
-  std::vector<double> torque_rms;      // per joint, the whole run [N m]
-  std::vector<double> max_abs_torque;  // per joint, the whole run
-  std::size_t hold_steps = 0;          // steps under the plant's safe hold
-  bool finite = true;                  // every logged value finite
+  std::size_t samples = 0;                      // rows of the log
+  double transient = 0.0;                       // errors are taken for t >= transient
+  std::vector<double> max_abs_error;            // per joint, |q_d - q_true| after the transient [rad]
+  std::vector<double> max_abs_error_whole_run;  // per joint, the same from t = 0
+  std::vector<double> rms_error;                // per joint, after the transient
+  std::vector<double> torque_rms;               // per joint, the whole run [N m]
+  std::vector<double> max_abs_torque;           // per joint, the whole run
+  std::size_t hold_steps = 0;                   // steps under the plant's safe hold
+  bool finite = true;                           // every logged value finite
   double final_time = 0.0;
   std::vector<std::uint64_t> steps;  // of every row, for the reference file
   std::vector<double> times;
