@@ -7,8 +7,11 @@
 #include <vector>
 
 #include "ntvarm/control/controller.hpp"
+#include "ntvarm/control/controller_factory.hpp"
+#include "ntvarm/control/robot_mrac.hpp"
 #include "ntvarm/experiments/robot_loop.hpp"
 #include "ntvarm/experiments/stability_map.hpp"
+#include "ntvarm/model/builtin_robots.hpp"
 
 namespace ntvarm::experiments {
 namespace {
@@ -48,6 +51,37 @@ TEST(RobotLoop, StateDelayShowsTheStateOfDStepsBefore) {
   for (std::size_t k = 0; k < delayed.size(); ++k) {
     const Eigen::VectorXd expected = k < 3 ? Eigen::VectorXd(Eigen::VectorXd::Zero(2)) : undelayed[k - 3];
     EXPECT_EQ(delayed[k], expected) << "step " << k;
+  }
+}
+
+TEST(RobotMrac, PreviousSampleEulerUsesTheSampleBefore) {
+  // (5.30) without leakage (sigma = 0): from Theta = 0, after updates at samples a and b the one integrating
+  // step used sample a's drive (previous-sample Euler) or sample b's (current-sample Euler), so each equals
+  // the other variant's state after the update at its own sample.
+  RobotMracParams p;
+  p.sigma_scale = 0.0;
+  ControlInput a;
+  a.q = Eigen::Vector2d(0.1, -0.2);
+  a.qd = Eigen::Vector2d(0.3, 0.0);
+  a.q_desired = a.qd_desired = a.qdd_desired = Eigen::Vector2d::Zero();
+  a.dt = 0.001;
+  ControlInput b = a;
+  b.q = Eigen::Vector2d(-0.4, 0.5);
+  b.time = 0.001;
+  p.integration = AdaptiveLawIntegration::previous_sample_euler;
+  RobotMrac previous(2, p);
+  previous.update(a);  // no previous sample yet: no step
+  EXPECT_EQ(previous.theta().norm(), 0.0);
+  previous.update(b);
+  p.integration = AdaptiveLawIntegration::current_sample_euler;
+  RobotMrac current(2, p);
+  current.update(a);
+  EXPECT_LT((previous.theta() - current.theta()).norm(), 1e-15 * (1.0 + current.theta().norm()));
+  const Model arm = builtin_robot("thesis2link");
+  for (const char* type : {"robot_mrac", "slotine_li"}) {
+    for (double code : {0.0, 1.0, 2.0, 3.0})
+      EXPECT_NO_THROW(make_controller(type, arm, {{"integration", {code}}}));
+    EXPECT_THROW(make_controller(type, arm, {{"integration", {4.0}}}), std::invalid_argument) << type;
   }
 }
 

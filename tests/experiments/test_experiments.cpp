@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -24,7 +25,7 @@ const std::string kExperiments = std::string(NTVARM_SOURCE_DIR) + "/experiments"
 
 // One test, not a fixture with several: ctest runs every discovered test in its own process, so a shared
 // set-up would run all experiments once per test.
-TEST(Experiments, AllCompleteInUnderTenMinutesAsDocumentedWithFigures) {
+TEST(Experiments, AllCompleteInUnderSixMinutesAsDocumentedWithFigures) {
   const std::string output = "test_scratch/experiments_" + std::to_string(::getpid());
   fs::remove_all(output);
   fs::create_directories("test_scratch");
@@ -36,7 +37,8 @@ TEST(Experiments, AllCompleteInUnderTenMinutesAsDocumentedWithFigures) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf("ntv experiment all: %.1f s\n", wall_s);
   EXPECT_EQ(exit_code, 0) << std::ifstream(output + ".out").rdbuf();
-  EXPECT_LT(wall_s, 600.0);
+  EXPECT_LT(wall_s,
+            360.0);  // the budget is ~3 min (measured 2 min 40 s under load): twice that for a loaded suite
 
   int experiments = 0;
   for (const auto& entry : fs::directory_iterator(kExperiments)) {
@@ -57,7 +59,9 @@ TEST(Experiments, AllCompleteInUnderTenMinutesAsDocumentedWithFigures) {
       // Each claim's outcome: holds or fails as the file says, and a documented failure inside its band (a
       // failure that got worse or better is noticed).
       EXPECT_EQ(c["holds"].get<bool>(), e.claims[i].expected_to_hold) << what;
-      if (e.claims[i].has_band) EXPECT_TRUE(c["in_band"].get<bool>()) << what;
+      if (e.claims[i].has_band) {
+        EXPECT_TRUE(c["in_band"].get<bool>()) << what;
+      }
       EXPECT_EQ(e.claims[i].has_band, c.contains("band")) << what;
       EXPECT_TRUE(c["as_expected"].get<bool>()) << what;
       // The summary names the setting the claim was judged in, each part with its source.
@@ -95,29 +99,37 @@ TEST(League, ShortVersionWritesTheCompleteTable) {
       "bin/ntv", {"compare", "--short", "--no-plot", "--output", out}, out + ".out",
       {"NTVARM_DOMAIN_ID=" + std::to_string(ntvarm::transport::test_domain_id(7))});
   ASSERT_EQ(run.wait_for(std::chrono::minutes(5)), 0) << std::ifstream(out + ".out").rdbuf();
+  // Each row's outcome, as measured over the 6 s league (docs/results/league-2026-12-14.md) and judged the
+  // same way ("stable": completed, every command applied, max |e| < 1 rad after the transient). On the
+  // slow path every law holds the arm; on the fast one PD + gravity lags by more than 1 rad, and the
+  // adaptive laws with high adaptation gains (robot MRAC, Slotine-Li, the thesis's law) diverge at 1 kHz.
+  const std::map<std::string, std::pair<bool, bool>> expected = {
+      // controller -> (slow, fast) stable
+      {"PD + gravity (4.1)", {true, false}},
+      {"computed torque, 20 % wrong model (4.3)", {true, true}},
+      {"variable structure (4.4)", {true, true}},
+      {"robot MRAC (5.27)", {true, false}},
+      {"Slotine-Li (4.16-4.17)", {true, false}},
+      {"performance-based adaptive (6.12-6.13)", {true, false}},
+      {"self-tuning computed torque + LS estimator (7.2)", {true, true}},
+  };
   std::ifstream md(out + "/league/league.md");
   std::string line;
-  int rows = 0, stable = 0, tables = 0;
+  int tables = 0, rows = 0;
   while (std::getline(md, line)) {
     if (line.rfind("## ", 0) == 0) ++tables;
-    if (line.rfind("| ", 0) == 0 && line.find("| controller |") == std::string::npos &&
-        line.rfind("| ---", 0) != 0) {
-      ++rows;
-      if (line.ends_with("| yes |")) ++stable;
-    }
+    if (line.rfind("| ", 0) != 0 || line.find("| controller |") != std::string::npos ||
+        line.rfind("| ---", 0) == 0)
+      continue;
+    ++rows;
+    const std::string controller = line.substr(2, line.find(" |") - 2);
+    const auto it = expected.find(controller);
+    ASSERT_NE(it, expected.end()) << "unknown row: " << line;
+    const bool want = tables == 1 ? it->second.first : it->second.second;
+    EXPECT_EQ(line.ends_with("| yes |"), want) << (tables == 1 ? "slow: " : "fast: ") << line;
   }
   EXPECT_EQ(tables, 2);
   EXPECT_EQ(rows, 14);  // 7 controllers x 2 conditions
-  // Computed torque with a 20 % wrong model and Kp = 400, Kv = 40 stays stable on both paths: the mismatch
-  // only adds a bounded disturbance to e'' + Kv e' + Kp e = 0 (Section 4.3).
-  std::ifstream again(out + "/league/league.md");
-  int ct_stable = 0;
-  while (std::getline(again, line)) {
-    if (line.find("computed torque, 20 %") != std::string::npos && line.find("| yes |") != std::string::npos)
-      ++ct_stable;
-  }
-  EXPECT_EQ(ct_stable, 2);
-  EXPECT_GT(stable, 0);
   EXPECT_TRUE(fs::exists(out + "/league/league.html"));
 }
 

@@ -8,8 +8,9 @@
 // [-a, a] (std::mt19937_64 seeded per scenario, std::uniform_real_distribution), a new draw per sample.
 //
 // Two configurations of the whole study (section_6_5_scenarios):
-//  - literal: exactly the stated setting: 500 Hz, torque held between samples, the law integrated by
-//    forward Euler (a fixed-step simulation of 6.13), no normalization, no torque limit.
+//  - literal: the stated setting where the thesis states it: 500 Hz (stated for 6.5.3-6.5.5, implied by 6.4
+//    for 6.5.1-6.5.2), torque held between samples, the law integrated by previous-sample Euler (an assumed
+//    reading, control/adaptive_law_integration.hpp), no normalization, no torque limit.
 //  - reproducing: the nearest setting found that gives the thesis's results: the same law and gains,
 //    control rate 5 kHz instead of 500 Hz (the plant still integrated with 10 RK4 steps per period, the
 //    noise still drawn at 500 Hz). Section 6.4 itself says "a smaller alpha requires a higher sampling rate".
