@@ -1,8 +1,10 @@
 find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/find_mujoco.cmake)
 
 add_executable(bench_dynamics bench_dynamics.cpp)
-target_link_libraries(bench_dynamics PRIVATE ntvarm_io ntvarm_core benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_link_libraries(bench_dynamics PRIVATE ntvarm_io ntvarm_core benchmark::benchmark ${orocos_kdl_LIBRARIES}
+                                             mujoco::mujoco)
 target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 find_package(nlohmann_json REQUIRED)
