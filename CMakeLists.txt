@@ -39,6 +39,7 @@ add_subdirectory(controller_node)
 add_subdirectory(estimator_node)
 add_subdirectory(recorder)
 add_subdirectory(wire_node)
+add_subdirectory(viz_node)
 add_subdirectory(launch)
 add_subdirectory(tools)
 

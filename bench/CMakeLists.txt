@@ -12,7 +12,9 @@ find_package(nlohmann_json REQUIRED)
 add_executable(bench_loop bench_loop.cpp full_node_set.cpp multi_robot.cpp)
 target_link_libraries(bench_loop PRIVATE ntvarm_launch ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bench_loop starts these programs from build/bin.
-add_dependencies(bench_loop plant_node ntvarm_pd_peer controller_node estimator_node recorder wire_node)
+add_dependencies(bench_loop plant_node ntvarm_pd_peer controller_node estimator_node recorder wire_node viz_node)
+# --viz runs bench/viz_subscriber.mjs with the npm clients of tests/js.
+target_compile_definitions(bench_loop PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # bench_recorder: record rate of `recorder record` against a null subscriber, replay timing of `recorder play`.
 add_executable(bench_recorder bench_recorder.cpp)

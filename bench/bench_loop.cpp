@@ -1,6 +1,7 @@
 // Closed-loop rate of the distributed simulation against raw Cyclone DDS ping-pong, measured in one run:
 //   build/bin/bench_loop [--steps N] [--rounds R] [--realtime-seconds S] [--rt-priority P] [--realtime-cpu C]
-//                        [--full [--plan P] [--impair SETTINGS]] [--robots N] [--skip-lockstep]
+//                        [--full [--plan P] [--impair SETTINGS] [--viz [--viz-rounds R]]] [--robots N]
+//                        [--skip-lockstep]
 //                        [--skip-realtime]
 // prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process),
 // pingpong_roundtrips_per_s (two processes exchanging a JointState and a JointCommand of the same size and
@@ -21,8 +22,10 @@
 // --full: the realtime run is the full node set instead (plant, wire, controller with two shadows, estimator
 // at 100 Hz, recorder; see bench_runs.hpp for --plan, the CPU placement), with each node's CPU share and the
 // machine's stalls (--stall-baseline-s S: first S s of the stall monitor alone, the machine's own rate), and
-// how many of the plant's deadline misses a stall explains. --robots N: also N arms in one domain in lockstep
-// (aggregate steps/s, cross-talk checks).
+// how many of the plant's deadline misses a stall explains. --viz: the full node set alternately without and
+// with the live view (viz_node plus one client subscribed to every channel), A B B A ... over --viz-rounds
+// pairs, and the p50 state->command latency of each side (median of its runs) and their ratio. --robots N:
+// also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -215,6 +218,14 @@ int main(int argc, char** argv) {
   app.add_option("--stall-baseline-s", full_options.stall_baseline_s,
                  "--full: first time the machine's stalls this long with no node running (0: not)")
       ->check(CLI::Range(0.0, 3600.0));
+  bool viz = false;
+  int viz_rounds = 2;
+  app.add_flag("--viz", viz,
+               "--full: compare the node set without and with viz_node and one subscribed client");
+  app.add_option("--viz-rounds", viz_rounds, "--viz: pairs of runs (A B B A ...)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20));
+  app.add_option("--node", full_options.node_program, "--viz: the node.js program")->capture_default_str();
   int robots = 0;
   double robots_duration = 5.0, robots_dt = 1e-3;
   app.add_option("--robots", robots, "also run this many arms in one domain in lockstep (0: none)")
@@ -294,7 +305,40 @@ int main(int argc, char** argv) {
       ro.duration = robots_duration;
       out.update(ntvarm::bench::run_robots(ro));
     }
-    if (!skip_realtime && full) {
+    if (!skip_realtime && full && viz) {
+      full_options.bin_dir = bin;
+      full_options.domain = domain;
+      full_options.seconds = realtime_seconds;
+      full_options.rt_priority = rt_priority;
+      full_options.stall_monitor = !no_stall_monitor;
+      full_options.viz_client_script = std::string(NTVARM_SOURCE_DIR) + "/bench/viz_subscriber.mjs";
+      full_options.js_dir = std::string(NTVARM_SOURCE_DIR) + "/tests/js";
+      std::vector<double> with, without;
+      json runs = json::array();
+      for (int r = 0; r < 2 * viz_rounds; ++r) {
+        full_options.viz = r % 4 == 1 || r % 4 == 2;  // A B B A: a drift of the machine hits both alike
+        full_options.dir = dir + "/full_" + std::to_string(r) + (full_options.viz ? "_viz" : "_plain");
+        const json res = ntvarm::bench::run_full_node_set(full_options);
+        const double p50 = res.at("latency_p50_us").get<double>();
+        (full_options.viz ? with : without).push_back(p50);
+        json run = {{"viz", full_options.viz}};
+        for (const char* key : {"latency_p50_us", "latency_p99_us", "deadline_misses", "missed_periods",
+                                "cpu_share", "viz", "viz_client"}) {
+          if (res.contains(key)) run[key] = res[key];
+        }
+        runs.push_back(run);
+      }
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      };
+      out["realtime_seconds"] = realtime_seconds;
+      out["viz_comparison"] = {{"runs", runs},
+                               {"p50_without_us", median(without)},
+                               {"p50_with_us", median(with)},
+                               {"p50_ratio", median(with) / median(without)},
+                               {"within_5_percent", median(with) <= 1.05 * median(without)}};
+    } else if (!skip_realtime && full) {
       full_options.bin_dir = bin;
       full_options.dir = dir + "/full";
       full_options.domain = domain;

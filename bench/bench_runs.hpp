@@ -22,6 +22,12 @@ struct FullNodeSetOptions {
   double stall_threshold_ms = 1.0;
   double stall_period_ms = 2.0;   // how often the stall monitor wakes (it sees every stall longer than this)
   double stall_baseline_s = 0.0;  // the monitor alone this long before the nodes start (0: not)
+  // The live view too: viz_node in the node set, and one client (node viz_subscriber.mjs, the official npm
+  // client from js_dir/node_modules) subscribed to every channel it serves.
+  bool viz = false;
+  std::string node_program = "node";
+  std::string viz_client_script;
+  std::string js_dir;
 };
 
 /// Runs the full node set (plant, wire, controller with two shadow controllers, estimator every 10 steps,

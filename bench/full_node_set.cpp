@@ -72,7 +72,7 @@ std::string scenario_text(const FullNodeSetOptions& o) {
          "  estimate_latency_steps: 1\n"
          "estimator: {every: 10}\n"
          "recorder: {compression: zstd}\n" +
-         wire;
+         (o.viz ? "viz: {port: 0}\n" : "") + wire;
 }
 
 struct Snapshot {
@@ -94,6 +94,20 @@ Snapshot snapshot(NodeProcesses& procs) {
 }
 
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+
+// The port viz_node bound, from its log line "viz_node: serving ws://HOST:PORT ...".
+std::string viz_port(const std::string& log) {
+  std::ifstream in(log);
+  const std::string key = "serving ws://";
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find(key);
+    if (at == std::string::npos) continue;
+    const auto colon = line.find(':', at + key.size());
+    const auto end = line.find_first_not_of("0123456789", colon + 1);
+    return line.substr(colon + 1, end - colon - 1);
+  }
+  throw std::runtime_error("no port in " + log);
+}
 
 // Per CPU: how many stalls the monitor saw in [from, to] (CLOCK_REALTIME ns), and the rate per minute.
 json stalls_by_cpu(const StallMonitor& monitor, std::uint64_t from, std::uint64_t to) {
@@ -192,7 +206,7 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   for (const launch::NodeSpec& spec : specs) {
     NodeProcesses::Node& node = procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
     if (spec.role == launch::NodeRole::plant) break;
-    const bool by_status = spec.role != launch::NodeRole::recorder;
+    const bool by_status = spec.role != launch::NodeRole::recorder && spec.role != launch::NodeRole::viz;
     const bool ready = procs.pump_until(
         [&] {
           watch.take();
@@ -201,6 +215,15 @@ json run_full_node_set(const FullNodeSetOptions& o) {
         std::chrono::seconds(30));
     if (!ready) fail("node '" + spec.name + "' was not ready after 30 s");
     if (const std::string e = ended_early(); !e.empty()) fail(e);
+    if (spec.role == launch::NodeRole::viz) {
+      const std::string url = "ws://127.0.0.1:" + viz_port(o.dir + "/logs/viz.log") + "/";
+      NodeProcesses::Node& client =
+          procs.start("viz_client", o.node_program, {o.viz_client_script, o.js_dir, url}, spec.start_cpus);
+      if (!procs.pump_until([&] { return client.lines > 0 || client.exit.has_value(); },
+                            std::chrono::seconds(30)) ||
+          client.exit)
+        fail("the viewer's client did not subscribe");
+    }
   }
   NodeProcesses::Node& plant = procs.node("plant");
   if (!procs.pump_until(
@@ -234,7 +257,10 @@ json run_full_node_set(const FullNodeSetOptions& o) {
         return true;
       },
       std::chrono::seconds(10));
-  for (const char* name : {"controller", "estimator", "wire", "recorder"}) {
+  for (const char* name : {"controller", "estimator", "wire", "recorder", "viz_client", "viz"}) {
+    const bool present = std::any_of(procs.nodes().begin(), procs.nodes().end(),
+                                     [&](const auto& n) { return n->name == name; });
+    if (!present) continue;
     NodeProcesses::Node& n = procs.node(name);
     if (n.exit) continue;
     n.process.send(SIGINT);
@@ -359,6 +385,15 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   }
   if (!estimator.is_null()) out["estimator"] = estimator;
   if (!wire.is_null()) out["wire"] = wire;
+  if (o.viz) {
+    const json viz = summaries["viz"];
+    out["viz"] = viz.is_null() ? json(nullptr)
+                               : json{{"bridge", viz["bridge"]},
+                                      {"samples", viz["samples"]},
+                                      {"overload_drops", viz["overload_drops"]}};
+    const std::string last = procs.node("viz_client").last_json;
+    out["viz_client"] = last.empty() ? json(nullptr) : json::parse(last, nullptr, false);
+  }
   // Whether the recorder got every sample of the reliable keep-all topics: a placement that starves it (or
   // a transport change that delays its discovery) shows here, not in the latency.
   const json delivery =

@@ -521,6 +521,7 @@ class NodeSetRun {
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
     if (s_.wire) j["wire"] = read_json_file(files_.path("wire_summary.json"));
+    if (s_.viz) j["viz"] = read_json_file(files_.path("viz_summary.json"));
     if (s_.recorder) {
       j["recording"] = "recording.mcap";
       // Every node writes <name>_summary.json at its end; a killed one writes none, and a restarted one only

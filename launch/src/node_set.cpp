@@ -46,6 +46,8 @@ const char* role_name(NodeRole role) {
   switch (role) {
     case NodeRole::recorder:
       return "recorder";
+    case NodeRole::viz:
+      return "viz";
     case NodeRole::wire:
       return "wire";
     case NodeRole::estimator:
@@ -76,6 +78,18 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
     if (!s.security_dir.empty())
       n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
+    nodes.push_back(std::move(n));
+  }
+  if (s.viz) {
+    NodeSpec n{"viz", NodeRole::viz, bin_dir + "/viz_node", {}, false, {}};
+    common(n.args);
+    std::string controllers;
+    for (const auto& c : s.controller.host.controllers)
+      controllers += (controllers.empty() ? "" : ",") + c.name;
+    n.args.insert(n.args.end(), {"--name", "viz", "--port", std::to_string(s.viz->port), "--bind",
+                                 s.viz->bind, "--robot", s.robot, "--controllers", controllers, "--tf-rate",
+                                 number(s.viz->tf_rate), "--controller-config", files.path("controller.yaml"),
+                                 "--summary", files.path("viz_summary.json")});
     nodes.push_back(std::move(n));
   }
   if (s.wire) {
@@ -154,7 +168,9 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   if (s.scheduling) {
     const std::map<NodeRole, Placement> plan = realtime_placement(
         s.scheduling->placement, s.scheduling->priority, cpus.empty() ? usable_cpus() : cpus);
-    for (NodeSpec& n : nodes) apply_placement(n, plan.at(n.role));
+    // The viewer is time-shared where the recorder is.
+    for (NodeSpec& n : nodes)
+      apply_placement(n, plan.at(n.role == NodeRole::viz ? NodeRole::recorder : n.role));
   }
   return nodes;
 }

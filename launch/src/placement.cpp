@@ -102,6 +102,7 @@ void apply_placement(NodeSpec& n, const Placement& p) {
       break;
     case NodeRole::estimator:
     case NodeRole::recorder:
+    case NodeRole::viz:
       break;  // time-shared; placed by their start CPUs only
   }
   n.start_cpus = p.start_cpus;

@@ -189,12 +189,31 @@ RecorderSpec parse_recorder(const YamlFields& f, const YAML::Node& node) {
   return r;
 }
 
+VizSpec parse_viz(const YamlFields& f, const YAML::Node& node) {
+  VizSpec v;
+  if (node.IsNull()) return v;
+  f.only_keys(node, "viz", {"port", "bind", "tf_rate"});
+  if (node["port"]) {
+    const std::uint64_t port = f.count(node["port"], "viz.port");
+    if (port > 65535) f.fail(node["port"], "viz.port", "must be a TCP port (0..65535)");
+    v.port = static_cast<int>(port);
+  }
+  if (node["bind"]) v.bind = f.text(node["bind"], "viz.bind");
+  if (node["tf_rate"]) {
+    v.tf_rate = f.number(node["tf_rate"], "viz.tf_rate");
+    if (!(v.tf_rate >= 0.1 && v.tf_rate <= 1000.0))
+      f.fail(node["tf_rate"], "viz.tf_rate", "must be in [0.1, 1000]");
+  }
+  return v;
+}
+
 // The node names a scenario runs (node_set names them after their roles).
 std::vector<std::string> node_names(const Scenario& s) {
   std::vector<std::string> names{"plant", "controller"};
   if (s.estimator) names.push_back("estimator");
   if (s.recorder) names.push_back("recorder");
   if (s.wire) names.push_back("wire");
+  if (s.viz) names.push_back("viz");
   return names;
 }
 
@@ -291,6 +310,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
                "estimator",
                "recorder",
                "wire",
+               "viz",
                "supervise",
                "faults"});
   s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
@@ -386,6 +406,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   }
   if (root["estimator"]) s.estimator = parse_estimator(f, root["estimator"], dof);
   if (root["recorder"]) s.recorder = parse_recorder(f, root["recorder"]);
+  if (root["viz"]) s.viz = parse_viz(f, root["viz"]);
   if (root["wire"]) {
     if (!root["wire"].IsMap()) f.fail(root["wire"], "wire", "expected a mapping (wire_node's configuration)");
     s.wire = WireSpec{YAML::Clone(root["wire"])};

@@ -10,7 +10,7 @@
 
 namespace ntvarm::launch {
 
-enum class NodeRole { recorder, wire, estimator, controller, plant };
+enum class NodeRole { recorder, viz, wire, estimator, controller, plant };
 
 struct NodeSpec {
   std::string name;  // also the log prefix and the DDS node name
@@ -33,10 +33,10 @@ struct RunFiles {
 // Topic names of the side behind the wire (controller, estimator) when a wire is configured.
 inline constexpr const char* kWirePrefix = "wire/";
 
-/// The nodes in start order: recorder, wire, estimator, controller, plant. `bin_dir` holds the executables.
-/// Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written, here. With
-/// the scenario's `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may use) by
-/// realtime_placement (placement.hpp).
+/// The nodes in start order: recorder, viz, wire, estimator, controller, plant. `bin_dir` holds the
+/// executables. Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written,
+/// here. With the scenario's `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may
+/// use) by realtime_placement (placement.hpp).
 std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, const std::string& bin_dir,
                                std::uint32_t domain, const std::vector<int>& cpus = {});
 

@@ -39,6 +39,10 @@
 //   recorder:                      # optional: records the run to recording.mcap
 //     topics: "ntvarm/.*|wire/.*"  # regex of topic names
 //     compression: zstd            # zstd | lz4 | none
+//   viz:                           # optional: viz_node, the live view (Foxglove WebSocket + live page)
+//     port: 8765                   # TCP port (0: any free one; the node prints the one it bound)
+//     bind: 127.0.0.1              # address it listens on
+//     tf_rate: 50                  # derived messages (frames, tracking error) per second, at most
 //   wire:                          # optional: wire_node between the plant and the nodes behind it
 //     ...                          # wire_node's configuration (see wire_node --help)
 //   supervise:                     # optional: the launcher restarts these nodes when they die (default:
@@ -103,6 +107,12 @@ struct RecorderSpec {
   std::string compression = "zstd";
 };
 
+struct VizSpec {
+  int port = 8765;
+  std::string bind = "127.0.0.1";
+  double tf_rate = 50.0;
+};
+
 struct WireSpec {
   YAML::Node config;  // passed to wire_node as its configuration file
 };
@@ -147,6 +157,7 @@ struct Scenario {
   std::optional<EstimatorSpec> estimator;
   std::optional<RecorderSpec> recorder;
   std::optional<WireSpec> wire;
+  std::optional<VizSpec> viz;
   SuperviseSpec supervise;        // restart empty: no supervision
   std::vector<FaultSpec> faults;  // in `at` order
   YAML::Node document;            // the whole scenario as given, for the run folder

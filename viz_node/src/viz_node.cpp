@@ -1,0 +1,351 @@
+#include "ntvarm/viz/viz_node.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "ntvarm/controller/node_config.hpp"
+#include "ntvarm/io/robots.hpp"
+#include "ntvarm/msg/idl_text.hpp"
+#include "ntvarm/transport/cdr.hpp"
+#include "ntvarm/viz/bridge.hpp"
+#include "ntvarm/viz/bus_observer.hpp"
+#include "ntvarm/viz/control_requests.hpp"
+#include "ntvarm/viz/frame_transforms.hpp"
+#include "ntvarm/viz/robot_description.hpp"
+#include "ntvarm/viz/static_files.hpp"
+
+namespace ntvarm::viz {
+
+namespace tp = transport;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::span<const std::uint8_t> bytes_of(const std::vector<std::byte>& v) {
+  return {reinterpret_cast<const std::uint8_t*>(v.data()), v.size()};
+}
+std::span<const std::uint8_t> bytes_of(const std::string& s) {
+  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
+}
+
+class ServerSink : public ClientSink {
+ public:
+  void attach(WsServer* server) { server_ = server; }
+  bool send_text(ClientId c, const std::string& text) override { return server_->send_text(c, text); }
+  bool send_binary(ClientId c, std::span<const std::uint8_t> frame) override {
+    return server_->send_binary(c, frame.data(), frame.size());
+  }
+  std::size_t buffered_bytes(ClientId c) const override { return server_->buffered_bytes(c); }
+  void close(ClientId c, std::uint16_t code, const std::string& reason) override {
+    server_->close(c, code, reason);
+  }
+
+ private:
+  WsServer* server_ = nullptr;
+};
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+json bridge_json(const BridgeCounters& c, std::size_t clients) {
+  return {{"connections", c.connections},
+          {"disconnections", c.disconnections},
+          {"clients", clients},
+          {"forwarded", c.forwarded},
+          {"forwarded_bytes", c.forwarded_bytes},
+          {"dropped_slow_client", c.dropped_slow},
+          {"max_drops_one_client", c.max_client_drops},
+          {"closed_slow_client", c.closed_slow},
+          {"malformed", c.malformed},
+          {"unknown_ops", c.unknown_ops},
+          {"bad_ids", c.bad_ids},
+          {"client_publishes", c.publishes},
+          {"refused_publishes", c.refused_publishes}};
+}
+
+json requests_json(const RequestCounters& c) {
+  return {{"sent", c.sent},
+          {"resent", c.resent},
+          {"answered", c.answered},
+          {"timed_out", c.timed_out},
+          {"refused", c.refused}};
+}
+
+// Everything the server thread owns.
+struct ServerSide {
+  ServerSink sink;
+  std::unique_ptr<Bridge> bridge;
+  std::unique_ptr<ControlRequests> requests;
+  std::map<const std::string*, std::uint32_t> channel_of_topic;
+  std::uint32_t tf_channel = 0, tf_reference_channel = 0, error_channel = 0;
+  void report(const std::vector<RequestReport>& reports) {
+    for (const RequestReport& r : reports) bridge->send_status(r.client, r.level, r.message);
+  }
+};
+
+}  // namespace
+
+std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_requested) {
+  const Model model = load_robot(o.robot);
+  StaticFiles files(o.web_dir);
+  files.add("robot.urdf", "application/xml", robot_description_urdf(model, {}));
+  files.add("robot_reference.urdf", "application/xml",
+            robot_description_urdf(model, {kReferencePrefix, "0.9 0.6 0.2 0.35"}));
+
+  // Without a Reference topic on the bus, q_d comes from the controller's trajectory configuration.
+  std::optional<JointwiseTrajectory> trajectory;
+  if (!o.controller_config.empty()) {
+    trajectory = controller::make_trajectory(controller::load_node_config(o.controller_config).trajectory,
+                                             model.dof());
+  }
+
+  std::atomic<std::size_t> in_flight{0};
+  std::uint64_t overload_drops = 0, tf_messages = 0, bad_states = 0;
+  ServerSide side;
+  std::unique_ptr<WsServer> server;
+  const auto post = [&](std::function<void()> task) {
+    if (in_flight.load(std::memory_order_relaxed) >= o.max_pending_samples) return false;
+    in_flight.fetch_add(1, std::memory_order_relaxed);
+    server->post([&in_flight, task = std::move(task)] {
+      task();
+      in_flight.fetch_sub(1, std::memory_order_relaxed);
+    });
+    return true;
+  };
+
+  BusObserverOptions bo;
+  bo.domain_id = o.domain_id;
+  bo.loopback = o.loopback;
+  bo.participant = o.participant;
+  bo.topics_regex = o.topics_regex;
+  bo.log = o.log;
+  FrameTransformer measured(model, ""), reference(model, kReferencePrefix);
+  const auto tf_period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.tf_rate_hz));
+  Clock::time_point next_tf{}, next_tf_reference{};
+
+  // The tracking error e = q_d - q of each step whose state and reference were both seen (in either order:
+  // the controller publishes the reference of step k when it answers state k), at the derived rate:
+  // Foxglove's plots cannot subtract one topic from another.
+  struct Joints {
+    double sim_time = 0.0;
+    Eigen::VectorXd q;
+  };
+  std::map<std::uint64_t, Joints> state_by_step, reference_by_step;
+  Clock::time_point next_error{};
+  const auto track = [&](std::uint64_t receive_ns, std::uint64_t step, Joints joints, bool is_reference) {
+    auto& mine = is_reference ? reference_by_step : state_by_step;
+    auto& other = is_reference ? state_by_step : reference_by_step;
+    const auto match = other.find(step);
+    if (match == other.end()) {
+      mine[step] = std::move(joints);
+      if (mine.size() > 4096) mine.erase(mine.begin());
+      return;
+    }
+    const Joints& state = is_reference ? match->second : joints;
+    const Joints& ref = is_reference ? joints : match->second;
+    const auto now = Clock::now();
+    const bool due = now >= next_error && state.q.size() == ref.q.size();
+    const Eigen::VectorXd e = due ? Eigen::VectorXd(ref.q - state.q) : Eigen::VectorXd();
+    other.erase(other.begin(), std::next(match));
+    if (!due || !e.allFinite()) return;
+    next_error = now + tf_period;
+    const auto list = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
+    std::string message = json{
+        {"step", step},
+        {"sim_time", state.sim_time},
+        {"q", list(state.q)},
+        {"q_d", list(ref.q)},
+        {"e", list(e)}}.dump();
+    if (!post([&side, receive_ns, message = std::move(message)] {
+          side.bridge->publish(side.error_channel, receive_ns, bytes_of(message));
+        }))
+      ++overload_drops;
+  };
+
+  const auto derive = [&](const ObservedSample& s, FrameTransformer& ft, Clock::time_point& next,
+                          const Eigen::VectorXd& q, bool is_reference) {
+    const auto now = Clock::now();
+    if (now < next) return;
+    next = now + tf_period;
+    std::string message = ft.transforms_json(q, s.receive_ns);
+    if (message.empty()) {
+      ++bad_states;
+      return;
+    }
+    ++tf_messages;
+    const std::uint64_t stamp = s.receive_ns;
+    if (!post([&side, is_reference, stamp, message = std::move(message)] {
+          side.bridge->publish(is_reference ? side.tf_reference_channel : side.tf_channel, stamp,
+                               bytes_of(message));
+        }))
+      ++overload_drops;
+  };
+
+  BusObserver observer(
+      bo,
+      [&](const std::string& topic, const recorder::KnownType& type) {
+        ChannelInfo c{0, topic, "cdr", std::string(type.name), std::string(msg::idl_text()), "omgidl"};
+        const std::string* key = &topic;
+        const bool latched = type.name == msg::MessageTraits<msg::ControllerStatus>::type_name ||
+                             type.name == msg::MessageTraits<msg::WireStatus>::type_name ||
+                             type.name == msg::MessageTraits<msg::PlantStatus>::type_name ||
+                             type.name == msg::MessageTraits<msg::ParameterEstimate>::type_name;
+        // Never dropped: a channel the server does not know would lose all its samples.
+        server->post([&side, c, key, latched] {
+          const std::uint32_t id = side.bridge->add_channel(c);
+          side.channel_of_topic[key] = id;
+          if (latched) side.bridge->set_latched(id);
+        });
+      },
+      [&](ObservedSample& s) {
+        const std::string_view type = s.type->name;
+        try {
+          if (type == msg::MessageTraits<msg::JointState>::type_name && *s.topic == o.state_topic) {
+            const auto st = tp::deserialize<msg::JointState>(s.sample.cdr);
+            derive(s, measured, next_tf, Eigen::VectorXd(tp::view(st->q)), false);
+            track(s.receive_ns, st->step, {st->sim_time, tp::view(st->q)}, false);
+            if (trajectory && std::isfinite(st->sim_time)) {
+              // The reference the controller tracks, from its own trajectory configuration.
+              const Eigen::VectorXd q_d = trajectory->at(st->sim_time).q;
+              derive(s, reference, next_tf_reference, q_d, true);
+              track(s.receive_ns, st->step, {st->sim_time, q_d}, true);
+            }
+          } else if (type == msg::MessageTraits<msg::Reference>::type_name && *s.topic == o.reference_topic) {
+            const auto r = tp::deserialize<msg::Reference>(s.sample.cdr);
+            derive(s, reference, next_tf_reference, Eigen::VectorXd(tp::view(r->q_d)), true);
+            track(s.receive_ns, r->step, {r->sim_time, tp::view(r->q_d)}, true);
+          } else if (type == msg::MessageTraits<msg::ControllerStatus>::type_name) {
+            auto st = std::make_shared<tp::Sample<msg::ControllerStatus>>(
+                tp::deserialize<msg::ControllerStatus>(s.sample.cdr));
+            if (!post([&side, st] { side.report(side.requests->on_controller_status(st->get())); }))
+              ++overload_drops;
+          } else if (type == msg::MessageTraits<msg::WireStatus>::type_name) {
+            auto st =
+                std::make_shared<tp::Sample<msg::WireStatus>>(tp::deserialize<msg::WireStatus>(s.sample.cdr));
+            if (!post([&side, st] { side.report(side.requests->on_wire_status(st->get())); }))
+              ++overload_drops;
+          }
+        } catch (const std::invalid_argument&) {
+          ++bad_states;  // a sample that does not decode is still forwarded as it came
+        }
+        const std::string* topic = s.topic;
+        const std::uint64_t stamp = s.receive_ns;
+        if (!post([&side, topic, stamp, cdr = std::move(s.sample.cdr)] {
+              const auto it = side.channel_of_topic.find(topic);
+              if (it != side.channel_of_topic.end()) side.bridge->publish(it->second, stamp, bytes_of(cdr));
+            }))
+          ++overload_drops;
+      });
+
+  BridgeOptions bridge_options;
+  bridge_options.max_queued_bytes = o.max_queued_bytes;
+  bridge_options.metadata = {{"robot", model.name},
+                             {"joints", std::to_string(model.dof())},
+                             {"controllers", joined(o.controllers)},
+                             {"state_topic", o.state_topic},
+                             {"reference_topic", o.reference_topic},
+                             {"domain", std::to_string(o.domain_id)},
+                             {"robot_description_url", "/robot.urdf"}};
+  for (const std::string& t : ControlRequests::topics()) bridge_options.publishable_topics.insert(t);
+  side.requests = std::make_unique<ControlRequests>(observer.participant());
+  side.bridge =
+      std::make_unique<Bridge>(side.sink, bridge_options,
+                               [&side](ClientId c, const ClientChannel& ch, std::span<const std::uint8_t> p) {
+                                 return side.requests->handle(c, ch, p, Clock::now());
+                               });
+  const std::string frames_schema = frame_transforms_schema();
+  const std::string string_schema =
+      json{{"title", "std_msgs/String"}, {"type", "object"}, {"properties", {{"data", {{"type", "string"}}}}}}
+          .dump();
+  side.tf_channel =
+      side.bridge->add_channel({0, "tf", "json", "foxglove.FrameTransforms", frames_schema, "jsonschema"});
+  side.tf_reference_channel = side.bridge->add_channel(
+      {0, "tf_reference", "json", "foxglove.FrameTransforms", frames_schema, "jsonschema"});
+  const std::string error_schema = json{{"title", "ntvarm tracking error"},
+                                        {"type", "object"},
+                                        {"properties",
+                                         {{"step", {{"type", "integer"}}},
+                                          {"sim_time", {{"type", "number"}}},
+                                          {"e",
+                                           {{"type", "array"},
+                                            {"items", {{"type", "number"}}},
+                                            {"description", "q_d - q per joint [rad]"}}}}}}
+                                       .dump();
+  side.error_channel = side.bridge->add_channel(
+      {0, "tracking_error", "json", "ntvarm.TrackingError", error_schema, "jsonschema"});
+  for (const auto& [topic, file] : {std::pair{"robot_description", "robot.urdf"},
+                                    std::pair{"robot_description_reference", "robot_reference.urdf"}}) {
+    const std::uint32_t id =
+        side.bridge->add_channel({0, topic, "json", "std_msgs/String", string_schema, "jsonschema"});
+    side.bridge->set_latched(id);
+    const std::string message = json{{"data", files.get(std::string("/") + file).body}}.dump();
+    side.bridge->publish(id, realtime_ns(), bytes_of(message));
+  }
+
+  WsServerOptions so;
+  so.bind_address = o.bind_address;
+  so.port = o.port;
+  so.max_message_bytes = o.max_message_bytes;
+  WsServerHandlers handlers;
+  handlers.on_open = [&side](ClientId c) { side.bridge->on_open(c); };
+  handlers.on_close = [&side](ClientId c) { side.bridge->on_close(c); };
+  handlers.on_text = [&side](ClientId c, const std::string& t) { side.bridge->on_text(c, t); };
+  handlers.on_binary = [&side](ClientId c, const std::string& b) { side.bridge->on_binary(c, bytes_of(b)); };
+  handlers.on_http = [&side, &files](const std::string& resource) {
+    if (resource == "/stats") {
+      return HttpResponse{200, "application/json",
+                          json{{"bridge", bridge_json(side.bridge->counters(), side.bridge->clients())},
+                               {"requests", requests_json(side.requests->counters())}}
+                              .dump()};
+    }
+    return files.get(resource);
+  };
+  handlers.log = o.log;
+  server = std::make_unique<WsServer>(so, handlers);
+  side.sink.attach(server.get());
+  if (o.on_ready) o.on_ready(server->port());
+
+  const auto started = Clock::now();
+  const auto deadline =
+      o.duration_s > 0.0
+          ? started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s))
+          : Clock::time_point::max();
+  auto next_tick = started;
+  while (!stop_requested() && Clock::now() < deadline) {
+    observer.poll(std::chrono::milliseconds(20));
+    if (Clock::now() >= next_tick) {
+      next_tick = Clock::now() + std::chrono::milliseconds(100);
+      server->post([&side] { side.report(side.requests->tick(Clock::now())); });
+    }
+  }
+
+  std::promise<json> counters;
+  server->post([&] {
+    counters.set_value({{"bridge", bridge_json(side.bridge->counters(), side.bridge->clients())},
+                        {"requests", requests_json(side.requests->counters())}});
+  });
+  json summary = counters.get_future().get();
+  server.reset();  // joins the server thread before the objects its tasks use go
+  summary["samples"] = observer.samples();
+  summary["overload_drops"] = overload_drops;
+  summary["frame_messages"] = tf_messages;
+  summary["undecodable_samples"] = bad_states;
+  summary["skipped_topics"] = observer.skipped_topics();
+  summary["wall_time_s"] = std::chrono::duration<double>(Clock::now() - started).count();
+  return summary.dump();
+}
+
+}  // namespace ntvarm::viz
