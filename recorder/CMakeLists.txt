@@ -8,4 +8,4 @@ find_package(nlohmann_json REQUIRED)
 target_link_libraries(ntvarm_recorder PUBLIC ntvarm_mcap ntvarm_transport PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(recorder main.cpp)
-target_link_libraries(recorder PRIVATE ntvarm_recorder ntvarm_node_bus CLI11::CLI11)
+target_link_libraries(recorder PRIVATE ntvarm_recorder ntvarm_node_bus CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "ntvarm/mcap/info.hpp"
 #include "ntvarm/mcap/reader.hpp"
@@ -186,12 +187,11 @@ int main(int argc, char** argv) {
         lo.input = po.input;
         lo.log = log_line;
         const rec::LockstepReplaySummary s = rec::lockstep_replay(lo, control);
-        std::printf(
-            "{\"states_sent\": %llu, \"commands_received\": %llu, \"unanswered_steps\": %llu, "
-            "\"wall_time_s\": %.3f}\n",
-            static_cast<unsigned long long>(s.states_sent),
-            static_cast<unsigned long long>(s.commands_received),
-            static_cast<unsigned long long>(s.unanswered_steps), s.wall_time_s);
+        const nlohmann::ordered_json j = {{"states_sent", s.states_sent},
+                                          {"commands_received", s.commands_received},
+                                          {"unanswered_steps", s.unanswered_steps},
+                                          {"wall_time_s", s.wall_time_s}};
+        std::printf("%s\n", j.dump().c_str());
         return s.unanswered_steps == 0 ? 0 : 1;
       }
       po.domain_id = common.domain;
@@ -202,9 +202,11 @@ int main(int argc, char** argv) {
       po.log = log_line;
       const rec::PlaySummary s = rec::play(po, control);
       for (const auto& i : s.issues) log_line(i);
-      std::printf("{\"published\": %llu, \"passes\": %llu, \"issues\": %zu, \"wall_time_s\": %.3f}\n",
-                  static_cast<unsigned long long>(s.published), static_cast<unsigned long long>(s.passes),
-                  s.issues.size(), s.wall_time_s);
+      const nlohmann::ordered_json j = {{"published", s.published},
+                                        {"passes", s.passes},
+                                        {"issues", s.issues.size()},
+                                        {"wall_time_s", s.wall_time_s}};
+      std::printf("%s\n", j.dump().c_str());
       return s.issues.empty() ? 0 : 3;
     }
     if (*info) return print_info(info_file);

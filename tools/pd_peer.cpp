@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/io/robots.hpp"
@@ -124,6 +125,6 @@ int main(int argc, char** argv) {
       break;
   }
   commands.wait_for_acknowledgments(std::chrono::seconds(1));
-  std::printf("{\"answered\": %llu}\n", static_cast<unsigned long long>(answered));
+  std::printf("%s\n", nlohmann::json({{"answered", answered}}).dump().c_str());
   return 0;
 }

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -76,8 +77,9 @@ struct RecordedMessage {
 inline std::vector<RecordedMessage> read_topic(const std::string& path, const std::string& topic);
 
 inline std::uint64_t peer_answered(const std::string& peer_out) {
-  const auto at = peer_out.find("\"answered\": ");
-  return at == std::string::npos ? 0 : std::stoull(peer_out.substr(at + 12));
+  std::smatch m;
+  return std::regex_search(peer_out, m, std::regex("\"answered\":\\s*([0-9]+)")) ? std::stoull(m[1].str())
+                                                                                 : 0;
 }
 
 // Starts plant_node and the controller peer with the plant held before step 0 until all of them (and the

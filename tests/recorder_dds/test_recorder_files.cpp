@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "ntvarm/mcap/writer.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
@@ -118,9 +119,11 @@ TEST(RecorderFiles, PlayAtRecordedRateTakesTheRecordedTime) {
                               dir, "rate", &out),
         0)
         << out;
-    const double wall = std::stod(out.substr(out.find("\"wall_time_s\": ") + 15));
+    std::smatch wall_match;
+    ASSERT_TRUE(std::regex_search(out, wall_match, std::regex("\"wall_time_s\":\\s*([-0-9.eE+]+)"))) << out;
+    const double wall = std::stod(wall_match[1].str());
     EXPECT_NEAR(wall, 0.199 / rate, 0.08) << out;
-    EXPECT_NE(out.find("\"published\": 200"), std::string::npos) << out;
+    EXPECT_TRUE(std::regex_search(out, std::regex("\"published\":\\s*200\\b"))) << out;
   }
 }
 

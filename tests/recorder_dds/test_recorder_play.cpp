@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <regex>
 
 #include "ntvarm/transport/transport.hpp"
 #include "recorder_harness.hpp"
@@ -20,9 +21,8 @@ namespace tp = transport;
 using Clock = std::chrono::steady_clock;
 
 std::uint64_t json_count(const std::string& out, const std::string& key) {
-  const auto at = out.find("\"" + key + "\": ");
-  if (at == std::string::npos) return 0;
-  return std::stoull(out.substr(at + key.size() + 4));
+  std::smatch m;
+  return std::regex_search(out, m, std::regex("\"" + key + "\":\\s*([0-9]+)")) ? std::stoull(m[1].str()) : 0;
 }
 
 // A subscriber on one topic of type T, collecting what it receives.
@@ -163,7 +163,7 @@ TEST_F(PlayTest, TopicsRegexPlaysOnlyTheWholeNamesItMatches) {
       testing::run_recorder(play_args({"--rate", "0", "--topics", "joint_state"}), dir, "play_part", &out),
       0);
   EXPECT_EQ(json_count(out, "published"), 0u) << out;
-  EXPECT_NE(out.find("\"published\": 0"), std::string::npos) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex("\"published\":\\s*0\\b"))) << out;
   // A regex that does not parse: a clear error.
   EXPECT_EQ(testing::run_recorder(play_args({"--topics", "ntvarm/(joint"}), dir, "play_bad"), 2);
   EXPECT_NE(testing::read_file(dir + "/play_bad.log").find("--topics: invalid regular expression"),
