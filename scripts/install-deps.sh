@@ -7,6 +7,7 @@ PACKAGES=(
   libeigen3-dev libbullet-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev liblz4-dev liborocos-kdl-dev libssl-dev
   cyclonedds-dev cyclonedds-tools
+  clang  # libFuzzer targets (tests/support/libfuzzer.cmake)
   python3 python3-matplotlib python3-numpy
   iproute2
   # This wave: the live view (websocketpp + asio), Python bindings, cluster sweeps, browser tests, MuJoCo peer.

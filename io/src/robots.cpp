@@ -167,6 +167,8 @@ std::string number(double v) {
 LoadedRobot reduce(UrdfRobot robot, const RobotReduction& r, const std::string& source) {
   LoadedRobot out;
   out.full = robot.model;
+  out.root = robot.root;
+  out.frames = robot.frames;
   out.notes = robot.notes;
   out.warnings = robot.warnings;
   const Model& full = robot.model;

@@ -314,13 +314,28 @@ UrdfRobot read_urdf(const std::string& path, const UrdfOptions& options) {
   text << in.rdbuf();
   if (!in) throw std::invalid_argument(path + ": cannot read the URDF file");
 
+  return read_urdf_text(text.str(), path, options);
+}
+
+UrdfRobot read_urdf_text(const std::string& text, const std::string& path, const UrdfOptions& options) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::string messages;
   {
     UrdfdomMessages capture;
-    urdf = urdf::parseURDF(text.str());
+    urdf = urdf::parseURDF(text);
     messages = capture.errors();
   }
+  // urdfdom links hold their children by shared_ptr, so a file whose links form a cycle would never be
+  // freed: cut those references when done, whatever the outcome.
+  struct CutChildLinks {
+    urdf::ModelInterfaceSharedPtr model;
+    ~CutChildLinks() {
+      if (!model) return;
+      for (auto& entry : model->links_) {
+        if (entry.second) entry.second->child_links.clear();
+      }
+    }
+  } cut{urdf};
   if (!urdf || !messages.empty()) {
     throw std::invalid_argument(path + ": malformed XML or invalid URDF" +
                                 (messages.empty() ? std::string() : ": " + messages));

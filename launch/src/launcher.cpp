@@ -468,6 +468,7 @@ class NodeSetRun {
     j["description"] = s_.description;
     j["source"] = s_.source;
     j["robot"] = s_.robot;
+    j["robot_notes"] = s_.robot_notes;
     j["mode"] = s_.lockstep ? "lockstep" : "realtime";
     j["dt"] = s_.dt;
     j["duration"] = s_.duration;

@@ -18,19 +18,41 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string resolve_robot(const YamlFields& f, const YAML::Node& node, const std::string& base_dir,
-                          Model& model) {
-  std::string robot = f.text(node, "robot");
+// A robot name or file (relative to the scenario's folder) as an absolute path or name.
+std::string resolve_robot_file(const YamlFields& f, const YAML::Node& node, const std::string& robot,
+                               const std::string& base_dir) {
   const auto names = robot_names();
-  if (std::find(names.begin(), names.end(), robot) == names.end()) {
-    fs::path path(robot);
-    if (path.is_relative()) path = fs::path(base_dir) / path;
-    if (!fs::exists(path))
-      f.fail(node, "robot", "no built-in robot of that name and no file " + path.string());
-    robot = fs::absolute(path).lexically_normal().string();
+  if (std::find(names.begin(), names.end(), robot) != names.end()) return robot;
+  fs::path path(robot);
+  if (path.is_relative()) path = fs::path(base_dir) / path;
+  if (!fs::exists(path)) f.fail(node, "robot", "no built-in robot of that name and no file " + path.string());
+  return fs::absolute(path).lexically_normal().string();
+}
+
+// `robot:` is a name or file, or a robot specification {file, lock, chain, strict} (docs/robots.md), which
+// the nodes receive as one flow-style YAML string.
+std::string resolve_robot(const YamlFields& f, const YAML::Node& node, const std::string& base_dir,
+                          Model& model, std::vector<std::string>& notes) {
+  std::string robot;
+  if (node.IsMap()) {
+    f.only_keys(node, "robot", {"file", "lock", "chain", "strict"});
+    YAML::Node spec = YAML::Clone(node);
+    spec["file"] = resolve_robot_file(f, f.required(node, "robot", "file"),
+                                      f.text(f.required(node, "robot", "file"), "robot.file"), base_dir);
+    YAML::Emitter flow;
+    flow << YAML::Flow << spec;
+    robot = flow.c_str();
+  } else {
+    robot = f.text(node, "robot");
+    if (robot.find_first_not_of(" ") == std::string::npos || robot[robot.find_first_not_of(" ")] != '{') {
+      robot = resolve_robot_file(f, node, robot, base_dir);
+    }
   }
   try {
-    model = load_robot(robot);
+    LoadedRobot loaded = load_robot_spec(robot);
+    model = std::move(loaded.model);
+    notes = std::move(loaded.notes);
+    for (const std::string& w : loaded.warnings) notes.push_back("warning: " + w);
   } catch (const std::exception& e) {
     f.fail(node, "robot", e.what());
   }
@@ -319,7 +341,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
       f.fail(root["name"], "name", "use letters, digits, '_', '-' and '.' only (it names the run folder)");
   }
   if (root["description"]) s.description = f.text(root["description"], "description");
-  s.robot = resolve_robot(f, f.required(root, "", "robot"), base_dir, s.model);
+  s.robot = resolve_robot(f, f.required(root, "", "robot"), base_dir, s.model, s.robot_notes);
   if (root["dt"]) s.dt = positive(f, root["dt"], "dt");
   if (root["duration"]) s.duration = positive(f, root["duration"], "duration");
   if (s.duration / s.dt > 1e9) f.fail(root["duration"], "duration", "more than 10^9 steps");

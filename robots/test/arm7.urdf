@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- ntvarm test robot: the arm of gripper_arm.urdf with the hand but no fingers. -->
+<!-- ntvarm test robot: the arm of gripper_arm.urdf with both fingers welded 0.02 m open (the same bodies as gripper_arm.urdf with its finger joints locked at 0.02). -->
 <robot name="arm7">
   <link name="arm_base">
   </link>
@@ -119,5 +119,29 @@
     <origin xyz="0 0 0.103" rpy="0 0 0"/>
   </joint>
   <link name="tcp">
+  </link>
+  <joint name="finger_left_weld" type="fixed">
+    <parent link="hand"/>
+    <child link="finger_left"/>
+    <origin xyz="0 0.02 0.058" rpy="0 0 0"/>
+  </joint>
+  <link name="finger_left">
+    <inertial>
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="2.4e-05" ixy="0" ixz="0" iyy="2.3e-05" iyz="0" izz="5e-06"/>
+    </inertial>
+  </link>
+  <joint name="finger_right_weld" type="fixed">
+    <parent link="hand"/>
+    <child link="finger_right"/>
+    <origin xyz="0 -0.02 0.058" rpy="0 0 3.141592653589793"/>
+  </joint>
+  <link name="finger_right">
+    <inertial>
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="2.4e-05" ixy="0" ixz="0" iyy="2.3e-05" iyz="0" izz="5e-06"/>
+    </inertial>
   </link>
 </robot>

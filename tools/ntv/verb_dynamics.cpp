@@ -1,5 +1,7 @@
-// ntv dynamics --robot NAME --q v1,v2,.. [--qd ..] [--qdd ..] [--json]
-// Prints M(q), V(qd,q) qd, G(q) and the inverse-dynamics torque for a built-in robot or a URDF file.
+// ntv dynamics --robot NAME --q v1,v2,.. [--qd ..] [--qdd ..] [--lock J=V,..] [--chain BASE,TIP] [--strict]
+//              [--json]
+// Prints M(q), V(qd,q) qd, G(q) and the inverse-dynamics torque for a built-in robot, a URDF file or a robot
+// specification (docs/robots.md), with the joint names in model order.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -20,8 +22,39 @@ namespace {
 struct DynamicsOptions {
   std::string robot = "thesis2link";
   std::vector<double> q, qd, qdd;
+  std::vector<std::string> lock;   // JOINT=VALUE
+  std::vector<std::string> chain;  // BASE, TIP
+  bool strict = false;
   bool json = false;
 };
+
+RobotReduction reduction_of(const DynamicsOptions& o) {
+  RobotReduction r;
+  for (const std::string& item : o.lock) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--lock expects JOINT=VALUE, got '" + item + "'");
+    std::size_t used = 0;
+    const std::string value = item.substr(eq + 1);
+    double q = 0.0;
+    try {
+      q = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size() || !std::isfinite(q)) {
+      throw std::invalid_argument("--lock " + item + ": the value is not a finite number");
+    }
+    r.lock.emplace_back(item.substr(0, eq), q);
+  }
+  if (!o.chain.empty()) {
+    if (o.chain.size() != 2) throw std::invalid_argument("--chain expects BASE,TIP (two link names)");
+    r.chain_base = o.chain[0];
+    r.chain_tip = o.chain[1];
+  }
+  r.strict = o.strict;
+  return r;
+}
 
 Eigen::VectorXd as_vector(const std::vector<double>& values, std::size_t n, const char* name) {
   if (values.empty()) return Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
@@ -51,7 +84,9 @@ nlohmann::ordered_json json_matrix(const Eigen::MatrixXd& m) {
 }
 
 int run_dynamics(const DynamicsOptions& o) {
-  const Model model = load_robot(o.robot);
+  const LoadedRobot robot = load_robot_spec(o.robot, reduction_of(o));
+  const Model& model = robot.model;
+  for (const std::string& w : robot.warnings) std::fprintf(stderr, "ntv dynamics: warning: %s\n", w.c_str());
   Data data(model);
   const Eigen::VectorXd q = as_vector(o.q, model.dof(), "q");
   const Eigen::VectorXd qd = as_vector(o.qd, model.dof(), "qd");
@@ -62,6 +97,8 @@ int run_dynamics(const DynamicsOptions& o) {
   const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
   if (o.json) {
     nlohmann::ordered_json j;
+    j["joints"] = nlohmann::ordered_json::array();
+    for (const Link& link : model.links) j["joints"].push_back(link.joint_name);
     j["M"] = json_matrix(m);
     j["Vqd"] = json_vector(v_qd);
     j["G"] = json_vector(g);
@@ -69,7 +106,9 @@ int run_dynamics(const DynamicsOptions& o) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::ostringstream os;
-    os << "robot " << model.name << " (" << model.dof() << " joints)\nM(q) =\n"
+    os << "robot " << model.name << " (" << model.dof() << " joints:";
+    for (const Link& link : model.links) os << " " << link.joint_name;
+    os << ")\nM(q) =\n"
        << m << "\nV(qd,q) qd = " << v_qd.transpose() << "\nG(q) = " << g.transpose()
        << "\ntau = " << tau.transpose() << "\n";
     std::fputs(os.str().c_str(), stdout);
@@ -87,6 +126,10 @@ Run add_dynamics_verb(CLI::App& app) {
   sub->add_option("--q", options->q, "joint positions, comma separated (default 0)")->delimiter(',');
   sub->add_option("--qd", options->qd, "joint velocities (default 0)")->delimiter(',');
   sub->add_option("--qdd", options->qdd, "joint accelerations (default 0)")->delimiter(',');
+  sub->add_option("--lock", options->lock, "joints held at a position, JOINT=VALUE comma separated")
+      ->delimiter(',');
+  sub->add_option("--chain", options->chain, "only the serial chain BASE,TIP (link names)")->delimiter(',');
+  sub->add_flag("--strict", options->strict, "refuse what would load with a warning");
   sub->add_flag("--json", options->json, "print one JSON object");
   return [options] { return run_dynamics(*options); };
 }

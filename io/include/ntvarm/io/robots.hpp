@@ -37,6 +37,8 @@ struct LoadedRobot {
   /// For each joint of model, its name in the full tree (model.links[i].joint_name) and index there.
   std::vector<std::size_t> full_joint;
   Model full;                         // the tree before the reduction
+  std::string root;                   // the fixed base's link
+  std::vector<UrdfFrame> frames;      // every link of the file and the link of `full` it is welded to
   std::vector<std::string> notes;     // ignored on loading (UrdfRobot::notes) and what the reduction did
   std::vector<std::string> warnings;  // UrdfRobot::warnings
 };

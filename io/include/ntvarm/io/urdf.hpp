@@ -59,6 +59,9 @@ struct UrdfRobot {
 /// inequality (otherwise a warning with the link and the amount).
 UrdfRobot read_urdf(const std::string& path, const UrdfOptions& options = {});
 
+/// read_urdf on the text of a URDF file; `source` names it in messages.
+UrdfRobot read_urdf_text(const std::string& text, const std::string& source, const UrdfOptions& options = {});
+
 /// read_urdf(path).model, refusing mimic joints. The result passes validate(model, path, true).
 Model load_urdf(const std::string& path);
 

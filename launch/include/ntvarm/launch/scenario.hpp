@@ -2,7 +2,9 @@
 //
 //   name: slow_tracking            # run folder stem (default: the file's stem)
 //   description: "..."             # free text, copied to the summary
-//   robot: thesis2link             # built-in name or URDF path (relative to the scenario file)
+//   robot: thesis2link             # built-in name or URDF path (relative to the scenario file), or
+//                                  # {file: F, lock: {JOINT: VALUE}, chain: {base: L, tip: L}}
+//                                  (docs/robots.md)
 //   dt: 0.002                      # plant step [s]
 //   duration: 10                   # simulated time [s]
 //   mode: lockstep                 # lockstep | realtime
@@ -139,7 +141,8 @@ struct Scenario {
   std::string source;  // the file it came from ("<text>" when parsed from a string)
   std::string name;
   std::string description;
-  std::string robot;  // built-in name or absolute URDF path
+  std::string robot;  // built-in name, absolute URDF path, or robot specification (docs/robots.md)
+  std::vector<std::string> robot_notes;  // what loading the robot ignored, reduced or warned about
   Model model;
   double dt = 0.002;
   double duration = 10.0;
