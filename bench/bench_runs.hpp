@@ -25,7 +25,7 @@ struct FullNodeSetOptions {
   // The live view too: viz_node in the node set, and one client (node viz_subscriber.mjs, the official npm
   // client from js_dir/node_modules) subscribed to every channel it serves.
   bool viz = false;
-  std::string node_program = "node";
+  std::string node_program = "/usr/bin/node";  // started without a PATH search
   std::string viz_client_script;
   std::string js_dir;
 };

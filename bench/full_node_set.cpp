@@ -165,7 +165,9 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   const auto plan = launch::realtime_placement(o.plan, o.rt_priority, run_cpus);  // as node_set placed them
   json placement = json::object();
   for (const launch::NodeSpec& n : specs) {
-    const launch::Placement& p = plan.at(n.role);
+    // The viewer is placed where the recorder is (node_set does the same).
+    const launch::Placement& p =
+        plan.at(n.role == launch::NodeRole::viz ? launch::NodeRole::recorder : n.role);
     placement[n.name] = {{"fifo_priority", p.priority},
                          {"state_write_priority", p.state_write_priority},
                          {"cpu", p.own_cpu >= 0          ? json(std::vector<int>{p.own_cpu})
