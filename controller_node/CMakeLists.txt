@@ -6,7 +6,7 @@ target_link_libraries(ntvarm_controller_host PUBLIC ntvarm_core)
 # ntvarm_controller_node: configuration (YAML), command log and the DDS loop; the executable is a thin front.
 find_package(nlohmann_json REQUIRED)
 add_library(ntvarm_controller_node STATIC src/node_config.cpp src/command_log.cpp src/controller_node.cpp src/node_summary.cpp)
-target_link_libraries(ntvarm_controller_node PUBLIC ntvarm_controller_host ntvarm_transport ntvarm_node_common
+target_link_libraries(ntvarm_controller_node PUBLIC ntvarm_controller_host ntvarm_transport ntvarm_node_common ntvarm_node_identity
                                              PRIVATE ntvarm_node_bus spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(controller_node main.cpp)

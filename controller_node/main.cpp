@@ -12,6 +12,7 @@
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/summary_file.hpp"
+#include "ntvarm/node/writer_names.hpp"
 
 namespace {
 
@@ -111,6 +112,24 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
   app.add_option("--log-commands", o.command_log,
                  "write a CSV of (step, sim_time, controller, flags, tau) here");
+  std::string state_writers, estimate_writers, command_readers;
+  app.add_option("--state-writers", state_writers,
+                 "take states only from these nodes (NAME,NAME; default: any)");
+  app.add_option("--estimate-writers", estimate_writers,
+                 "take estimates only from these nodes (default: any)");
+  app.add_option(
+      "--command-readers", command_readers,
+      "before the first command, wait for the command readers of these nodes (default: any reader)");
+  app.add_option("--max-step-gap", o.max_step_gap, "drop a state or estimate whose step jumps further")
+      ->capture_default_str();
+  app.add_option("--estimate-wait-limit", o.estimate_wait_limit,
+                 "lockstep: fail the run when an awaited estimate has not come after this long [s]")
+      ->capture_default_str();
+  app.add_option(
+         "--estimate-give-up-after", o.estimate_give_up_after,
+         "lockstep: go on without a late estimate, and stop waiting after this many in a row (0: never; "
+         "the run is then timing-dependent)")
+      ->capture_default_str();
   int rt_priority = 0, rt_cpu = -1;
   app.add_option("--rt-priority", rt_priority,
                  "SCHED_FIFO priority of the node's threads, with memory locked (0: time-shared)")
@@ -126,6 +145,9 @@ int main(int argc, char** argv) {
     o.loopback = common.loopback();
     o.topic_remap = common.topic_remap();
     o.participant = common.participant();
+    o.state_writers = ntvarm::node::split_names(state_writers);
+    o.estimate_writers = ntvarm::node::split_names(estimate_writers);
+    o.command_readers = ntvarm::node::split_names(command_readers);
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode must be lockstep or realtime");
     o.lockstep = mode == "lockstep";

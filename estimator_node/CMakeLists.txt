@@ -6,7 +6,7 @@ target_link_libraries(ntvarm_estimator_pairing PUBLIC ntvarm_core)
 
 find_package(nlohmann_json REQUIRED)
 add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp src/node_summary.cpp)
-target_link_libraries(ntvarm_estimator_node PUBLIC ntvarm_estimator_pairing ntvarm_transport ntvarm_node_common
+target_link_libraries(ntvarm_estimator_node PUBLIC ntvarm_estimator_pairing ntvarm_transport ntvarm_node_common ntvarm_node_identity
                                             PRIVATE ntvarm_node_bus spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(estimator_node main.cpp)

@@ -11,6 +11,7 @@
 #include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/summary_file.hpp"
+#include "ntvarm/node/writer_names.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"estimator_node: estimates the inertial parameters of a robot's unknown links on the DDS bus"};
@@ -49,6 +50,14 @@ int main(int argc, char** argv) {
   app.add_option("--log", o.log_path, "write a CSV of every published estimate here");
   std::string summary_path;
   app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
+  std::string state_writers, command_writers, estimate_readers;
+  app.add_option("--estimate-readers", estimate_readers,
+                 "before the first estimate, wait for the estimate readers of these nodes (default: none)");
+  app.add_option("--state-writers", state_writers,
+                 "take states only from these nodes (NAME,NAME; default: any)");
+  app.add_option("--command-writers", command_writers, "take commands only from these nodes (default: any)");
+  app.add_option("--max-step-gap", o.max_step_gap, "drop a state or command whose step jumps further")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -62,6 +71,9 @@ int main(int argc, char** argv) {
     o.loopback = common.loopback();
     o.topic_remap = common.topic_remap();
     o.participant = common.participant();
+    o.state_writers = ntvarm::node::split_names(state_writers);
+    o.command_writers = ntvarm::node::split_names(command_writers);
+    o.estimate_readers = ntvarm::node::split_names(estimate_readers);
     o.model = ntvarm::load_robot(robot);
     o.planar = planar || (!no_planar && robot == "thesis2link");
     const ntvarm::estimator::NodeSummary summary = ntvarm::estimator::run_estimator_node(o);

@@ -10,3 +10,7 @@ target_link_libraries(ntvarm_node_common PUBLIC spdlog::spdlog yaml-cpp)
 # ntvarm_node_common do not link): the common command-line options and the NodeStatus writer.
 add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_writer.cpp)
 target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport CLI11::CLI11)
+
+# ntvarm_node_identity: which node wrote a sample (discovery's announced names), for the nodes' input filters.
+add_library(ntvarm_node_identity STATIC src/writer_names.cpp src/peer_directory.cpp)
+target_link_libraries(ntvarm_node_identity PUBLIC ntvarm_node_common ntvarm_transport)

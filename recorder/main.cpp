@@ -140,6 +140,9 @@ int main(int argc, char** argv) {
   play->add_option("--state-topic", lo.state_topic, "--lockstep: JointState topic")->capture_default_str();
   play->add_option("--command-topic", lo.command_topic, "--lockstep: JointCommand topic")
       ->capture_default_str();
+  play->add_option(
+      "--controller", lo.controller,
+      "--lockstep: the controller node (by name) whose state reader to wait for (default: any reader)");
   play->add_option("--step-timeout", lo.step_timeout_s, "--lockstep: wall seconds to wait per step")
       ->capture_default_str();
   play->add_option("--start-timeout", lo.start_timeout_s, "--lockstep: wall seconds to wait for a controller")
@@ -161,6 +164,10 @@ int main(int argc, char** argv) {
   recover->add_option("output", recover_out)->required();
 
   for (CLI::App* sub : {record, play}) ntvarm::add_identity_options(*sub, common);
+  std::vector<std::string> wait_for;
+  play->add_option("--wait-for", wait_for,
+                   "before the first message, wait for the readers of this node (repeatable; by the name its "
+                   "participant announces)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -198,6 +205,7 @@ int main(int argc, char** argv) {
       po.loopback = common.loopback();
       po.participant = common.participant();
       po.topic_remap = common.topic_remap();
+      po.wait_for = wait_for;
       po.spin = std::chrono::microseconds(spin_us);
       po.log = log_line;
       const rec::PlaySummary s = rec::play(po, control);

@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace tp = ntvarm::transport;
@@ -40,6 +42,10 @@ int main(int argc, char** argv) {
   bool crash = false;
   app.add_flag("--crash", crash, "with --exit-after: die by SIGKILL instead of exiting (no clean-up at all)");
   app.add_option("--start-at", start_at, "ignore states before this step");
+  std::string command_readers;
+  app.add_option(
+      "--command-readers", command_readers,
+      "before answering, wait for the command readers of these nodes (NAME,NAME; by announced name)");
   app.add_option("--idle-exit", idle_exit, "exit after this many seconds without a state");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0: time-shared), as the realtime plant")
       ->check(CLI::Range(0, 99));
@@ -71,6 +77,16 @@ int main(int argc, char** argv) {
   tp::WaitSet waitset(participant);
   waitset.attach(states, 1);
   const ntvarm::StopFlag& stop = ntvarm::StopFlag::process();
+  if (!command_readers.empty()) {
+    // By identity: a first command written before the named readers matched ours would be lost to them.
+    ntvarm::node::WriterNames names(participant);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (
+        !ntvarm::node::unreached_nodes(commands, names, ntvarm::node::split_names(command_readers)).empty() &&
+        std::chrono::steady_clock::now() < until && !stop.requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
   std::uint64_t answered = 0, sequence = 0;
   auto last_state = std::chrono::steady_clock::now();
   bool seen_any = false;

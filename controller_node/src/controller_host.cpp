@@ -180,11 +180,12 @@ std::vector<SwitchOutcome> ControllerHost::take_outcomes() {
 bool ControllerHost::offer_estimate(std::uint64_t stamp_step, const Eigen::VectorXd& parameters) {
   EstimateCounters& c = estimate_counters_;
   ++c.offered;
+  // Every check comes before the stamp is recorded: a refused estimate must not decide which later ones
+  // are taken (one bad stamp would otherwise shut out every legitimate estimate after it).
   if (c.newest_stamp && stamp_step <= *c.newest_stamp) {
     ++c.rejected;  // out of order or repeated: applying it would undo a newer one
     return false;
   }
-  c.newest_stamp = stamp_step;
   if (!parameters.allFinite()) {
     ++c.rejected;
     return false;
@@ -201,6 +202,7 @@ bool ControllerHost::offer_estimate(std::uint64_t stamp_step, const Eigen::Vecto
     ++c.rejected;
     return false;
   }
+  c.newest_stamp = stamp_step;
   if (last_computed_ && stamp_step + config_.estimate_latency_steps <= *last_computed_) ++c.late;
   estimates_.push_back({stamp_step, parameters});
   return true;

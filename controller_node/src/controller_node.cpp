@@ -10,8 +10,11 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <sstream>
+#include <thread>
 
 #include "ntvarm/controller/command_log.hpp"
 #include "ntvarm/controller/controller_host.hpp"
@@ -19,9 +22,12 @@
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
+#include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::controller {
@@ -35,10 +41,9 @@ static_assert(kFallback == ntvarm_msg_COMMAND_FALLBACK && kBlending == ntvarm_ms
 namespace {
 
 constexpr std::string_view kShadowTopic = "ntvarm/shadow_command";
-// Lockstep: after this many awaited estimates in a row that did not come, the estimator counts as silent and
-// the node stops waiting for it (until one of its estimates arrives again), so a dead estimator costs a few
-// estimate timeouts and not one per estimate period for the rest of the run.
-constexpr std::uint32_t kSilentAfterTimeouts = 3;
+// Request ids of the configuration's scheduled switches (the n-th is this + n): far above the clock-based
+// ids of ntv switch, so the two never meet.
+constexpr std::uint64_t kScheduledRequestIds = 0xF000000000000000ULL;
 
 std::chrono::nanoseconds to_ns(double seconds) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
@@ -74,11 +79,14 @@ class Node {
         select_reader_(participant_, select_topic_, tp::QosProfile::keep_all()),
         status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
         estimate_reader_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
-        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         node_status_(participant_, node_topic_, o.node_name, "controller", o.robot_id),
         waitset_(participant_),
         estimate_waitset_(participant_),
-        hold_data_(o.model) {
+        hold_data_(o.model),
+        state_filter_(participant_, o.state_writers),
+        estimate_filter_(participant_, o.estimate_writers),
+        reader_names_(participant_) {
     if (o.node_name.empty() || o.node_name.size() > 31) {
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
     }
@@ -170,6 +178,13 @@ class Node {
   void handle_node_status() {
     node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo& info) {
       const std::string name(tp::to_string_view(s.node));
+      if (tp::to_string_view(s.run_id) != o_.participant.run_id) return;  // another run on the domain
+      // With its peers named, a status counts only from the participant that announces that node.
+      if (info.valid_data && state_filter_.filtering() &&
+          reader_names_.node_of(info.publication_handle) != name) {
+        drop("node_status_spoofed");
+        return;
+      }
       if (!info.valid_data) {
         // Only the key: the node's status has no writer any more (it ended, or discovery dropped it).
         if (info.instance_alive) return;
@@ -223,7 +238,7 @@ class Node {
   void estimator_silent(const std::string& why) {
     if (estimates_silent_ || o_.config.estimate_every == 0) return;
     estimates_silent_ = true;
-    silent_since_stamp_ = host_.status().estimates.newest_stamp;
+    silent_since_stamp_ = arrived_stamp_;
     spdlog::warn("{}: {}: going on with the last estimate without waiting for new ones", o_.node_name, why);
     latest_event_ = "estimator silent: " + why;
     publish_status(last_step_.value_or(0));
@@ -234,13 +249,37 @@ class Node {
     select_reader_.take_each([&](const msg::ControllerSelect& s, const tp::SampleInfo&) {
       if (s.robot_id != o_.robot_id) return;
       ++selects_;
+      // Requesters re-send until they see their answer: act on the first copy, answer each repeat with the
+      // first verdict (nothing while the request is pending: its answer follows when it resolves).
+      if (!requests_.first_time(s.request_id)) {
+        requests_.count_repeat();
+        if (const auto v = requests_.verdict(s.request_id)) answer_again(s.request_id, *v);
+        return;
+      }
       any = true;
-      const std::string name(tp::to_string_view(s.controller));
-      spdlog::info("{}: request {}: switch to '{}' at step {} (blend {})", o_.node_name, s.request_id, name,
-                   s.at_step, s.blend_steps);
-      host_.request_switch(name, s.at_step, s.blend_steps, s.request_id);
+      submit_switch(std::string(tp::to_string_view(s.controller)), s.at_step, s.blend_steps, s.request_id);
     });
     if (any) resolve_outcomes(last_step_.value_or(0));
+  }
+
+  void submit_switch(const std::string& name, std::uint64_t at_step, std::uint32_t blend,
+                     std::uint64_t request_id) {
+    ++requests_seen_;
+    spdlog::info("{}: request {}: switch to '{}' at step {} (blend {})", o_.node_name, request_id, name,
+                 at_step, blend);
+    host_.request_switch(name, at_step, blend, request_id);
+  }
+
+  struct Verdict {
+    bool accepted = false;
+    std::string detail;
+  };
+
+  void answer_again(std::uint64_t id, const Verdict& v) {
+    last_request_id_ = id;
+    last_request_accepted_ = v.accepted;
+    latest_event_ = v.detail;
+    publish_status(last_step_.value_or(0));
   }
 
   void resolve_outcomes(std::uint64_t step) {
@@ -250,6 +289,7 @@ class Node {
       last_request_accepted_ = r.accepted;
       latest_event_ =
           (r.accepted ? "request " : "request refused ") + std::to_string(r.request_id) + ": " + r.detail;
+      requests_.decide(r.request_id, Verdict{r.accepted, latest_event_});
       if (r.accepted) {
         spdlog::info("{}: {}", o_.node_name, latest_event_);
       } else {
@@ -260,17 +300,29 @@ class Node {
     if (any) publish_status(step);
   }
 
+  void drop(const char* reason) { ++dropped_[reason]; }
+
+  // A step beyond the last state's by more than max_step_gap: a corrupted or forged step.
+  bool beyond_gap(std::uint64_t step) const {
+    const std::uint64_t base = last_step_.value_or(0);
+    return step > base && step - base > o_.max_step_gap;
+  }
+
   void handle_estimates() {
-    estimate_reader_.take_each([&](const msg::ParameterEstimate& e, const tp::SampleInfo&) {
+    estimate_reader_.take_each([&](const msg::ParameterEstimate& e, const tp::SampleInfo& info) {
       if (e.robot_id != o_.robot_id) return;
-      ++estimates_;
-      const Eigen::VectorXd p = tp::view(e.parameters);
-      if (!e.valid) {
-        // Counted as arrived (so a lockstep run does not wait for it) but not used.
-        host_.offer_estimate(e.step, Eigen::VectorXd::Constant(p.size() ? p.size() : 1,
-                                                               std::numeric_limits<double>::quiet_NaN()));
+      if (!estimate_filter_.accepts(info.publication_handle)) {
+        if (dropped_["estimate_wrong_writer"]++ == 0)
+          spdlog::warn("{}: ignoring estimates from {}", o_.node_name,
+                       estimate_filter_.refused_writers().back());
         return;
       }
+      if (beyond_gap(e.step)) return drop("estimate_step_jump");
+      if (arrived_stamp_ && e.step <= *arrived_stamp_) return drop("estimate_old_step");
+      ++estimates_;
+      arrived_stamp_ = e.step;  // arrived, so a lockstep run does not wait for it again, used or not
+      const Eigen::VectorXd p = tp::view(e.parameters);
+      if (!e.valid) return;
       if (!host_.offer_estimate(e.step, p)) {
         spdlog::warn("{}: ignored the estimate of step {} from '{}' ({} values)", o_.node_name, e.step,
                      tp::to_string_view(e.estimator), p.size());
@@ -307,45 +359,68 @@ class Node {
     });
   }
 
-  // Lockstep: wait for the estimate step k needs; false when it did not come in time.
+  // Lockstep: wait for the estimate step k needs. It waits as long as the estimator is there (saying so every
+  // estimate_timeout) and fails the run after estimate_wait_limit; it goes on without the estimate (false:
+  // the command is stale, the run timing-dependent) only when the estimator announced its end or failure.
   bool wait_for_estimate(std::uint64_t k, const StopFlag& stop) {
     const auto stamp = awaited_stamp(k);
     if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
+    const auto have = [&] { return arrived_stamp_ && *arrived_stamp_ >= *stamp; };
     if (estimates_silent_) {
       handle_estimates();
-      const auto newest = host_.status().estimates.newest_stamp;
-      if (!newest || newest == silent_since_stamp_) return false;  // still silent: the last estimate, stale
+      if (!arrived_stamp_ || arrived_stamp_ == silent_since_stamp_) return false;  // still silent
       estimates_silent_ = false;
-      consecutive_estimate_timeouts_ = 0;
-      spdlog::info("{}: estimates are back (stamp {}); waiting for them again", o_.node_name, *newest);
+      spdlog::info("{}: estimates are back (stamp {}); waiting for them again", o_.node_name,
+                   *arrived_stamp_);
     }
-    if (estimate_reader_.matched_writers() > 0) {
-      estimator_seen_ = true;
-    } else if (estimator_seen_) {
-      estimator_silent("the estimator is gone (no writer of estimates)");
-      return false;
-    }
-    const auto have = [&] {
-      const auto newest = host_.status().estimates.newest_stamp;
-      return newest && *newest >= *stamp;
-    };
-    const auto deadline = Clock::now() + to_ns(o_.estimate_timeout);
     handle_estimates();
-    while (!have() && Clock::now() < deadline && !stop.requested()) {
-      estimate_waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
-      handle_estimates();
-    }
     if (have()) {
-      consecutive_estimate_timeouts_ = 0;
+      consecutive_timeouts_ = 0;
       return true;
     }
-    ++estimate_timeouts_;
-    given_up_stamp_ = stamp;
-    spdlog::warn("{}: no estimate stamped {} within {} s for step {}; going on with the last one",
-                 o_.node_name, *stamp, o_.estimate_timeout, k);
-    if (++consecutive_estimate_timeouts_ >= kSilentAfterTimeouts) {
-      estimator_silent("no estimate for " + std::to_string(consecutive_estimate_timeouts_) +
-                       " estimate periods in a row");
+    const auto started = Clock::now();
+    auto next_note = started + std::max(to_ns(o_.estimate_timeout), to_ns(1.0));
+    while (!stop.requested()) {
+      estimate_waitset_.wait(std::chrono::milliseconds(20));
+      handle_estimates();
+      if (have()) {
+        consecutive_timeouts_ = 0;
+        return true;
+      }
+      handle_node_status();
+      if (estimates_silent_) {
+        ++estimate_timeouts_;
+        given_up_stamp_ = stamp;
+        timing_dependent_ = true;
+        return false;
+      }
+      const auto now = Clock::now();
+      const double waited = std::chrono::duration<double>(now - started).count();
+      if (waited > o_.estimate_wait_limit) {
+        const std::string why = "no estimate stamped " + std::to_string(*stamp) + " for step " +
+                                std::to_string(k) + " after " + std::to_string(o_.estimate_wait_limit) +
+                                " s (lockstep does not go on without it)";
+        publish_node(ntvarm_msg_NODE_FAILED, why);
+        node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+        throw std::runtime_error(why);
+      }
+      if (o_.estimate_give_up_after > 0 && waited >= o_.estimate_timeout) {
+        // Asked for: go on with the estimate it has (a result that depends on the timing, said so).
+        ++estimate_timeouts_;
+        given_up_stamp_ = stamp;
+        timing_dependent_ = true;
+        spdlog::warn("{}: no estimate stamped {} within {} s for step {}; going on with the last one",
+                     o_.node_name, *stamp, o_.estimate_timeout, k);
+        if (++consecutive_timeouts_ >= o_.estimate_give_up_after)
+          estimator_silent("no estimate for " + std::to_string(consecutive_timeouts_) + " periods in a row");
+        return false;
+      }
+      if (now >= next_note) {
+        ++slow_estimates_;
+        spdlog::warn("{}: step {}: still waiting for the estimate stamped {} ({:.1f} s)", o_.node_name, k,
+                     *stamp, waited);
+        next_note = now + std::max(to_ns(o_.estimate_timeout), to_ns(1.0));
+      }
     }
     return false;
   }
@@ -358,6 +433,11 @@ class Node {
         ++other_robot_;
         return;
       }
+      if (!state_filter_.accepts(info.publication_handle)) {
+        if (dropped_["state_wrong_writer"]++ == 0)
+          spdlog::warn("{}: ignoring states from {}", o_.node_name, state_filter_.refused_writers().back());
+        return;
+      }
       // Follow the first writer of this robot's states: a stray writer with other step numbers must not
       // derail the step sequence of the plant's.
       if (!plant_writer_) plant_writer_ = info.publication_handle;
@@ -366,6 +446,9 @@ class Node {
           spdlog::warn("{}: ignoring states of robot {} from a second writer", o_.node_name, o_.robot_id);
         return;
       }
+      // Checked before anything is kept: a step far beyond the last one would make every later state look
+      // old.
+      if (beyond_gap(s.step)) return drop("state_step_jump");
       states.emplace_back(s);
     });
     std::stable_sort(states.begin(), states.end(),
@@ -379,11 +462,7 @@ class Node {
   void handle_state(const msg::JointState& s, const StopFlag& stop) {
     ++states_;
     if (!running_) {
-      // The state's writer can see us before our command writer has discovered the plant's reader; a
-      // command written before that would not reach it.
-      if (!command_writer_.wait_for_readers(1, std::chrono::seconds(2))) {
-        spdlog::warn("{}: no reader of the commands yet; sending anyway", o_.node_name);
-      }
+      wait_for_command_readers(stop);
       running_ = true;
       publish_node(ntvarm_msg_NODE_RUNNING, "running");
     }
@@ -394,11 +473,7 @@ class Node {
       }
       return;
     }
-    while (next_scheduled_ < o_.config.switches.size() &&
-           o_.config.switches[next_scheduled_].at_step <= s.step) {
-      const ScheduledSwitch& sw = o_.config.switches[next_scheduled_++];
-      host_.request_switch(sw.controller, sw.at_step, sw.blend_steps, 0);
-    }
+    request_scheduled_switches(s);
     const auto n = static_cast<std::uint32_t>(o_.model.dof());
     HostOutput out;
     ControlInput in;
@@ -460,6 +535,50 @@ class Node {
     if (o_.duration > 0.0 && s.sim_time >= o_.duration - 1e-12) finished_ = true;
     if (o_.config.save_state_every > 0 && !o_.save_state.empty() && s.step % o_.config.save_state_every == 0)
       save_state();
+  }
+
+  // The state's writer can see us before our command writer has discovered the plant's reader; a command
+  // written before that would not reach it. With the readers named, wait for those (an observer's reader,
+  // a recorder's, does not count); else for any.
+  void wait_for_command_readers(const StopFlag& stop) {
+    if (o_.command_readers.empty()) {
+      if (!command_writer_.wait_for_readers(1, std::chrono::seconds(2)))
+        spdlog::warn("{}: no reader of the commands yet; sending anyway", o_.node_name);
+      return;
+    }
+    const auto started = Clock::now();
+    auto next_note = started + std::chrono::seconds(2);
+    for (;;) {
+      const std::vector<std::string> missing =
+          node::unreached_nodes(command_writer_, reader_names_, o_.command_readers);
+      if (missing.empty() || stop.requested()) return;
+      const auto now = Clock::now();
+      if (now - started > to_ns(o_.start_timeout)) {
+        spdlog::warn("{}: no command reader of '{}' after {} s; sending anyway", o_.node_name,
+                     missing.front(), o_.start_timeout);
+        return;
+      }
+      if (now >= next_note) {
+        spdlog::info("{}: waiting for the command reader of '{}'", o_.node_name, missing.front());
+        next_note = now + std::chrono::seconds(2);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+
+  // The configuration's switches go through the request path (an id of their own, answered in the status
+  // like a ControllerSelect), each requested at its step: at_step, or the first state at or after `at`.
+  void request_scheduled_switches(const msg::JointState& s) {
+    while (next_scheduled_ < o_.config.switches.size()) {
+      const ScheduledSwitch& sw = o_.config.switches[next_scheduled_];
+      const bool due = sw.at_time ? s.sim_time >= *sw.at_time - 1e-9 * std::max(1.0, std::abs(*sw.at_time))
+                                  : sw.at_step <= s.step;
+      if (!due) break;
+      ++next_scheduled_;
+      const std::uint64_t id = kScheduledRequestIds + next_scheduled_;
+      requests_.first_time(id);
+      submit_switch(sw.controller, sw.at_time ? s.step : sw.at_step, sw.blend_steps, id);
+    }
   }
 
   // The plant holds: this node was started (or restarted) after its predecessor stopped answering. The
@@ -580,6 +699,11 @@ class Node {
     s.selects = selects_;
     s.estimates = estimates_;
     s.estimate_timeouts = estimate_timeouts_;
+    s.slow_estimates = slow_estimates_;
+    s.requests = requests_seen_;
+    s.repeated_requests = requests_.repeats();
+    s.dropped = dropped_;
+    s.timing_dependent = !o_.lockstep || timing_dependent_;
     const HostStatus h = host_.status();
     s.switch_count = h.switch_count;
     s.fallback_active = h.fallback_active;
@@ -636,9 +760,16 @@ class Node {
       finished_estimators_;  // nodes of those roles seen on node_status
   std::string plant_lost_;   // why the run ends failed (the plant is gone), empty while it is there
   Clock::time_point next_plant_check_{};
-  bool estimator_seen_ = false, estimates_silent_ = false;
-  std::optional<std::uint64_t> silent_since_stamp_;
-  std::uint32_t consecutive_estimate_timeouts_ = 0;
+  bool estimates_silent_ = false;
+  std::optional<std::uint64_t> silent_since_stamp_, arrived_stamp_;  // arrived_stamp_: newest estimate taken
+  std::uint64_t slow_estimates_ = 0;
+  std::uint64_t consecutive_timeouts_ = 0;  // lockstep: estimates waited for longer than estimate_timeout
+  bool timing_dependent_ = false;
+  node::WriterFilter state_filter_, estimate_filter_;
+  node::WriterNames reader_names_;
+  node::RequestLedger<Verdict> requests_;
+  std::uint64_t requests_seen_ = 0;
+  std::map<std::string, std::uint64_t> dropped_;
 };
 
 }  // namespace

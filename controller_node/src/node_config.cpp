@@ -102,18 +102,36 @@ NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
     if (!sw.IsSequence()) c.fail(sw, "switches", "expected a list");
     for (std::size_t i = 0; i < sw.size(); ++i) {
       const std::string where = "switches[" + std::to_string(i) + "]";
-      c.only_keys(sw[i], where, {"controller", "at_step", "blend_steps"});
+      c.only_keys(sw[i], where, {"controller", "at_step", "blend_steps", "to", "at", "blend"});
       ScheduledSwitch s;
-      if (!sw[i]["controller"]) c.fail(sw[i], where + ".controller", "missing");
-      if (!sw[i]["at_step"]) c.fail(sw[i], where + ".at_step", "missing");
-      s.controller = c.text(sw[i]["controller"], where + ".controller");
-      s.at_step = c.count(sw[i]["at_step"], where + ".at_step");
-      if (sw[i]["blend_steps"]) {
-        const std::uint64_t b = c.count(sw[i]["blend_steps"], where + ".blend_steps");
-        if (b > 1000000) c.fail(sw[i]["blend_steps"], where + ".blend_steps", "more than 10^6 steps");
+      const auto either = [&](const char* a, const char* b) -> YAML::Node {
+        if (sw[i][a] && sw[i][b]) c.fail(sw[i], where, std::string("give ") + a + " or " + b + ", not both");
+        return sw[i][a] ? sw[i][a] : sw[i][b];
+      };
+      const YAML::Node to = either("controller", "to");
+      if (!to) c.fail(sw[i], where + ".to", "missing");
+      s.controller = c.text(to, where + ".to");
+      if (sw[i]["at_step"] && sw[i]["at"]) c.fail(sw[i], where, "give at_step or at, not both");
+      if (sw[i]["at"]) {
+        const double at = c.number(sw[i]["at"], where + ".at");
+        if (!(at >= 0.0) || !std::isfinite(at)) c.fail(sw[i]["at"], where + ".at", "must be a time >= 0");
+        s.at_time = at;
+      } else if (sw[i]["at_step"]) {
+        s.at_step = c.count(sw[i]["at_step"], where + ".at_step");
+      } else {
+        c.fail(sw[i], where + ".at", "missing (at: seconds, or at_step)");
+      }
+      if (const YAML::Node blend = either("blend_steps", "blend")) {
+        const std::uint64_t b = c.count(blend, where + ".blend");
+        if (b > 1000000) c.fail(blend, where + ".blend", "more than 10^6 steps");
         s.blend_steps = static_cast<std::uint32_t>(b);
       }
-      if (!config.switches.empty() && s.at_step <= config.switches.back().at_step) {
+      const auto key = [](const ScheduledSwitch& x) { return x.at_time ? *x.at_time : -1.0; };
+      if (!config.switches.empty() && config.switches.back().at_time.has_value() != s.at_time.has_value())
+        c.fail(sw[i], where, "switches must all use at or all use at_step");
+      if (!config.switches.empty() && s.at_time && key(s) <= key(config.switches.back()))
+        c.fail(sw[i], where + ".at", "switches must be in increasing time order");
+      if (!config.switches.empty() && !s.at_time && s.at_step <= config.switches.back().at_step) {
         c.fail(sw[i], where + ".at_step", "switches must be in increasing at_step order");
       }
       config.switches.push_back(s);

@@ -18,6 +18,11 @@ std::string NodeSummary::to_json() const {
   j["selects"] = selects;
   j["estimates"] = estimates;
   j["estimate_timeouts"] = estimate_timeouts;
+  j["slow_estimates"] = slow_estimates;
+  j["requests"] = requests;
+  j["repeated_requests"] = repeated_requests;
+  j["timing_dependent"] = timing_dependent;
+  j["dropped"] = dropped;
   j["switch_count"] = switch_count;
   j["fallback_active"] = fallback_active;
   j["active"] = active;

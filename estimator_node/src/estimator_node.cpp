@@ -7,8 +7,10 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "ntvarm/estimation/gradient_estimator.hpp"
 #include "ntvarm/estimation/recursive_least_squares.hpp"
@@ -16,8 +18,10 @@
 #include "ntvarm/estimation/self_tuning_estimator.hpp"
 #include "ntvarm/estimator/sample_pairing.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::estimator {
@@ -104,10 +108,13 @@ class Node {
         node_topic_(participant_),
         state_reader_(participant_, state_topic_, input_qos(o)),
         command_reader_(participant_, command_topic_, input_qos(o)),
-        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         estimate_writer_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
         node_status_(participant_, node_topic_, o.node_name, "estimator", o.robot_id),
-        waitset_(participant_) {
+        waitset_(participant_),
+        state_filter_(participant_, o.state_writers),
+        command_filter_(participant_, o.command_writers),
+        status_names_(participant_) {
     if (o.node_name.empty() || o.node_name.size() > 31)
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
     if (o.source.empty() || o.source.size() > 31)
@@ -152,7 +159,14 @@ class Node {
   }
 
   void handle_node_status() {
-    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
+    node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo& info) {
+      if (tp::to_string_view(s.run_id) != o_.participant.run_id || !info.valid_data) return;
+      // With its peers named, a status counts only from the participant that announces that node.
+      if (state_filter_.filtering() &&
+          status_names_.node_of(info.publication_handle) != tp::to_string_view(s.node)) {
+        ++dropped_["node_status_spoofed"];
+        return;
+      }
       if (s.robot_id == o_.robot_id && tp::to_string_view(s.role) == "plant" &&
           s.state == ntvarm_msg_NODE_FINISHED) {
         spdlog::info("{}: plant '{}' finished at step {}", o_.node_name, tp::to_string_view(s.node), s.step);
@@ -164,18 +178,34 @@ class Node {
   void take_samples() {
     // States first: a command is sent only after its state, so taking commands second never sees a
     // command whose state is still on its way while a later pair is complete.
-    state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo&) {
+    state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo& info) {
       if (s.robot_id != o_.robot_id) return;
+      if (!state_filter_.accepts(info.publication_handle)) return drop("state_wrong_writer", state_filter_);
+      if (beyond_gap(s.step)) return drop("state_step_jump");
       pairing_.offer_state(s.step, tp::view(s.q), tp::view(s.qd));
     });
-    command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo&) {
+    command_reader_.take_each([&](const msg::JointCommand& c, const tp::SampleInfo& info) {
       if (c.robot_id != o_.robot_id) return;
+      if (!command_filter_.accepts(info.publication_handle))
+        return drop("command_wrong_writer", command_filter_);
       if (tp::to_string_view(c.source) != o_.source) {
         ++other_source_;
         return;
       }
+      if (beyond_gap(c.step)) return drop("command_step_jump");
       pairing_.offer_command(c.step, tp::view(c.tau));
     });
+  }
+
+  void drop(const char* reason) { ++dropped_[reason]; }
+  void drop(const char* reason, const node::WriterFilter& filter) {
+    if (dropped_[reason]++ == 0 && !filter.refused_writers().empty())
+      spdlog::warn("{}: ignoring {} of {}", o_.node_name, reason, filter.refused_writers().back());
+  }
+
+  bool beyond_gap(std::uint64_t step) const {
+    const std::uint64_t base = pairing_.last_released().value_or(0);
+    return step > base && step - base > o_.max_step_gap;
   }
 
   void process_ready() {
@@ -198,11 +228,33 @@ class Node {
       }
       last_step_ = p.step;
       if (p.step == next_stamp_) publish_estimate(p.step);
-      if (o_.duration > 0.0 && static_cast<double>(p.step) * o_.dt >= o_.duration - 1e-12) finished_ = true;
+      // The plant applies steps 0 .. duration/dt - 1; the state after the last one gets an answer the plant
+      // never applies, so its pair is not the plant's and is left out (else whether it was paired would
+      // depend on whether it came before the plant's FINISHED).
+      if (o_.duration > 0.0 && static_cast<double>(p.step + 1) * o_.dt >= o_.duration - 1e-12)
+        finished_ = true;
+    }
+  }
+
+  void wait_for_estimate_readers() {
+    if (readers_reached_ || o_.estimate_readers.empty()) return;
+    readers_reached_ = true;
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::nanoseconds(static_cast<std::int64_t>(o_.start_timeout * 1e9));
+    for (;;) {
+      const auto missing = node::unreached_nodes(estimate_writer_, status_names_, o_.estimate_readers);
+      if (missing.empty()) return;
+      if (std::chrono::steady_clock::now() > deadline) {
+        spdlog::warn("{}: no estimate reader of '{}' after {} s; publishing anyway", o_.node_name,
+                     missing.front(), o_.start_timeout);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
 
   void publish_estimate(std::uint64_t stamp) {
+    wait_for_estimate_readers();
     estimator_.flush();
     next_stamp_ = stamp + o_.every;
     const ParameterEstimator& e = estimator_.estimator();
@@ -246,6 +298,7 @@ class Node {
     s.failed_writes = failed_writes_;
     s.valid_estimates = valid_estimates_;
     s.rejected_samples = rejected_;
+    s.dropped = dropped_;
     s.first_step = first_step_;
     s.last_step = last_step_.value_or(0);
     s.published.add(estimate_writer_).add(node_status_.writer());
@@ -270,8 +323,11 @@ class Node {
 
   std::optional<std::uint64_t> last_step_;
   std::uint64_t next_stamp_ = 0, first_step_ = 0;
+  node::WriterFilter state_filter_, command_filter_;
+  node::WriterNames status_names_;
+  std::map<std::string, std::uint64_t> dropped_;
   std::uint64_t other_source_ = 0, estimates_ = 0, valid_estimates_ = 0, rejected_ = 0, failed_writes_ = 0;
-  bool running_ = false, plant_finished_ = false, finished_ = false;
+  bool running_ = false, plant_finished_ = false, finished_ = false, readers_reached_ = false;
 };
 
 }  // namespace

@@ -15,6 +15,7 @@ std::string NodeSummary::to_json() const {
   j["bad_size"] = bad_size;
   j["not_finite"] = not_finite;
   j["missing"] = missing;
+  j["dropped"] = dropped;
   j["estimates"] = estimates;
   j["valid_estimates"] = valid_estimates;
   j["failed_writes"] = failed_writes;

@@ -2,10 +2,13 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +99,25 @@ json final_estimate(const std::string& path) {
   return out;
 }
 
+// Unique on the host and across hosts in practice (wall clock in ns and the launcher's pid); a valid DDS
+// partition name (no wildcard characters).
+std::string make_run_id() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%llx-%d",
+                static_cast<unsigned long long>(ts.tv_sec) * 1000000000ULL +
+                    static_cast<unsigned long long>(ts.tv_nsec),
+                static_cast<int>(getpid()));
+  return buffer;
+}
+
+tp::ParticipantSettings launcher_settings(const Scenario& s, const std::string& run_id) {
+  tp::ParticipantSettings settings = tp::node_settings("launcher", s.security_dir);
+  settings.run_id = run_id;
+  return settings;
+}
+
 struct RunningNode {
   NodeSpec spec;
   std::unique_ptr<ChildProcess> process;  // the current incarnation (a supervised node is restarted in place)
@@ -139,13 +161,12 @@ class NodeSetRun {
   NodeSetRun(const Scenario& s, const LaunchOptions& o, std::string run_dir, std::uint32_t domain)
       : s_(s),
         o_(o),
-        files_{std::move(run_dir)},
+        files_{std::move(run_dir), make_run_id()},
         domain_(domain),
-        participant_(
-            tp::node_participant(domain, s.loopback, {}, tp::node_settings("launcher", s.security_dir))),
+        participant_(tp::node_participant(domain, s.loopback, {}, launcher_settings(s, files_.run_id))),
         node_topic_(participant_),
         status_topic_(participant_),
-        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         status_reader_(participant_, status_topic_, tp::QosProfile::latched()),
         memory_(files_.path("memory.csv")) {}
 
@@ -154,9 +175,9 @@ class NodeSetRun {
     write_node_files(s_, files_);
     write_scenario_as_run();
     std::vector<NodeSpec> nodes = node_set(s_, files_, o_.bin_dir, domain_);
-    print("launch: " + s_.name + " -> " + files_.dir + " (domain " + std::to_string(domain_) + ", " +
-          (s_.lockstep ? "lockstep" : "realtime") + ", " + std::to_string(s_.steps()) + " steps of " +
-          number(s_.dt) + " s)");
+    print("launch: " + s_.name + " -> " + files_.dir + " (domain " + std::to_string(domain_) + ", run " +
+          files_.run_id + ", " + (s_.lockstep ? "lockstep" : "realtime") + ", " + std::to_string(s_.steps()) +
+          " steps of " + number(s_.dt) + " s)");
     std::string failure = start_and_run(nodes);
     stop_all();
     if (failure.empty()) failure = failures_after_the_end();
@@ -388,7 +409,12 @@ class NodeSetRun {
         for (const std::string& l : owners[i]->process->read_lines()) emit(*owners[i], l);
       }
     }
-    node_reader_.take_each([&](const msg::NodeStatus& st, const tp::SampleInfo&) {
+    node_reader_.take_each([&](const msg::NodeStatus& st, const tp::SampleInfo& info) {
+      if (!info.valid_data) return;
+      if (std::string_view(st.run_id) != files_.run_id) {
+        note_other_run(st);
+        return;
+      }
       const std::string name = st.node;
       if (st.state == ntvarm_msg_NODE_READY || st.state == ntvarm_msg_NODE_RUNNING) ready_.insert(name);
       if (st.state == ntvarm_msg_NODE_FAILED)
@@ -397,6 +423,15 @@ class NodeSetRun {
     status_reader_.take_each(
         [&](const msg::PlantStatus& st, const tp::SampleInfo&) { sim_time_ = st.sim_time; });
     sample_memory();
+  }
+
+  // Another launch on this domain: its loop runs in its own partition, so the two do not mix; said once.
+  void note_other_run(const msg::NodeStatus& st) {
+    const std::string run(st.run_id);
+    if (!other_runs_.insert(run).second) return;
+    print("launch: domain " + std::to_string(domain_) + " also has run " + (run.empty() ? "(none)" : run) +
+          " (node '" + std::string(st.node) + "'); this run " + files_.run_id + " is isolated from it");
+    others_.push_back({{"run_id", run}, {"node", std::string(st.node)}});
   }
 
   // Every memory_sample_period_s of wall time: VmRSS and VmHWM of every node still running.
@@ -474,6 +509,8 @@ class NodeSetRun {
     j["duration"] = s_.duration;
     j["seed"] = s_.seed;
     j["domain"] = domain_;
+    j["run_id"] = files_.run_id;
+    j["other_runs"] = others_;  // other launches seen on the domain (isolated from this one)
     j["success"] = r.success;
     j["failure"] = r.failure;
     j["wall_time_s"] = wall;
@@ -521,6 +558,11 @@ class NodeSetRun {
       j["rogue_commands"] = plant.value("rogue_commands", 0);
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
+    // Whether something timing-dependent changed what the controller computed (realtime always; lockstep
+    // only when it went on without an estimate of an estimator that ended or failed).
+    const json controller = read_json_file(files_.path("controller_summary.json"));
+    j["timing_dependent"] =
+        !s_.lockstep || (controller.is_object() && controller.value("timing_dependent", false));
     if (s_.wire) j["wire"] = read_json_file(files_.path("wire_summary.json"));
     if (s_.viz) j["viz"] = read_json_file(files_.path("viz_summary.json"));
     if (s_.recorder) {
@@ -562,6 +604,8 @@ class NodeSetRun {
   std::vector<RunningNode> running_;
   std::map<std::string, std::size_t> lines_seen_;
   std::set<std::string> ready_;
+  std::set<std::string> other_runs_;
+  json others_ = json::array();
   std::vector<std::string> killed_;
   double sim_time_ = 0.0;
   const Clock::time_point started_ = Clock::now();

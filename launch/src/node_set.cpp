@@ -40,6 +40,22 @@ void add_wire_remaps(const Scenario& s, std::vector<std::string>& args) {
   }
 }
 
+// Who each node takes its loop samples from and waits for, by node name: the plant's states and the
+// controller's commands reach the nodes behind a wire through the wire.
+void add_peer_args(const Scenario& s, NodeRole role, std::vector<std::string>& args) {
+  const std::string state_source = s.wire ? "wire" : "plant";
+  if (role == NodeRole::controller) {
+    std::string readers = s.wire ? "wire" : "plant";
+    if (s.estimator) readers += ",estimator";
+    args.insert(args.end(), {"--state-writers", state_source, "--command-readers", readers});
+    if (s.estimator) args.insert(args.end(), {"--estimate-writers", "estimator"});
+  }
+  if (role == NodeRole::estimator) {
+    args.insert(args.end(), {"--state-writers", state_source, "--command-writers", "controller",
+                             "--estimate-readers", "controller"});
+  }
+}
+
 }  // namespace
 
 const char* role_name(NodeRole role) {
@@ -67,6 +83,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   const std::string mode = s.lockstep ? "lockstep" : "realtime";
   const auto common = [&](std::vector<std::string>& a) {
     a.insert(a.end(), {"--domain", dom});
+    if (!files.run_id.empty()) a.insert(a.end(), {"--run-id", files.run_id});
     if (!s.loopback) a.push_back("--no-loopback");
     if (!s.security_dir.empty()) a.insert(a.end(), {"--security", s.security_dir});
   };
@@ -76,6 +93,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
                                  "--compression", s.recorder->compression, "--domain", dom, "--summary",
                                  files.path("recorder_summary.json")});
     if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
+    if (!files.run_id.empty()) n.args.insert(n.args.end(), {"--run-id", files.run_id});
     if (!s.security_dir.empty())
       n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
     nodes.push_back(std::move(n));
@@ -108,6 +126,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
                    "--duration", number(s.duration), "--log", files.path("estimates.csv"), "--summary",
                    files.path("estimator_summary.json")});
     n.args.insert(n.args.end(), s.estimator->args.begin(), s.estimator->args.end());
+    add_peer_args(s, NodeRole::estimator, n.args);
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));
   }
@@ -122,6 +141,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     if (!s.initial_controller_state.empty())
       n.args.insert(n.args.end(), {"--load-state", s.initial_controller_state});
     if (s.estimator) n.args.insert(n.args.end(), {"--estimate-every", std::to_string(s.estimator->every)});
+    add_peer_args(s, NodeRole::controller, n.args);
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));
   }

@@ -13,7 +13,9 @@ transport::TopicRemap CommonNodeOptions::topic_remap() const {
 }
 
 transport::ParticipantSettings CommonNodeOptions::participant(const std::string& node_name) const {
-  return transport::node_settings(node_name, security_dir);
+  transport::ParticipantSettings s = transport::node_settings(node_name, security_dir);
+  s.run_id = run_id;
+  return s;
 }
 
 void add_bus_options(CLI::App& app, CommonNodeOptions& o) {
@@ -27,6 +29,7 @@ void add_identity_options(CLI::App& app, CommonNodeOptions& o) {
   if (!o.name.empty()) name->capture_default_str();
   app.add_option("--security", o.security_dir,
                  "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
+  app.add_option("--run-id", o.run_id, "the launch this node belongs to (its loop traffic's DDS partition)");
 }
 
 void add_remap_option(CLI::App& app, CommonNodeOptions& o) {

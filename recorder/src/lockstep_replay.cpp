@@ -8,6 +8,7 @@
 
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/writer.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/csv_export.hpp"
 #include "ntvarm/recorder/known_types.hpp"
@@ -145,14 +146,25 @@ LockstepReplaySummary lockstep_replay(const LockstepReplayOptions& o, RunControl
   tp::SerializedReader command_reader(participant, command_topic, tp::QosProfile::keep_all());
   tp::WaitSet waitset(participant);
   waitset.attach(command_reader, 0);
-  if (!command_reader.wait_for_writers(1, seconds(o.start_timeout_s)) ||
-      !state_writer.wait_for_readers(1, seconds(o.start_timeout_s))) {
+  if (!o.controller.empty()) {
+    node::WriterNames names(participant);
+    const auto until = Clock::now() + seconds(o.start_timeout_s);
+    while (!node::unreached_nodes(state_writer, names, {o.controller}).empty()) {
+      if (Clock::now() > until) {
+        throw std::runtime_error("play --lockstep: no JointState reader of '" + o.controller + "' within " +
+                                 std::to_string(o.start_timeout_s) + " s");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  } else if (!command_reader.wait_for_writers(1, seconds(o.start_timeout_s)) ||
+             !state_writer.wait_for_readers(1, seconds(o.start_timeout_s))) {
     throw std::runtime_error(
         "play --lockstep: no controller (JointState reader and JointCommand writer) within " +
         std::to_string(o.start_timeout_s) + " s");
+  } else {
+    // Matching is seen from our side only; without a name to wait for, give the controller's side a moment.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  // Matching is seen from our side; give the controller's side the same moment to match us.
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
 
   CommandSink sink(o);
   LockstepReplaySummary summary;

@@ -74,7 +74,7 @@ void visit(const msg::PlantStatus& m, Fields& f) {
       F(late_commands), F(deadline_misses);
 }
 void visit(const msg::NodeStatus& m, Fields& f) {
-  F(node), F(robot_id), F(role), F(state), F(step), F(detail);
+  F(node), F(robot_id), F(role), F(state), F(step), F(detail), F(run_id);
 }
 void visit(const msg::SimControl& m, Fields& f) {
   F(robot_id), F(command), F(until_step), F(realtime_factor), F(request_id);

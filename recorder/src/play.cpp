@@ -14,10 +14,12 @@
 #include <memory>
 #include <optional>
 #include <regex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "ntvarm/mcap/reader.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/recorder/replay_pacer.hpp"
@@ -179,10 +181,37 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
     Output out;
     out.topic = channel.topic;
     out.topic_entity = std::make_unique<tp::UntypedTopic>(participant, *type->descriptor, channel.topic);
+    // A recorded run's partition is that run's; the player plays into its own (or the default partition).
+    if (!qos.partitions.empty() &&
+        std::all_of(qos.partitions.begin(), qos.partitions.end(),
+                    [](const std::string& p) { return p.rfind(tp::kRunPartitionPrefix, 0) == 0; }))
+      qos.partitions.clear();
     out.writer = std::make_unique<tp::SerializedWriter>(participant, *out.topic_entity, qos);
     outputs.emplace(id, std::move(out));
   }
-  if (o.wait_for_readers_s > 0.0) {
+  if (!o.wait_for.empty()) {
+    // By identity: the named subscribers, not a count any other reader satisfies.
+    node::WriterNames names(participant);
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(o.wait_for_timeout_s));
+    for (;;) {
+      std::set<std::string> reached;
+      for (auto& [id, out] : outputs) {
+        for (const auto& guid : out.writer->matched_reader_participants())
+          reached.insert(names.participant_name(guid));
+      }
+      std::string missing;
+      for (const std::string& n : o.wait_for) {
+        if (reached.count(n) == 0) missing += (missing.empty() ? "" : ", ") + n;
+      }
+      if (missing.empty()) break;
+      if (Clock::now() > until) {
+        throw std::runtime_error("play: no reader of " + missing + " after " +
+                                 std::to_string(o.wait_for_timeout_s) + " s (--wait-for)");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  } else if (o.wait_for_readers_s > 0.0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(o.wait_for_readers_s));
     for (auto& [id, out] : outputs) {

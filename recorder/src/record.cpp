@@ -117,6 +117,7 @@ tp::QosProfile reader_qos(const QosClass& c) {
   q.reliability = c.reliability;
   q.durability = c.durability;
   q.partitions = c.partitions;
+  q.all_runs = true;  // exactly the writers' partitions (the default one included), whatever the run
   return q;
 }
 
@@ -151,7 +152,10 @@ class Recorder {
                          {"topics_regex", o.topics_regex},
                          {"compression", std::string(mcap::compression_name(o.compression))}}});
     if (o.subscribe_default_topics) {
-      const QosClass reliable_volatile{tp::Reliability::reliable, tp::Durability::volatile_data, {}};
+      // In a run, the loop's topics are in the run's partition.
+      std::vector<std::string> run;
+      if (!participant_.run_partition().empty()) run.push_back(participant_.run_partition());
+      const QosClass reliable_volatile{tp::Reliability::reliable, tp::Durability::volatile_data, run};
       for (const KnownType& t : known_types()) {
         const std::string topic(t.default_topic);
         if (wanted(topic)) ensure_reader(topic, &t, reliable_volatile);
@@ -234,10 +238,21 @@ class Recorder {
     return index;
   }
 
+  // A recorder of a run records that run's partition and the default one (the node statuses of every run),
+  // never another run's loop.
+  bool in_another_run(const tp::DiscoveredPublication& p) {
+    const std::string& run = participant_.run_partition();
+    if (run.empty() || p.qos.partitions.empty()) return false;
+    if (p.qos.partitions.size() == 1 && p.qos.partitions.front() == run) return false;
+    if (skipped_.insert(p.topic_name + " (another run)").second)
+      log("skipping a writer on '" + p.topic_name + "' of another run (" + describe(p.qos) + ")");
+    return true;
+  }
+
   void on_publication(const tp::DiscoveredPublication& p) {
     if (!p.alive) return;  // keep its owner: samples it wrote may still wait in a reader
     Publication pub{std::nullopt, p.qos};
-    if (!p.local && wanted(p.topic_name)) {
+    if (!p.local && wanted(p.topic_name) && !in_another_run(p)) {
       const KnownType* type = find_type(p.type_name);
       const auto existing = topics_.find(p.topic_name);
       if (type == nullptr) {

@@ -363,7 +363,7 @@ TEST(ControllerHost, EstimateIsAppliedAtStampPlusLatencyExactly) {
   nan(3) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(host.offer_estimate(30, nan));
   EXPECT_FALSE(host.offer_estimate(31, Eigen::VectorXd::Ones(7)));
-  EXPECT_FALSE(host.offer_estimate(25, estimate));
+  EXPECT_FALSE(host.offer_estimate(20, estimate));  // the stamp already accepted
   // Late (its step 32 + 5 is already computed... here 39 >= 37): applied at the next step.
   Eigen::VectorXd newer = estimate * 1.1;
   EXPECT_TRUE(host.offer_estimate(32, newer));
@@ -374,6 +374,29 @@ TEST(ControllerHost, EstimateIsAppliedAtStampPlusLatencyExactly) {
   EXPECT_EQ(c.rejected, 3u);
   EXPECT_EQ(c.late, 1u);
   EXPECT_EQ(c.applied, 2u);
+}
+
+// A refused estimate with a far-future stamp (a NaN bit pattern read as a step) must not be remembered as the
+// newest stamp: every later, legitimate estimate would then count as out of order and be ignored.
+TEST(ControllerHost, RefusedEstimateDoesNotShutOutLaterOnes) {
+  const Model model = thesis_two_link();
+  HostConfig config;
+  config.controllers = {{"stc", "self_tuning_computed_torque", {}}};
+  config.active = "stc";
+  config.estimate_latency_steps = 1;
+  ControllerHost host(config, node_builder(model), model.dof());
+  const auto& stc = dynamic_cast<const SelfTuningComputedTorque&>(*host.find("stc"));
+  Eigen::VectorXd estimate = inertial_parameters(model);
+  Eigen::VectorXd nan = estimate;
+  nan(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(host.offer_estimate(9221120237041090560ULL, nan));
+  EXPECT_FALSE(host.offer_estimate(9221120237041090561ULL, Eigen::VectorXd::Ones(3)));
+  EXPECT_FALSE(host.status().estimates.newest_stamp.has_value());
+  const Eigen::Vector2d q(0.1, 0.2);
+  ASSERT_TRUE(host.offer_estimate(10, estimate));
+  for (std::uint64_t k = 0; k <= 11; ++k) host.step(k, at_rest(q, static_cast<double>(k) * kDt));
+  EXPECT_EQ(stc.parameters(), estimate);
+  EXPECT_EQ(host.status().estimates.applied_stamp, 10u);
 }
 
 TEST(ControllerHost, SkippedStepSendsTheHoldTorqueAndKeepsTheActiveLaw) {

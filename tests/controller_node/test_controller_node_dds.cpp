@@ -507,13 +507,15 @@ TEST(ControllerNodeDds, SurvivesBadInputAndSwitchesOnRequest) {
 }
 
 // Lockstep with an estimator every 10 steps and L = 1: the command of step 11 waits for the estimate
-// stamped 10; when it does not come within the timeout the node goes on and flags the command stale.
+// stamped 10. One that does not come is waited for, with a progress message every estimate timeout, and
+// after the wait limit the run fails: it never goes on with a result that depends on the timing.
 TEST(ControllerNodeDds, LockstepWaitsForTheEstimate) {
   const int domain = domain_for(5);
-  ChildProcess node({NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl", "--controller",
-                     "stc=self_tuning_computed_torque", "--trajectory", "hold", "--estimate-every", "10",
-                     "--estimate-latency", "1", "--estimate-timeout", "1.5", "--log-level", "warn"},
-                    domain, temp_path("estimate.node"));
+  ChildProcess node(
+      {NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl", "--controller", "stc=self_tuning_computed_torque",
+       "--trajectory", "hold", "--estimate-every", "10", "--estimate-latency", "1", "--estimate-timeout",
+       "0.5", "--estimate-wait-limit", "3", "--log-level", "warn"},
+      domain, temp_path("estimate.node"));
   FakePlant plant(domain);
   ASSERT_TRUE(plant.wait_for_node()) << node.err();
   const Eigen::Vector2d q(0.3, 0.2);
@@ -522,29 +524,23 @@ TEST(ControllerNodeDds, LockstepWaitsForTheEstimate) {
     ASSERT_TRUE(c) << "step " << k << "\n" << node.err();
     EXPECT_EQ(c->flags, 0u);
   }
-  // Step 11 needs the estimate of step 10: no command while it is missing (0.5 s of the 1.5 s timeout).
-  EXPECT_FALSE(plant.exchange_within(11, q, milliseconds(500)));
+  // Step 11 needs the estimate of step 10: no command while it is missing (longer than the timeout).
+  EXPECT_FALSE(plant.exchange_within(11, q, milliseconds(1000)));
   plant.publish_estimate(10, inertial_parameters(load_robot("thesis2link")));
   const auto c11 = plant.receive(11, seconds(10));
   ASSERT_TRUE(c11) << node.err();
   EXPECT_EQ(c11->flags, 0u);
   for (std::uint64_t k = 12; k <= 20; ++k)
     ASSERT_TRUE(plant.exchange_within(k, q, seconds(10))) << "step " << k;
-  // The estimate of step 20 never comes: step 21 is answered after the timeout, flagged stale.
+  // The estimate of step 20 never comes: no command for step 21, and after the 3 s limit the node fails.
   const auto start = std::chrono::steady_clock::now();
-  const auto c21 = plant.exchange_within(21, q, seconds(10));
+  EXPECT_FALSE(plant.exchange_within(21, q, seconds(2)));
+  const std::optional<int> rc = node.wait_for(seconds(10));
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ASSERT_TRUE(c21) << node.err();
-  EXPECT_EQ(c21->flags, 4u);  // COMMAND_STALE
-  EXPECT_GE(waited, 1.4);
-  // It does not wait again for the same stamp.
-  const auto c22 = plant.exchange_within(22, q, milliseconds(1000));
-  ASSERT_TRUE(c22);
-  EXPECT_EQ(c22->flags, 0u);
-  plant.finish();
-  EXPECT_EQ(node.wait_for(seconds(10)), 0) << node.err();
-  EXPECT_EQ(json_number(node.out(), "estimate_timeouts"), 1.0) << node.out();
-  EXPECT_EQ(json_number(node.out(), "estimates"), 1.0) << node.out();
+  EXPECT_EQ(rc, std::optional<int>(2)) << node.err();
+  EXPECT_GE(waited, 3.0);
+  EXPECT_NE(node.err().find("still waiting for the estimate stamped 20"), std::string::npos) << node.err();
+  EXPECT_NE(node.err().find("no estimate stamped 20 for step 21"), std::string::npos) << node.err();
 }
 
 }  // namespace

@@ -99,5 +99,27 @@ TEST(NodeConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THROW(load_node_config("/nonexistent/ntvarm.yaml"), ConfigError);
 }
 
+TEST(NodeConfig, SwitchesByTimeWithTheShortKeys) {
+  const NodeConfig c =
+      parse_node_config(R"(controllers: [{name: pd, type: pd_gravity}, {name: ct, type: computed_torque}]
+switches: [{at: 3.0, to: ct, blend: 50}, {at: 4.5, to: pd}]
+)",
+                        "t.yaml");
+  ASSERT_EQ(c.switches.size(), 2u);
+  EXPECT_EQ(c.switches[0].controller, "ct");
+  ASSERT_TRUE(c.switches[0].at_time.has_value());
+  EXPECT_EQ(*c.switches[0].at_time, 3.0);
+  EXPECT_EQ(c.switches[0].blend_steps, 50u);
+  EXPECT_EQ(c.switches[1].blend_steps, 0u);
+  const std::string both =
+      "controllers: [{name: pd, type: pd_gravity}]\nswitches: [{at: 1, at_step: 5, to: pd}]\n";
+  EXPECT_THROW(parse_node_config(both, "t.yaml"), ConfigError);
+  const std::string backwards =
+      "controllers: [{name: pd, type: pd_gravity}]\nswitches: [{at: 2, to: pd}, {at: 1, to: pd}]\n";
+  EXPECT_THROW(parse_node_config(backwards, "t.yaml"), ConfigError);
+  const std::string negative = "controllers: [{name: pd, type: pd_gravity}]\nswitches: [{at: -1, to: pd}]\n";
+  EXPECT_THROW(parse_node_config(negative, "t.yaml"), ConfigError);
+}
+
 }  // namespace
 }  // namespace ntvarm::controller

@@ -106,6 +106,8 @@ Result run(const Scenario& sc, int domain) {
                                         "1",
                                         "--estimate-timeout",
                                         std::to_string(sc.estimate_timeout),
+                                        "--estimate-give-up-after",
+                                        sc.kill_estimator_at > 0.0 ? "3" : "0",
                                         "--log-level",
                                         "warn"};
   ctrl_args.insert(ctrl_args.end(), sc.trajectory.begin(), sc.trajectory.end());

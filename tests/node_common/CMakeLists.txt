@@ -1,3 +1,4 @@
 # What the node executables share (node_common).
 ntvarm_add_test(test_node_common node SOURCES test_latency_histogram.cpp test_realtime_threads.cpp
+  test_request_ledger.cpp
   LIBS ntvarm_node_common)

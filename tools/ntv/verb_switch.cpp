@@ -1,8 +1,11 @@
 // ntv switch NAME [--robot-id N] [--domain D] [--at-step K] [--blend N] [--timeout S]
-// Asks the controller node of a robot to switch its active controller, then waits for the ControllerStatus
-// that resolves the request (its last_request_id). Exit code 0: accepted; 1: refused; 3: no answer.
+// Finds the controller node of a robot by its NodeStatus, asks it to switch its active controller (the
+// request re-sent until answered; the node acts once per request id), and waits for the ControllerStatus
+// that resolves the request (its last_request_id). Exit code 0: accepted; 1: refused; 3: no node or no
+// answer.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -10,6 +13,7 @@
 
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
+#include "peer_lookup.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -27,6 +31,7 @@ struct SwitchOptions {
   double timeout = 10.0;
   std::uint64_t request_id = 0;
   bool no_loopback = false;
+  std::string run_id;
 };
 
 std::uint64_t fresh_request_id() {
@@ -39,7 +44,13 @@ int run_switch(const SwitchOptions& o) {
   const std::uint32_t domain =
       o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
   const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
+  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
+  // The controller of this robot by its announced identity (which also names its run, whose partition the
+  // request goes to).
+  const auto peer = find_peer(participant, {"controller", o.robot_id, {}, o.run_id}, timeout, "ntv switch");
+  if (!peer) return 3;
   tp::Topic<msg::ControllerSelect> select_topic(participant);
   tp::Topic<msg::ControllerStatus> status_topic(participant);
   tp::Writer<msg::ControllerSelect> writer(participant, select_topic, tp::QosProfile::reliable());
@@ -47,22 +58,21 @@ int run_switch(const SwitchOptions& o) {
   tp::WaitSet waitset(participant);
   waitset.attach(reader, 1);
 
-  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  // Volatile request: it goes only to nodes running now, so a node started later never acts on it.
-  if (!writer.wait_for_readers(1, timeout)) {
-    std::fprintf(stderr, "ntv switch: no controller node is listening on domain %u\n", domain);
-    return 3;
-  }
   tp::Sample<msg::ControllerSelect> s;
   s->robot_id = o.robot_id;
   tp::assign_string(s->controller, o.controller, "controller");
   s->at_step = o.at_step;
   s->blend_steps = o.blend;
   s->request_id = id;
-  writer.write(s);
-
+  // Volatile and re-sent until answered: a copy written before the controller's reader matched ours is lost
+  // to it, and the controller acts on the first copy of an id and answers every copy.
+  constexpr auto kResendEvery = std::chrono::milliseconds(200);
+  auto next_send = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() < deadline) {
+    if (std::chrono::steady_clock::now() >= next_send) {
+      writer.write(s);
+      next_send = std::chrono::steady_clock::now() + kResendEvery;
+    }
     bool answered = false, accepted = false;
     std::string active, event;
     reader.take_each([&](const msg::ControllerStatus& st, const tp::SampleInfo&) {
@@ -73,16 +83,16 @@ int run_switch(const SwitchOptions& o) {
       event = std::string(tp::to_string_view(st.last_event));
     });
     if (answered) {
-      std::printf("%s: request %llu for '%s' on robot %u; active '%s'; %s\n",
+      std::printf("%s: request %llu for '%s' on robot %u (controller '%s'); active '%s'; %s\n",
                   accepted ? "accepted" : "refused", static_cast<unsigned long long>(id),
-                  o.controller.c_str(), o.robot_id, active.c_str(), event.c_str());
+                  o.controller.c_str(), o.robot_id, peer->name.c_str(), active.c_str(), event.c_str());
       return accepted ? 0 : 1;
     }
-    waitset.wait(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now()));
+    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline, next_send) -
+                                                                      std::chrono::steady_clock::now()));
   }
-  std::fprintf(stderr, "ntv switch: no answer to request %llu within %g s\n",
-               static_cast<unsigned long long>(id), o.timeout);
+  std::fprintf(stderr, "ntv switch: no answer from controller '%s' to request %llu within %g s\n",
+               peer->name.c_str(), static_cast<unsigned long long>(id), o.timeout);
   return 3;
 }
 
@@ -102,6 +112,8 @@ Run add_switch_verb(CLI::App& app) {
   sub->add_option("--timeout", o->timeout, "seconds to wait for a node and for its answer")
       ->capture_default_str();
   sub->add_option("--request-id", o->request_id, "request id (default: from the clock)");
+  sub->add_option("--run-id", o->run_id,
+                  "the run whose controller to ask (needed when several share the domain)");
   sub->add_flag("--no-loopback", o->no_loopback, "use Cyclone's default network configuration");
   return [o] { return run_switch(*o); };
 }

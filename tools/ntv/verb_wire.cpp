@@ -20,6 +20,7 @@
 #include "ntvarm/transport/transport.hpp"
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/wire_config.hpp"
+#include "peer_lookup.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -41,6 +42,7 @@ struct WireOptions {
   int domain = -1;
   bool no_loopback = false;
   bool json = false;
+  std::string run_id;
 };
 
 std::uint64_t fresh_request_id() {
@@ -119,18 +121,17 @@ int run_set(WireOptions o) {
   const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
   const std::uint32_t domain = domain_of(o);
   tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
+  // The wire node by its announced identity (its run's partition is where the request goes).
+  const auto peer =
+      find_peer(participant, {"wire", std::nullopt, o.node, o.run_id}, seconds_ns(o.timeout), "ntv wire");
+  if (!peer) return 3;
   tp::Topic<msg::WireControl> control_topic(participant);
   tp::Topic<msg::WireStatus> status_topic(participant);
   tp::Writer<msg::WireControl> writer(participant, control_topic, tp::QosProfile::reliable());
-  tp::Reader<msg::WireStatus> reader(participant, status_topic, tp::QosProfile::latched());
+  tp::Reader<msg::WireStatus> reader(participant, status_topic, tp::QosProfile::latched(64));
   tp::WaitSet waitset(participant);
   waitset.attach(reader, 1);
   const auto deadline = Clock::now() + seconds_ns(o.timeout);
-  // Volatile request: only wire nodes running now act on it.
-  if (!writer.wait_for_readers(1, seconds_ns(o.timeout))) {
-    std::fprintf(stderr, "ntv wire: no wire node is listening on domain %u\n", domain);
-    return 3;
-  }
   tp::Sample<msg::WireControl> c;
   tp::assign_string(c->node, o.node, "node");
   c->request_id = id;
@@ -139,9 +140,8 @@ int run_set(WireOptions o) {
   c->reset = o.reset;
   tp::assign_string(c->settings, text, "settings");
   c->at_step = o.at_step;
-  // Resent until answered: the first match counted above may be another reader of the topic (a recorder)
-  // rather than the wire node, and a volatile request written before the wire node matched is lost to it.
-  // The node applies a request id once and answers every copy.
+  // Re-sent until answered: a volatile request written before the wire node's reader matched ours is lost to
+  // it. The node applies a request id once and answers every copy with its first verdict.
   constexpr auto kResendEvery = std::chrono::milliseconds(250);
   auto next_send = Clock::now();
   while (Clock::now() < deadline) {
@@ -171,6 +171,8 @@ int run_set(WireOptions o) {
 
 int run_show(const WireOptions& o) {
   tp::Participant participant = tp::node_participant(domain_of(o), !o.no_loopback);
+  if (!find_peer(participant, {"wire", std::nullopt, o.node, o.run_id}, seconds_ns(o.timeout), "ntv wire"))
+    return 3;
   tp::Topic<msg::WireStatus> status_topic(participant);
   tp::Reader<msg::WireStatus> reader(participant, status_topic, tp::QosProfile::latched());
   tp::WaitSet waitset(participant);
@@ -252,6 +254,7 @@ void add_common(CLI::App* sub, WireOptions& o) {
   sub->add_option("--node", o.node, "the wire node's name (default: every wire node)");
   sub->add_option("--domain", o.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   sub->add_flag("--no-loopback", o.no_loopback, "use Cyclone's default network configuration");
+  sub->add_option("--run-id", o.run_id, "the run whose wire node to address (needed when several share it)");
 }
 
 }  // namespace

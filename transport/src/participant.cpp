@@ -64,12 +64,14 @@ Participant::Participant(const Domain& domain)
 Participant::Participant(std::uint32_t domain_id, const ParticipantSettings& settings)
     : handle_(detail::adopt(dds_create_participant(domain_id, participant_qos(settings).get(), nullptr),
                             create_what(domain_id, settings))),
-      domain_id_(domain_id) {}
+      domain_id_(domain_id),
+      run_partition_(transport::run_partition(settings.run_id)) {}
 
 Participant::Participant(const Domain& domain, const ParticipantSettings& settings)
     : handle_(detail::adopt(dds_create_participant(domain.id(), participant_qos(settings).get(), nullptr),
                             create_what(domain.id(), settings), {domain.handle()})),
-      domain_id_(domain.id()) {}
+      domain_id_(domain.id()),
+      run_partition_(transport::run_partition(settings.run_id)) {}
 
 ParticipantSettings node_settings(const std::string& node_name, const std::string& security_dir) {
   ParticipantSettings s;
@@ -109,6 +111,15 @@ Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap 
                                                 : Participant(Domain(domain_id, loopback_config()), settings);
   participant.set_topic_remap(std::move(remap));
   return participant;
+}
+
+std::string run_partition(const std::string& run_id) {
+  return run_id.empty() ? "" : kRunPartitionPrefix + run_id;
+}
+
+QosProfile Participant::in_run(const QosProfile& qos) const {
+  if (qos.all_runs || !qos.partitions.empty() || run_partition_.empty()) return qos;
+  return qos.in_partitions({run_partition_});
 }
 
 }  // namespace ntvarm::transport

@@ -28,6 +28,12 @@ QosProfile QosProfile::latched(std::int32_t depth) {
   return q;
 }
 
+QosProfile QosProfile::across_runs() const {
+  QosProfile q = *this;
+  q.all_runs = true;
+  return q;
+}
+
 QosProfile QosProfile::in_partitions(std::vector<std::string> names) const {
   QosProfile q = *this;
   q.partitions = std::move(names);

@@ -25,7 +25,7 @@ ReaderBase::ReaderBase(const Participant& participant, const detail::HandlePtr& 
                        const QosProfile& qos)
     : topic_name_(std::move(topic_name)) {
   const detail::QosPtr endpoint = detail::endpoint_qos(qos);
-  const detail::QosPtr group = detail::group_qos(qos);
+  const detail::QosPtr group = detail::group_qos(participant.in_run(qos));
   const detail::HandlePtr subscriber =
       detail::adopt(dds_create_subscriber(participant.handle()->entity(), group.get(), nullptr),
                     "create_subscriber for '" + topic_name_ + "'", {participant.handle()});

@@ -2,6 +2,8 @@
 
 #include <dds/dds.h>
 
+#include <cstring>
+
 #include "dds_qos.hpp"
 #include "ntvarm/transport/error.hpp"
 #include "poll_until.hpp"
@@ -12,7 +14,7 @@ WriterBase::WriterBase(const Participant& participant, const detail::HandlePtr& 
                        const QosProfile& qos)
     : topic_name_(std::move(topic_name)) {
   const detail::QosPtr endpoint = detail::endpoint_qos(qos);
-  const detail::QosPtr group = detail::group_qos(qos);
+  const detail::QosPtr group = detail::group_qos(participant.in_run(qos));
   const detail::HandlePtr publisher =
       detail::adopt(dds_create_publisher(participant.handle()->entity(), group.get(), nullptr),
                     "create_publisher for '" + topic_name_ + "'", {participant.handle()});
@@ -50,6 +52,22 @@ std::int32_t WriterBase::matched_readers() const {
 
 bool WriterBase::wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const {
   return detail::poll_until([&] { return matched_readers() >= count; }, timeout);
+}
+
+std::vector<std::array<std::uint8_t, 16>> WriterBase::matched_reader_participants() const {
+  std::vector<dds_instance_handle_t> handles(64);
+  const dds_return_t n = dds_get_matched_subscriptions(writer_->entity(), handles.data(), handles.size());
+  if (n < 0) check_return(n, "get_matched_subscriptions on '" + topic_name_ + "'");
+  std::vector<std::array<std::uint8_t, 16>> out;
+  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(handles.size()); ++i) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer_->entity(), handles[i]);
+    if (e == nullptr) continue;  // unmatched in between
+    std::array<std::uint8_t, 16> guid{};
+    std::memcpy(guid.data(), e->participant_key.v, guid.size());
+    out.push_back(guid);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return out;
 }
 
 bool WriterBase::wait_for_acknowledgments(std::chrono::nanoseconds timeout) const {

@@ -11,6 +11,7 @@
 
 #include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
+#include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
@@ -97,7 +98,7 @@ class WireNode {
         node_topic_(participant_),
         control_reader_(participant_, control_topic_, tp::QosProfile::keep_all()),
         status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
-        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8)),
+        node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         node_status_(participant_, node_topic_, o.config.name, "wire"),
         waitset_(participant_) {
     for (const RelaySpec& spec : c_.relays) relays_.push_back(make_relay(participant_, c_, spec));
@@ -233,6 +234,7 @@ class WireNode {
 
   bool plant_finished() {
     node_reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo&) {
+      if (tp::to_string_view(s.run_id) != o_.participant.run_id) return;  // another run on the domain
       if (tp::to_string_view(s.role) == "plant" && s.state == ntvarm_msg_NODE_FINISHED)
         plant_finished_ = true;
     });
@@ -251,13 +253,15 @@ class WireNode {
       request.reset = m.reset;
       request.settings = std::string(tp::to_string_view(m.settings));
       request.at_step = m.at_step;
-      // Requesters resend until they see their answer (a first copy can reach only another reader of the
-      // topic, a recorder say, before this node has matched): a repeated id is answered again, applied once.
-      const bool repeated = m.request_id != 0 && !handled_requests_.insert(m.request_id).second;
+      // Requesters re-send until they see their answer (a first copy can be lost before this node matched the
+      // requester): a repeated id is applied once and answered with the verdict of its first copy, not with
+      // whatever the relay did since.
+      const bool repeated = !requests_.first_time(m.request_id);
       for (const auto& r : relays_) {
         if (r->spec().topic == topic && r->spec().direction == direction) {
           if (repeated) {
-            publish_status(*r);
+            requests_.count_repeat();
+            if (const auto v = requests_.verdict(m.request_id)) publish_status(*r, &*v);
             return;
           }
           spdlog::info("{}: request {} for {}@{}: {}{}{}", c_.name, m.request_id, topic, to_string(direction),
@@ -277,8 +281,17 @@ class WireNode {
     });
   }
 
-  void publish_status(const Relay& r) {
+  struct Verdict {
+    std::uint64_t request_id = 0;
+    bool accepted = false;
+    std::string change;
+  };
+
+  // `again`: answering a repeated request with its first verdict.
+  void publish_status(const Relay& r, const Verdict* again = nullptr) {
     const RelayStatus st = r.status();
+    requests_.decide(st.last_request_id,
+                     Verdict{st.last_request_id, st.last_request_accepted, st.last_change});
     tp::Sample<msg::WireStatus> s;
     tp::assign_string(s->node, c_.name, "node");
     tp::assign_string(s->topic, r.spec().topic, "topic");
@@ -302,9 +315,10 @@ class WireNode {
     s->superseded = st.counters.superseded;
     fill(s->active, st.active);
     s->change_count = st.change_count;
-    s->last_request_id = st.last_request_id;
-    s->last_request_accepted = st.last_request_accepted;
-    tp::assign_string(s->last_change, fit(st.last_change, 160), "last_change");
+    const Verdict v = again ? *again : Verdict{st.last_request_id, st.last_request_accepted, st.last_change};
+    s->last_request_id = v.request_id;
+    s->last_request_accepted = v.accepted;
+    tp::assign_string(s->last_change, fit(v.change, 160), "last_change");
     write_status(s);
   }
 
@@ -318,6 +332,7 @@ class WireNode {
     s->mode = c_.mode == Mode::lockstep ? ntvarm_msg_LOCKSTEP : ntvarm_msg_REALTIME;
     s->wall_time_ns = wall_time_ns();
     fill(s->active, ImpairmentSettings{});
+    requests_.decide(request_id, Verdict{request_id, false, why});
     s->last_request_id = request_id;
     s->last_request_accepted = false;
     tp::assign_string(s->last_change, fit(why, 160), "last_change");
@@ -355,7 +370,7 @@ class WireNode {
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;
   std::uint64_t wakeups_ = 0;
-  std::unordered_set<std::uint64_t> handled_requests_;  // WireControl request ids already acted on
+  node::RequestLedger<Verdict> requests_;  // WireControl request ids acted on, with their first verdict
 };
 
 }  // namespace

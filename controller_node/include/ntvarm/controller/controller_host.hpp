@@ -91,7 +91,7 @@ struct SwitchOutcome {
 
 struct EstimateCounters {
   std::uint64_t offered = 0, applied = 0, rejected = 0, late = 0;
-  std::optional<std::uint64_t> newest_stamp;   // newest stamp offered (valid or not)
+  std::optional<std::uint64_t> newest_stamp;   // newest stamp accepted
   std::optional<std::uint64_t> applied_stamp;  // stamp of the estimate in use
 };
 
@@ -153,7 +153,8 @@ class ControllerHost {
   std::vector<SwitchOutcome> take_outcomes();
 
   /// Returns false (and counts it) when the estimate is ignored: non-finite, no hosted controller takes
-  /// this size, or stamped at or before an estimate already offered. A valid estimate whose step k_e + L has
+  /// this size, or stamped at or before an estimate already accepted. An ignored estimate changes nothing
+  /// else. A valid estimate whose step k_e + L has
   /// already been computed is applied at the next step and counted late.
   bool offer_estimate(std::uint64_t stamp_step, const Eigen::VectorXd& parameters);
 

@@ -6,16 +6,23 @@
 // ntvarm/shadow_command (JointCommand, controller = the shadow's name), ntvarm/controller_status (latched,
 // on change and every status_every steps), ntvarm/node_status (latched: READY, RUNNING, FINISHED).
 // Lockstep estimates: with estimate_every = E > 0 the estimator stamps its estimates at steps E, 2E, ...;
-// before computing step k the node waits (up to estimate_timeout of wall time) for the newest stamp k_e
-// with k_e + L <= k, so a run does not depend on how fast the estimator is. After a timeout it goes on
-// with the estimate it has, flags the command stale and logs it.
-// Scheduled switches of the configuration are requested when their step comes (request id 0).
-// The node follows the first writer of its robot's states and ignores (counts) states of any other.
+// before computing step k the node waits for the newest stamp k_e with k_e + L <= k, so a run does not
+// depend on how fast the estimator is: it says so every estimate_timeout and fails the run after
+// estimate_wait_limit. Only an estimator that announced its end or failure (NodeStatus) is not waited for;
+// the commands are then flagged stale and the summary says the run was timing-dependent. Realtime: it waits
+// estimate_timeout at most, and a run that went on without an estimate says so the same way.
+// Requests (ControllerSelect) are idempotent by request id: the first copy is acted on, every repeat is
+// answered with the first verdict. Scheduled switches of the configuration (at_step, or at: a simulated
+// time) go through the same path with ids of their own, at exactly their step.
+// The node takes states and estimates only from the writers its options name (state_writers,
+// estimate_writers), follows the first such writer of its robot's states, and drops (counts per reason)
+// samples of any other writer and samples whose step jumps by more than max_step_gap.
 // Nothing that arrives makes it stop: a state of the wrong size or not finite is counted and answered with
 // the hold torque; a duplicate or old step is counted and ignored.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "ntvarm/controller/node_config.hpp"
@@ -46,6 +53,19 @@ struct NodeOptions {
   // before the first step, saved at the end ("training", Section 5.3). Empty: neither.
   std::string load_state;
   std::string save_state;
+  // The peers, by the node names their participants announce (empty: any writer / any reader): states are
+  // taken only from `state_writers`, estimates only from `estimate_writers`, and the first command waits
+  // until a reader of each of `command_readers` is matched.
+  std::vector<std::string> state_writers, estimate_writers, command_readers;
+  // A state or estimate whose step lies more than this beyond the last state's is dropped (a corrupted or
+  // forged step must not decide which later samples are taken).
+  std::uint64_t max_step_gap = 100000;
+  // Lockstep: how long to wait for an awaited estimate, with a progress message every estimate_timeout,
+  // before the run fails (an estimate that does not come must not silently change the run).
+  double estimate_wait_limit = 60.0;
+  // Lockstep, opt-in: go on without an awaited estimate after estimate_timeout, and stop waiting for the
+  // estimator after this many in a row (the run is then timing-dependent, and says so). 0: never.
+  std::uint64_t estimate_give_up_after = 0;
 };
 
 struct NodeSummary {
@@ -54,6 +74,12 @@ struct NodeSummary {
   std::uint64_t receive_thread_states = 0;  // realtime: states answered in DDS's receive thread
   std::uint64_t bad_states = 0, duplicate_states = 0, other_robot_states = 0, foreign_states = 0;
   std::uint64_t selects = 0, estimates = 0, estimate_timeouts = 0;
+  std::uint64_t slow_estimates = 0;  // lockstep: awaited longer than estimate_timeout (waited, not skipped)
+  std::uint64_t requests = 0, repeated_requests = 0;  // distinct request ids; copies answered again
+  std::map<std::string, std::uint64_t> dropped;       // loop samples dropped, per reason
+  // Something timing-dependent changed what was computed (an estimate used late or not at all); a lockstep
+  // run with this false computed what its inputs determine.
+  bool timing_dependent = false;
   std::uint32_t switch_count = 0;
   bool fallback_active = false;
   std::string active;

@@ -14,6 +14,7 @@
 //   estimate_every: 10           # the estimator's period in steps (0: no estimator, do not wait; default 0)
 //   switches:                    # scheduled switches (a scenario), each as a ControllerSelect would ask
 //     - {controller: adaptive, at_step: 1000, blend_steps: 200}
+//     - {to: ct, at: 3.0, blend: 50}   # the same by simulated time [s] (the first state at or after it)
 //   takeover_blend_steps: 100    # a node that starts while the plant holds (STATE_HOLD_ACTIVE: it was
 //                                # restarted) blends from the plant's hold torque to its law over this many
 //                                # steps (0: takes over at once; default 100)
@@ -32,6 +33,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,6 +50,7 @@ using ConfigError = YamlError;
 struct ScheduledSwitch {
   std::string controller;
   std::uint64_t at_step = 0;
+  std::optional<double> at_time;  // `at` [s of simulated time]: at the first state at or after it
   std::uint32_t blend_steps = 0;
 };
 

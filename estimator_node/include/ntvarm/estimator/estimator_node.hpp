@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,8 @@ struct NodeOptions {
   bool initial_from_model = false;  // start at the model's values instead of 0
   std::uint64_t every = 10;         // steps between estimates (>= 1)
   std::size_t warmup_samples = 0;   // first samples only fill the filters
-  double duration = 0.0;            // stop after the pair with sim_time >= duration (0: no limit)
+  double duration =
+      0.0;  // stop after the pair of the last step the plant applies (sim_time + dt >= duration; 0: no limit)
   // Read states and commands best-effort instead of reliable keep-all. A reliable reader that dies
   // unannounced (SIGKILL) stays matched until its lease expires, and the lockstep writers' histories fill
   // with samples it never acknowledges: the plant's state write then times out and the plant stops. A
@@ -58,12 +60,24 @@ struct NodeOptions {
   // missing) and the run is no longer bit-for-bit repeatable.
   bool best_effort_inputs = false;
   std::string log_path;  // CSV of every published estimate (empty: none)
+  // The peers, by the node names their participants announce (empty: any writer): states only from
+  // `state_writers`, commands only from `command_writers` (besides their source field).
+  std::vector<std::string> state_writers, command_writers;
+  // Before the first estimate, wait (up to start_timeout) for the estimate readers of these nodes: an
+  // estimate lost to a reader that matched late would leave a lockstep controller waiting for it.
+  std::vector<std::string> estimate_readers;
+  double start_timeout = 30.0;
+  // A state or command whose step lies more than this beyond the last pair's is dropped: a corrupted or
+  // forged step must neither skip the steps before it nor make the node publish an estimate per step up to
+  // it.
+  std::uint64_t max_step_gap = 100000;
 };
 
 struct NodeSummary {
   std::uint64_t states = 0, commands = 0, pairs = 0, other_source_commands = 0;
   std::uint64_t duplicates = 0, old = 0, bad_size = 0, not_finite = 0, missing = 0;
   std::uint64_t estimates = 0, valid_estimates = 0, rejected_samples = 0;
+  std::map<std::string, std::uint64_t> dropped;  // input samples dropped before pairing, per reason
   std::uint64_t failed_writes = 0;  // samples a writer could not write (a reader's history stayed full)
   std::uint64_t first_step = 0, last_step = 0;
   transport::PublishedCounts published;  // samples written per topic

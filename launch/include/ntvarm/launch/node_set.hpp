@@ -27,6 +27,7 @@ struct NodeSpec {
 // Where a run's files go (all inside one folder).
 struct RunFiles {
   std::string dir;
+  std::string run_id;  // every node gets it (--run-id): its loop traffic's partition; empty: none
   std::string path(const std::string& file) const { return dir + "/" + file; }
 };
 

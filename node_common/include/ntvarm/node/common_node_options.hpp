@@ -20,6 +20,7 @@ struct CommonNodeOptions {
   unsigned domain = 0;  // --domain; 0 until parsed (see domain_id)
   bool no_loopback = false;
   std::string security_dir;
+  std::string run_id;  // --run-id: the launch the node belongs to (ParticipantSettings::run_id)
   std::vector<std::string> remap_rules;
   std::string log_level = "info";
 
@@ -36,7 +37,7 @@ struct CommonNodeOptions {
 
 /// --domain and --no-loopback.
 void add_bus_options(CLI::App& app, CommonNodeOptions& o);
-/// --name (with o.name_help) and --security.
+/// --name (with o.name_help), --security and --run-id.
 void add_identity_options(CLI::App& app, CommonNodeOptions& o);
 /// --remap FROM=TO (repeatable).
 void add_remap_option(CLI::App& app, CommonNodeOptions& o);

@@ -25,7 +25,7 @@ class NodeStatusWriter {
 
  private:
   transport::Writer<msg::NodeStatus> writer_;
-  std::string node_, role_;
+  std::string node_, role_, run_id_;  // run_id_: from the participant's run partition
   std::uint32_t robot_id_;
 };
 

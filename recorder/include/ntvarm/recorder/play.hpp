@@ -36,6 +36,10 @@ struct PlayOptions {
   bool start_paused = false;
   double wait_for_readers_s =
       1.0;  // before the first message: wait up to this for each writer to get a reader
+  // Before the first message: wait (up to wait_for_timeout_s, then fail) until a reader of each of these
+  // nodes (by the name its participant announces) is matched by the player's writers.
+  std::vector<std::string> wait_for;
+  double wait_for_timeout_s = 30.0;
   // 1..99: run the player (and the DDS threads it starts) under SCHED_FIFO at this priority; 0: normal.
   int realtime_priority = 0;
   std::chrono::microseconds spin{0};  // busy-wait this long before each message's time (see ReplayPacer)

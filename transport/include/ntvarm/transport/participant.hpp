@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "ntvarm/transport/handle.hpp"
+#include "ntvarm/transport/qos.hpp"
 #include "ntvarm/transport/security.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
@@ -44,7 +45,14 @@ struct ParticipantSettings {
   // participant index: a writer sends to its readers' ports in ascending order, so the loop's own readers
   // get each sample before the observers' copies are sent.
   bool observer = false;
+  // The run this participant belongs to (the launcher's run id): its endpoints live in the partition
+  // run_partition(run_id) unless they say otherwise (QosProfile::all_runs); empty: the default partition.
+  std::string run_id;
 };
+
+/// The DDS partition of a run's loop traffic: kRunPartitionPrefix + run_id ("" for no run).
+inline constexpr const char* kRunPartitionPrefix = "ntvarm.run.";
+std::string run_partition(const std::string& run_id);
 
 inline ParticipantSettings as_observer(ParticipantSettings settings) {
   settings.observer = true;
@@ -79,6 +87,12 @@ class Participant {
   // Topics made from this participant afterwards resolve their names through `remap` (see TopicRemap).
   void set_topic_remap(TopicRemap remap) { remap_ = std::move(remap); }
   const TopicRemap& topic_remap() const noexcept { return remap_; }
+  // Endpoints made afterwards without partitions of their own go to this partition (see
+  // ParticipantSettings::run_id); empty: the default partition.
+  void set_run_partition(std::string partition) { run_partition_ = std::move(partition); }
+  const std::string& run_partition() const noexcept { return run_partition_; }
+  // The endpoint QoS with the run's partition applied (see QosProfile::all_runs).
+  QosProfile in_run(const QosProfile& qos) const;
   // For the library's own use (creating child entities).
   const detail::HandlePtr& handle() const noexcept { return handle_; }
 
@@ -86,6 +100,7 @@ class Participant {
   detail::HandlePtr handle_;
   std::uint32_t domain_id_;
   TopicRemap remap_;
+  std::string run_partition_;
 };
 
 /// The participant every node makes: on the loopback-only configuration (loopback_config(); an observer's

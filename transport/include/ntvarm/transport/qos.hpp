@@ -21,7 +21,11 @@ struct QosProfile {
   Durability durability = Durability::volatile_data;
   // How long a reliable write may block on a full history (keep_all) before it fails.
   std::chrono::nanoseconds max_blocking_time = std::chrono::milliseconds(100);
-  std::vector<std::string> partitions;  // empty: the default partition
+  std::vector<std::string> partitions;  // empty: the default partition (or the participant's run, below)
+  // A participant with a run id (ParticipantSettings::run_id) puts every endpoint without partitions of its
+  // own into the run's partition, so two node sets on one domain never mix; an endpoint marked all_runs
+  // stays in the default partition, seen by every run (NodeStatus: how runs find each other).
+  bool all_runs = false;
 
   static QosProfile reliable(std::int32_t depth = 1);
   static QosProfile best_effort(std::int32_t depth = 1);
@@ -31,6 +35,7 @@ struct QosProfile {
   static QosProfile latched(std::int32_t depth = 1);
 
   QosProfile in_partitions(std::vector<std::string> names) const;
+  QosProfile across_runs() const;
 };
 
 }  // namespace ntvarm::transport

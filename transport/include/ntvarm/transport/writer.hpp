@@ -1,8 +1,10 @@
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "ntvarm/transport/handle.hpp"
 #include "ntvarm/transport/participant.hpp"
@@ -26,6 +28,9 @@ class WriterBase {
   std::int32_t matched_readers() const;
   // Polls until at least `count` readers are matched; false on timeout.
   bool wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  // The participants (GUIDs, as ParticipantMonitor reports them) of the readers matched now, so a writer can
+  // wait for the reader of a named peer rather than for a count any observer satisfies.
+  std::vector<std::array<std::uint8_t, 16>> matched_reader_participants() const;
   // Blocks until every matched reliable reader acknowledged everything written (so a process can exit without
   // losing its last samples); false on timeout.
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) const;

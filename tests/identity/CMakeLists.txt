@@ -1,0 +1,12 @@
+find_package(nlohmann_json REQUIRED)
+
+# Node identity, run isolation and requests, end to end through `ntv launch`: a flooded lockstep run equals
+# the clean one, two launches on one domain stay apart, scheduled switches land on their step, requests under
+# load are answered and applied once.
+ntvarm_add_test(test_identity identity
+  SOURCES test_identity.cpp loop_flooder.cpp
+  LIBS ntvarm_node_identity ntvarm_transport nlohmann_json::nlohmann_json
+  TIMEOUT 300)
+target_compile_definitions(test_identity PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(test_identity PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+add_dependencies(test_identity ntv plant_node controller_node estimator_node recorder wire_node)
