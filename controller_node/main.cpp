@@ -2,8 +2,10 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <map>
 
 #include "ntvarm/controller/controller_node.hpp"
@@ -11,6 +13,7 @@
 #include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/writer_names.hpp"
 
@@ -30,7 +33,7 @@ ControllerSpec parse_controller_flag(const std::string& text) {
   return spec;
 }
 
-// "NAME.KEY=v1,v2,..."
+// "NAME.KEY=v1,v2,..." or "NAME.KEY=name" (an enum's value)
 void apply_param_flag(const std::string& text, NodeConfig& config) {
   const auto dot = text.find('.'), eq = text.find('=');
   if (dot == std::string::npos || eq == std::string::npos || dot > eq) {
@@ -39,6 +42,18 @@ void apply_param_flag(const std::string& text, NodeConfig& config) {
   const std::string name = text.substr(0, dot), key = text.substr(dot + 1, eq - dot - 1);
   std::vector<double> values;
   std::string rest = text.substr(eq + 1);
+  const bool is_name = !rest.empty() &&
+                       (std::isalpha(static_cast<unsigned char>(rest[0])) || rest[0] == '_') &&
+                       rest != "inf" && rest.find(',') == std::string::npos;
+  if (is_name) {
+    for (ControllerSpec& spec : config.host.controllers) {
+      if (spec.name == name) {
+        spec.params[key] = rest;
+        return;
+      }
+    }
+    throw std::invalid_argument("--param '" + text + "': no controller named '" + name + "'");
+  }
   std::size_t start = 0;
   while (start <= rest.size()) {
     const auto comma = rest.find(',', start);
@@ -136,6 +151,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", rt_cpu, "bind the node's threads to this CPU (-1: any)")->capture_default_str();
+  unsigned restart = 0;
+  app.add_option("--restart", restart,
+                 "the launcher's N-th restart: outputs get .restartN, the saved adaptive state is resumed");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -153,7 +171,26 @@ int main(int argc, char** argv) {
     o.lockstep = mode == "lockstep";
     o.model = ntvarm::load_robot(robot);
     NodeConfig& c = o.config;
-    if (!config_file.empty()) c = ntvarm::controller::load_node_config(config_file);
+    if (!config_file.empty()) {
+      c = ntvarm::controller::load_node_config(config_file);
+      // What the launcher filled in; an option given on the command line as well wins.
+      const ntvarm::controller::ControllerRunConfig& r = c.run;
+      if (!app.count("--robot") && !r.robot.empty() && r.robot != robot) {
+        robot = r.robot;
+        o.model = ntvarm::load_robot(robot);
+      }
+      if (!app.count("--mode")) o.lockstep = r.mode == "lockstep";
+      if (!app.count("--duration")) o.duration = r.duration;
+      if (!app.count("--log-commands")) o.command_log = r.log_commands;
+      if (!app.count("--save-state")) o.save_state = r.save_state;
+      if (!app.count("--load-state")) o.load_state = r.load_state;
+      if (!app.count("--summary")) summary_path = r.summary;
+    }
+    if (restart > 0) {
+      o.command_log = ntvarm::restart_output_path(o.command_log, restart);
+      summary_path = ntvarm::restart_output_path(summary_path, restart);
+      if (!o.save_state.empty() && std::filesystem::exists(o.save_state)) o.load_state = o.save_state;
+    }
     if (config_file.empty() && controllers.empty()) controllers = {"pd_gravity"};
     for (const auto& text : controllers) c.host.controllers.push_back(parse_controller_flag(text));
     for (const auto& text : params) apply_param_flag(text, c);

@@ -6,12 +6,53 @@
 #include <cstdio>
 #include <exception>
 
+#include "ntvarm/estimator/estimator_config.hpp"
 #include "ntvarm/estimator/estimator_node.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/common_node_options.hpp"
+#include "ntvarm/node/config_archives.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/writer_names.hpp"
+
+namespace {
+
+// --config FILE: the node's declared configuration (ntvarm/estimator/estimator_config.hpp, written by the
+// launcher); an option given on the command line as well overrides the file.
+void apply_config_file(const std::string& path, const CLI::App& app, ntvarm::estimator::NodeOptions& o,
+                       std::string& robot, std::string& forgetting, bool& planar, bool& no_planar,
+                       std::string& summary_path) {
+  ntvarm::estimator::EstimatorNodeConfig c;
+  ntvarm::read_yaml(ntvarm::load_yaml_file(path), ntvarm::YamlFields(path), "", c);
+  const auto given = [&](const char* option) { return app.count(option) > 0; };
+  const ntvarm::estimator::EstimatorSettings& s = c.settings;
+  if (!given("--robot")) robot = c.robot;
+  if (!given("--name")) o.node_name = c.name;
+  if (!given("--source")) o.source = c.source;
+  if (!given("--dt")) o.dt = c.dt;
+  if (!given("--duration")) o.duration = c.duration;
+  if (!given("--best-effort")) o.best_effort_inputs = c.best_effort;
+  if (!given("--log")) o.log_path = c.log;
+  if (!given("--summary")) summary_path = c.summary;
+  if (!given("--every")) o.every = s.every;
+  if (!given("--estimator")) o.method = s.method;
+  if (!given("--lambda")) o.lambda = s.lambda;
+  if (!given("--forgetting")) forgetting = s.forgetting;
+  if (!given("--excitation-threshold")) o.excitation_threshold = s.excitation_threshold;
+  if (!given("--gain")) o.gradient_gain = s.gain;
+  if (!given("--sigma")) o.sigma = s.sigma;
+  if (!given("--warmup")) o.warmup_samples = s.warmup;
+  if (!given("--unknown-links")) o.unknown_links.assign(s.unknown_links.begin(), s.unknown_links.end());
+  if (!given("--planar") && !given("--no-planar")) {
+    planar = s.planar == "true";
+    no_planar = s.planar == "false";
+  }
+  if (!given("--projection")) o.projection = s.projection;
+  if (!given("--initial-from-model")) o.initial_from_model = s.initial_from_model;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"estimator_node: estimates the inertial parameters of a robot's unknown links on the DDS bus"};
@@ -58,10 +99,20 @@ int main(int argc, char** argv) {
   app.add_option("--command-writers", command_writers, "take commands only from these nodes (default: any)");
   app.add_option("--max-step-gap", o.max_step_gap, "drop a state or command whose step jumps further")
       ->capture_default_str();
+  std::string config_file;
+  app.add_option("--config", config_file,
+                 "YAML configuration (`ntv describe node estimator`); options given as well override it");
+  unsigned restart = 0;
+  app.add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
   CLI11_PARSE(app, argc, argv);
 
   try {
     o.node_name = common.name;
+    if (!config_file.empty())
+      apply_config_file(config_file, app, o, robot, forgetting, planar, no_planar, summary_path);
+    common.name = o.node_name;
+    o.log_path = ntvarm::restart_output_path(o.log_path, restart);
+    summary_path = ntvarm::restart_output_path(summary_path, restart);
     ntvarm::setup_node_logging(o.node_name, common.log_level);
     if (planar && no_planar) throw std::invalid_argument("--planar and --no-planar exclude each other");
     if (forgetting != "directional" && forgetting != "exponential")

@@ -2,9 +2,9 @@
 # the real-time scheduling set-up).
 add_library(ntvarm_node_common STATIC src/stop_flag.cpp src/node_logging.cpp src/yaml_fields.cpp
                                       src/realtime_setup.cpp src/summary_file.cpp
-                                      src/priority_inheritance_mutex.cpp)
+                                      src/priority_inheritance_mutex.cpp src/config_archives.cpp)
 target_include_directories(ntvarm_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ntvarm_node_common PUBLIC spdlog::spdlog yaml-cpp)
+target_link_libraries(ntvarm_node_common PUBLIC ntvarm_core spdlog::spdlog yaml-cpp)
 
 # ntvarm_node_bus: what the node executables share on top of the transport (which the DDS-free users of
 # ntvarm_node_common do not link): the common command-line options and the NodeStatus writer.

@@ -4,7 +4,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "ntvarm/control/self_tuning_computed_torque.hpp"
+#include "ntvarm/model/model.hpp"
 
 namespace ntvarm::controller {
 
@@ -193,10 +193,8 @@ bool ControllerHost::offer_estimate(std::uint64_t stamp_step, const Eigen::Vecto
   const auto n = static_cast<Eigen::Index>(dof_);
   bool size_ok = parameters.size() == kParametersPerLink * n;
   for (const Slot& s : slots_) {
-    if (const auto* st = dynamic_cast<const SelfTuningComputedTorque*>(s.controller.get())) {
-      size_ok = size_ok || parameters.size() ==
-                               kParametersPerLink * static_cast<Eigen::Index>(st->unknown_links().size());
-    }
+    if (s.controller->takes_parameter_estimates())
+      size_ok = size_ok || s.controller->accepts_estimate_size(parameters.size());
   }
   if (!size_ok) {
     ++c.rejected;
@@ -215,14 +213,14 @@ void ControllerHost::apply_estimates(std::uint64_t k) {
     estimates_.erase(estimates_.begin());
     bool taken = false, refused = false;
     for (Slot& s : slots_) {
-      if (auto* st = dynamic_cast<SelfTuningComputedTorque*>(s.controller.get())) {
-        if (st->set_parameters(e.parameters)) {
-          taken = true;
-        } else {
-          refused = true;
-          record(k, "controller '" + s.name + "' refused the estimate of step " + std::to_string(e.stamp) +
-                        ": " + st->last_rejection());
-        }
+      if (!s.controller->takes_parameter_estimates()) continue;
+      std::string why;
+      if (s.controller->set_parameter_estimate(e.parameters, why)) {
+        taken = true;
+      } else {
+        refused = true;
+        record(k, "controller '" + s.name + "' refused the estimate of step " + std::to_string(e.stamp) +
+                      ": " + why);
       }
     }
     if (refused) ++c.rejected;

@@ -5,20 +5,63 @@
 #include <cmath>
 #include <set>
 
+#include "ntvarm/controller/node_controllers.hpp"
+#include "ntvarm/node/config_archives.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 
 namespace ntvarm::controller {
 
 namespace {
 
+// Numbers stay numbers (.inf included: a declaration says where it is allowed), anything else is a name.
 ControllerParams params(const YamlFields& c, const YAML::Node& node, const std::string& where) {
-  if (!node.IsMap()) c.fail(node, where, "expected a mapping of key: number or list");
+  if (!node.IsMap()) c.fail(node, where, "expected a mapping of key: number, list of numbers or name");
   ControllerParams out;
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    out[key] = c.numbers(kv.second, where + "." + key);
+    const std::string key = kv.first.as<std::string>(), at = where + "." + key;
+    const YAML::Node& value = kv.second;
+    const auto number = [&](const YAML::Node& n, const std::string& k) {
+      if (!n.IsScalar()) c.fail(n, k, "expected a number");
+      double v = 0.0;
+      if (!YAML::convert<double>::decode(n, v)) c.fail(n, k, "'" + n.Scalar() + "' is not a number");
+      if (std::isnan(v)) c.fail(n, k, "must be a number");
+      return v;
+    };
+    double v = 0.0;
+    if (value.IsScalar() && YAML::convert<double>::decode(value, v)) {
+      out[key] = {number(value, at)};
+    } else if (value.IsScalar()) {
+      out[key] = value.Scalar();
+    } else if (value.IsSequence()) {
+      std::vector<double> numbers;
+      for (std::size_t i = 0; i < value.size(); ++i)
+        numbers.push_back(number(value[i], at + "[" + std::to_string(i) + "]"));
+      if (numbers.empty()) c.fail(value, at, "empty list");
+      out[key] = numbers;
+    } else {
+      c.fail(value, at, "expected a number, a list of numbers or a name");
+    }
   }
   return out;
+}
+
+// Checks a controller's parameters against its type's declaration, so that a bad key is refused at its own
+// line before the node starts (sizes that depend on the robot are checked when the controller is built).
+void check_params(const YamlFields& c, const ControllerRegistry& registry, const YAML::Node& item,
+                  const std::string& where, const ControllerSpec& spec) {
+  if (!registry.find(spec.type)) {
+    std::string list;
+    for (const auto& t : registry.types()) list += (list.empty() ? "" : ", ") + t;
+    c.fail(item["type"], where + ".type",
+           "unknown controller type '" + spec.type + "' (known: " + list + ")");
+  }
+  try {
+    (void)registry.read_params(spec.type, spec.params, 0);
+  } catch (const config::ParamError& e) {
+    const YAML::Node params = item["params"];
+    const YAML::Node at = params && params[e.key()] ? params[e.key()] : item;
+    c.fail(at, where + ".params." + e.key(), e.what_alone());
+  }
 }
 
 JointProfile profile(const YamlFields& c, const YAML::Node& node, const std::string& where) {
@@ -37,15 +80,11 @@ JointProfile profile(const YamlFields& c, const YAML::Node& node, const std::str
   }
 }
 
-NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
+NodeConfig parse(const YAML::Node& root, const YamlFields& c, const ControllerRegistry& registry) {
   NodeConfig config;
   if (!root.IsDefined() || root.IsNull()) c.fail(root, "controllers", "the file is empty");
-  c.only_keys(root, "",
-              {"controllers", "active", "shadow", "blend_steps", "hold", "trajectory",
-               "estimate_latency_steps", "estimate_every", "switches", "takeover_blend_steps",
-               "takeover_hold_mode", "takeover_hold_damping", "save_state_every"});
+  read_yaml(root, c, "", config);
   const YAML::Node list = root["controllers"];
-  if (!list) c.fail(root, "controllers", "missing");
   if (!list.IsSequence() || list.size() == 0) c.fail(list, "controllers", "expected a non-empty list");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node item = list[i];
@@ -56,48 +95,11 @@ NodeConfig parse(const YAML::Node& root, const YamlFields& c) {
     spec.type = c.text(item["type"], where + ".type");
     spec.name = item["name"] ? c.text(item["name"], where + ".name") : spec.type;
     if (item["params"]) spec.params = params(c, item["params"], where + ".params");
+    check_params(c, registry, item, where, spec);
     config.host.controllers.push_back(std::move(spec));
   }
-  config.host.active =
-      root["active"] ? c.text(root["active"], "active") : config.host.controllers.front().name;
-  if (const YAML::Node shadow = root["shadow"]) {
-    if (shadow.IsScalar()) {
-      config.host.shadow.push_back(c.text(shadow, "shadow"));
-    } else if (shadow.IsSequence()) {
-      for (std::size_t i = 0; i < shadow.size(); ++i) {
-        config.host.shadow.push_back(c.text(shadow[i], "shadow[" + std::to_string(i) + "]"));
-      }
-    } else {
-      c.fail(shadow, "shadow", "expected a name or a list of names");
-    }
-  }
-  if (root["blend_steps"]) {
-    const std::uint64_t b = c.count(root["blend_steps"], "blend_steps");
-    if (b > 1000000) c.fail(root["blend_steps"], "blend_steps", "more than 10^6 steps");
-    config.host.blend_steps = static_cast<std::uint32_t>(b);
-  }
-  if (root["takeover_blend_steps"]) {
-    const std::uint64_t b = c.count(root["takeover_blend_steps"], "takeover_blend_steps");
-    if (b > 1000000) c.fail(root["takeover_blend_steps"], "takeover_blend_steps", "more than 10^6 steps");
-    config.takeover.blend_steps = static_cast<std::uint32_t>(b);
-  }
-  if (root["takeover_hold_mode"]) {
-    config.takeover.hold_mode = c.text(root["takeover_hold_mode"], "takeover_hold_mode");
-    if (config.takeover.hold_mode != "gravity" && config.takeover.hold_mode != "zero")
-      c.fail(root["takeover_hold_mode"], "takeover_hold_mode", "expected gravity or zero (the plant's hold)");
-  }
-  if (root["takeover_hold_damping"]) {
-    config.takeover.hold_damping = c.number(root["takeover_hold_damping"], "takeover_hold_damping");
-    if (!(config.takeover.hold_damping >= 0.0) || !std::isfinite(config.takeover.hold_damping))
-      c.fail(root["takeover_hold_damping"], "takeover_hold_damping", "must be a non-negative number");
-  }
-  if (root["save_state_every"])
-    config.save_state_every = c.count(root["save_state_every"], "save_state_every");
+  if (config.host.active.empty()) config.host.active = config.host.controllers.front().name;
   if (root["hold"]) config.host.hold_params = params(c, root["hold"], "hold");
-  if (root["estimate_latency_steps"]) {
-    config.host.estimate_latency_steps = c.count(root["estimate_latency_steps"], "estimate_latency_steps");
-  }
-  if (root["estimate_every"]) config.estimate_every = c.count(root["estimate_every"], "estimate_every");
   if (const YAML::Node sw = root["switches"]) {
     if (!sw.IsSequence()) c.fail(sw, "switches", "expected a list");
     for (std::size_t i = 0; i < sw.size(); ++i) {
@@ -205,11 +207,11 @@ JointwiseTrajectory make_trajectory(const std::vector<JointProfile>& profiles, s
   return JointwiseTrajectory(profiles);
 }
 
-NodeConfig parse_node_config(const YAML::Node& root, const std::string& source,
-                             const std::string& key_prefix) {
+NodeConfig parse_node_config(const YAML::Node& root, const std::string& source, const std::string& key_prefix,
+                             const ControllerRegistry* registry) {
   const YamlFields c(source, key_prefix);
   try {
-    return parse(root, c);
+    return parse(root, c, registry ? *registry : node_controller_registry(true));
   } catch (const YamlError&) {
     throw;
   } catch (const YAML::Exception& e) {

@@ -20,7 +20,7 @@ settings:
       - {what: sampling rate, value: "500 Hz", source: implied, why: "6.4: 'In practice, the system sampling rate is limited, usually less than 500 samples per second. In our simulation, we find that this significantly limits our choice of alpha.' 6.5.1 and 6.5.2 state no rate (6.5.3 and 6.5.5 state 500 Hz)"}
   - name: implicit
     label: "500 Hz, implicit Euler"
-    set: ["controller.controllers[0].params.integration=1"]
+    set: ["controller.controllers[0].params.integration=implicit_euler"]
     conditions:
       - {what: sampling rate, value: "500 Hz", source: implied, why: "6.4: 'In practice, the system sampling rate is limited, usually less than 500 samples per second. In our simulation, we find that this significantly limits our choice of alpha.' 6.5.1 and 6.5.2 state no rate (6.5.3 and 6.5.5 state 500 Hz)"}
       - {what: law integration, value: "implicit Euler: A_k = (A_(k-1) - h s_k zeta_k^T alpha^-1) / (1 + h sigma_k)", source: chosen,

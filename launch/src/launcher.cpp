@@ -153,6 +153,7 @@ std::vector<std::string> restart_args(const NodeSpec& spec, std::uint64_t restar
     }
     if (!replaced) args.insert(args.end(), {"--load-state", saved_state});
   }
+  if (!spec.config_file.empty()) args.insert(args.end(), {"--restart", std::to_string(restart)});
   return args;
 }
 

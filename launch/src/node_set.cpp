@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ntvarm/launch/placement.hpp"
+#include "ntvarm/node/config_archives.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -26,7 +27,7 @@ std::string joined(const std::vector<double>& v) {
   return out;
 }
 
-void write_yaml(const YAML::Node& node, const std::string& path) {
+void write_file(const YAML::Node& node, const std::string& path) {
   std::ofstream out(path);
   out << node << "\n";
   if (!out) throw std::runtime_error("cannot write " + path);
@@ -88,7 +89,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     if (!s.security_dir.empty()) a.insert(a.end(), {"--security", s.security_dir});
   };
   if (s.recorder) {
-    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false, {}};
+    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false, {}, {}};
     n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
                                  "--compression", s.recorder->compression, "--domain", dom, "--summary",
                                  files.path("recorder_summary.json")});
@@ -111,7 +112,8 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.wire) {
-    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true, {}};  // ends when the plant finishes
+    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true, {},
+               {}};  // ends when the plant finishes
     common(n.args);
     n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--dt", number(s.dt), "--config",
                                  files.path("wire.yaml"), "--seed", std::to_string(s.seed + 1000), "--prefix",
@@ -119,34 +121,25 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.estimator) {
-    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true, {}};
+    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true, {}, {}};
     common(n.args);
-    n.args.insert(n.args.end(),
-                  {"--name", "estimator", "--robot", s.robot, "--source", "controller", "--dt", number(s.dt),
-                   "--duration", number(s.duration), "--log", files.path("estimates.csv"), "--summary",
-                   files.path("estimator_summary.json")});
-    n.args.insert(n.args.end(), s.estimator->args.begin(), s.estimator->args.end());
+    n.args.insert(n.args.end(), {"--name", "estimator", "--config", files.path("estimator.yaml")});
     add_peer_args(s, NodeRole::estimator, n.args);
     add_wire_remaps(s, n.args);
+    n.config_file = files.path("estimator.yaml");
     nodes.push_back(std::move(n));
   }
   {
-    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true, {}};
+    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true, {}, {}};
     common(n.args);
-    n.args.insert(
-        n.args.end(),
-        {"--name", "controller", "--robot", s.robot, "--config", files.path("controller.yaml"), "--mode",
-         mode, "--duration", number(s.duration), "--log-commands", files.path("commands.csv"), "--save-state",
-         files.path("controller_state.txt"), "--summary", files.path("controller_summary.json")});
-    if (!s.initial_controller_state.empty())
-      n.args.insert(n.args.end(), {"--load-state", s.initial_controller_state});
-    if (s.estimator) n.args.insert(n.args.end(), {"--estimate-every", std::to_string(s.estimator->every)});
+    n.args.insert(n.args.end(), {"--name", "controller", "--config", files.path("controller.yaml")});
     add_peer_args(s, NodeRole::controller, n.args);
     add_wire_remaps(s, n.args);
+    n.config_file = files.path("controller.yaml");
     nodes.push_back(std::move(n));
   }
   {
-    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true, {}};
+    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true, {}, {}};
     common(n.args);
     const PlantSpec& p = s.plant;
     n.args.insert(n.args.end(), {"--name",
@@ -195,7 +188,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   return nodes;
 }
 
-void write_node_files(const Scenario& s, const RunFiles& files) {
+YAML::Node controller_file(const Scenario& s, const RunFiles& files) {
   // A restarted controller blends in from the torque the plant holds with, which it computes from the hold
   // mode: it gets the plant's, so the two cannot disagree (a disagreement is a torque jump at the take-over).
   YAML::Node controller = YAML::Clone(s.controller_yaml);
@@ -208,8 +201,36 @@ void write_node_files(const Scenario& s, const RunFiles& files) {
     }
     controller["takeover_hold_mode"] = s.plant.hold_mode;
   }
-  write_yaml(controller, files.path("controller.yaml"));
-  if (s.wire) write_yaml(s.wire->config, files.path("wire.yaml"));
+  if (s.estimator) controller["estimate_every"] = s.estimator->settings.every;
+  controller::ControllerRunConfig run;
+  run.robot = s.robot;
+  run.mode = s.lockstep ? "lockstep" : "realtime";
+  run.duration = s.duration;
+  run.log_commands = files.path("commands.csv");
+  run.save_state = files.path("controller_state.txt");
+  run.load_state = s.initial_controller_state;
+  run.summary = files.path("controller_summary.json");
+  for (const auto& kv : write_yaml(run)) controller[kv.first.as<std::string>()] = kv.second;
+  return controller;
+}
+
+YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
+  estimator::EstimatorNodeConfig c;
+  if (s.estimator) c.settings = s.estimator->settings;
+  c.robot = s.robot;
+  c.name = "estimator";
+  c.source = "controller";
+  c.dt = s.dt;
+  c.duration = s.duration;
+  c.log = files.path("estimates.csv");
+  c.summary = files.path("estimator_summary.json");
+  return write_yaml(c);
+}
+
+void write_node_files(const Scenario& s, const RunFiles& files) {
+  write_file(controller_file(s, files), files.path("controller.yaml"));
+  if (s.estimator) write_file(estimator_file(s, files), files.path("estimator.yaml"));
+  if (s.wire) write_file(s.wire->config, files.path("wire.yaml"));
   if (!s.plant.disturbances.empty()) {
     YAML::Node events;
     for (const DisturbanceSpec& d : s.plant.disturbances) {
@@ -220,7 +241,7 @@ void write_node_files(const Scenario& s, const RunFiles& files) {
       for (double a : d.amplitude) item["amplitude"].push_back(a);
       events["disturbances"].push_back(item);
     }
-    write_yaml(events, files.path("plant_events.yaml"));
+    write_file(events, files.path("plant_events.yaml"));
   }
 }
 

@@ -11,6 +11,8 @@
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/launch/placement.hpp"
+#include "ntvarm/launch/scenario_settings.hpp"
+#include "ntvarm/node/config_archives.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
@@ -140,61 +142,15 @@ PlantSpec parse_plant(const YamlFields& f, const YAML::Node& node, std::size_t d
 
 EstimatorSpec parse_estimator(const YamlFields& f, const YAML::Node& node, std::size_t dof) {
   EstimatorSpec e;
-  if (node.IsNull()) return e;
-  f.only_keys(node, "estimator",
-              {"every", "method", "lambda", "forgetting", "excitation_threshold", "gain", "sigma", "warmup",
-               "unknown_links", "planar", "projection", "initial_from_model"});
-  auto& a = e.args;
-  if (node["every"]) {
-    e.every = f.count(node["every"], "estimator.every");
-    if (e.every == 0) f.fail(node["every"], "estimator.every", "must be at least 1");
-  }
-  a.insert(a.end(), {"--every", std::to_string(e.every)});
-  if (node["method"]) {
-    const std::string m = f.text(node["method"], "estimator.method");
-    if (m != "rls" && m != "qr" && m != "gradient")
-      f.fail(node["method"], "estimator.method", "expected rls, qr or gradient");
-    a.insert(a.end(), {"--estimator", m});
-  }
-  if (node["forgetting"]) {
-    const std::string m = f.text(node["forgetting"], "estimator.forgetting");
-    if (m != "directional" && m != "exponential")
-      f.fail(node["forgetting"], "estimator.forgetting", "expected directional or exponential");
-    a.insert(a.end(), {"--forgetting", m});
-  }
-  const auto number_option = [&](const char* key, const char* flag, bool must_be_positive) {
-    if (!node[key]) return;
-    const std::string k = std::string("estimator.") + key;
-    const double v = must_be_positive ? positive(f, node[key], k) : f.number(node[key], k);
-    if (v < 0.0) f.fail(node[key], k, "must not be negative");
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    a.insert(a.end(), {flag, s.str()});
-  };
-  number_option("lambda", "--lambda", true);
-  if (node["lambda"] && f.number(node["lambda"], "estimator.lambda") > 1.0)
-    f.fail(node["lambda"], "estimator.lambda", "a forgetting factor is at most 1");
-  number_option("excitation_threshold", "--excitation-threshold", false);
-  number_option("gain", "--gain", true);
-  number_option("sigma", "--sigma", true);
-  if (node["warmup"])
-    a.insert(a.end(), {"--warmup", std::to_string(f.count(node["warmup"], "estimator.warmup"))});
-  if (const YAML::Node links = node["unknown_links"]) {
-    if (!links.IsSequence() || links.size() == 0)
-      f.fail(links, "estimator.unknown_links", "expected a non-empty list");
-    for (std::size_t i = 0; i < links.size(); ++i) {
-      const std::string k = "estimator.unknown_links[" + std::to_string(i) + "]";
-      const std::uint64_t l = f.count(links[i], k);
-      if (l >= dof) f.fail(links[i], k, "the robot has links 0.." + std::to_string(dof - 1));
-      a.insert(a.end(), {"--unknown-links", std::to_string(l)});
+  read_yaml(node, f, "estimator", e.settings, dof);
+  const YAML::Node links = node.IsMap() ? node["unknown_links"] : YAML::Node();
+  for (std::size_t i = 0; i < e.settings.unknown_links.size(); ++i) {
+    if (e.settings.unknown_links[i] >= dof) {
+      const YAML::Node at = links.IsSequence() ? links[i] : links;
+      f.fail(at, "estimator.unknown_links[" + std::to_string(i) + "]",
+             "the robot has links 0.." + std::to_string(dof - 1));
     }
   }
-  if (node["planar"]) a.push_back(f.boolean(node["planar"], "estimator.planar") ? "--planar" : "--no-planar");
-  if (node["projection"] && f.boolean(node["projection"], "estimator.projection"))
-    a.push_back("--projection");
-  if (node["initial_from_model"] && f.boolean(node["initial_from_model"], "estimator.initial_from_model"))
-    a.push_back("--initial-from-model");
   return e;
 }
 
@@ -308,49 +264,29 @@ void parse_supervision(const YamlFields& f, const YAML::Node& root, Scenario& s)
 std::uint64_t Scenario::steps() const { return static_cast<std::uint64_t>(std::llround(duration / dt)); }
 
 Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
+  return parse_scenario(root, source, base_dir, controller::node_controller_registry(false));
+}
+
+Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir,
+                        const ControllerRegistry& registry) {
   const YamlFields f(source);
   Scenario s;
   s.source = source;
   s.document = YAML::Clone(root);
   if (!root.IsDefined() || root.IsNull()) f.fail(root, "robot", "the scenario is empty");
-  f.only_keys(root, "",
-              {"name",
-               "description",
-               "robot",
-               "dt",
-               "duration",
-               "mode",
-               "seed",
-               "domain",
-               "loopback",
-               "transient",
-               "initial_controller_state",
-               "security",
-               "scheduling",
-               "plant",
-               "controller",
-               "estimator",
-               "recorder",
-               "wire",
-               "viz",
-               "supervise",
-               "faults"});
-  s.name = root["name"] ? f.text(root["name"], "name") : fs::path(source).stem().string();
+  ScenarioSettings settings;
+  read_yaml(root, f, "", settings);
+  s.name = settings.name.empty() ? fs::path(source).stem().string() : settings.name;
   for (const char c : s.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
       f.fail(root["name"], "name", "use letters, digits, '_', '-' and '.' only (it names the run folder)");
   }
-  if (root["description"]) s.description = f.text(root["description"], "description");
-  s.robot = resolve_robot(f, f.required(root, "", "robot"), base_dir, s.model, s.robot_notes);
-  if (root["dt"]) s.dt = positive(f, root["dt"], "dt");
-  if (root["duration"]) s.duration = positive(f, root["duration"], "duration");
+  s.description = settings.description;
+  s.robot = resolve_robot(f, root["robot"], base_dir, s.model, s.robot_notes);
+  s.dt = settings.dt;
+  s.duration = settings.duration;
   if (s.duration / s.dt > 1e9) f.fail(root["duration"], "duration", "more than 10^9 steps");
-  if (root["mode"]) {
-    const std::string mode = f.text(root["mode"], "mode");
-    if (mode != "lockstep" && mode != "realtime")
-      f.fail(root["mode"], "mode", "expected lockstep or realtime");
-    s.lockstep = mode == "lockstep";
-  }
+  s.lockstep = settings.mode == "lockstep";
   if (const YAML::Node sched = root["scheduling"]) {
     if (s.lockstep) f.fail(sched, "scheduling", "only for mode: realtime (a lockstep run is not timed)");
     f.only_keys(sched, "scheduling", {"priority", "placement"});
@@ -369,18 +305,11 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     }
     s.scheduling = spec;
   }
-  if (root["seed"]) s.seed = f.count(root["seed"], "seed");
-  if (root["domain"]) {
-    const std::uint64_t d = f.count(root["domain"], "domain");
-    if (d > 232) f.fail(root["domain"], "domain", "a DDS domain id is 0..232");
-    s.domain = static_cast<std::uint32_t>(d);
-  }
-  if (root["loopback"]) s.loopback = f.boolean(root["loopback"], "loopback");
-  if (root["transient"]) {
-    s.transient = f.number(root["transient"], "transient");
-    if (s.transient < 0.0 || s.transient >= s.duration)
-      f.fail(root["transient"], "transient", "must be in [0, duration)");
-  }
+  s.seed = settings.seed;
+  if (settings.domain >= 0) s.domain = static_cast<std::uint32_t>(settings.domain);
+  s.loopback = settings.loopback;
+  s.transient = settings.transient;
+  if (s.transient >= s.duration) f.fail(root["transient"], "transient", "must be in [0, duration)");
   if (const YAML::Node security = root["security"]) {
     fs::path dir(f.text(security, "security"));
     if (dir.is_relative()) dir = fs::path(base_dir) / dir;
@@ -399,15 +328,24 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   const std::size_t dof = s.model.dof();
   if (root["plant"]) s.plant = parse_plant(f, root["plant"], dof);
   s.controller_yaml = YAML::Clone(f.required(root, "", "controller"));
-  s.controller = controller::parse_node_config(root["controller"], source, "controller.");
+  s.controller = controller::parse_node_config(root["controller"], source, "controller.", &registry);
+  for (const std::string& key : config::FieldNames::of(controller::ControllerRunConfig{})) {
+    if (root["controller"].IsMap() && root["controller"][key])
+      f.fail(root["controller"][key], "controller." + key,
+             "set by the launcher (from the scenario and the run folder)");
+  }
   // The controller node would refuse these too, but only once started: build each law here to refuse first.
   const YAML::Node list = root["controller"]["controllers"];
   for (std::size_t i = 0; i < s.controller.host.controllers.size(); ++i) {
     const controller::ControllerSpec& spec = s.controller.host.controllers[i];
+    const std::string where = "controller.controllers[" + std::to_string(i) + "]";
     try {
-      (void)controller::make_node_controller(spec.type, s.model, spec.params, false);
+      (void)registry.make(spec.type, s.model, spec.params);
+    } catch (const config::ParamError& e) {
+      const YAML::Node given = list[i]["params"] ? list[i]["params"][e.key()] : YAML::Node();
+      f.fail(given ? given : list[i], where + ".params." + e.key(), e.what_alone());
     } catch (const std::exception& e) {
-      f.fail(list[i], "controller.controllers[" + std::to_string(i) + "]", e.what());
+      f.fail(list[i], where, e.what());
     }
   }
   const auto known = [&](const std::string& name) {

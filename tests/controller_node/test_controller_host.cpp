@@ -452,7 +452,7 @@ TEST(ControllerHost, RejectsBadConfigurations) {
   EXPECT_THROW(make(c), std::invalid_argument);
   // Test-only types need the flag.
   EXPECT_THROW(make_node_controller("nan_after", model, {}, false), std::invalid_argument);
-  EXPECT_THROW(make_node_controller("performance_adaptive", model, {{"integration", {4}}}, false),
+  EXPECT_THROW(make_node_controller("performance_adaptive", model, {{"integration", "euler"}}, false),
                std::invalid_argument);
   EXPECT_THROW(make_node_controller("performance_adaptive", model, {{"kk", {3}}}, false),
                std::invalid_argument);

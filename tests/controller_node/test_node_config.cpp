@@ -28,13 +28,13 @@ switches:
 )",
                                          "test.yaml");
   ASSERT_EQ(c.host.controllers.size(), 3u);
-  EXPECT_EQ(c.host.controllers[0].params.at("kv"), (std::vector<double>{40, 30}));
-  EXPECT_EQ(c.host.controllers[1].params.at("alpha_m"), (std::vector<double>{0.1, 100, 0.1}));
+  EXPECT_EQ(c.host.controllers[0].params.at("kv").numbers, (std::vector<double>{40, 30}));
+  EXPECT_EQ(c.host.controllers[1].params.at("alpha_m").numbers, (std::vector<double>{0.1, 100, 0.1}));
   EXPECT_EQ(c.host.controllers[2].name, "slotine_li");  // the name defaults to the type
   EXPECT_EQ(c.host.active, "adaptive");
   EXPECT_EQ(c.host.shadow, std::vector<std::string>{"pd"});
   EXPECT_EQ(c.host.blend_steps, 150u);
-  EXPECT_EQ(c.host.hold_params.at("kp"), std::vector<double>{300});
+  EXPECT_EQ(c.host.hold_params.at("kp").numbers, std::vector<double>{300});
   EXPECT_EQ(c.host.estimate_latency_steps, 3u);
   EXPECT_EQ(c.estimate_every, 10u);
   ASSERT_EQ(c.switches.size(), 1u);

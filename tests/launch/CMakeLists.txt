@@ -7,6 +7,13 @@ ntvarm_add_test(test_launch_config launch
   TIMEOUT 60)
 target_compile_definitions(test_launch_config PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 
+# The declarations seen from outside: a controller defined in a test, the generated docs, the YAML snippets.
+ntvarm_add_test(test_launch_docs launch
+  SOURCES test_custom_controller.cpp test_docs.cpp
+  LIBS ntvarm_launch
+  TIMEOUT 60)
+target_compile_definitions(test_launch_docs PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # Runs `ntv launch` on short scenarios: the run folder, a node killed mid-run, Ctrl-C.
 ntvarm_add_test(test_launch_run launch
   SOURCES test_launch_run.cpp

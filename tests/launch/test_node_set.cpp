@@ -37,13 +37,27 @@ TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
   EXPECT_EQ(nodes[1].program, "/b/plant_node");
   for (const auto& n : nodes) {
     EXPECT_TRUE(has_pair(n.args, "--domain", "17")) << n.name;
-    EXPECT_TRUE(has_pair(n.args, "--mode", "lockstep")) << n.name;
     EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--remap"), 0) << n.name;
   }
+  EXPECT_TRUE(has_pair(nodes[1].args, "--mode", "lockstep"));
   EXPECT_TRUE(has_pair(nodes[1].args, "--dt", "0.001"));
   EXPECT_TRUE(has_pair(nodes[1].args, "--seed", "7"));
   EXPECT_TRUE(has_pair(nodes[1].args, "--source", "controller"));
+  // The controller takes everything else from its file, which the launcher completes.
   EXPECT_TRUE(has_pair(nodes[0].args, "--config", "/r/controller.yaml"));
+  EXPECT_EQ(nodes[0].config_file, "/r/controller.yaml");
+  EXPECT_FALSE(has_pair(nodes[0].args, "--mode", "lockstep"));
+  const YAML::Node file = controller_file(parse(""), RunFiles{"/r"});
+  EXPECT_EQ(file["mode"].as<std::string>(), "lockstep");
+  EXPECT_EQ(file["log_commands"].as<std::string>(), "/r/commands.csv");
+  EXPECT_EQ(file["summary"].as<std::string>(), "/r/controller_summary.json");
+  EXPECT_EQ(file["save_state"].as<std::string>(), "/r/controller_state.txt");
+  EXPECT_EQ(file["robot"].as<std::string>(), "thesis2link");
+  EXPECT_FALSE(file["estimate_every"]);
+  // It reads back as the node would read it, with the section's controllers.
+  const controller::NodeConfig read = controller::parse_node_config(file, "controller.yaml", "");
+  EXPECT_EQ(read.run.duration, parse("").duration);
+  EXPECT_EQ(read.host.controllers.size(), parse("").controller.host.controllers.size());
 }
 
 TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
@@ -59,9 +73,14 @@ TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
     EXPECT_TRUE(has_pair(n->args, "--remap", "ntvarm/joint_command=wire/ntvarm/joint_command")) << n->name;
   }
   EXPECT_EQ(std::count(nodes[4].args.begin(), nodes[4].args.end(), "--remap"), 0);
-  EXPECT_TRUE(has_pair(nodes[2].args, "--every", "5"));
-  EXPECT_TRUE(has_pair(nodes[2].args, "--estimator", "qr"));
-  EXPECT_TRUE(has_pair(nodes[3].args, "--estimate-every", "5"));
+  EXPECT_TRUE(has_pair(nodes[2].args, "--config", "/r/estimator.yaml"));
+  const Scenario full = parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\n");
+  const YAML::Node estimator = estimator_file(full, RunFiles{"/r"});
+  EXPECT_EQ(estimator["every"].as<int>(), 5);
+  EXPECT_EQ(estimator["method"].as<std::string>(), "qr");
+  EXPECT_EQ(estimator["dt"].as<double>(), full.dt);
+  EXPECT_EQ(estimator["log"].as<std::string>(), "/r/estimates.csv");
+  EXPECT_EQ(controller_file(full, RunFiles{"/r"})["estimate_every"].as<int>(), 5);
   EXPECT_TRUE(has_pair(nodes[4].args, "--noise", "uniform"));
   EXPECT_TRUE(has_pair(nodes[4].args, "--noise-q", "0.01"));
   EXPECT_TRUE(has_pair(nodes[0].args, "-o", "/r/recording.mcap"));

@@ -114,7 +114,7 @@ TEST(Placement, NodesGetTheirOptions) {
   EXPECT_TRUE(has_pair(wire.args, "--rt-priority", "71"));
   EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
   for (R r : {R::estimator, R::recorder}) {
-    NodeSpec n{role_name(r), r, "/b/x", {}, true, {}};
+    NodeSpec n{role_name(r), r, "/b/x", {}, true, {}, {}};
     apply_placement(n, plan.at(r));
     EXPECT_TRUE(n.args.empty()) << role_name(r);  // they have no such options
     EXPECT_EQ(n.start_cpus, std::vector<int>{1}) << role_name(r);

@@ -129,7 +129,9 @@ TEST(Scenario, ValuesAreCheckedAgainstTheRobot) {
             std::string::npos);
   EXPECT_NE(refusal(std::string(kValid) + "transient: 5\n").find("transient: must be in [0, duration)"),
             std::string::npos);
-  EXPECT_NE(refusal(std::string(kValid) + "estimator: {lambda: 1.5}\n").find("at most 1"), std::string::npos);
+  EXPECT_NE(
+      refusal(std::string(kValid) + "estimator: {lambda: 1.5}\n").find("estimator.lambda: must be (0, 1]"),
+      std::string::npos);
   EXPECT_NE(refusal(std::string(kValid) + "recorder: {compression: gzip}\n").find("recorder.compression"),
             std::string::npos);
 }

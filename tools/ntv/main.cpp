@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(ntvarm::cli::add_security_verb);
   add(ntvarm::cli::add_sweep_verb);
   add(ntvarm::cli::add_robot_verb);
+  add(ntvarm::cli::add_describe_verb);
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& [sub, run] : verbs) {

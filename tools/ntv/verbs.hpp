@@ -21,5 +21,6 @@ Run add_compare_verb(CLI::App& app);
 Run add_security_verb(CLI::App& app);
 Run add_sweep_verb(CLI::App& app);
 Run add_robot_verb(CLI::App& app);
+Run add_describe_verb(CLI::App& app);
 
 }  // namespace ntvarm::cli

@@ -1,6 +1,8 @@
 #include "ntvarm/control/computed_torque.hpp"
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
+#include "ntvarm/control/model_mismatch.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
@@ -20,6 +22,26 @@ Eigen::VectorXd ComputedTorque::update(const ControlInput& in) {
   const Eigen::VectorXd acceleration =
       in.qdd_desired + kv_.cwiseProduct(in.qd_desired - in.qd) + kp_.cwiseProduct(in.q_desired - in.q);
   return rnea(model_, data_, in.q, in.qd, acceleration);
+}
+
+namespace {
+struct ComputedTorqueConfig {
+  ComputedTorqueParams law;
+  ModelMismatch model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    law.Serialize(a);
+    model.Serialize(a);
+  }
+};
+}  // namespace
+
+NTVARM_REGISTER_CONTROLLER(computed_torque) {
+  return make_registration<ComputedTorqueConfig>(
+      "computed_torque", "computed torque with a fixed model (4.3)", {.uses_model = true},
+      [](const Model& m, const ComputedTorqueConfig& c) {
+        return std::make_unique<ComputedTorque>(c.model.apply(m), c.law);
+      });
 }
 
 }  // namespace ntvarm

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
@@ -24,6 +25,12 @@ Eigen::VectorXd HoldController::update(const ControlInput& in) {
   check_measured_state(in, model_.dof(), type());
   if (hold_.size() == 0) hold_ = in.q;
   return -kv_.cwiseProduct(in.qd) - kp_.cwiseProduct(in.q - hold_) + gravity_torque(model_, data_, in.q);
+}
+
+NTVARM_REGISTER_CONTROLLER(hold) {
+  return make_registration<HoldParams>(
+      "hold", "holds the position it was reset at, PD plus gravity (the fallback)", {.uses_model = true},
+      [](const Model& m, const HoldParams& p) { return std::make_unique<HoldController>(m, p); });
 }
 
 }  // namespace ntvarm

@@ -20,4 +20,12 @@ Model scale_inertial_parameters(const Model& model, const Eigen::VectorXd& scale
   return with_inertial_parameters(model, p);
 }
 
+Model ModelMismatch::apply(const Model& model) const {
+  if (parameter_scale.size() != 0 && model_parameters.size() != 0)
+    throw std::invalid_argument("give parameter_scale or model_parameters, not both");
+  if (parameter_scale.size() != 0) return scale_inertial_parameters(model, parameter_scale);
+  if (model_parameters.size() != 0) return with_inertial_parameters(model, model_parameters);
+  return model;
+}
+
 }  // namespace ntvarm

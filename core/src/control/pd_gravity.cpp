@@ -1,6 +1,8 @@
 #include "ntvarm/control/pd_gravity.hpp"
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
+#include "ntvarm/control/model_mismatch.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
@@ -21,6 +23,27 @@ Eigen::VectorXd PdGravity::update(const ControlInput& in) {
   const Eigen::VectorXd damped = damp_velocity_error_ ? Eigen::VectorXd(in.qd - in.qd_desired) : in.qd;
   return -kv_.cwiseProduct(damped) - kp_.cwiseProduct(in.q - in.q_desired) +
          gravity_torque(model_, data_, in.q);
+}
+
+namespace {
+// The law's gains and the model it compensates gravity with.
+struct PdGravityConfig {
+  PdGravityParams law;
+  ModelMismatch model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    law.Serialize(a);
+    model.Serialize(a);
+  }
+};
+}  // namespace
+
+NTVARM_REGISTER_CONTROLLER(pd_gravity) {
+  return make_registration<PdGravityConfig>("pd_gravity", "PD plus gravity compensation (4.1)",
+                                            {.uses_model = true},
+                                            [](const Model& m, const PdGravityConfig& c) {
+                                              return std::make_unique<PdGravity>(c.model.apply(m), c.law);
+                                            });
 }
 
 }  // namespace ntvarm

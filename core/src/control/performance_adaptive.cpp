@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ntvarm/control/controller_registry.hpp"
+
 namespace ntvarm {
 namespace {
 
@@ -182,6 +184,14 @@ void PerformanceAdaptive::restore_adaptive_state(const Eigen::VectorXd& state) {
   }
   if (!state.allFinite()) throw std::invalid_argument(where("adaptive state is not finite"));
   A_ = Eigen::Map<const Eigen::MatrixXd>(state.data(), A_.rows(), A_.cols());
+}
+
+NTVARM_REGISTER_CONTROLLER(performance_adaptive) {
+  return make_registration<PerformanceAdaptiveParams>(
+      "performance_adaptive", "the thesis's performance-based adaptive law, model-free (6.11-6.13)",
+      {.adaptive_state = true, .uses_model = false}, [](const Model& m, const PerformanceAdaptiveParams& p) {
+        return std::make_unique<PerformanceAdaptive>(m, p);
+      });
 }
 
 }  // namespace ntvarm

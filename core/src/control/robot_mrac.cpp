@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/control/lyapunov.hpp"
 
 namespace ntvarm {
@@ -75,6 +76,13 @@ void RobotMrac::restore_adaptive_state(const Eigen::VectorXd& state) {
   }
   if (!state.allFinite()) throw std::invalid_argument(type() + ": adaptive state is not finite");
   theta_ = Eigen::Map<const Eigen::MatrixXd>(state.data(), theta_.rows(), theta_.cols());
+}
+
+NTVARM_REGISTER_CONTROLLER(robot_mrac) {
+  return make_registration<RobotMracParams>(
+      "robot_mrac", "model-reference adaptive control of the arm, sigma-modified (5.27)",
+      {.adaptive_state = true, .uses_model = false},
+      [](const Model& m, const RobotMracParams& p) { return std::make_unique<RobotMrac>(m.dof(), p); });
 }
 
 }  // namespace ntvarm

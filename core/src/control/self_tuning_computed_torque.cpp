@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
@@ -82,6 +83,17 @@ bool SelfTuningComputedTorque::set_parameters(const Eigen::VectorXd& p) {
   return true;
 }
 
+bool SelfTuningComputedTorque::accepts_estimate_size(Eigen::Index size) const {
+  return size == parameters_.size() ||
+         size == static_cast<Eigen::Index>(kParametersPerLink * unknown_links_.size());
+}
+
+bool SelfTuningComputedTorque::set_parameter_estimate(const Eigen::VectorXd& parameters, std::string& why) {
+  if (set_parameters(parameters)) return true;
+  why = last_rejection_;
+  return false;
+}
+
 Eigen::VectorXd SelfTuningComputedTorque::update(const ControlInput& in) {
   check_control_input(in, model_.dof(), type());
   const auto n = static_cast<Eigen::Index>(model_.dof());
@@ -120,6 +132,15 @@ void SelfTuningComputedTorque::restore_adaptive_state(const Eigen::VectorXd& sta
   }
   if (!state.allFinite()) throw std::invalid_argument(type() + ": adaptive state is not finite");
   parameters_ = state;
+}
+
+NTVARM_REGISTER_CONTROLLER(self_tuning_computed_torque) {
+  return make_registration<SelfTuningComputedTorqueParams>(
+      "self_tuning_computed_torque", "computed torque at the estimator's parameter estimates (7.2)",
+      {.adaptive_state = true, .takes_parameter_estimates = true, .uses_model = true},
+      [](const Model& m, const SelfTuningComputedTorqueParams& p) {
+        return std::make_unique<SelfTuningComputedTorque>(m, p);  // checks the initial vector's size
+      });
 }
 
 }  // namespace ntvarm

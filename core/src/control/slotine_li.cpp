@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 
 namespace ntvarm {
 
@@ -88,6 +89,13 @@ void SlotineLi::restore_adaptive_state(const Eigen::VectorXd& state) {
   }
   if (!state.allFinite()) throw std::invalid_argument(type() + ": adaptive state is not finite");
   estimate_ = state;
+}
+
+NTVARM_REGISTER_CONTROLLER(slotine_li) {
+  return make_registration<SlotineLiParams>(
+      "slotine_li", "Slotine-Li adaptive law on the inertial parameters (4.16-4.17)",
+      {.adaptive_state = true, .uses_model = true},
+      [](const Model& m, const SlotineLiParams& p) { return std::make_unique<SlotineLi>(m, p); });
 }
 
 }  // namespace ntvarm

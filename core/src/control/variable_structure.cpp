@@ -4,7 +4,9 @@
 #include <stdexcept>
 
 #include "ntvarm/control/checks.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/control/lyapunov.hpp"
+#include "ntvarm/control/model_mismatch.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 
 namespace ntvarm {
@@ -60,6 +62,26 @@ Eigen::VectorXd VariableStructure::update(const ControlInput& in) {
   last_eps_ = eps;
   const Eigen::VectorXd acceleration = in.qdd_desired + kv_.cwiseProduct(ed) + kp_.cwiseProduct(e) + u;
   return rnea(model_, data_, in.q, in.qd, acceleration);
+}
+
+namespace {
+struct VariableStructureConfig {
+  VariableStructureParams law;
+  ModelMismatch model;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    law.Serialize(a);
+    model.Serialize(a);
+  }
+};
+}  // namespace
+
+NTVARM_REGISTER_CONTROLLER(variable_structure) {
+  return make_registration<VariableStructureConfig>(
+      "variable_structure", "computed torque with a variable-structure robustifying term (4.4-4.9)",
+      {.uses_model = true}, [](const Model& m, const VariableStructureConfig& c) {
+        return std::make_unique<VariableStructure>(c.model.apply(m), c.law);
+      });
 }
 
 }  // namespace ntvarm

@@ -16,8 +16,9 @@
 // node started, or restarted, while the plant held) blends from that torque law to its output over N steps,
 // with the weights of a switch's blend, so the torque the plant applies does not jump at the hand-over.
 // Estimates (offer_estimate): an estimate stamped k_e is applied from step k_e + L on (L =
-// estimate_latency_steps) to every hosted controller that takes parameters (SelfTuningComputedTorque).
-// Non-finite, wrongly sized or out-of-order estimates are ignored and counted.
+// estimate_latency_steps) to every hosted controller that takes parameters (those whose
+// takes_parameter_estimates() is true). Non-finite, wrongly sized or out-of-order estimates are ignored and
+// counted.
 #pragma once
 
 #include <Eigen/Core>

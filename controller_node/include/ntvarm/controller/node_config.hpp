@@ -1,32 +1,25 @@
-// The controller node's configuration file (YAML) and the trajectory profiles it names.
+// The controller node's configuration file (YAML) and the trajectory profiles it names. Its keys are declared
+// once, in NodeConfig::Serialize below: `ntv describe node controller` lists them with defaults and ranges,
+// docs/scenarios.md has the table. For example:
 //
-//   controllers:                 # required, at least one
-//     - name: pd                 # unique, 1..31 characters
-//       type: pd_gravity         # see node_controllers.hpp
-//       params: {kp: 400, kv: [40, 40]}   # number or list of numbers per key
-//   active: pd                   # default: the first controller
-//   shadow: [adaptive]           # default: none
-//   blend_steps: 200             # default 0
-//   hold: {kp: 400, kv: 40}      # parameters of the fallback (optional)
-//   trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}   # one profile for every joint, or
-//   trajectory: {joints: [{type: cosine, frequency: 2}, {type: hold, value: 0}]}   # one per joint
-//   estimate_latency_steps: 1    # L: an estimate stamped k_e is used from step k_e + L on (default 1)
-//   estimate_every: 10           # the estimator's period in steps (0: no estimator, do not wait; default 0)
-//   switches:                    # scheduled switches (a scenario), each as a ControllerSelect would ask
+//   controllers:
+//     - name: pd
+//       type: pd_gravity
+//       params: {kp: 400, kv: [40, 40]}
+//     - {name: adaptive, type: performance_adaptive, params: {alpha_m: [0.1, 100, 0.1]}}
+//   active: pd
+//   shadow: [adaptive]
+//   blend_steps: 200
+//   hold: {kp: 400, kv: 40}
+//   trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}
+//   switches:
 //     - {controller: adaptive, at_step: 1000, blend_steps: 200}
-//     - {to: ct, at: 3.0, blend: 50}   # the same by simulated time [s] (the first state at or after it)
-//   takeover_blend_steps: 100    # a node that starts while the plant holds (STATE_HOLD_ACTIVE: it was
-//                                # restarted) blends from the plant's hold torque to its law over this many
-//                                # steps (0: takes over at once; default 100)
-//   takeover_hold_mode: gravity  # the plant's hold law, to compute the torque it applies: gravity (G(q) -
-//   takeover_hold_damping: 5     # damping qd of the nominal model, the plant's default) or zero
-//   save_state_every: 0          # steps between saves of the active law's adaptive state to the node's
-//                                # --save-state file (0: only at the end), so a restarted node can resume it
 //
-// Profiles and their keys (defaults in brackets): cosine q = offset + amplitude (1 - cos(f pi t))
-// {frequency [1], amplitude [1], offset [0]}; sine q = offset + amplitude sin(2 pi f t) {frequency [1],
-// amplitude [1], offset [1]}; step {from [0], to [1], time [0], smoothing [0]}; minimum_jerk {from [0],
-// to [1], start [0], duration [1]}; hold {value [0]}.
+// A trajectory is one profile for every joint or {joints: [one per joint]}. Profiles and their keys
+// (defaults in brackets): cosine q = offset + amplitude (1 - cos(f pi t)) {frequency [1], amplitude [1],
+// offset [0]}; sine q = offset + amplitude sin(2 pi f t) {frequency [1], amplitude [1], offset [1]}; step
+// {from [0], to [1], time [0], smoothing [0]}; minimum_jerk {from [0], to [1], start [0], duration [1]};
+// hold {value [0]}.
 //
 // Any unknown key, wrong type or bad value -> ConfigError whose message starts with "file:line: key:".
 #pragma once
@@ -38,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/controller/controller_host.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 #include "ntvarm/trajectory/joint_profiles.hpp"
@@ -61,6 +55,32 @@ struct TakeoverConfig {
   double hold_damping = 5.0;          // the plant's --hold-damping [N m s/rad]
 };
 
+/// What the launcher fills in when it writes the node's file (a scenario's `controller:` section does not
+/// give these; the node's command-line options of the same meaning override them).
+struct ControllerRunConfig {
+  std::string robot;  // empty: the command line's --robot
+  std::string mode = "lockstep";
+  double duration = 0.0;
+  std::string log_commands, save_state, load_state, summary;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path (launcher)"));
+    a->Visit(NTVARM_FIELD(mode)
+                 .doc("lockstep (wait for estimates) or realtime (launcher)")
+                 .choices({"lockstep", "realtime"}));
+    a->Visit(NTVARM_FIELD(duration)
+                 .doc("stop after the state at this simulated time; 0: no limit (launcher)")
+                 .unit("s")
+                 .non_negative());
+    a->Visit(NTVARM_FIELD(log_commands).doc("CSV of (step, sim_time, controller, flags, tau) (launcher)"));
+    a->Visit(NTVARM_FIELD(save_state).doc("save the active controller's adaptive state here (launcher)"));
+    a->Visit(NTVARM_FIELD(load_state)
+                 .doc("start the active controller from this saved adaptive state (launcher)"));
+    a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (launcher)"));
+  }
+};
+
 struct NodeConfig {
   HostConfig host;
   /// One profile for every joint, or one per joint. Default: the thesis's 1 - cos(pi t) (Section 5.3).
@@ -69,6 +89,52 @@ struct NodeConfig {
   std::vector<ScheduledSwitch> switches;  // in at_step order
   TakeoverConfig takeover;
   std::uint64_t save_state_every = 0;
+  ControllerRunConfig run;
+
+  /// The declaration of the file; `controllers`, `hold`, `trajectory` and `switches` (typed lists and
+  /// variants) are parsed by parse_node_config itself.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    config::External controllers{"list of {name, type, params}", "required"};
+    config::External hold{"mapping (hold's parameters)", "{}"};
+    config::External profile{"profile, or {joints: [profiles]}", "{type: cosine}"};
+    config::External scheduled{"list of {controller, at_step, blend_steps}", "[]"};
+    a->Visit(config::field("controllers", &controllers)
+                 .doc("the hosted controllers; name defaults to the type; `ntv describe controllers`")
+                 .required());
+    a->Visit(
+        config::field("active", &host.active).doc("the controller driving at the start; empty: the first"));
+    a->Visit(config::field("shadow", &host.shadow).doc("controllers run every step while not active"));
+    a->Visit(config::field("blend_steps", &host.blend_steps)
+                 .doc("default blend of a switch")
+                 .unit("steps")
+                 .max(1e6));
+    a->Visit(config::field("hold", &hold).doc("parameters of the fallback hold controller"));
+    a->Visit(config::field("trajectory", &profile)
+                 .doc("cosine, sine, step, minimum_jerk or hold, for every joint or one per joint"));
+    a->Visit(config::field("estimate_latency_steps", &host.estimate_latency_steps)
+                 .doc("L: an estimate stamped k_e is used from step k_e + L on")
+                 .unit("steps"));
+    a->Visit(config::field("estimate_every", &estimate_every)
+                 .doc("the estimator's period (0: no estimator, do not wait)")
+                 .unit("steps"));
+    a->Visit(config::field("switches", &scheduled).doc("scheduled switches, in increasing at_step order"));
+    a->Visit(config::field("takeover_blend_steps", &takeover.blend_steps)
+                 .doc("blend from the plant's hold torque when the node starts while the plant holds")
+                 .unit("steps")
+                 .max(1e6));
+    a->Visit(config::field("takeover_hold_mode", &takeover.hold_mode)
+                 .doc("the plant's hold law (the launcher passes the plant's)")
+                 .choices({"gravity", "zero"}));
+    a->Visit(config::field("takeover_hold_damping", &takeover.hold_damping)
+                 .doc("the plant's hold damping")
+                 .unit("N m s/rad")
+                 .non_negative());
+    a->Visit(config::field("save_state_every", &save_state_every)
+                 .doc("steps between saves of the adaptive state (0: only at the end)")
+                 .unit("steps"));
+    run.Serialize(a);
+  }
 };
 
 /// Throws ConfigError ("path:line: key: what") for a malformed file, and for a file it cannot read.
@@ -76,9 +142,10 @@ NodeConfig load_node_config(const std::string& path);
 /// The same from text; `source` names it in messages.
 NodeConfig parse_node_config(const std::string& yaml_text, const std::string& source);
 /// The same from an already parsed mapping, e.g. the `controller:` section of a scenario file: messages name
-/// `source` and the node's line in it, with `key_prefix` before the key path.
-NodeConfig parse_node_config(const YAML::Node& root, const std::string& source,
-                             const std::string& key_prefix);
+/// `source` and the node's line in it, with `key_prefix` before the key path. Each controller's type and
+/// parameters are checked against `registry` (null: node_controller_registry(true)).
+NodeConfig parse_node_config(const YAML::Node& root, const std::string& source, const std::string& key_prefix,
+                             const ControllerRegistry* registry = nullptr);
 
 /// A profile from its type name and key values (missing keys take the defaults above); throws
 /// std::invalid_argument naming an unknown type or key, or a bad value.

@@ -9,12 +9,13 @@
 //  - implicit_euler:        X_k = (X_{k-1} + h F_k) / (1 + h c_k); backward Euler in the leakage.
 //  - exact_hold:            X_k = exp(-h c_k) X_{k-1} + h phi(h c_k) F_k, phi(x) = (1 - e^-x)/x: the exact
 //    solution with c and F held over the sample.
-// With c = 0 the last three coincide. The numeric codes are what scenario files use.
+// With c = 0 the last three coincide. Scenario files name them (enum_names below).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 
 namespace ntvarm {
 
@@ -24,6 +25,14 @@ enum class AdaptiveLawIntegration {
   exact_hold = 2,
   current_sample_euler = 3,
 };
+
+/// The names configuration files use (config/field.hpp: enums travel by name).
+inline auto enum_names(AdaptiveLawIntegration) {
+  using I = AdaptiveLawIntegration;
+  return std::array{std::pair{I::previous_sample_euler, "previous_sample_euler"},
+                    std::pair{I::current_sample_euler, "current_sample_euler"},
+                    std::pair{I::implicit_euler, "implicit_euler"}, std::pair{I::exact_hold, "exact_hold"}};
+}
 
 /// The four, in the order of the list above.
 const std::array<AdaptiveLawIntegration, 4>& adaptive_law_integrations();

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
@@ -16,6 +17,21 @@ struct ComputedTorqueParams {
   // omega_n = 20 rad/s, critically damped.
   Eigen::VectorXd kv = Eigen::VectorXd::Constant(1, 40.0);   // one value or one per joint [1/s]
   Eigen::VectorXd kp = Eigen::VectorXd::Constant(1, 400.0);  // [1/s^2]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(kv)
+                 .doc("velocity gain K_v (4.3)")
+                 .unit("1/s")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(kp)
+                 .doc("position gain K_p (4.3)")
+                 .unit("1/s^2")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+  }
 };
 
 class ComputedTorque final : public Controller {

@@ -44,6 +44,18 @@ class Controller {
 
   /// A scalar summary for status messages (norm of the adaptive state, 0 when there is none).
   double adaptive_state_norm() const { return adaptive_state().norm(); }
+
+  /// Capability: the law evaluates its model at parameter estimates it is given from outside (the estimator
+  /// node's, Chapter 7). A host offers estimates only to a controller that says so.
+  virtual bool takes_parameter_estimates() const { return false; }
+  /// Whether an estimate of `size` values fits (the law's own sizes, e.g. 10 n or 10 per unknown link).
+  virtual bool accepts_estimate_size(Eigen::Index /*size*/) const { return false; }
+  /// Applies an estimate; false (the last good one kept, `why` says what was wrong) for one it refuses.
+  /// Never throws: a broken estimator must not stop the control loop.
+  virtual bool set_parameter_estimate(const Eigen::VectorXd& /*parameters*/, std::string& why) {
+    why = type() + " takes no parameter estimates";
+    return false;
+  }
 };
 
 }  // namespace ntvarm

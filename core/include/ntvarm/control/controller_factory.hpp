@@ -1,34 +1,22 @@
-// Building controllers by name from a plain key -> numbers map, so that a configuration layer (YAML, CLI) can
-// fill it without the core knowing the file format.
+// Building the core's controllers by name from a plain key -> values map (config/param_map.hpp), so that a
+// configuration layer (YAML, CLI, Python) can fill it without the core knowing the file format. A shortcut
+// for core_controllers() (controller_registry.hpp), where every type's parameters are declared: `ntv
+// describe controllers` and docs/controllers.md list them with their defaults, units and ranges.
 //
-// Every value is a list of doubles: a gain is one value (all joints) or one per joint, a flag is 0 or 1, a
-// list of link indices is whole numbers. Keys not given keep the defaults of the controller's params struct.
-// Unknown type, unknown key, wrong value size or a non-finite value -> std::invalid_argument naming it.
-//
-// Keys per type (see the params structs for meaning and defaults):
-//   pd_gravity:        kv, kp, damp_velocity_error, parameter_scale
-//   computed_torque:   kv, kp, parameter_scale, model_parameters
-//   variable_structure: kv, kp, alpha, c1, phi (3), boundary_layer, parameter_scale, model_parameters
-//   robot_mrac:        kv, kp, alpha, sigma_scale, sigma_offset, sigma_constant, q_weight
-//   slotine_li:        lambda, k, gamma (1 or 10n), sigma, nu, initial_parameters (10n)
-//   self_tuning_computed_torque: kv, kp, unknown_links, initial_unknown_parameters, regularize_inertia,
-//                      inertia_floor
-//   hold:              kv, kp
-// parameter_scale (1 or n factors) scales the inertial parameters of the controller's model per link
-// (scale_inertial_parameters); model_parameters (10n) replaces them. Both given is an error.
+// A gain is one value (all joints) or one per joint, a flag is 0/1 or true/false, an enum a name. Keys not
+// given keep the defaults of the controller's params struct. Unknown type, unknown key, wrong value size, an
+// out-of-range or non-finite value -> std::invalid_argument naming it (config::ParamError for a key).
 #pragma once
 
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "ntvarm/control/controller.hpp"
+#include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/model/model.hpp"
 
 namespace ntvarm {
-
-using ControllerParams = std::map<std::string, std::vector<double>>;
 
 /// The type names make_controller() accepts.
 std::vector<std::string> controller_types();

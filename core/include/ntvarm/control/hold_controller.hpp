@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
@@ -13,6 +14,14 @@ namespace ntvarm {
 struct HoldParams {
   Eigen::VectorXd kv = Eigen::VectorXd::Constant(1, 40.0);   // one value or one per joint [N m s/rad]
   Eigen::VectorXd kp = Eigen::VectorXd::Constant(1, 400.0);  // [N m/rad]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(
+        NTVARM_FIELD(kv).doc("velocity gain").unit("N m s/rad").shape(Shape::one_or_per_joint).positive());
+    a->Visit(NTVARM_FIELD(kp).doc("position gain").unit("N m/rad").shape(Shape::one_or_per_joint).positive());
+  }
 };
 
 class HoldController final : public Controller {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/model/model.hpp"
 
 namespace ntvarm {
@@ -12,5 +13,27 @@ namespace ntvarm {
 /// and scales its inertia, so M, V and G of a uniformly scaled model are exactly s M, s V, s G.
 /// Throws std::invalid_argument for a wrong size or a non-finite or non-positive factor.
 Model scale_inertial_parameters(const Model& model, const Eigen::VectorXd& scale);
+
+/// The controller's model as a configuration gives it: the plant's, scaled per link, or with replaced
+/// inertial parameters (for the model-based laws, 4.1-4.4).
+struct ModelMismatch {
+  Eigen::VectorXd parameter_scale;   // empty: not scaled
+  Eigen::VectorXd model_parameters;  // empty: not replaced
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(parameter_scale)
+                 .doc("scale the controller model's inertial parameters per link (1 or n factors)")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(model_parameters)
+                 .doc("replace the controller model's inertial parameters (10 per link)")
+                 .shape(Shape::per_parameter));
+  }
+
+  /// Throws std::invalid_argument when both are given, or for a wrong size.
+  Model apply(const Model& model) const;
+};
 
 }  // namespace ntvarm

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
@@ -19,6 +20,23 @@ struct PdGravityParams {
   // false: damp the measured velocity, as (4.1) does; true: damp the velocity error q' - q_d' (better
   // tracking).
   bool damp_velocity_error = false;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(kv)
+                 .doc("velocity gain K_v (4.1)")
+                 .unit("N m s/rad")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(kp)
+                 .doc("position gain K_p (4.1)")
+                 .unit("N m/rad")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(damp_velocity_error)
+                 .doc("damp the velocity error q' - q_d' instead of the measured velocity"));
+  }
 };
 
 class PdGravity final : public Controller {

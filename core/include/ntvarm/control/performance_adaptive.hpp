@@ -25,9 +25,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <string>
+#include <utility>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/model/model.hpp"
@@ -43,6 +46,13 @@ struct AdaptationWeight {
   static AdaptationWeight constant(double alpha) { return {alpha, 0.0, 1.0}; }
   double value(double t) const;
   double derivative(double t) const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NTVARM_FIELD(steady).doc("alpha_0").positive());
+    a->Visit(NTVARM_FIELD(transient).doc("alpha_1").non_negative());
+    a->Visit(NTVARM_FIELD(time_constant).doc("T").unit("s").positive());
+  }
 };
 
 struct PerformanceAdaptiveParams {
@@ -63,6 +73,40 @@ struct PerformanceAdaptiveParams {
   AdaptiveLawIntegration integration = AdaptiveLawIntegration::previous_sample_euler;
   double zeta_reference = std::numeric_limits<double>::infinity();  // normalization off by default
   double torque_limit = std::numeric_limits<double>::infinity();    // per joint [N m], off by default
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(config::field("k", &K)
+                 .doc("K of (6.12), as its diagonal; empty: 30 I (Section 6.5)")
+                 .shape(Shape::diagonal)
+                 .positive());
+    a->Visit(config::field("lambda", &Lambda)
+                 .doc("Lambda of (6.2), as its diagonal; empty: 20 I (Section 6.5)")
+                 .unit("1/s")
+                 .shape(Shape::diagonal)
+                 .positive());
+    a->Visit(NTVARM_FIELD(alpha_m).doc(
+        "weight of A_M: alpha(t) = steady + transient exp(-t / time_constant) (Section 6.4)"));
+    a->Visit(NTVARM_FIELD(alpha_v).doc("weight of A_V, as alpha_m"));
+    a->Visit(NTVARM_FIELD(alpha_g).doc("weight of A_G, as alpha_m"));
+    a->Visit(NTVARM_FIELD(sigma_0).doc("sigma = sigma_0 + sigma_1 |q'| (6.13)").non_negative());
+    a->Visit(NTVARM_FIELD(sigma_1).doc("see sigma_0").unit("s/rad").non_negative());
+    a->Visit(NTVARM_FIELD(initial_A)
+                 .doc("initial A = [A_M, A_V, A_G]; empty: zero (Section 6.5)")
+                 .flattened([](std::size_t n) { return n + n * n + 1; }, "n + n^2 + 1"));
+    a->Visit(
+        NTVARM_FIELD(integration).doc("how (6.13) is stepped over a sample (adaptive_law_integration.hpp)"));
+    a->Visit(NTVARM_FIELD(zeta_reference)
+                 .doc("normalization of the gradient by 1 + |zeta|^2 / zeta_reference^2; inf: off")
+                 .positive()
+                 .allow_infinite());
+    a->Visit(NTVARM_FIELD(torque_limit)
+                 .doc("per-joint torque clamp; inf: off")
+                 .unit("N m")
+                 .positive()
+                 .allow_infinite());
+  }
 };
 
 /// The error signals of (6.11) for one sample.

@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 
@@ -39,6 +40,30 @@ struct RobotMracParams {
   double sigma_constant = 0.0;
   double q_weight = 1.0;  // Q = q_weight I; the thesis does not say which Q it used
   AdaptiveLawIntegration integration = AdaptiveLawIntegration::current_sample_euler;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(kv)
+                 .doc("velocity gain K_v of the reference model (5.27)")
+                 .unit("1/s")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(kp)
+                 .doc("position gain K_p of the reference model (5.27)")
+                 .unit("1/s^2")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(alpha).doc("adaptation weight alpha (the gain is 1/alpha)").positive());
+    a->Visit(NTVARM_FIELD(sigma_scale)
+                 .doc("sigma = sigma_scale sqrt(sigma_offset + q'^T q') + sigma_constant")
+                 .non_negative());
+    a->Visit(NTVARM_FIELD(sigma_offset).doc("see sigma_scale").non_negative());
+    a->Visit(NTVARM_FIELD(sigma_constant).doc("see sigma_scale").non_negative());
+    a->Visit(NTVARM_FIELD(q_weight).doc("Q = q_weight I of the Lyapunov equation").positive());
+    a->Visit(
+        NTVARM_FIELD(integration).doc("how the law is stepped over a sample (adaptive_law_integration.hpp)"));
+  }
 };
 
 class RobotMrac final : public Controller {

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
@@ -39,6 +40,30 @@ struct SelfTuningComputedTorqueParams {
   Eigen::VectorXd initial_unknown_parameters;
   bool regularize_inertia = true;
   double inertia_floor = 0.0;  // [kg m^2]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(kv)
+                 .doc("velocity gain K_v (7.2)")
+                 .unit("1/s")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(kp)
+                 .doc("position gain K_p (7.2)")
+                 .unit("1/s^2")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(unknown_links).doc("links whose parameters are estimated; empty: the last link"));
+    a->Visit(NTVARM_FIELD(initial_unknown_parameters)
+                 .doc("initial estimate, 10 per unknown link; empty: zero (Section 7.5)"));
+    a->Visit(
+        NTVARM_FIELD(regularize_inertia).doc("replace eigenvalues of M^ below inertia_floor by the floor"));
+    a->Visit(NTVARM_FIELD(inertia_floor)
+                 .doc("smallest eigenvalue of M^ with regularize_inertia")
+                 .unit("kg m^2")
+                 .non_negative());
+  }
 };
 
 class SelfTuningComputedTorque final : public Controller {
@@ -63,6 +88,11 @@ class SelfTuningComputedTorque final : public Controller {
   /// The adaptive state is the full parameter vector (10n); restore throws on a wrong size / non-finite
   /// value.
   Eigen::VectorXd adaptive_state() const override { return parameters_; }
+
+  bool takes_parameter_estimates() const override { return true; }
+  /// The full 10 n vector or the unknown links' 10 k entries.
+  bool accepts_estimate_size(Eigen::Index size) const override;
+  bool set_parameter_estimate(const Eigen::VectorXd& parameters, std::string& why) override;
   void restore_adaptive_state(const Eigen::VectorXd& state) override;
 
  private:

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/adaptive_law_integration.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/control/reference_regressor.hpp"
@@ -34,6 +35,32 @@ struct SlotineLiParams {
   /// controller.
   Eigen::VectorXd initial_parameters;
   AdaptiveLawIntegration integration = AdaptiveLawIntegration::current_sample_euler;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(lambda)
+                 .doc("Lambda of the sliding variable s = e' + Lambda e (4.16)")
+                 .unit("1/s")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(k)
+                 .doc("feedback gain K_D (4.16)")
+                 .unit("N m s/rad")
+                 .shape(Shape::one_or_per_joint)
+                 .positive());
+    a->Visit(NTVARM_FIELD(gamma)
+                 .doc("adaptation gain Gamma (4.17)")
+                 .shape(Shape::one_or_per_parameter)
+                 .positive());
+    a->Visit(NTVARM_FIELD(sigma).doc("sigma-modification").non_negative());
+    a->Visit(NTVARM_FIELD(nu).doc("e1-modification").non_negative());
+    a->Visit(NTVARM_FIELD(initial_parameters)
+                 .doc("initial estimate (and prior); empty: the controller model's parameters")
+                 .shape(Shape::per_parameter));
+    a->Visit(
+        NTVARM_FIELD(integration).doc("how the law is stepped over a sample (adaptive_law_integration.hpp)"));
+  }
 };
 
 class SlotineLi final : public Controller {

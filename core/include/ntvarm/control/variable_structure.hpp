@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/control/controller.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
@@ -34,6 +35,19 @@ struct VariableStructureParams {
   // Kp): with rho ~ 80 here, delta = 0.005 adds 400 /s, i.e. 0.4 per 1 ms sample, inside the sampled-data
   // stability limit (about 2).
   double boundary_layer = 0.005;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using config::Shape;
+    a->Visit(NTVARM_FIELD(kv).doc("velocity gain K_v").unit("1/s").shape(Shape::one_or_per_joint).positive());
+    a->Visit(
+        NTVARM_FIELD(kp).doc("position gain K_p").unit("1/s^2").shape(Shape::one_or_per_joint).positive());
+    a->Visit(NTVARM_FIELD(alpha).doc("bound on |I - M^-1 M^| (4.8)").min(0.0).max(1.0, true));
+    a->Visit(NTVARM_FIELD(c1).doc("bound on |q_d''| (4.7)").unit("rad/s^2").non_negative());
+    a->Visit(NTVARM_FIELD(phi).doc("a0, a1, a2 of phi(eps) (4.9)").non_negative());
+    a->Visit(
+        NTVARM_FIELD(boundary_layer).doc("boundary layer delta on |w|; 0: pure switching").non_negative());
+  }
 };
 
 class VariableStructure final : public Controller {

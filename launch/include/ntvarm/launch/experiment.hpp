@@ -30,8 +30,8 @@
 //       metric: max_abs_error      # max_abs_error | rms_error | torque_rms | max_abs_torque (after transient
 //                                  # for errors); max over joints, or joint: J (1-based)
 //       value: 0.04                # bound: metric <= value; stable: max_abs_error < value (default 10 rad)
-//       factor: 1                  # worse: metric(run) > factor * metric(than); less: metric(run) <
-//       metric(than) parameters: [5, 2.5]       # estimate: the true values of the estimated parameters ...
+//       factor: 1                  # worse: metric(run) > factor metric(than); less: the reverse
+//       parameters: [5, 2.5]       # estimate: the true values of the estimated parameters ...
 //       indices: [1, 2]            # ... at these 0-based entries of the estimate (default: 0, 1, ...)
 //       tolerance: 0.01            # ... each within this relative error at the end
 //       window: whole_run          # max_abs_error over the whole run instead of after the transient

@@ -22,6 +22,9 @@ struct NodeSpec {
   bool stops_by_itself = false;
   // The CPUs it starts on (empty: the launcher's); it keeps them unless it binds itself elsewhere.
   std::vector<int> start_cpus;
+  // The node's configuration file in the run folder (empty: the node takes everything on its command line).
+  // A restart starts it again on the same file with --restart N.
+  std::string config_file;
 };
 
 // Where a run's files go (all inside one folder).
@@ -44,6 +47,11 @@ std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, 
 /// The controller's configuration, the plant's events and the wire's configuration as files in the run
 /// folder.
 void write_node_files(const Scenario& scenario, const RunFiles& files);
+
+/// The controller's and the estimator's configuration files: the scenario's section, completed with what the
+/// launcher decides (robot, step, duration, mode, the run folder's output paths).
+YAML::Node controller_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node estimator_file(const Scenario& scenario, const RunFiles& files);
 
 const char* role_name(NodeRole role);
 

@@ -1,25 +1,16 @@
-// A scenario: one run of the node set, described in YAML and checked in full before anything starts.
+// A scenario: one run of the node set, described in YAML and checked in full before anything starts. Its top
+// level is declared in scenario_settings.hpp and each node section by its node: `ntv describe scenario`,
+// `ntv describe node NAME` and docs/scenarios.md list every key with its default, unit and range. An example:
 //
-//   name: slow_tracking            # run folder stem (default: the file's stem)
-//   description: "..."             # free text, copied to the summary
+//   name: slow_tracking
+//   description: "Section 6.5.3, slow tracking"
 //   robot: thesis2link             # built-in name or URDF path (relative to the scenario file), or
-//                                  # {file: F, lock: {JOINT: VALUE}, chain: {base: L, tip: L}}
-//                                  (docs/robots.md)
+//                                  # {file, lock, chain} (docs/robots.md)
 //   dt: 0.002                      # plant step [s]
 //   duration: 10                   # simulated time [s]
-//   mode: lockstep                 # lockstep | realtime
-//   scheduling:                    # mode realtime only: real-time scheduling of the node set as
-//                                  # bench_loop --full runs it (launch/placement.hpp); default: none
-//     priority: 70                 # SCHED_FIFO of the controller; wire + 1, plant + 2 (0 or 2..96)
-//     placement: one_cpu           # one_cpu | shared | split | fifo_any | none
+//   mode: lockstep                 # lockstep | realtime (then scheduling: {priority, placement} may follow)
 //   seed: 1                        # noise and wire seeds derive from it
-//   domain: 42                     # DDS domain id (default: chosen by the launcher)
-//   loopback: true                 # loopback-only DDS (false: Cyclone's defaults, for runs across hosts)
 //   transient: 2.0                 # the metrics skip t < transient [s]
-//   security: DIR                  # DDS Security: every node (and the launcher) uses its identity from DIR
-//                                  # (made by `ntv security init DIR`; relative to the scenario file)
-//   initial_controller_state: FILE # start the active controller from a saved adaptive state (the
-//                                  # controller_state.txt of an earlier run: "training", Section 5.3)
 //   plant:                         # all optional
 //     q0: [0, 0]                   # initial positions [rad]
 //     qd0: [0, 0]
@@ -29,15 +20,12 @@
 //     noise: {type: uniform, q: 0.01, qd: 0.01}      # type none | uniform | gaussian
 //     payload_changes: [{time: 5.0, link: 1, mass: 7.5}]
 //     disturbances: [{start: 1.0, stop: 2.0, frequency: 0.0, amplitude: [1.0, 0.0]}]
-//   controller:                    # the controller node's configuration
-//   (controller_node/.../node_config.hpp)
-//     controllers: [{name: adaptive, type: performance_adaptive, params: {alpha_inv: 1}}]
+//   controller:                    # the controller node's configuration (node_config.hpp)
+//     controllers: [{name: adaptive, type: performance_adaptive, params: {alpha_m: 1, alpha_v: 1}}]
 //     trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}
-//   estimator:                     # optional: runs estimator_node
+//   estimator:                     # optional: runs estimator_node (estimator_config.hpp)
 //     every: 10                    # steps between estimates
 //     method: rls                  # rls | qr | gradient
-//     lambda: 0.9999, forgetting: directional, excitation_threshold: 100, gain: 1, sigma: 10, warmup: 0,
-//     unknown_links: [1], planar: true, projection: false, initial_from_model: false
 //   recorder:                      # optional: records the run to recording.mcap
 //     topics: "ntvarm/.*|wire/.*"  # regex of topic names
 //     compression: zstd            # zstd | lz4 | none
@@ -46,17 +34,18 @@
 //     bind: 127.0.0.1              # address it listens on
 //     tf_rate: 50                  # derived messages (frames, tracking error) per second, at most
 //   wire:                          # optional: wire_node between the plant and the nodes behind it
-//     ...                          # wire_node's configuration (see wire_node --help)
-//   supervise:                     # optional: the launcher restarts these nodes when they die (default:
-//   none)
+//     relays:                      # wire_node's configuration (wire_config.hpp)
+//       - {topic: ntvarm/joint_state, direction: state, impair: {delay: 2steps}}
+//       - {topic: ntvarm/joint_command, direction: command}
+//   supervise:                     # optional: the launcher restarts these nodes when they die
 //     restart: [controller]        # node names: controller, estimator, recorder, wire (not the plant)
 //     max_restarts: 3              # per node; one more death is the run's failure (default 3)
-//     tolerate: [estimator]        # nodes whose death the run goes on without (recorded in summary.json
-//                                  # "lost"): estimator, recorder, wire (default: none)
-//   faults:                        # optional, for fault tests: the launcher signals a node at a simulated
-//   time
+//     tolerate: [estimator]        # nodes whose death the run goes on without (summary.json "lost")
+//   faults:                        # optional, for fault tests: signal a node at a simulated time
 //     - {kill: controller, at: 2.0, signal: KILL}   # signal KILL (default), TERM or INT
 //
+// security: DIR (DDS Security for every node, made by `ntv security init DIR`) and initial_controller_state:
+// FILE (an earlier run's controller_state.txt: "training", Section 5.3) are relative to the scenario file.
 // Unknown keys, wrong types, values out of range and a missing robot file are ScenarioError
 // "file:line: key: what".
 #pragma once
@@ -69,6 +58,7 @@
 #include <vector>
 
 #include "ntvarm/controller/node_config.hpp"
+#include "ntvarm/estimator/estimator_config.hpp"
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 
@@ -100,8 +90,7 @@ struct PlantSpec {
 };
 
 struct EstimatorSpec {
-  std::uint64_t every = 10;
-  std::vector<std::string> args;  // estimator_node options from the section's keys
+  estimator::EstimatorSettings settings;  // the section, as estimator_node's configuration declares it
 };
 
 struct RecorderSpec {
@@ -170,6 +159,9 @@ struct Scenario {
 
 /// Parses and checks a scenario; `base_dir` resolves relative robot paths.
 Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir);
+/// The same, with the controller types of `registry` (the default: node_controller_registry(false)).
+Scenario parse_scenario(const YAML::Node& root, const std::string& source, const std::string& base_dir,
+                        const ControllerRegistry& registry);
 Scenario load_scenario(const std::string& path);
 
 }  // namespace ntvarm::launch
