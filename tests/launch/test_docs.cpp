@@ -1,6 +1,6 @@
 // The documentation stays true to the code: the generated docs/controllers.md and docs/scenarios.md match
 // the declarations, and every YAML snippet in docs/*.md and in header comments loads through the loader of
-// what it shows (a scenario, a scenario section, a controller node file, a wire configuration).
+// what it shows (a scenario, a scenario section, a controller node file, a wire configuration, a sweep).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "ntvarm/launch/describe.hpp"
 #include "ntvarm/launch/scenario.hpp"
 #include "ntvarm/launch/scenario_settings.hpp"
+#include "ntvarm/launch/sweep.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
@@ -110,6 +111,16 @@ std::string load(const YAML::Node& doc, const std::string& where) {
   if (doc["controllers"]) {
     (void)controller::parse_node_config(doc, where, "");
     return "controller node";
+  }
+  if (doc["axes"] && doc["scenario"]) {
+    // A sweep file; its base scenario is a file of the example's own folder, which a snippet does not have:
+    // the sweep is checked against the test sweep's tracking scenario instead.
+    YAML::Node sweep = YAML::Clone(doc);
+    sweep["scenario"] = (kRoot / "tests/sweep/tracking.yaml").string();
+    std::ostringstream text;
+    text << sweep;
+    (void)parse_sweep(text.str(), where, kRoot.string());
+    return "sweep";
   }
   if (doc["relays"]) {
     wire::WireConfig c = wire::parse_wire_config(doc, YamlFields(where), 0.001);
