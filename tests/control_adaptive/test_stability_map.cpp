@@ -79,9 +79,10 @@ TEST(RobotMrac, PreviousSampleEulerUsesTheSampleBefore) {
   EXPECT_LT((previous.theta() - current.theta()).norm(), 1e-15 * (1.0 + current.theta().norm()));
   const Model arm = builtin_robot("thesis2link");
   for (const char* type : {"robot_mrac", "slotine_li"}) {
-    for (double code : {0.0, 1.0, 2.0, 3.0})
-      EXPECT_NO_THROW(make_controller(type, arm, {{"integration", {code}}}));
-    EXPECT_THROW(make_controller(type, arm, {{"integration", {4.0}}}), std::invalid_argument) << type;
+    for (const AdaptiveLawIntegration i : adaptive_law_integrations())
+      EXPECT_NO_THROW(make_controller(type, arm, {{"integration", to_string(i)}})) << to_string(i);
+    EXPECT_THROW(make_controller(type, arm, {{"integration", "euler"}}), std::invalid_argument) << type;
+    EXPECT_THROW(make_controller(type, arm, {{"integration", {1.0}}}), std::invalid_argument) << type;
   }
 }
 

@@ -127,13 +127,20 @@ std::string load(const YAML::Node& doc, const std::string& where) {
     c.resolve();
     return "wire";
   }
+  // An experiment file (or a part of one) has no loader from a mapping (load_experiment reads a folder):
+  // parsed as YAML only.
+  for (const char* key : {"claims", "conditions", "settings", "runs", "plot_options"}) {
+    if (doc[key]) return "";
+  }
   if (fragment) {
     YAML::Node whole = YAML::Load(kMinimal);
     for (const auto& kv : doc) whole[kv.first.as<std::string>()] = kv.second;
     (void)parse_scenario(whole, where, kRoot.string());
     return "scenario section";
   }
-  return "";
+  throw std::invalid_argument(
+      "no loader takes this snippet (not a scenario, a section, a node file, a wire "
+      "configuration, a sweep or an experiment)");
 }
 
 TEST(Docs, EveryYamlSnippetLoads) {
@@ -148,11 +155,7 @@ TEST(Docs, EveryYamlSnippetLoads) {
       const YAML::Node doc = YAML::Load(s.text);
       const std::string loader = load(doc, s.where);
       if (loader.empty()) {
-        // Not a configuration the project loads as a whole (an experiment file's key reference): parsed as
-        // YAML only.
-        ++yaml_only;
-        EXPECT_TRUE(s.where.find("docs/") == std::string::npos && s.where.find(".md:") == std::string::npos)
-            << "a YAML block in the docs that no loader takes";
+        ++yaml_only;  // an experiment file's keys
       } else {
         ++loaded;
       }
