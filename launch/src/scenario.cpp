@@ -41,6 +41,9 @@ std::string resolve_robot(const YamlFields& f, const YAML::Node& node, const std
     YAML::Node spec = YAML::Clone(node);
     spec["file"] = resolve_robot_file(f, f.required(node, "robot", "file"),
                                       f.text(f.required(node, "robot", "file"), "robot.file"), base_dir);
+    // A parsed block mapping keeps its block style through the emitter's Flow: set it on every mapping.
+    spec.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto kv : spec) kv.second.SetStyle(YAML::EmitterStyle::Flow);
     YAML::Emitter flow;
     flow << YAML::Flow << spec;
     robot = flow.c_str();

@@ -105,7 +105,7 @@ std::string load(const YAML::Node& doc, const std::string& where) {
                                      kv.first.as<std::string>()) != scenario_keys.end();
   }
   if (doc["robot"] && doc["controller"]) {
-    (void)parse_scenario(doc, where, kRoot.string());
+    (void)parse_scenario(doc, where, (kRoot / "scenarios").string());
     return "scenario";
   }
   if (doc["controllers"]) {
@@ -135,7 +135,7 @@ std::string load(const YAML::Node& doc, const std::string& where) {
   if (fragment) {
     YAML::Node whole = YAML::Load(kMinimal);
     for (const auto& kv : doc) whole[kv.first.as<std::string>()] = kv.second;
-    (void)parse_scenario(whole, where, kRoot.string());
+    (void)parse_scenario(whole, where, (kRoot / "scenarios").string());  // where scenario files live
     return "scenario section";
   }
   throw std::invalid_argument(
