@@ -134,7 +134,14 @@ std::string load(const YAML::Node& doc, const std::string& where) {
   }
   if (fragment) {
     YAML::Node whole = YAML::Load(kMinimal);
-    for (const auto& kv : doc) whole[kv.first.as<std::string>()] = kv.second;
+    for (const auto& kv : doc) {
+      const std::string key = kv.first.as<std::string>();
+      if (whole[key].IsMap() && kv.second.IsMap()) {
+        for (const auto& inner : kv.second) whole[key][inner.first.as<std::string>()] = inner.second;
+      } else {
+        whole[key] = kv.second;
+      }
+    }
     (void)parse_scenario(whole, where, (kRoot / "scenarios").string());  // where scenario files live
     return "scenario section";
   }
