@@ -1,6 +1,7 @@
 # The README's tour: the Appendix A arm in realtime at 500 Hz for a minute, three hosted controllers to switch
-# between with `ntv switch`, a wire_node (no impairment until `ntv wire set`) and a recorder. Run it on a fixed
-# domain so the other commands find it:
+# between with `ntv switch`, a wire_node (no impairment until `ntv wire set`), a recorder and the live view
+# (http://127.0.0.1:8765/, or Foxglove on ws://127.0.0.1:8765). Run it on a fixed domain so the other
+# commands find it:
 #   build/bin/ntv launch scenarios/tour.yaml --domain 7
 #   build/bin/ntv switch --domain 7 ct --blend 50
 #   build/bin/ntv wire set --domain 7 state delay=4ms jitter=1ms loss=2%
@@ -24,3 +25,4 @@ wire:
     - {topic: ntvarm/joint_command, direction: command}
 recorder:
   compression: zstd
+viz: {port: 8765}
