@@ -24,3 +24,13 @@ add_dependencies(bench_recorder recorder)
 # bench_plant: one Bullet step per robot (the timing the plant tests used to print without checking it).
 add_executable(bench_plant bench_plant.cpp)
 target_link_libraries(bench_plant PRIVATE ntvarm_sim ntvarm_io benchmark::benchmark)
+
+# bench_python_controller: Controller::update() of a Python law (the node's embedded interpreter) against
+# the C++ pd_gravity.
+add_executable(bench_python_controller bench_python_controller.cpp)
+target_link_libraries(bench_python_controller PRIVATE ntvarm_python_controller ntvarm_io CLI11::CLI11
+                                                      nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_python_controller PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(TARGET _ntvarm)
+  add_dependencies(bench_python_controller _ntvarm)
+endif()

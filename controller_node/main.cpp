@@ -9,6 +9,7 @@
 #include <map>
 
 #include "ntvarm/controller/controller_node.hpp"
+#include "ntvarm/controller/python_controller.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
@@ -214,6 +215,9 @@ int main(int argc, char** argv) {
       }
       c.trajectory = {ntvarm::controller::make_profile(trajectory, values)};
     }
+    o.python_laws = [robot](const ntvarm::Model& model, const ntvarm::controller::PythonControllerParams& p) {
+      return ntvarm::controller::make_python_controller(model, p, robot);
+    };
     ntvarm::RealtimeGrant grant;
     if (rt_priority > 0 || rt_cpu >= 0) {
       // Before the node makes its participant, so the DDS threads inherit the class and the CPU.

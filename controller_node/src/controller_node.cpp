@@ -61,7 +61,7 @@ class Node {
         host_(
             o.config.host,
             [&o](const std::string& type, const ControllerParams& params) {
-              return make_node_controller(type, o.model, params, o.allow_test_controllers);
+              return make_node_controller(type, o.model, params, o.allow_test_controllers, o.python_laws);
             },
             o.model.dof()),
         trajectory_(make_trajectory(o.config.trajectory, o.model.dof())),

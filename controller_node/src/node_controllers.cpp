@@ -5,6 +5,7 @@
 
 #include "ntvarm/control/model_mismatch.hpp"
 #include "ntvarm/control/pd_gravity.hpp"
+#include "unhosted_python.hpp"
 
 namespace ntvarm::controller {
 
@@ -47,8 +48,11 @@ struct NanAfterParams {
 
 }  // namespace
 
-ControllerRegistry node_controller_registry(bool allow_test_types) {
+ControllerRegistry node_controller_registry(bool allow_test_types, const PythonLawFactory& python) {
   ControllerRegistry registry = core_controllers();
+  registry.add(make_registration<PythonControllerParams>(
+      "python", "a control law written in Python, run by the controller node's embedded interpreter", {},
+      python ? python : PythonLawFactory(make_unhosted_python)));
   if (allow_test_types) {
     registry.add(make_registration<NanAfterParams>(
         "nan_after", "test only: pd_gravity whose torques turn NaN after `after` updates", {},
@@ -64,11 +68,12 @@ std::vector<std::string> node_controller_types(bool allow_test_types) {
 }
 
 std::unique_ptr<Controller> make_node_controller(const std::string& type, const Model& model,
-                                                 const ControllerParams& params, bool allow_test_types) {
+                                                 const ControllerParams& params, bool allow_test_types,
+                                                 const PythonLawFactory& python) {
   if (type == "nan_after" && !allow_test_types) {
     throw std::invalid_argument("controller type nan_after is a test-only type (enable test controllers)");
   }
-  return node_controller_registry(allow_test_types).make(type, model, params);
+  return node_controller_registry(allow_test_types, python).make(type, model, params);
 }
 
 }  // namespace ntvarm::controller

@@ -26,6 +26,7 @@
 #include <string>
 
 #include "ntvarm/controller/node_config.hpp"
+#include "ntvarm/controller/python_controller_params.hpp"
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/published_counts.hpp"
@@ -48,6 +49,7 @@ struct NodeOptions {
   double start_timeout = 30.0;          // s to wait for the plant's state writer (then keep waiting quietly)
   int status_every = 100;               // steps between periodic ControllerStatus samples
   bool allow_test_controllers = false;  // nan_after
+  PythonLawFactory python_laws;         // builds controllers of type python (empty: they cannot run)
   std::string command_log;              // CSV of step, sim_time, controller, flags, tau... (empty: none)
   // The active controller's adaptive state (Controller::adaptive_state) as one number per line: loaded
   // before the first step, saved at the end ("training", Section 5.3). Empty: neither.

@@ -1,0 +1,17 @@
+// A `python` controller in a process without the embedded interpreter (the launcher checking a scenario,
+// `ntv describe`): its parameters and module file are checked, but it cannot compute a torque.
+#pragma once
+
+#include <memory>
+
+#include "ntvarm/control/controller.hpp"
+#include "ntvarm/controller/python_controller_params.hpp"
+#include "ntvarm/model/model.hpp"
+
+namespace ntvarm::controller {
+
+/// Throws std::invalid_argument when the module is not a file; the controller's update() throws
+/// std::logic_error (a host running it falls back).
+std::unique_ptr<Controller> make_unhosted_python(const Model& model, const PythonControllerParams& params);
+
+}  // namespace ntvarm::controller
