@@ -16,7 +16,7 @@ set_target_properties(ntvarm_core ntvarm_io ntvarm_recorder ntvarm_mcap ntvarm_t
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(NTVARM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/ntvarm)
-pybind11_add_module(_ntvarm src/module.cpp src/dynamics.cpp src/recording.cpp)
+pybind11_add_module(_ntvarm src/module.cpp src/dynamics.cpp src/recording.cpp src/controllers.cpp)
 target_link_libraries(_ntvarm PRIVATE ntvarm_core ntvarm_io ntvarm_recorder)
 set_target_properties(_ntvarm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NTVARM_PYTHON_DIR})
 target_compile_definitions(_ntvarm PRIVATE NTVARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

@@ -7,5 +7,6 @@ namespace ntvarm::python {
 
 void bind_dynamics(pybind11::module_& m);
 void bind_recording(pybind11::module_& m);
+void bind_controllers(pybind11::module_& m);
 
 }  // namespace ntvarm::python

@@ -12,6 +12,7 @@
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/filtered_regressor.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "py_model.hpp"
 
 namespace py = pybind11;
 
@@ -21,18 +22,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// A model and its scratch space. Not thread-safe, like a Pinocchio Data: one per thread.
-struct PyModel {
-  explicit PyModel(LoadedRobot loaded)
-      : model(std::move(loaded.model)),
-        data(model),
-        notes(std::move(loaded.notes)),
-        warnings(std::move(loaded.warnings)) {}
-  Model model;
-  Data data;
-  std::vector<std::string> notes, warnings;
-};
 
 std::vector<std::string> joint_names(const Model& m) {
   std::vector<std::string> out;

@@ -4,8 +4,9 @@
 #include "bindings.hpp"
 
 PYBIND11_MODULE(_ntvarm, m) {
-  m.doc() = "ntvarm: adaptive control of robot manipulators (dynamics, recordings)";
+  m.doc() = "ntvarm: adaptive control of robot manipulators (dynamics, controllers, recordings)";
   m.attr("bin_dir") = NTVARM_BIN_DIR;
   ntvarm::python::bind_dynamics(m);
   ntvarm::python::bind_recording(m);
+  ntvarm::python::bind_controllers(m);
 }
