@@ -19,10 +19,11 @@ namespace {
 class PythonController final : public Controller {
  public:
   PythonController(py::object law, std::size_t dof, std::string label)
-      : law_(std::move(law)), dof_(dof), label_(std::move(label)) {}
+      : law_(std::move(law)), update_(law_.attr("update")), dof_(dof), label_(std::move(label)) {}
 
   ~PythonController() override {
     py::gil_scoped_acquire gil;
+    update_ = py::object();
     law_ = py::object();
   }
 
@@ -44,7 +45,7 @@ class PythonController final : public Controller {
     py::gil_scoped_acquire gil;
     try {
       const py::object tau =
-          law_.attr("update")(in.time, in.dt, in.q, in.qd, in.q_desired, in.qd_desired, in.qdd_desired);
+          update_(in.time, in.dt, in.q, in.qd, in.q_desired, in.qd_desired, in.qdd_desired);
       return tau.cast<Eigen::VectorXd>();
     } catch (const py::error_already_set& e) {
       throw std::runtime_error(label_ + ".update raised " + e.what());
@@ -55,6 +56,7 @@ class PythonController final : public Controller {
 
  private:
   py::object law_;
+  py::object update_;  // the bound method, looked up once
   std::size_t dof_;
   std::string label_;
 };
