@@ -22,7 +22,7 @@ struct PythonControllerParams {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(NTVARM_FIELD(module)
-                 .doc("the law's Python file (absolute, or relative to the node's directory)")
+                 .doc("the law's Python file (absolute, or relative to the node's working directory)")
                  .required());
     auto cls = config::field("class", &class_name);
     a->Visit(cls.doc("the class in it: Class(robot, dof, **args) with update(t, dt, q, qd, q_d, qd_d, qdd_d)")
