@@ -1,6 +1,5 @@
 #include "unhosted_python.hpp"
 
-#include <filesystem>
 #include <stdexcept>
 
 namespace ntvarm::controller {
@@ -19,9 +18,7 @@ class UnhostedPython final : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_unhosted_python(const Model& /*model*/,
-                                                 const PythonControllerParams& params) {
-  if (!std::filesystem::is_regular_file(params.module))
-    throw std::invalid_argument("controller type python: module '" + params.module + "' is not a file");
+                                                 const PythonControllerParams& /*params*/) {
   return std::make_unique<UnhostedPython>();
 }
 

@@ -1,5 +1,6 @@
 // A `python` controller in a process without the embedded interpreter (the launcher checking a scenario,
-// `ntv describe`): its parameters and module file are checked, but it cannot compute a torque.
+// `ntv describe`): its declared parameters are checked, but it cannot compute a torque. The module file is
+// not looked for here: the node may run on another host or in another directory; the node checks it.
 #pragma once
 
 #include <memory>
@@ -10,8 +11,7 @@
 
 namespace ntvarm::controller {
 
-/// Throws std::invalid_argument when the module is not a file; the controller's update() throws
-/// std::logic_error (a host running it falls back).
+/// The controller's update() throws std::logic_error (a host running it falls back).
 std::unique_ptr<Controller> make_unhosted_python(const Model& model, const PythonControllerParams& params);
 
 }  // namespace ntvarm::controller

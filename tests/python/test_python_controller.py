@@ -100,12 +100,28 @@ def test_realtime_the_law_runs_in_the_dds_receive_thread(tmp_path):
     assert set(run.commands["controller"]) == {"mine"}
 
 
-@pytest.mark.parametrize("params, key", [("{module: /no/such/law.py, class: PdGravityLaw}", "module"),
-                                         (f"{{module: '{LAW}', class: PdGravityLaw, klass: X}}", "klass"),
+@pytest.mark.parametrize("params, key", [(f"{{module: '{LAW}', class: PdGravityLaw, klass: X}}", "klass"),
                                          (f"{{module: '{LAW}'}}", "class")])
-def test_the_launcher_refuses_a_bad_python_controller_before_starting(tmp_path, params, key):
+def test_the_launcher_refuses_bad_python_params_before_starting(tmp_path, params, key):
     path = scenario(tmp_path, "bad", f"    - {{name: mine, type: python, params: {params}}}\n", "mine")
     with pytest.raises(subprocess.CalledProcessError) as e:
         launch(path, tmp_path)
-    assert key in e.value.stderr + e.value.stdout
+    assert f"params.{key}" in e.value.stderr, e.value.stderr
     assert not (tmp_path / "bad-run" / "plant.csv").exists()
+
+
+@pytest.mark.parametrize("params, what", [("{module: /no/such/law.py, class: PdGravityLaw}", "is not a file"),
+                                          (f"{{module: '{LAW}', class: NoSuchLaw}}", "no class 'NoSuchLaw'"),
+                                          (f"{{module: '{LAW}', class: PdGravityLaw, args: '[1]'}}",
+                                           "JSON object"),
+                                          (f"{{module: '{LAW}', class: PdGravityLaw, args: '{{\"kq\": 1}}'}}",
+                                           "unexpected keyword argument 'kq'")])
+def test_the_node_refuses_a_law_it_cannot_build_with_pythons_message(tmp_path, params, what):
+    path = scenario(tmp_path, "nolaw", f"    - {{name: mine, type: python, params: {params}}}\n", "mine")
+    try:
+        run = launch(path, tmp_path)
+        assert not run.success, run.summary
+    except subprocess.CalledProcessError:
+        pass
+    with open(tmp_path / "nolaw-run" / "logs" / "controller.log") as f:
+        assert what in f.read()

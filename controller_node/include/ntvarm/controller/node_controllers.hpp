@@ -20,7 +20,7 @@ namespace ntvarm::controller {
 
 /// core_controllers(), `python`, plus the test-only types with allow_test_types. `python` builds the Python
 /// laws; without it (a process without the interpreter, e.g. the launcher checking a scenario) a python
-/// controller is checked (declared parameters, the module file) but cannot run.
+/// controller's declared parameters are checked, but it cannot run.
 ControllerRegistry node_controller_registry(bool allow_test_types, const PythonLawFactory& python = {});
 
 /// Type names make_node_controller() accepts (test-only types only with allow_test_types).
