@@ -52,7 +52,7 @@ void add_peer_args(const Scenario& s, NodeRole role, std::vector<std::string>& a
     args.insert(args.end(), {"--state-writers", state_source, "--command-readers", readers});
     if (s.estimator) args.insert(args.end(), {"--estimate-writers", "estimator"});
     // A scenario that goes on without a dead estimator (supervise.tolerate) lets the controller go on with
-    // its last estimate after three awaited estimates did not come; the run then says it was timing-dependent.
+    // its last estimate after three awaited estimates did not come; the run then says it is timing-dependent.
     const auto& tolerated = s.supervise.tolerate;
     if (s.estimator && std::find(tolerated.begin(), tolerated.end(), "estimator") != tolerated.end()) {
       args.insert(args.end(), {"--estimate-give-up-after", "3"});
