@@ -317,7 +317,43 @@ UrdfRobot read_urdf(const std::string& path, const UrdfOptions& options) {
   return read_urdf_text(text.str(), path, options);
 }
 
+namespace {
+
+// True when `text` is well-formed UTF-8 without NUL bytes. TinyXML (under urdfdom) steps over a multi-byte
+// sequence by the length its lead byte announces, so a truncated sequence at the end makes it read past the
+// terminating NUL (a heap overflow the URDF fuzzer found); a URDF is XML text, so anything else is refused.
+bool is_utf8_text(const std::string& text) {
+  const std::size_t size = text.size();
+  for (std::size_t i = 0; i < size;) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t n = 0;  // continuation bytes the lead byte announces
+    if (c == 0) return false;
+    if (c < 0x80) {
+      n = 0;
+    } else if ((c >> 5) == 0x6) {
+      n = 1;
+    } else if ((c >> 4) == 0xE) {
+      n = 2;
+    } else if ((c >> 3) == 0x1E) {
+      n = 3;
+    } else {
+      return false;
+    }
+    if (n > size - i - 1) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
 UrdfRobot read_urdf_text(const std::string& text, const std::string& path, const UrdfOptions& options) {
+  if (!is_utf8_text(text)) {
+    throw std::invalid_argument(path + ": not a URDF: the file is not UTF-8 text (or holds NUL bytes)");
+  }
   urdf::ModelInterfaceSharedPtr urdf;
   std::string messages;
   {
