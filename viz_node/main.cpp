@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-loopback", no_loopback, "use Cyclone's default network configuration");
   app.add_option("--name", name, "node name announced in discovery")->capture_default_str();
   app.add_option("--security", security_dir, "DDS Security folder (ntv security init)");
+  std::string run_id;
+  app.add_option("--run-id", run_id,
+                 "the launch whose loop to watch (its DDS partition; empty: the default)");
   app.add_option("--port", o.port, "TCP port of the server (0: any free one)")->capture_default_str();
   app.add_option("--bind", o.bind_address, "address to listen on")->capture_default_str();
   app.add_option("--topics", o.topics_regex, "only topics matching this regex (default: every topic)");
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
     o.domain_id = domain >= 0 ? static_cast<std::uint32_t>(domain) : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
     o.participant = ntvarm::transport::node_settings(name, security_dir);
+    o.participant.run_id = run_id;
     for (std::size_t at = 0; !controllers.empty() && at <= controllers.size();) {
       const std::size_t comma = std::min(controllers.find(',', at), controllers.size());
       if (comma > at) o.controllers.push_back(controllers.substr(at, comma - at));
