@@ -1,6 +1,6 @@
 # ntvarm_node_common: what every node executable shares (shutdown on signals, log set-up, strict YAML reading,
 # the real-time scheduling set-up).
-add_library(ntvarm_node_common STATIC src/stop_flag.cpp src/node_logging.cpp src/yaml_fields.cpp
+add_library(ntvarm_node_common STATIC src/stop_flag.cpp src/node_logging.cpp src/yaml_fields.cpp src/yaml_checks.cpp
                                       src/realtime_setup.cpp src/summary_file.cpp
                                       src/priority_inheritance_mutex.cpp src/config_archives.cpp)
 target_include_directories(ntvarm_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,14 +1,21 @@
 #include "ntvarm/launch/delivery.hpp"
 
 #include <cstdint>
+#include <string>
 
 namespace ntvarm::launch {
 
 using nlohmann::json;
 
 bool lossless_qos(const json& qos) {
-  return qos.is_object() && qos.value("reliability", "") == "reliable" &&
-         qos.value("history", "") == "keep_all";
+  if (!qos.is_object() || qos.value("reliability", "") != "reliable") return false;
+  if (qos.value("history", "") == "keep_all") return true;
+  // A loop stream (QosProfile::never_blocking): volatile, at least 64 samples kept for retransmission. It
+  // drops a sample only for a reader that fell that far behind, so a live recorder gets every one.
+  const std::string depth = qos.value("depth", "");
+  return qos.value("history", "") == "keep_last" && qos.value("durability", "") == "volatile" &&
+         !depth.empty() && depth.find_first_not_of("0123456789") == std::string::npos &&
+         (depth.size() > 2 || std::stoi(depth) >= 64);
 }
 
 namespace {

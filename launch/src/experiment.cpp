@@ -335,7 +335,7 @@ ExperimentOutcome run_experiment(const Experiment& e, const ExperimentOptions& o
         lo.run_dir = run_dir.string();
         lo.progress = false;
         const LaunchResult lr = launch(scenario, lo);
-        if (!lr.success) {
+        if (!lr.nodes_completed) {
           out.runs_completed = false;
           print("experiment " + e.id + ": run '" + label + "' failed: " + lr.failure);
         }

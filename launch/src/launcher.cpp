@@ -29,6 +29,7 @@
 #include "ntvarm/launch/process_memory.hpp"
 #include "ntvarm/launch/recording_contents.hpp"
 #include "ntvarm/launch/run_metrics.hpp"
+#include "ntvarm/launch/run_verdict.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::launch {
@@ -187,10 +188,11 @@ class NodeSetRun {
     r.run_dir = files_.dir;
     r.failure = failure;
     r.success = failure.empty();
+    r.nodes_completed = r.success;
     r.summary_path = files_.path("summary.json");
     write_summary(r, wall);
     print(r.success ? "launch: finished in " + number(wall) + " s; summary " + r.summary_path
-                    : "launch: FAILED: " + failure);
+                    : "launch: FAILED: " + r.failure);
     return r;
   }
 
@@ -512,8 +514,6 @@ class NodeSetRun {
     j["domain"] = domain_;
     j["run_id"] = files_.run_id;
     j["other_runs"] = others_;  // other launches seen on the domain (isolated from this one)
-    j["success"] = r.success;
-    j["failure"] = r.failure;
     j["wall_time_s"] = wall;
     json nodes = json::object();
     for (const RunningNode& n : running_) {
@@ -526,10 +526,13 @@ class NodeSetRun {
     j["restarts"] = restarts_;  // every death of a supervised node, restarted or not
     j["faults"] = faults_;      // the faults injected
     j["lost"] = lost_;          // nodes the run went on without (supervise.tolerate)
+    std::optional<TrackingMetrics> metrics;
+    std::string metrics_error;
     try {
       const JointwiseTrajectory reference =
           controller::make_trajectory(s_.controller.trajectory, s_.model.dof());
-      const TrackingMetrics m = tracking_metrics(files_.path("plant.csv"), reference, s_.transient);
+      const TrackingMetrics& m =
+          metrics.emplace(tracking_metrics(files_.path("plant.csv"), reference, s_.transient));
       write_reference_csv(m, reference, files_.path("reference.csv"));
       j["tracking"] = {{"transient_s", m.transient},
                        {"max_abs_error", finite_or_null(m.max_abs_error)},
@@ -542,10 +545,19 @@ class NodeSetRun {
                        {"samples", m.samples},
                        {"final_time", m.final_time}};
     } catch (const std::exception& e) {
+      metrics.reset();
+      metrics_error = e.what();
       j["tracking"] = {{"error", e.what()}};
     }
     const json plant = read_json_file(files_.path("plant_summary.json"));
     j["plant"] = plant;
+    // The nodes ending well is not success: the run itself must have gone right (launch/run_verdict.hpp).
+    if (r.success) {
+      r.failure = run_failure(s_, metrics, metrics_error, plant);
+      r.success = r.failure.empty();
+    }
+    j["success"] = r.success;
+    j["failure"] = r.failure;
     if (plant.is_object()) {
       std::uint64_t rejected = 0;
       if (const auto it = plant.find("rejected"); it != plant.end() && it->is_object()) {

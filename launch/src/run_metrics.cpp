@@ -74,7 +74,9 @@ TrackingMetrics tracking_metrics(const std::string& path, const Trajectory& refe
       const double e = ref.q(static_cast<Eigen::Index>(j)) - q;
       m.max_abs_error_whole_run[j] = std::max(m.max_abs_error_whole_run[j], std::abs(e));
       if (t >= transient) {
-        m.max_abs_error[j] = std::max(m.max_abs_error[j], std::abs(e));
+        // std::max drops a NaN: a non-finite error (a NaN reference) makes the maximum infinite instead.
+        m.max_abs_error[j] = std::isfinite(e) ? std::max(m.max_abs_error[j], std::abs(e))
+                                              : std::numeric_limits<double>::infinity();
         m.rms_error[j] += e * e;
       }
     }

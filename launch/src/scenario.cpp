@@ -11,6 +11,7 @@
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/launch/placement.hpp"
+#include "ntvarm/launch/scenario_checks.hpp"
 #include "ntvarm/launch/scenario_settings.hpp"
 #include "ntvarm/node/config_archives.hpp"
 #include "ntvarm/wire/wire_config.hpp"
@@ -27,8 +28,12 @@ std::string resolve_robot_file(const YamlFields& f, const YAML::Node& node, cons
   if (std::find(names.begin(), names.end(), robot) != names.end()) return robot;
   fs::path path(robot);
   if (path.is_relative()) path = fs::path(base_dir) / path;
-  if (!fs::exists(path)) f.fail(node, "robot", "no built-in robot of that name and no file " + path.string());
-  return fs::absolute(path).lexically_normal().string();
+  // The error_code forms: a name the file system refuses (too long, say) is a refusal, not an exception.
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    f.fail(node, "robot", "no built-in robot of that name and no file " + path.string());
+  if (!fs::is_regular_file(path, ec)) f.fail(node, "robot", path.string() + " is not a regular file");
+  return fs::absolute(path, ec).lexically_normal().string();
 }
 
 // `robot:` is a name or file, or a robot specification {file, lock, chain, strict} (docs/robots.md), which
@@ -316,17 +321,19 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   if (const YAML::Node security = root["security"]) {
     fs::path dir(f.text(security, "security"));
     if (dir.is_relative()) dir = fs::path(base_dir) / dir;
-    if (!fs::exists(dir / "ca.pem") || !fs::exists(dir / "governance.p7s")) {
+    std::error_code ec;
+    if (!fs::exists(dir / "ca.pem", ec) || !fs::exists(dir / "governance.p7s", ec)) {
       f.fail(security, "security",
              "no DDS Security folder " + dir.string() + " (make it with `ntv security init`)");
     }
-    s.security_dir = fs::absolute(dir).lexically_normal().string();
+    s.security_dir = fs::absolute(dir, ec).lexically_normal().string();
   }
   if (const YAML::Node state = root["initial_controller_state"]) {
     fs::path path(f.text(state, "initial_controller_state"));
     if (path.is_relative()) path = fs::path(base_dir) / path;
-    if (!fs::exists(path)) f.fail(state, "initial_controller_state", "no file " + path.string());
-    s.initial_controller_state = fs::absolute(path).lexically_normal().string();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) f.fail(state, "initial_controller_state", "no file " + path.string());
+    s.initial_controller_state = fs::absolute(path, ec).lexically_normal().string();
   }
   const std::size_t dof = s.model.dof();
   if (root["plant"]) s.plant = parse_plant(f, root["plant"], dof);
@@ -384,6 +391,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     }
   }
   parse_supervision(f, root, s);
+  check_scenario(s, root, f);
   return s;
 }
 

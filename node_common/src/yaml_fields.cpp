@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ntvarm/node/yaml_checks.hpp"
+
 namespace ntvarm {
 
 YamlFields::YamlFields(std::string source, std::string key_prefix)
@@ -74,11 +76,15 @@ std::vector<double> YamlFields::numbers(const YAML::Node& node, const std::strin
 }
 
 YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  check_yaml_nesting(text, source);
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw YamlError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  check_unique_keys(root, source);
+  return root;
 }
 
 YAML::Node load_yaml_file(const std::string& path) {

@@ -6,12 +6,18 @@ namespace ntvarm::plant {
 
 std::string_view describe(Verdict verdict) {
   switch (verdict) {
-    case Verdict::accepted: return "accepted";
-    case Verdict::bad_size: return "wrong number of joints";
-    case Verdict::not_finite: return "non-finite torque";
-    case Verdict::out_of_limits: return "torque far beyond the joint limit";
-    case Verdict::wrong_source: return "not from the selected source";
-    case Verdict::wrong_step: return "for another step";
+    case Verdict::accepted:
+      return "accepted";
+    case Verdict::bad_size:
+      return "wrong number of joints";
+    case Verdict::not_finite:
+      return "non-finite torque";
+    case Verdict::out_of_limits:
+      return "torque far beyond the joint limit";
+    case Verdict::wrong_source:
+      return "not from the selected source";
+    case Verdict::wrong_step:
+      return "for another step";
   }
   return "unknown";
 }
@@ -27,8 +33,9 @@ Verdict CommandGate::check(std::string_view source, std::uint64_t command_step, 
                            bool expect_exact_step, const Eigen::Ref<const Eigen::VectorXd>& tau,
                            Eigen::VectorXd& saturated) {
   if (!config_.selected_source.empty() && source != config_.selected_source) return Verdict::wrong_source;
-  if (expect_exact_step ? command_step != expected_step
-                        : (command_step > expected_step || (accepted_any_ && command_step < last_accepted_step_))) {
+  if (expect_exact_step
+          ? command_step != expected_step
+          : (command_step > expected_step || (accepted_any_ && command_step < last_accepted_step_))) {
     return Verdict::wrong_step;
   }
   if (tau.size() != config_.torque_limit.size()) return Verdict::bad_size;

@@ -60,6 +60,9 @@ CommandIntake::Taken CommandIntake::take(tp::Reader<msg::JointCommand>& reader, 
         spdlog::warn("{}: rejected command for step {} from '{}': {} ({} so far)", node_name_, c.step, source,
                      describe(v), rejected_[static_cast<int>(v)]);
       }
+      // The gate judges the source first: any later verdict is about the selected source's own command.
+      if (exact_step && c.step == step && v != Verdict::wrong_source && v != Verdict::wrong_step)
+        taken.refused_current = true;
       return;
     }
     if (c.source_wall_time_ns > 0 && state_wall_ns > 0 && c.step == step) {

@@ -16,15 +16,20 @@ std::chrono::nanoseconds to_ns(double seconds) {
 }  // namespace
 
 // The lockstep wait: up to the lockstep timeout for the command answering the current step. A controller
-// cannot answer a state it never got, so a state write that failed is retried within the same timeout.
+// cannot answer a state it never got, so a state write that failed is retried within the same timeout. A
+// refused answer of the selected source ends the wait at once: the step is a missed period now (the hold
+// engages after hold_after of them), not after the timeout.
 bool Plant::await_command(const StopFlag& stop, bool written) {
   const auto deadline = Clock::now() + to_ns(o_.lockstep_timeout);
   while (!written && Clock::now() < deadline && !stop.requested()) written = write_state();
   if (!written) return false;
+  refused_current_ = false;
   bool got = false;
   do {
-    got = wait_and_take(deadline, true).accepted;
-  } while (!got && Clock::now() < deadline && !stop.requested());
+    const CommandIntake::Taken taken = wait_and_take(deadline, true);
+    got = taken.accepted;
+    refused_current_ = !got && taken.refused_current;
+  } while (!got && !refused_current_ && Clock::now() < deadline && !stop.requested());
   return got;
 }
 
@@ -36,7 +41,7 @@ bool Plant::await_command(const StopFlag& stop, bool written) {
 bool Plant::resend_first_state(const StopFlag& stop) {
   const auto give_up = Clock::now() + to_ns(o_.start_timeout);
   bool got = false;
-  while (!got && Clock::now() < give_up && !stop.requested() && !stop_requested_) {
+  while (!got && !refused_current_ && Clock::now() < give_up && !stop.requested() && !stop_requested_) {
     ++start_resends_;
     got = await_command(stop, write_state());
   }
@@ -50,7 +55,8 @@ void Plant::run_lockstep(const StopFlag& stop) {
     if (paused_) wait_while_paused(stop);
     events_.apply_due(static_cast<double>(step_) * o_.dt, o_.dt, arm_);
     bool got = await_command(stop, publish_state());
-    if (!got && step_ == 0 && controllers_seen_) got = resend_first_state(stop);
+    // A refused first command was answered: re-sending state 0 would only be refused again.
+    if (!got && step_ == 0 && controllers_seen_ && !refused_current_) got = resend_first_state(stop);
     if (got) {
       command_arrived();
     } else {

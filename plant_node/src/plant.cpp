@@ -201,6 +201,13 @@ void Plant::advance() {
   }
   arm_.step(applied_tau_);
   ++step_;
+  // A diverged simulation stops the run at once: nothing after a non-finite state is a simulation.
+  arm_.read_state(truth_);
+  if (!diverged_at_step_ && (!truth_.q.allFinite() || !truth_.qd.allFinite())) {
+    diverged_at_step_ = step_;
+    stop_requested_ = true;
+    spdlog::error("{}: the simulated state is not finite after step {}: the run stops", o_.node_name, step_);
+  }
   if (o_.status_every > 0 && step_ % static_cast<std::uint64_t>(o_.status_every) == 0) {
     intake_.rogues().watch();
     publish_status();
@@ -210,6 +217,7 @@ void Plant::advance() {
 PlantSummary Plant::summary() const {
   PlantSummary s;
   s.steps = step_;
+  s.diverged_at_step = diverged_at_step_;
   s.wall_time_s = wall_time_s_;
   s.commands_applied = intake_.applied();
   for (int i = 1; i < 6; ++i) s.rejected[i] = intake_.rejected(static_cast<Verdict>(i));

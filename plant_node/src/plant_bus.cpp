@@ -12,7 +12,7 @@ PlantBus::PlantBus(const PlantOptions& o)
       event_topic(participant),
       control_topic(participant),
       node_topic(participant),
-      state_writer(participant, state_topic, tp::QosProfile::keep_all()),
+      state_writer(participant, state_topic, tp::QosProfile::never_blocking()),
       command_reader(participant, command_topic, tp::QosProfile::keep_all()),
       status_writer(participant, status_topic, tp::QosProfile::latched()),
       event_reader(participant, event_topic, tp::QosProfile::keep_all()),

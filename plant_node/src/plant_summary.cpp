@@ -49,6 +49,11 @@ std::string PlantSummary::to_json() const {
   j["memory_locked"] = memory_locked;
   j["cpu"] = cpu;
   j["start_resends"] = start_resends;
+  if (diverged_at_step) {
+    j["diverged_at_step"] = *diverged_at_step;
+  } else {
+    j["diverged_at_step"] = nullptr;
+  }
   j["rogue_writers"] = rogue_writers;
   j["rogue_commands"] = rogue_commands;
   j["final_q"] = numbers(final_q);

@@ -10,6 +10,7 @@
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/recorder/message_fields.hpp"
+#include "ntvarm/recorder/utf8.hpp"
 
 namespace ntvarm::recorder {
 
@@ -38,7 +39,8 @@ struct Layout {
 
 }  // namespace
 
-std::string csv_cell(const std::string& text) {
+std::string csv_cell(const std::string& raw) {
+  const std::string text = valid_utf8(raw);
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string out = "\"";
   for (char c : text) {

@@ -23,6 +23,7 @@
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/recorder/replay_pacer.hpp"
+#include "ntvarm/recorder/saturating_time.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
 #include "ntvarm/transport/serialized_writer.hpp"
 #include "read_ahead.hpp"
@@ -136,7 +137,8 @@ struct Output {
 }  // namespace
 
 PlaySummary play(const PlayOptions& o, RunControl& control) {
-  if (!(o.start_offset_s >= 0.0)) throw std::invalid_argument("play: --start-offset must be >= 0");
+  if (!(o.start_offset_s >= 0.0) || !std::isfinite(o.start_offset_s))
+    throw std::invalid_argument("play: --start-offset must be finite and >= 0");
   ReplayPacer pacer(o.rate, o.spin);
   std::optional<std::regex> filter;
   if (!o.topics_regex.empty()) {
@@ -227,7 +229,7 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
   // The statistics' start time; a file without a Statistics record still has it from its chunk indexes.
   const bool has_start = stats.message_count > 0 || !reader.chunk_indexes().empty();
   const mcap::Timestamp file_start = has_start ? stats.message_start_time : 0;
-  read_filter.start_time = file_start + static_cast<mcap::Timestamp>(o.start_offset_s * 1e9);
+  read_filter.start_time = add_saturated(file_start, seconds_to_ns_saturated(o.start_offset_s));
   std::uint64_t bad_messages = 0;
   bool stop = false;
   for (const auto& [id, out] : outputs) read_filter.topics.push_back(out.topic);

@@ -14,6 +14,7 @@
 #include "ntvarm/mcap/writer.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
+#include "ntvarm/recorder/saturating_time.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
 #include "ntvarm/transport/publication_monitor.hpp"
 #include "ntvarm/transport/serialized_reader.hpp"
@@ -58,7 +59,7 @@ class Sink {
       if (stem.size() > 5 && stem.ends_with(".mcap")) stem.resize(stem.size() - 5);
       mcap::RotationOptions r;
       r.max_file_bytes = o.split_bytes;
-      r.max_file_duration = static_cast<mcap::Timestamp>(o.split_duration_s * 1e9);
+      r.max_file_duration = seconds_to_ns_saturated(o.split_duration_s);
       rotating_ = std::make_unique<mcap::RotatingWriter>(stem, w, r);
     } else {
       file_ = std::make_unique<mcap::Writer>(o.output, w);

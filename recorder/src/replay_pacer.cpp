@@ -15,6 +15,9 @@ constexpr std::chrono::milliseconds kPausedPoll{2};
 ReplayPacer::ReplayPacer(double rate, std::chrono::nanoseconds spin, const PacerClock& clock)
     : rate_(rate), spin_(spin), clock_(&clock) {
   if (!(rate >= 0.0) || !std::isfinite(rate)) throw std::invalid_argument("play: --rate must be >= 0");
+  // A rate above 0 but below 1e-6 stretches a second of log time past 11 days, and 2^64 ns of log time past
+  // what a steady_clock time point holds: refused rather than overflowed.
+  if (rate > 0.0 && rate < 1e-6) throw std::invalid_argument("play: --rate must be 0 or at least 1e-6");
   if (spin < std::chrono::nanoseconds::zero()) throw std::invalid_argument("play: --spin-us must be >= 0");
 }
 

@@ -17,49 +17,18 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
-#include "ntvarm/transport/loopback_config.hpp"
+#include "launched_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ntvarm::testing::ChildProcess;
-
-std::string domain(int offset) { return std::to_string(ntvarm::transport::test_domain_id(offset)); }
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in, nullptr, false);
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-struct Launched {
-  std::string dir;
-  int exit = -1;
-  json summary;
-};
-
-Launched launch(const std::string& name, const std::string& scenario_text, int domain_offset,
-                const std::vector<std::string>& extra_args = {}) {
-  Launched l;
-  l.dir = "test_scratch/faults_" + name + "_" + std::to_string(::getpid());
-  fs::remove_all(l.dir);
-  fs::create_directories(l.dir + "_in");
-  const std::string scenario = l.dir + "_in/" + name + ".yaml";
-  std::ofstream(scenario) << scenario_text;
-  std::vector<std::string> args = {
-      "launch", scenario, "--run-dir", l.dir, "--domain", domain(domain_offset), "--no-plot", "--quiet"};
-  args.insert(args.end(), extra_args.begin(), extra_args.end());
-  ChildProcess p("bin/ntv", args, l.dir + "_in/launch.out");
-  l.exit = p.wait_for(std::chrono::seconds(150));
-  l.summary = read_json(l.dir + "/summary.json");
-  return l;
-}
+using ntvarm::testing::domain;
+using ntvarm::testing::launch;
+using ntvarm::testing::Launched;
+using ntvarm::testing::read_json;
+using ntvarm::testing::read_text;
 
 // plant.csv: step, t, q, qd, q_true, qd_true, tau (n each), hold.
 struct PlantLog {
@@ -151,9 +120,11 @@ Handover analyse(const Launched& l, std::size_t blend_steps) {
 TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   constexpr std::size_t kBlend = 100;
   const Launched l = launch("controller_kill", controller_kill_scenario(kBlend), 60);
-  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
+  // The plant held: the run went on and the take-over worked, but a held run is not a success.
+  ASSERT_EQ(l.exit, 1) << read_text(l.dir + "_in/launch.out");
   const json& s = l.summary;
-  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  EXPECT_FALSE(s["success"].get<bool>()) << s.dump(1);
+  EXPECT_EQ(s["failure"], "the plant's safe hold engaged 1 time (no valid command for hold_after periods)");
   ASSERT_EQ(s["faults"].size(), 1u);
   ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
   EXPECT_TRUE(s["restarts"][0]["restarted"].get<bool>());
@@ -183,7 +154,7 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   // The same without the blend: the jump is about the gap itself and above the bound a blend would meet for
   // this gap -- the check above tells a bumpless take-over from one that is not.
   const Launched u = launch("controller_kill_unblended", controller_kill_scenario(0), 61);
-  ASSERT_EQ(u.exit, 0) << read_text(u.dir + "_in/launch.out");
+  ASSERT_EQ(u.exit, 1) << read_text(u.dir + "_in/launch.out");
   const Handover hu = analyse(u, 0);
   ASSERT_GT(hu.released, hu.engaged);
   std::printf("[ faults   ] without the blend: gap %.3f N m, largest step at the take-over %.4f N m\n",

@@ -13,10 +13,11 @@ namespace {
 using nlohmann::json;
 
 // A writer's QoS as the recorder's summary gives it (its channel metadata).
-json qos(const char* reliability, const char* history, const char* durability = "volatile") {
+json qos(const char* reliability, const char* history, const char* durability = "volatile",
+         const char* depth = "1") {
   return {{"reliability", reliability},
           {"history", history},
-          {"depth", "1"},
+          {"depth", depth},
           {"durability", durability},
           {"partitions", ""}};
 }
@@ -93,10 +94,16 @@ TEST(Delivery, MissingOrMalformedSummariesMakeTheReportIncomplete) {
   EXPECT_EQ(d["topics"]["x"]["published"], 0);  // a negative count is no count
 }
 
-TEST(Delivery, OnlyReliableKeepAllQosIsLossless) {
+TEST(Delivery, OnlyReliableKeepAllQosAndLoopStreamsAreLossless) {
   EXPECT_TRUE(lossless_qos(qos("reliable", "keep_all")));
   EXPECT_TRUE(lossless_qos(qos("reliable", "keep_all", "transient_local")));
   EXPECT_FALSE(lossless_qos(qos("reliable", "keep_last")));
+  EXPECT_TRUE(lossless_qos(qos("reliable", "keep_last", "volatile", "64")));  // QosProfile::never_blocking
+  EXPECT_FALSE(lossless_qos(qos("reliable", "keep_last", "volatile", "63")));
+  EXPECT_FALSE(lossless_qos(qos("reliable", "keep_last", "transient_local", "64")));  // status: latched
+  EXPECT_FALSE(lossless_qos(qos("best_effort", "keep_last", "volatile", "64")));
+  EXPECT_TRUE(lossless_qos(qos("reliable", "keep_last", "volatile", "99999999999")));
+  EXPECT_FALSE(lossless_qos(qos("reliable", "keep_last", "volatile", "-64")));
   EXPECT_FALSE(lossless_qos(qos("best_effort", "keep_all")));
   EXPECT_FALSE(lossless_qos(json::object()));
   EXPECT_FALSE(lossless_qos("reliable keep_all volatile"));  // not a metadata object

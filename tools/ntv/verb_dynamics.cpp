@@ -95,6 +95,8 @@ int run_dynamics(const DynamicsOptions& o) {
   const Eigen::VectorXd v_qd = coriolis_matrix(model, data, q, qd) * qd;
   const Eigen::VectorXd g = gravity_torque(model, data, q);
   const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
+  // Finite inputs can still overflow (|qd| of 1e200 squares past the largest double): say so and fail.
+  const bool finite = m.allFinite() && v_qd.allFinite() && g.allFinite() && tau.allFinite();
   if (o.json) {
     nlohmann::ordered_json j;
     j["joints"] = nlohmann::ordered_json::array();
@@ -103,6 +105,7 @@ int run_dynamics(const DynamicsOptions& o) {
     j["Vqd"] = json_vector(v_qd);
     j["G"] = json_vector(g);
     j["tau"] = json_vector(tau);
+    j["finite"] = finite;
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::ostringstream os;
@@ -112,6 +115,11 @@ int run_dynamics(const DynamicsOptions& o) {
        << m << "\nV(qd,q) qd = " << v_qd.transpose() << "\nG(q) = " << g.transpose()
        << "\ntau = " << tau.transpose() << "\n";
     std::fputs(os.str().c_str(), stdout);
+  }
+  if (!finite) {
+    std::fprintf(stderr,
+                 "ntv dynamics: the result is not finite at this state (the values overflow a double)\n");
+    return 1;
   }
   return 0;
 }

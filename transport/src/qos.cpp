@@ -21,6 +21,8 @@ QosProfile QosProfile::keep_all() {
   return q;
 }
 
+QosProfile QosProfile::never_blocking(std::int32_t depth) { return reliable(depth); }
+
 QosProfile QosProfile::latched(std::int32_t depth) {
   QosProfile q;
   q.durability = Durability::transient_local;

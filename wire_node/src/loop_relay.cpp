@@ -56,11 +56,10 @@ struct LoopMessage<msg::JointCommand> {
 
 tp::QosProfile qos_for(RelayQos q);
 
-// Realtime: a link never pushes back on its sender, so the wire's writers must not block on a slow reader
-// (a reliable keep-all writer waits for acknowledgments once its history fills): they keep the last 64
-// samples per instance for retransmission, and a reader more than that behind loses the oldest.
-tp::QosProfile writer_qos(RelayQos q, Mode mode) {
-  if (mode == Mode::realtime && q == RelayQos::keep_all) return tp::QosProfile::reliable(64);
+// A link never pushes back on its sender, and a dead observer of its output (the recorder) must not stall
+// the loop, in realtime or lockstep: the wire's writers never block (QosProfile::never_blocking).
+tp::QosProfile writer_qos(RelayQos q, Mode) {
+  if (q == RelayQos::keep_all) return tp::QosProfile::never_blocking();
   return qos_for(q);
 }
 

@@ -1,7 +1,7 @@
-// Did every sample published on a reliable keep-all topic reach the recorder? The nodes report what their
-// writers wrote per topic (summary "published"), the recorder what it recorded per topic and the QoS of the
-// writers it saw (summary "topics", "writer_qos"). Keep-last topics (status) may legitimately replace
-// samples, so only topics whose writers are all reliable keep-all are judged.
+// Did every sample published on a reliable keep-all topic or loop stream reach the recorder? The nodes report
+// what their writers wrote per topic (summary "published"), the recorder what it recorded per topic and the
+// QoS of the writers it saw (summary "topics", "writer_qos"). Latched keep-last topics (status) may
+// legitimately replace samples, so only topics whose writers are all lossless_qos are judged.
 #pragma once
 
 #include <map>
@@ -19,7 +19,8 @@ namespace ntvarm::launch {
 nlohmann::json delivery_report(const std::map<std::string, nlohmann::json>& node_summaries,
                                const nlohmann::json& recorder_summary);
 
-/// Whether a writer's QoS (a channel-metadata object of the recorder's summary) is reliable keep-all.
+/// Whether a writer's QoS (a channel-metadata object of the recorder's summary) is reliable keep-all, or a
+/// loop stream (reliable, volatile, keep-last of at least 64: QosProfile::never_blocking).
 bool lossless_qos(const nlohmann::json& qos);
 
 }  // namespace ntvarm::launch

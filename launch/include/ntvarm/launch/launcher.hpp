@@ -29,7 +29,8 @@ struct LaunchOptions {
 };
 
 struct LaunchResult {
-  bool success = false;
+  bool success = false;  // the nodes ended well and the run itself went right (launch/run_verdict.hpp)
+  bool nodes_completed = false;  // the node set ran to the end and every node ended well
   std::string run_dir;
   std::string failure;       // empty on success: "node 'controller' failed (exit status 1)", ...
   std::string summary_path;  // run_dir/summary.json (written also after a failure, as far as known)

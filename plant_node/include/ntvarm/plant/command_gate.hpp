@@ -3,11 +3,10 @@
 // die or drive the arm wild.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace ntvarm::plant {
 
@@ -31,7 +30,8 @@ class CommandGate {
   /// (lockstep: must be equal; pass expect_exact_step = false in realtime mode, where any step not older than
   /// the last accepted one is fine). On acceptance `saturated` holds the torque clipped to the limits.
   Verdict check(std::string_view source, std::uint64_t command_step, std::uint64_t expected_step,
-                bool expect_exact_step, const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::VectorXd& saturated);
+                bool expect_exact_step, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                Eigen::VectorXd& saturated);
 
   void select_source(std::string source) { config_.selected_source = std::move(source); }
   const std::string& selected_source() const { return config_.selected_source; }

@@ -21,9 +21,13 @@ class CommandIntake {
   struct Taken {
     bool accepted = false;         // a valid command was accepted into the torque
     bool answers_current = false;  // ... and it answers the state of the current step
+    // Lockstep: the selected source answered the current step with a command the gate refused (bad size,
+    // not finite, out of limits). That is its answer: waiting out the timeout for another changes nothing.
+    bool refused_current = false;
     Taken& operator|=(const Taken& other) {
       accepted = accepted || other.accepted;
       answers_current = answers_current || other.answers_current;
+      refused_current = refused_current || other.refused_current;
       return *this;
     }
   };

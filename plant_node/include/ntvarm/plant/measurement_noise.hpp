@@ -1,11 +1,10 @@
 // Seeded measurement noise on the published joint state (the truth stays available beside it).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace ntvarm::plant {
 

@@ -89,6 +89,9 @@ class Plant {
   std::uint64_t start_resends_ = 0;
   double wall_time_s_ = 0.0;
   bool controllers_seen_ = false;  // the expected command writers were matched before step 0
+  bool refused_current_ = false;
+  std::optional<std::uint64_t>
+      diverged_at_step_;  // lockstep: the selected source's answer to this step was refused
   bool stop_requested_ = false, paused_ = false;
   // Realtime: a valid command was accepted by the receive thread in the current period; commands it
   // accepted in all.

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct PlantSummary {
   std::uint64_t missed_periods = 0;
   std::uint64_t deadline_misses = 0;
   std::uint64_t hold_engagements = 0;
+  // The step after which the simulated arm's state was no longer finite; the run stopped there.
+  std::optional<std::uint64_t> diverged_at_step;
   std::uint64_t saturated_commands = 0;
   std::uint64_t failed_writes =
       0;  // states and statuses a writer could not write (a reader's history stayed full)

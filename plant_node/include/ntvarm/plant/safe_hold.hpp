@@ -1,9 +1,8 @@
 // What the plant applies by itself when no valid command has arrived for too long.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"

@@ -19,7 +19,8 @@ struct ExportSummary {
 ExportSummary export_csv(const std::string& input, const std::string& directory,
                          const std::string& topics_regex = "");
 
-// CSV cell quoting (RFC 4180): quotes the text when it holds a comma, quote or line break.
+// CSV cell quoting (RFC 4180): quotes the text when it holds a comma, quote or line break; bytes that are
+// not valid UTF-8 become U+FFFD.
 std::string csv_cell(const std::string& text);
 
 }  // namespace ntvarm::recorder
