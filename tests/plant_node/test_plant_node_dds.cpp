@@ -141,14 +141,23 @@ TEST(PlantNode, BadCommandsAreRejectedAndTheNodeCarriesOn) {
     if (bad == "source") plant_args.insert(plant_args.end(), {"--source", "pd_peer"});
     const json s = run_plant_with_peer(plant_args, {"--setpoint", "0.5,0.5", "--bad", bad}, "bad_" + bad);
     EXPECT_EQ(s["steps"], 500);
-    EXPECT_EQ(s["commands_applied"], 500) << "every good command applied";
+    // A refused command of the selected source for the current step ends that step's wait at once (fail
+    // fast): the step is a missed period, and the good command sent after it arrives late. Commands of
+    // another source or for another step do not answer the step, so the good one is applied every time.
+    const bool answers_the_step = bad == "nan" || bad == "size" || bad == "huge";
+    if (answers_the_step) {
+      EXPECT_EQ(s["commands_applied"].get<int>() + s["missed_periods"].get<int>(), 500)
+          << "each step applied its good command or was ended by the refusal";
+    } else {
+      EXPECT_EQ(s["commands_applied"], 500) << "every good command applied";
+      EXPECT_EQ(s["hold_engagements"], 0);
+    }
     const json& r = s["rejected"];
     const std::uint64_t rejected = r["bad_size"].get<std::uint64_t>() + r["not_finite"].get<std::uint64_t>() +
                                    r["out_of_limits"].get<std::uint64_t>() +
                                    r["wrong_source"].get<std::uint64_t>() +
                                    r["wrong_step"].get<std::uint64_t>();
     EXPECT_EQ(rejected, 500u) << "every bad command rejected";
-    EXPECT_EQ(s["hold_engagements"], 0);
     EXPECT_NEAR(s["final_q"][0].get<double>(), 0.5, 1e-6) << "the arm held its set point throughout";
   }
 }
