@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/realtime_privilege.hpp"
 #include "child_process.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/model/model.hpp"
@@ -227,11 +228,10 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
   EXPECT_GT(applied, 0.9 * states) << r.plant_summary;
   // Every command but those of the last period (taken at its end) came through the plant's receive thread.
   EXPECT_GE(json_number(r.plant_summary, "receive_thread_commands"), applied - 1) << r.plant_summary;
-  if (json_number(r.plant_summary, "fifo_priority") == 72) {
-    EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 69) << r.plant_summary;
-  } else {
-    EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 0) << r.plant_summary;
-  }
+  if (const std::string refused = ntvarm::testing::fifo_refused(72); !refused.empty())
+    GTEST_SKIP() << refused;
+  EXPECT_EQ(json_number(r.plant_summary, "fifo_priority"), 72.0) << r.plant_summary;
+  EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 69) << r.plant_summary;
 }
 
 // pd_gravity -> the thesis's Chapter-6 law (its Section 6.5 setting, cold: A = 0) -> Slotine-Li in the

@@ -15,6 +15,7 @@
 
 #include "child_process.hpp"
 #include "ntvarm/transport/loopback_config.hpp"
+#include "realtime_privilege.hpp"
 
 namespace {
 
@@ -62,7 +63,8 @@ bool wait_for_file_text(const std::string& path, const std::string& text, std::c
 
 TEST(Launch, DefaultScenarioWritesTheRunFolder) {
   const std::string dir = run_dir("default"), d = domain(40);
-  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=1", "--set", "transient=0.5",
+  // 3 s, judged from 2 s on: the window of Section 6.5.3's tracking claim, which this scenario is.
+  ChildProcess launch("bin/ntv", {"launch", kScenario, "--set", "duration=3", "--set", "transient=2",
                                   "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
   ASSERT_EQ(launch.wait_for(std::chrono::seconds(60)), 0);
   for (const char* f :
@@ -73,23 +75,26 @@ TEST(Launch, DefaultScenarioWritesTheRunFolder) {
   const json s = read_json(dir + "/summary.json");
   EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
   EXPECT_EQ(s["domain"].get<int>(), std::stoi(d));
-  // 1 s at 500 Hz: steps 0..499 logged with the command each applied; none rejected.
-  EXPECT_EQ(s["tracking"]["samples"].get<int>(), 500) << s.dump(1);
-  EXPECT_EQ(s["plant"]["commands_applied"].get<int>(), 500);
+  // 3 s at 500 Hz: steps 0..1499 logged with the command each applied; none rejected.
+  EXPECT_EQ(s["tracking"]["samples"].get<int>(), 1500) << s.dump(1);
+  EXPECT_EQ(s["plant"]["commands_applied"].get<int>(), 1500);
   EXPECT_EQ(s["rejected_commands"].get<int>(), 0);
   ASSERT_EQ(s["tracking"]["max_abs_error"].size(), 2u);
-  for (const auto& e : s["tracking"]["max_abs_error"]) EXPECT_TRUE(e.is_number()) << s.dump(1);
+  // No a-priori bound of the adaptive law's transient from A = 0 is finite here (Theorem 6.2's ellipsoid
+  // needs the disturbance and model bounds), so the bound is the thesis's own for this setting: 6.5.3 slow
+  // tracking (Fig. 6.4), |e| < 0.1 rad after 2 s; an arm the loop did not track is off by ~1 rad (q_d - q0).
+  for (const auto& e : s["tracking"]["max_abs_error"]) EXPECT_LT(e.get<double>(), 0.1) << s.dump(1);
   EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
   EXPECT_GT(fs::file_size(dir + "/recording.mcap"), 1000u);
   // The recording holds every state and command once, by their own step and sequence numbers (not the
-  // nodes' counters): steps 0..500 (the plant also publishes the state after its last step).
+  // nodes' counters): steps 0..1500 (the plant also publishes the state after its last step).
   const json& states = s["delivery"]["contents"]["states"]["ntvarm/joint_state"]["0"];
   EXPECT_EQ(states["first_step"], 0) << states;
-  EXPECT_EQ(states["last_step"], 500) << states;
+  EXPECT_EQ(states["last_step"], 1500) << states;
   EXPECT_EQ(states["missing"], 0) << states;
   EXPECT_EQ(states["repeated"], 0) << states;
   const json& commands = s["delivery"]["contents"]["commands"]["ntvarm/joint_command"]["0"]["controller"];
-  EXPECT_GE(commands["samples"].get<int>(), 500) << commands;
+  EXPECT_GE(commands["samples"].get<int>(), 1500) << commands;
   EXPECT_EQ(commands["missing"], 0) << commands;
   EXPECT_EQ(commands["repeated"], 0) << commands;
   std::ifstream scenario(dir + "/scenario.yaml");
@@ -128,16 +133,15 @@ TEST(Launch, SchedulingPlacesTheRealtimeLoop) {
   EXPECT_EQ(plant["cpu"].get<int>(), last_usable_cpu()) << plant.dump(1);
   EXPECT_EQ(controller["cpu"].get<int>(), last_usable_cpu()) << controller.dump(1);
   EXPECT_GT(plant["receive_thread_commands"].get<int>(), 400) << plant.dump(1);  // of 500
-  if (plant["fifo_priority"].get<int>() == 62) {
-    EXPECT_EQ(plant["state_write_priority"].get<int>(), 59) << plant.dump(1);
-    EXPECT_EQ(wire["fifo_priority"].get<int>(), 61) << wire.dump(1);
-    EXPECT_EQ(controller["fifo_priority"].get<int>(), 60) << controller.dump(1);
-  } else {  // refused: time-shared
-    EXPECT_EQ(plant["fifo_priority"].get<int>(), 0) << plant.dump(1);
-    EXPECT_EQ(wire["fifo_priority"].get<int>(), 0) << wire.dump(1);
-    EXPECT_EQ(controller["fifo_priority"].get<int>(), 0) << controller.dump(1);
-  }
   EXPECT_EQ(processes_on_domain(d), 0);
+  // The priority ladder is what this test is about: where the machine refuses SCHED_FIFO the nodes run
+  // time-shared and there is nothing to check.
+  if (const std::string refused = ntvarm::testing::fifo_refused(62); !refused.empty())
+    GTEST_SKIP() << refused;
+  EXPECT_EQ(plant["fifo_priority"].get<int>(), 62) << plant.dump(1);
+  EXPECT_EQ(plant["state_write_priority"].get<int>(), 59) << plant.dump(1);
+  EXPECT_EQ(wire["fifo_priority"].get<int>(), 61) << wire.dump(1);
+  EXPECT_EQ(controller["fifo_priority"].get<int>(), 60) << controller.dump(1);
 }
 
 TEST(Launch, RefusesAMalformedScenarioBeforeStartingAnything) {

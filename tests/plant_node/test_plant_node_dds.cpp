@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/child_process.hpp"
+#include "../support/realtime_privilege.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm {
@@ -163,20 +164,44 @@ TEST(PlantNode, BadCommandsAreRejectedAndTheNodeCarriesOn) {
 }
 
 TEST(PlantNode, RealtimeModeIsPacedByTheWallClockAndAppliesCommands) {
-  // 500 periods of 1 ms: the run cannot be shorter than 0.5 s of wall time, as each step waits for its slot
-  // on the schedule (after a stall the schedule moves later, never earlier). The wall time starts at step 0,
-  // so the bound is exact up to the clock's resolution.
   const json s = run_plant_with_peer({"--mode", "realtime", "--duration", "0.5", "--q0", "0.2,-0.3"},
                                      {"--setpoint", "0.2,-0.3"}, "realtime");
-  EXPECT_EQ(s["steps"], 500);
-  EXPECT_GE(s["wall_time_s"].get<double>(), 0.5 - 1e-6);
-  // Commands are applied with a zero-order hold; on a loaded machine some periods may pass without one.
-  EXPECT_GT(s["commands_applied"].get<int>(), 0);
-  EXPECT_LT(s["missed_periods"].get<int>(), 500);
-  EXPECT_GT(s["latency_p50_us"].get<double>(), 0.0);
+  constexpr double kPeriod = 0.001;
+  const auto steps = s["steps"].get<std::uint64_t>();
+  EXPECT_EQ(steps, 500u);
+  // Paced by absolute slots: each step waits for its slot (after a stall the schedule moves later, never
+  // earlier), so the run is never shorter than 500 periods; it is longer only by the listed slips (each
+  // deadline miss moves the schedule by its window, to - from) plus the last step's work and the final write
+  // (one period each, unless late, which would be a listed miss). A schedule that drifts (a relative sleep)
+  // adds the work of every period, 500 x ~50 us.
+  const double wall = s["wall_time_s"].get<double>();
+  EXPECT_GE(wall, steps * kPeriod - 1e-6);
+  ASSERT_LE(s["deadline_misses"].get<std::size_t>(), s["deadline_miss_windows"].size()) << "all listed";
+  double slips = 0.0;
+  for (const json& w : s["deadline_miss_windows"])
+    slips += static_cast<double>(w[2].get<std::int64_t>() - w[1].get<std::int64_t>()) * 1e-9;
+  EXPECT_LE(wall, steps * kPeriod + slips + 2 * kPeriod) << s.dump(1);
+  // Deadline statistics: a state published past its slot by more than a period is a deadline miss, so the
+  // median lateness of the state is below a period unless most steps missed; a period without a command is
+  // a missed period, and the peer's answer (a round trip, ~0.1 ms here) arrives within the period in most.
+  EXPECT_LT(s["state_lateness_p50_us"].get<double>(), kPeriod * 1e6) << s.dump(1);
+  EXPECT_LT(s["deadline_misses"].get<std::uint64_t>(), steps / 2) << s.dump(1);
+  EXPECT_LT(s["latency_p50_us"].get<double>(), kPeriod * 1e6) << s.dump(1);
   EXPECT_LE(s["latency_p50_us"].get<double>(), s["latency_p99_us"].get<double>());
-  EXPECT_TRUE(s["fifo_priority"] == 0 || s["fifo_priority"] == 70)
-      << "the default priority, or none if refused";
+  EXPECT_LT(s["missed_periods"].get<std::uint64_t>(), steps / 2) << s.dump(1);
+  EXPECT_GE(s["commands_applied"].get<std::uint64_t>() + s["missed_periods"].get<std::uint64_t>(), steps);
+  // PD + gravity at its own set point, from rest there, commands G(q0) every step, and a period without a
+  // command holds the last one (zero-order hold; before the first, the plant's hold torque, also G(q0)):
+  // the arm stays at q0 up to the rounding of 500 Bullet steps. Any other torque in any period (a dropped
+  // hold, a stale or foreign command) moves it by ~g dt^2 ~ 1e-5 rad per period and takes seconds to decay.
+  EXPECT_NEAR(s["final_q"][0].get<double>(), 0.2, 1e-9) << s.dump(1);
+  EXPECT_NEAR(s["final_q"][1].get<double>(), -0.3, 1e-9) << s.dump(1);
+  EXPECT_NEAR(s["final_qd"][0].get<double>(), 0.0, 1e-9) << s.dump(1);
+  EXPECT_NEAR(s["final_qd"][1].get<double>(), 0.0, 1e-9) << s.dump(1);
+  // The default priority where the machine grants it; where it does not, the pacing above still holds.
+  if (testing::fifo_refused(70).empty()) {
+    EXPECT_EQ(s["fifo_priority"], 70);
+  }
 }
 
 TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {

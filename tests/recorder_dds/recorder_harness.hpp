@@ -2,6 +2,8 @@
 // recordings back, for the recorder's end-to-end tests.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <memory>
 #include <regex>
@@ -67,7 +69,6 @@ struct LockstepRun {
   std::string domain;
   int plant_rc = -1, recorder_rc = -1;
   std::string peer_out;
-  int attempts = 0;
 };
 
 struct RecordedMessage {
@@ -123,44 +124,36 @@ inline HeldLockstep start_held_lockstep(const transport::Participant& participan
 }
 
 // A lockstep run recorded in full: recorder first, then the held plant and peer (start_held_lockstep).
-// With `require_complete`, a run whose recording lacks a prefix, or whose peer did not answer every state, is
-// repeated (up to 3 attempts, reported); a recording with a gap anywhere else is returned as is, for the test
-// to fail on.
+// With `require_complete`, a recording that lacks a prefix of the run, or whose peer did not answer every
+// state, is the plant start-up race the hold is there to prevent: it fails the calling test, naming the race,
+// and is not run again (a retry would hide it). A gap anywhere else is returned as is, for the test to fail
+// on.
 inline LockstepRun record_lockstep_run(const transport::Participant& participant, const std::string& name,
                                        const std::string& duration, bool require_complete = true) {
   LockstepRun r;
-  for (r.attempts = 1; r.attempts <= 3; ++r.attempts) {
-    r.dir = scratch_dir(name + "_" + std::to_string(r.attempts));
-    r.recording = r.dir + "/run.mcap";
-    r.domain = std::to_string(participant.domain_id());
-    auto recorder = start_recorder({"record", "--domain", r.domain, "-o", r.recording}, r.dir);
-    wait_for_log(r.dir + "/recorder.log", "recording domain", std::chrono::seconds(20));
-    HeldLockstep h =
-        start_held_lockstep(participant, r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},
-                            {"--setpoint", "0.7,0.4", "--idle-exit", "2"});
-    ChildProcess& plant = *h.plant;
-    ChildProcess& peer = *h.peer;
-    r.plant_rc = plant.wait_for(std::chrono::seconds(240));
-    peer.wait_for(std::chrono::seconds(10));
-    r.peer_out = read_file(r.dir + "/peer.out");
-    // The plant waited for its last samples to be acknowledged; the recorder has them.
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    recorder->kill(SIGINT);
-    r.recorder_rc = recorder->wait_for(std::chrono::seconds(30));
-    if (!require_complete || r.plant_rc != 0 || r.recorder_rc != 0) break;
-    const auto states = read_topic(r.recording, "ntvarm/joint_state");
-    if (states.empty()) break;
-    const std::uint64_t first = transport::deserialize<msg::JointState>(states.front().cdr)->step;
-    bool contiguous = true;
-    for (std::size_t k = 0; k < states.size() && contiguous; ++k) {
-      contiguous = transport::deserialize<msg::JointState>(states[k].cdr)->step == first + k;
-    }
-    if (!contiguous) break;
-    if (first == 0 && peer_answered(r.peer_out) == states.size()) break;
-    std::printf(
-        "attempt %d: plant start-up race (recording starts at step %llu, peer answered %llu of %zu); again\n",
-        r.attempts, static_cast<unsigned long long>(first),
-        static_cast<unsigned long long>(peer_answered(r.peer_out)), states.size());
+  r.dir = scratch_dir(name);
+  r.recording = r.dir + "/run.mcap";
+  r.domain = std::to_string(participant.domain_id());
+  auto recorder = start_recorder({"record", "--domain", r.domain, "-o", r.recording}, r.dir);
+  wait_for_log(r.dir + "/recorder.log", "recording domain", std::chrono::seconds(20));
+  HeldLockstep h =
+      start_held_lockstep(participant, r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},
+                          {"--setpoint", "0.7,0.4", "--idle-exit", "2"});
+  r.plant_rc = h.plant->wait_for(std::chrono::seconds(240));
+  h.peer->wait_for(std::chrono::seconds(10));
+  r.peer_out = read_file(r.dir + "/peer.out");
+  // The plant waited for its last samples to be acknowledged; the recorder has them.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  recorder->kill(SIGINT);
+  r.recorder_rc = recorder->wait_for(std::chrono::seconds(30));
+  if (!require_complete || r.plant_rc != 0 || r.recorder_rc != 0) return r;
+  const auto states = read_topic(r.recording, "ntvarm/joint_state");
+  if (states.empty()) return r;
+  const std::uint64_t first = transport::deserialize<msg::JointState>(states.front().cdr)->step;
+  if (first != 0 || peer_answered(r.peer_out) != states.size()) {
+    ADD_FAILURE() << "plant start-up race: the recording starts at step " << first << ", the peer answered "
+                  << peer_answered(r.peer_out) << " of " << states.size() << " recorded states; see "
+                  << r.dir;
   }
   return r;
 }

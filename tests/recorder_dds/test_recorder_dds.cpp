@@ -31,8 +31,7 @@ TEST(RecorderDds, LockstepRunIsRecordedWithoutAGap) {
   const auto t0 = std::chrono::steady_clock::now();
   const testing::LockstepRun run = testing::record_lockstep_run(participant, "full", "10");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("lockstep run of 10 s simulated (10001 steps) recorded in %.2f s wall (%d attempt(s))\n", wall,
-              run.attempts);
+  std::printf("lockstep run of 10 s simulated (10001 steps) recorded in %.2f s wall\n", wall);
   ASSERT_EQ(run.plant_rc, 0) << "see " << run.dir;
   ASSERT_EQ(run.recorder_rc, 0) << "see " << run.dir;
 
@@ -48,7 +47,7 @@ TEST(RecorderDds, LockstepRunIsRecordedWithoutAGap) {
   // Every command the peer sent (one per state, step k answering state k, its own counter without a gap).
   const auto commands = testing::read_topic(run.recording, "ntvarm/joint_command");
   EXPECT_EQ(commands.size(), testing::peer_answered(run.peer_out));
-  ASSERT_EQ(commands.size(), 10001u) << "attempts: " << run.attempts;
+  ASSERT_EQ(commands.size(), 10001u);
   for (std::size_t k = 0; k < commands.size(); ++k) {
     const auto c = tp::deserialize<msg::JointCommand>(commands[k].cdr);
     ASSERT_EQ(c->step, k);
@@ -92,7 +91,7 @@ TEST(RecorderDds, LockstepReplayReproducesTheRecordedCommandsBitForBit) {
   ASSERT_EQ(run.plant_rc, 0) << "see " << run.dir;
   ASSERT_EQ(run.recorder_rc, 0);
   const auto recorded = testing::read_topic(run.recording, "ntvarm/joint_command");
-  ASSERT_EQ(recorded.size(), 2001u) << "attempts: " << run.attempts;
+  ASSERT_EQ(recorded.size(), 2001u);
 
   // A fresh controller with the same law, fed the recorded states one step at a time.
   ChildProcess peer("bin/ntvarm_pd_peer",
@@ -140,7 +139,7 @@ std::uint64_t bits(double v) {
 }
 
 TEST(RecorderDds, ExportAndInfoShowWhatWasPublished) {
-  // What the bus carried, seen by an independent subscriber in this process (the last attempt overwrites).
+  // What the bus carried, seen by an independent subscriber in this process .
   const std::uint32_t domain = tp::test_domain_id();
   tp::Participant participant(domain, tp::loopback_config());
   tp::Topic<msg::JointState> state_topic(participant);
