@@ -1,9 +1,10 @@
 // Eight two-link arms as keyed instances of one domain (robot_id 0..7), each with its own plant_node and
 // controller_node, in lockstep. All of them share the joint state and joint command topics, so every
 // controller receives every arm's state and every plant every controller's command: each arm must still
-// apply exactly its own controller's commands and reach its own set point.
+// apply exactly its own controller's commands: it ends where its own controller alone drives it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -27,22 +28,35 @@ constexpr double kKp = 400.0, kKd = 80.0;
 // controller (or by the sum of several) ends far outside the tolerance.
 double target(int robot, int joint) { return joint == 0 ? 0.3 + 0.1 * robot : -0.4 + 0.1 * robot; }
 
-// PD plus exact gravity compensation (the model is the plant's): M(q) e'' + C e' + kd e' + kp e = 0 with
-// scalar gains, so near the set point each mode of M, inertia mu, decays at kd / 2 mu when underdamped and
-// at least at kp / kd when overdamped. For the Appendix A arm (point masses m1 = 10, m2 = 5 kg at l1 = 0.7,
-// l2 = 0.5 m) mu <= trace M <= m1 l1^2 + m2 (l1 + l2)^2 + m2 l2^2 = 13.35 kg m^2, so the slowest rate is
-// min(80 / 26.7, 400 / 80) = 3.0 1/s, with damping ratio >= kd / (2 sqrt(kp mu)) = 0.55 (overshoot factor
-// 1 / sqrt(1 - 0.55^2) = 1.2). From rest at q = 0 the largest initial error is 1.0 rad (robot 7, joint 1):
-// after 3 s the linear bound is 1.0 * 1.2 * e^-9 = 1.5e-4 rad. Ten times that leaves room for the
-// large-motion start, which the linearization does not cover; it is still 60 times below the spacing of the
-// targets.
-double tolerance() {
-  const double mu_max = 10.0 * 0.49 + 5.0 * 1.44 + 5.0 * 0.25;
-  const double rate = std::min(kKd / (2.0 * mu_max), kKp / kKd);
-  const double zeta = kKd / (2.0 * std::sqrt(kKp * mu_max));
-  const double e0 = std::abs(target(kRobots - 1, 0));
-  return 10.0 * e0 / std::sqrt(1.0 - zeta * zeta) * std::exp(-rate * kDuration);
+// The arm each robot should end at, from the Appendix A closed forms (point masses m1 = 10, m2 = 5 kg at
+// l1 = 0.7, l2 = 0.5 m), not the project's dynamics: PD plus exact gravity compensation leaves
+// M(q) q'' + C(q, q') q' = -kp (q - q_r) - kd q', the command computed from the state at the start of each
+// step and held over it (lockstep), integrated as Bullet's step integrates it (semi-implicit Euler: q' first,
+// then q with the new q'), from rest at q = 0.
+std::array<double, 2> expected_final_q(int robot) {
+  constexpr double m1 = 10.0, m2 = 5.0, l1 = 0.7, l2 = 0.5;
+  double q1 = 0.0, q2 = 0.0, w1 = 0.0, w2 = 0.0;
+  for (std::uint64_t k = 0; k < kSteps; ++k) {
+    const double c = std::cos(q2), h = m2 * l1 * l2 * std::sin(q2);
+    const double m11 = m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2 * l1 * l2 * c),
+                 m12 = m2 * (l2 * l2 + l1 * l2 * c), m22 = m2 * l2 * l2;
+    const double r1 = -kKp * (q1 - target(robot, 0)) - kKd * w1 + h * (2 * w1 * w2 + w2 * w2),
+                 r2 = -kKp * (q2 - target(robot, 1)) - kKd * w2 - h * w1 * w1;
+    const double det = m11 * m22 - m12 * m12;
+    w1 += kDt * (m22 * r1 - m12 * r2) / det;
+    w2 += kDt * (m11 * r2 - m12 * r1) / det;
+    q1 += kDt * w1;
+    q2 += kDt * w2;
+  }
+  return {q1, q2};
 }
+
+// Bullet's step is that integration up to round-off (~10 eps |q''| per step, adding up like T^2: ~1e-11 rad
+// here with |q''| <= 400 rad/s^2 at the start), the controller's gravity model cancels the plant's to
+// rounding and lockstep makes the run exact: 1e-9 rad, the bound tests/plant sets on Bullet against this
+// integration. The targets are 0.1 rad apart, so a command from another arm, or a step without its own, is
+// far outside (at 3 s each arm is still 1e-5..6.5e-5 rad short of its set point, on its way there).
+constexpr double kTolerance = 1e-9;
 
 json last_json_line(const std::string& path) {
   std::ifstream in(path);
@@ -103,8 +117,6 @@ TEST(MultiRobot, EightArmsInOneDomainEachHoldItsOwnSetPoint) {
   for (int r = 0; r < kRobots; ++r) {
     EXPECT_EQ(controllers[r]->wait_for(std::chrono::seconds(20)), 0) << "controller " << r << "; see " << dir;
   }
-  const double tol = tolerance();
-  ASSERT_LT(tol, 0.01);
   for (int r = 0; r < kRobots; ++r) {
     SCOPED_TRACE("robot " + std::to_string(r));
     const json p = json::parse(testing::read_file(dir + "/plant_" + std::to_string(r) + ".json"));
@@ -116,8 +128,9 @@ TEST(MultiRobot, EightArmsInOneDomainEachHoldItsOwnSetPoint) {
     EXPECT_EQ(p["commands_applied"], kSteps);
     EXPECT_EQ(p["missed_periods"], 0);
     for (const auto& [reason, count] : p["rejected"].items()) EXPECT_EQ(count, 0) << reason;
-    EXPECT_NEAR(p["final_q"][0].get<double>(), target(r, 0), tol);
-    EXPECT_NEAR(p["final_q"][1].get<double>(), target(r, 1), tol);
+    const std::array<double, 2> expected = expected_final_q(r);
+    EXPECT_NEAR(p["final_q"][0].get<double>(), expected[0], kTolerance);
+    EXPECT_NEAR(p["final_q"][1].get<double>(), expected[1], kTolerance);
     // The controller saw the other arms' states (the topic is shared) and answered only its own arm's.
     EXPECT_GT(c["other_robot_states"].get<std::uint64_t>(), 0u);
     EXPECT_EQ(c["foreign_states"], 0);
