@@ -3,7 +3,7 @@
 #    headers do not compile as C++20 (template-ids on constructors), so this one file is built as C++17
 #    behind a header free of websocketpp types.
 #  - ntvarm_viz: the Foxglove protocol, the sessions (Bridge), the bus observer, derived frames, the robot
-#    description, client requests, the page's static files.
+#    description, the tracking error, client requests, the run to watch, the page's static files.
 #  - build/bin/viz_node.
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
@@ -21,11 +21,13 @@ add_library(ntvarm_viz STATIC
   src/frame_transforms.cpp
   src/robot_description.cpp
   src/control_requests.cpp
+  src/run_finder.cpp
+  src/tracking_error.cpp
   src/static_files.cpp
   src/viz_node.cpp)
 target_include_directories(ntvarm_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_viz PUBLIC ntvarm_viz_ws ntvarm_recorder ntvarm_transport ntvarm_core ntvarm_io
-                      ntvarm_controller_node ntvarm_node_common PRIVATE nlohmann_json::nlohmann_json)
+                      ntvarm_controller_node ntvarm_node_common ntvarm_node_identity PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(viz_node main.cpp)
 target_link_libraries(viz_node PRIVATE ntvarm_viz CLI11::CLI11)

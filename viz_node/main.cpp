@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "node name announced in discovery")->capture_default_str();
   app.add_option("--security", security_dir, "DDS Security folder (ntv security init)");
   std::string run_id;
-  app.add_option("--run-id", run_id,
-                 "the launch whose loop to watch (its DDS partition; empty: the default)");
+  const CLI::Option* run_id_option = app.add_option(
+      "--run-id", run_id,
+      "the run whose loop to watch (its DDS partition, printed by ntv launch; '': nodes started "
+      "without one); default: the run whose nodes are on the domain");
   app.add_option("--port", o.port, "TCP port of the server (0: any free one)")->capture_default_str();
   app.add_option("--bind", o.bind_address, "address to listen on")->capture_default_str();
   app.add_option("--topics", o.topics_regex, "only topics matching this regex (default: every topic)");
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
     o.loopback = !no_loopback;
     o.participant = ntvarm::transport::node_settings(name, security_dir);
     o.participant.run_id = run_id;
+    o.find_run = run_id_option->count() == 0;
     for (std::size_t at = 0; !controllers.empty() && at <= controllers.size();) {
       const std::size_t comma = std::min(controllers.find(',', at), controllers.size());
       if (comma > at) o.controllers.push_back(controllers.substr(at, comma - at));

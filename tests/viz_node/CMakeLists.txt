@@ -3,15 +3,14 @@
 find_package(nlohmann_json REQUIRED)
 ntvarm_add_test(test_viz_bridge viz SOURCES test_viz_bridge.cpp LIBS ntvarm_viz nlohmann_json::nlohmann_json)
 ntvarm_add_test(test_viz_frames viz SOURCES test_viz_frames.cpp LIBS ntvarm_viz ntvarm_io nlohmann_json::nlohmann_json)
+ntvarm_add_test(test_viz_tracking_error viz SOURCES test_viz_tracking_error.cpp LIBS ntvarm_viz
+                nlohmann_json::nlohmann_json)
+ntvarm_add_test(test_viz_run_finder viz SOURCES test_viz_run_finder.cpp LIBS ntvarm_viz ntvarm_node_bus)
 
 find_program(NTVARM_NODE node)
 foreach(mode npm_client live_page hostile)
   add_test(NAME viz_${mode}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viz_js.sh ${mode} ${CMAKE_BINARY_DIR}/bin "${NTVARM_NODE}"
                    ${CMAKE_SOURCE_DIR}/tests/js ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${mode})
-  set_tests_properties(viz_${mode} PROPERTIES LABELS viz SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties(viz_${mode} PROPERTIES LABELS viz TIMEOUT 300)
 endforeach()
-# Disabled (CTest lists it as not run): its standalone viz_node joins the run without the run id, so since
-# runs have their own DDS partition it sees no loop traffic and the check waits until its timeout. To fix:
-# pass the launched run's id (summary.json run_id) to the standalone viewer.
-set_tests_properties(viz_hostile PROPERTIES DISABLED TRUE)

@@ -89,9 +89,13 @@ const fillDeadline = Date.now() + 90000;
 while ((await stats()).bridge.dropped_slow_client === 0 && Date.now() < fillDeadline) await sleep(500);
 const statesBefore = goodStates;
 await sleep(Number(seconds) * 1000);
+// After all that, a new client is served as the first one was.
+const late = new FoxgloveClient({ ws: new WebSocket(url, [SUB]) });
+const lateInfo = await new Promise((resolve) => { late.on("serverInfo", resolve); setTimeout(() => resolve(null), 10000); });
+late.close();
 const s = await stats();
 const result = { goodStates, goodStatesLastWindow: goodStates - statesBefore, bigCode, brokenCode, stats: s,
-                 badStillOpen: bad.readyState === WebSocket.OPEN, statuses: statuses.length,
+                 badStillOpen: bad.readyState === WebSocket.OPEN, statuses: statuses.length, lateServed: lateInfo !== null,
                  malformedSent: malformedText.length + malformedBinary.length, unknownOpsSent: unknownOps.length };
 fs.writeFileSync(outFile, JSON.stringify(result, null, 1));
 console.log(JSON.stringify(result));
@@ -101,7 +105,12 @@ if (s.bridge.unknown_ops !== unknownOps.length) fail(`unknown ops counted ${s.br
 if (s.bridge.refused_publishes < 1) fail("the advertisement on ntvarm/joint_command was not refused");
 if (s.bridge.connections < 104) fail(`${s.bridge.connections} connections counted`);
 if (s.bridge.dropped_slow_client === 0) fail("nothing was dropped for the client that never reads");
-if (s.bridge.max_drops_one_client !== s.bridge.dropped_slow_client && s.bridge.closed_slow_client === 0)
-  fail("drops were spread over several clients, not the slow one alone");
+// Only the slow client and the healthy one subscribe; the slow one must drop (it never reads) before it can be
+// closed (control messages get four times the room), so one client with drops is the slow one, alone.
+if (s.bridge.clients_with_drops !== 1 || s.bridge.max_drops_one_client !== s.bridge.dropped_slow_client)
+  fail(`drops for ${s.bridge.clients_with_drops} clients (the slow one alone expected)`);
+if (s.bridge.disconnections < 102) fail(`${s.bridge.disconnections} disconnections counted`);
+if (s.bridge.clients > 4) fail(`${s.bridge.clients} sessions left: closed connections were not forgotten`);
+if (!result.lateServed) fail("a client connecting after the attack got no serverInfo");
 console.log("OK: bad input answered and counted, slow client dropped alone, healthy client served");
 process.exit(0);

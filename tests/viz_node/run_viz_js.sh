@@ -2,17 +2,22 @@
 # CTest driver of the live-view checks that need real clients (node, the npm clients in tests/js, Chromium):
 #   npm_client  a lockstep scenario with viz: the official FoxgloveClient (check_npm_client.mjs)
 #   live_page   a realtime scenario with viz: the live page in Chromium (check_live_page.mjs)
-#   hostile     a standalone viz_node on a lockstep run's domain, attacked (check_hostile_clients.mjs);
-#               the same scenario run again without any viewer must give the same plant.csv, byte for byte
-# Exits 77 (CTest skip) when node, the npm packages or Chromium are missing.
+#   hostile     a viz_node started on its own before a lockstep run, without --run-id: it must find the run
+#               by its nodes and watch it (its log names the run id of the run's summary.json); attacked
+#               (check_hostile_clients.mjs); the same scenario run again without any viewer must give the
+#               same plant.csv, byte for byte
+# node, the pinned npm clients (tests/js, installed by scripts/install-deps.sh) and Chromium are part of the
+# suite: without them this fails and says why, it never skips.
 # usage: run_viz_js.sh <mode> <bin dir> <node> <tests/js dir> <script dir> <work dir>
 set -u
 mode=$1 bindir=$2 node=$3 jsdir=$4 here=$5 work=$6
-[ -x "$node" ] || { echo "node not found: skipping"; exit 77; }
+[ -x "$node" ] || { echo "FAIL: node not found ('$node'; scripts/install-deps.sh installs it)"; exit 1; }
 for p in @foxglove/ws-protocol @foxglove/omgidl-parser @foxglove/omgidl-serialization ws playwright-core; do
-  [ -d "$jsdir/node_modules/$p" ] || { echo "$jsdir/node_modules/$p missing (scripts/install-deps.sh): skipping"; exit 77; }
+  [ -d "$jsdir/node_modules/$p" ] || { echo "FAIL: $jsdir/node_modules/$p is missing (scripts/install-deps.sh runs npm ci there)"; exit 1; }
 done
-if [ "$mode" = live_page ] && [ ! -x /usr/bin/chromium ]; then echo "chromium not found: skipping"; exit 77; fi
+if [ "$mode" = live_page ] && [ ! -x /usr/bin/chromium ]; then
+  echo "FAIL: /usr/bin/chromium not found (scripts/install-deps.sh installs Debian's chromium)"; exit 1
+fi
 rm -rf "$work"; mkdir -p "$work"
 # Private domains (ports 7400 + 250 * id) held as transport::test_domain_id holds them: an flock on
 # $TMPDIR/ntvarm-test-domains/<id>.lock for this shell's life (its children inherit it), searched from a
@@ -99,11 +104,15 @@ hostile)
   rc=$?
   wait $run || { echo "the run with the attacked viewer failed:"; cat "$work/with_viewer.out"; kill $viz; exit 1; }
   kill -INT $viz; wait $viz || { echo "viz_node did not end cleanly"; tail "$work/viz.log"; exit 1; }
-  [ $rc -eq 0 ] || exit $rc
+  [ $rc -eq 0 ] || { tail -20 "$work/viz.log"; exit $rc; }
+  run_id=$(python3 -c "import json; print(json.load(open('$work/with_viewer/summary.json'))['run_id'])")
+  grep -q "watching run $run_id " "$work/viz.log" || { echo "FAIL: viz_node did not say it watched run $run_id:"; head "$work/viz.log"; exit 1; }
+  python3 -c "import json,sys; s=json.load(open('$work/viz_summary.json')); sys.exit(0 if s['run_id'] == '$run_id' else 1)" ||
+    { echo "FAIL: viz_summary.json run_id is not $run_id"; exit 1; }
   launch "$work/s.yaml" "$work/without_viewer" "$other_domain" || { echo "the run without viewer failed"; exit 1; }
   # Lockstep is a function of the inputs: a viewer, attacked or not, must not change a single value.
   cmp "$work/with_viewer/plant.csv" "$work/without_viewer/plant.csv" || { echo "FAIL: plant.csv differs with the viewer"; exit 1; }
-  echo "OK: plant.csv ($(wc -l <"$work/with_viewer/plant.csv") lines) identical with the attacked viewer and without; viz_node ended cleanly"
+  echo "OK: viz_node found run $run_id by its nodes; plant.csv ($(wc -l <"$work/with_viewer/plant.csv") lines) identical with the attacked viewer and without; viz_node ended cleanly"
   tail -1 "$work/viz.log"
   ;;
 *) echo "unknown mode $mode"; exit 2 ;;

@@ -140,11 +140,55 @@ TEST_F(BridgeTest, ASlowClientLosesMessagesAloneAndIsClosedWhenControlCannotFit)
   EXPECT_EQ(sink.frames[2].size(), 10u);
   EXPECT_EQ(bridge->counters().dropped_slow, 10u);
   EXPECT_EQ(bridge->counters().max_client_drops, 10u);
+  EXPECT_EQ(bridge->counters().clients_with_drops, 1u);
   EXPECT_TRUE(sink.closed.empty());
   sink.queued[1] = 4001;  // past four times the bound: a new channel's advertisement closes it
   bridge->add_channel({0, "other", "json", "x", "{}", "jsonschema"});
   EXPECT_EQ(sink.closed, std::vector<ClientId>{1});
   EXPECT_EQ(bridge->counters().closed_slow, 1u);
+}
+
+TEST_F(BridgeTest, AClientWithAnEmptyQueueGetsAMessageLargerThanTheBound) {
+  bridge->on_open(1);
+  subscribe(1, 1);
+  const std::vector<std::uint8_t> big(5000, 7);  // five times max_queued_bytes
+  bridge->publish(channel, 1, big);
+  ASSERT_EQ(sink.frames[1].size(), 1u);
+  EXPECT_EQ(sink.frames[1][0].size(), 13 + big.size());
+  sink.queued[1] = 1;  // anything queued: the same message would overfill it
+  bridge->publish(channel, 2, big);
+  EXPECT_EQ(sink.frames[1].size(), 1u);
+  EXPECT_EQ(bridge->counters().dropped_slow, 1u);
+}
+
+TEST_F(BridgeTest, ALatchedChannelGetsTheRoomOfControlMessages) {
+  const std::uint32_t status = bridge->add_channel({0, "ntvarm/controller_status", "cdr", "x", "", "omgidl"});
+  bridge->set_latched(status);
+  bridge->on_open(1);
+  subscribe(1, 1);
+  bridge->on_text(1,
+                  json{{"op", "subscribe"}, {"subscriptions", {{{"id", 2}, {"channelId", status}}}}}.dump());
+  sink.queued[1] = 2000;  // past the data bound (1000), within four times it
+  bridge->publish(channel, 1, std::vector<std::uint8_t>{1});
+  bridge->publish(status, 1, std::vector<std::uint8_t>{2});
+  ASSERT_EQ(sink.frames[1].size(), 1u);
+  EXPECT_EQ(sink.frames[1][0].back(), 2);
+  sink.queued[1] = 4000;
+  bridge->publish(status, 2, std::vector<std::uint8_t>{3});
+  EXPECT_EQ(sink.frames[1].size(), 1u);
+  EXPECT_EQ(bridge->counters().dropped_slow, 2u);
+}
+
+TEST_F(BridgeTest, StatusToAllAndMetadataForLaterClients) {
+  bridge->on_open(1);
+  bridge->on_open(2);
+  bridge->set_metadata("run_id", "r7");
+  bridge->send_status_all(StatusLevel::info, "watching run r7");
+  EXPECT_EQ(sink.last(1)["message"], "watching run r7");
+  EXPECT_EQ(sink.last(2)["level"], 0);
+  EXPECT_EQ(json::parse(sink.texts[1][0])["metadata"].count("run_id"), 0u);
+  bridge->on_open(3);
+  EXPECT_EQ(json::parse(sink.texts[3][0])["metadata"]["run_id"], "r7");
 }
 
 TEST_F(BridgeTest, ClientPublishGoesOnlyThroughAnAdvertisedAllowedChannel) {

@@ -178,8 +178,16 @@ void Bridge::publish(std::uint32_t channel_id, std::uint64_t timestamp_ns,
 
 void Bridge::send_message(ClientId client, Session& s, std::uint32_t channel_id, std::uint64_t timestamp_ns,
                           std::span<const std::uint8_t> payload) {
-  if (sink_.buffered_bytes(client) + payload.size() > options_.max_queued_bytes) {
+  // A client with nothing queued always gets the message, however large (a robot description may exceed a
+  // small bound); past that, what would overfill its queue is dropped for it alone. A latched channel's
+  // messages (statuses: rare, small, and what a viewer shows until the next one) get the room of control
+  // messages: a lagging client still learns that the controller switched.
+  const std::size_t queued = sink_.buffered_bytes(client);
+  const std::size_t bound =
+      latched_.count(channel_id) ? 4 * options_.max_queued_bytes : options_.max_queued_bytes;
+  if (queued > 0 && queued + payload.size() > bound) {
     ++counters_.dropped_slow;
+    if (s.dropped == 0) ++counters_.clients_with_drops;
     counters_.max_client_drops = std::max(counters_.max_client_drops, ++s.dropped);
     return;
   }
@@ -192,6 +200,11 @@ void Bridge::send_message(ClientId client, Session& s, std::uint32_t channel_id,
 
 void Bridge::send_status(ClientId client, StatusLevel level, const std::string& message) {
   send_control(client, status_json(level, message));
+}
+
+void Bridge::send_status_all(StatusLevel level, const std::string& message) {
+  const std::string text = status_json(level, message);
+  for (const auto& [client, session] : sessions_) send_control(client, text);
 }
 
 }  // namespace ntvarm::viz

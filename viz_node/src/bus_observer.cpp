@@ -13,14 +13,13 @@ std::uint64_t realtime_ns() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
-BusObserver::BusObserver(const BusObserverOptions& options,
+BusObserver::BusObserver(tp::Participant participant, const BusObserverOptions& options,
                          std::function<void(const std::string&, const recorder::KnownType&)> on_topic,
                          std::function<void(ObservedSample&)> on_sample)
     : o_(options),
       on_topic_(std::move(on_topic)),
       on_sample_(std::move(on_sample)),
-      participant_(tp::node_participant(options.domain_id, options.loopback, {},
-                                        tp::as_observer(options.participant))),
+      participant_(std::move(participant)),
       monitor_(participant_),
       waitset_(participant_) {
   if (!o_.topics_regex.empty()) {

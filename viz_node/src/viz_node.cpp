@@ -18,7 +18,9 @@
 #include "ntvarm/viz/control_requests.hpp"
 #include "ntvarm/viz/frame_transforms.hpp"
 #include "ntvarm/viz/robot_description.hpp"
+#include "ntvarm/viz/run_finder.hpp"
 #include "ntvarm/viz/static_files.hpp"
+#include "ntvarm/viz/tracking_error.hpp"
 
 namespace ntvarm::viz {
 
@@ -65,6 +67,7 @@ json bridge_json(const BridgeCounters& c, std::size_t clients) {
           {"forwarded_bytes", c.forwarded_bytes},
           {"dropped_slow_client", c.dropped_slow},
           {"max_drops_one_client", c.max_client_drops},
+          {"clients_with_drops", c.clients_with_drops},
           {"closed_slow_client", c.closed_slow},
           {"malformed", c.malformed},
           {"unknown_ops", c.unknown_ops},
@@ -81,13 +84,18 @@ json requests_json(const RequestCounters& c) {
           {"refused", c.refused}};
 }
 
-// Everything the server thread owns.
+// Everything the server thread owns. `requests` is handed over once the run to watch is known (its writers
+// live in that run's partition); until then client requests are refused.
 struct ServerSide {
   ServerSink sink;
   std::unique_ptr<Bridge> bridge;
   std::unique_ptr<ControlRequests> requests;
   std::map<const std::string*, std::uint32_t> channel_of_topic;
   std::uint32_t tf_channel = 0, tf_reference_channel = 0, error_channel = 0;
+  json counters() const {
+    return {{"bridge", bridge_json(bridge->counters(), bridge->clients())},
+            {"requests", requests_json(requests ? requests->counters() : RequestCounters{})}};
+  }
   void report(const std::vector<RequestReport>& reports) {
     for (const RequestReport& r : reports) bridge->send_status(r.client, r.level, r.message);
   }
@@ -110,8 +118,11 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
   }
 
   std::atomic<std::size_t> in_flight{0};
-  std::uint64_t overload_drops = 0, tf_messages = 0, bad_states = 0;
+  std::uint64_t overload_drops = 0, tf_messages = 0, undecodable = 0, unplottable = 0;
   ServerSide side;
+  // Declared before the server: the server thread's tasks point into the observer (its topic names), so
+  // the server goes first, on every path out of here.
+  std::unique_ptr<BusObserver> observer;
   std::unique_ptr<WsServer> server;
   const auto post = [&](std::function<void()> task) {
     if (in_flight.load(std::memory_order_relaxed) >= o.max_pending_samples) return false;
@@ -124,9 +135,6 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
   };
 
   BusObserverOptions bo;
-  bo.domain_id = o.domain_id;
-  bo.loopback = o.loopback;
-  bo.participant = o.participant;
   bo.topics_regex = o.topics_regex;
   bo.log = o.log;
   FrameTransformer measured(model, ""), reference(model, kReferencePrefix);
@@ -134,42 +142,16 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.tf_rate_hz));
   Clock::time_point next_tf{}, next_tf_reference{};
 
-  // The tracking error e = q_d - q of each step whose state and reference were both seen (in either order:
-  // the controller publishes the reference of step k when it answers state k), at the derived rate:
-  // Foxglove's plots cannot subtract one topic from another.
-  struct Joints {
-    double sim_time = 0.0;
-    Eigen::VectorXd q;
-  };
-  std::map<std::uint64_t, Joints> state_by_step, reference_by_step;
+  // At the derived rate, of the steps whose state and reference were both seen.
+  TrackingError tracking;
   Clock::time_point next_error{};
-  const auto track = [&](std::uint64_t receive_ns, std::uint64_t step, Joints joints, bool is_reference) {
-    auto& mine = is_reference ? reference_by_step : state_by_step;
-    auto& other = is_reference ? state_by_step : reference_by_step;
-    const auto match = other.find(step);
-    if (match == other.end()) {
-      mine[step] = std::move(joints);
-      if (mine.size() > 4096) mine.erase(mine.begin());
-      return;
-    }
-    const Joints& state = is_reference ? match->second : joints;
-    const Joints& ref = is_reference ? joints : match->second;
+  const auto track = [&](std::uint64_t receive_ns, JointsAtStep joints, bool is_reference) {
+    const std::optional<TrackingErrorSample> e =
+        is_reference ? tracking.add_reference(std::move(joints)) : tracking.add_state(std::move(joints));
     const auto now = Clock::now();
-    const bool due = now >= next_error && state.q.size() == ref.q.size();
-    const Eigen::VectorXd e = due ? Eigen::VectorXd(ref.q - state.q) : Eigen::VectorXd();
-    other.erase(other.begin(), std::next(match));
-    if (!due || !e.allFinite()) return;
+    if (!e || now < next_error) return;
     next_error = now + tf_period;
-    const auto list = [](const Eigen::VectorXd& v) {
-      return std::vector<double>(v.data(), v.data() + v.size());
-    };
-    std::string message = json{
-        {"step", step},
-        {"sim_time", state.sim_time},
-        {"q", list(state.q)},
-        {"q_d", list(ref.q)},
-        {"e", list(e)}}.dump();
-    if (!post([&side, receive_ns, message = std::move(message)] {
+    if (!post([&side, receive_ns, message = tracking_error_json(*e)] {
           side.bridge->publish(side.error_channel, receive_ns, bytes_of(message));
         }))
       ++overload_drops;
@@ -182,7 +164,7 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
     next = now + tf_period;
     std::string message = ft.transforms_json(q, s.receive_ns);
     if (message.empty()) {
-      ++bad_states;
+      ++unplottable;  // not one finite value per joint
       return;
     }
     ++tf_messages;
@@ -194,61 +176,63 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
       ++overload_drops;
   };
 
-  BusObserver observer(
-      bo,
-      [&](const std::string& topic, const recorder::KnownType& type) {
-        ChannelInfo c{0, topic, "cdr", std::string(type.name), std::string(msg::idl_text()), "omgidl"};
-        const std::string* key = &topic;
-        const bool latched = type.name == msg::MessageTraits<msg::ControllerStatus>::type_name ||
-                             type.name == msg::MessageTraits<msg::WireStatus>::type_name ||
-                             type.name == msg::MessageTraits<msg::PlantStatus>::type_name ||
-                             type.name == msg::MessageTraits<msg::ParameterEstimate>::type_name;
-        // Never dropped: a channel the server does not know would lose all its samples.
-        server->post([&side, c, key, latched] {
-          const std::uint32_t id = side.bridge->add_channel(c);
-          side.channel_of_topic[key] = id;
-          if (latched) side.bridge->set_latched(id);
-        });
-      },
-      [&](ObservedSample& s) {
-        const std::string_view type = s.type->name;
-        try {
-          if (type == msg::MessageTraits<msg::JointState>::type_name && *s.topic == o.state_topic) {
-            const auto st = tp::deserialize<msg::JointState>(s.sample.cdr);
-            derive(s, measured, next_tf, Eigen::VectorXd(tp::view(st->q)), false);
-            track(s.receive_ns, st->step, {st->sim_time, tp::view(st->q)}, false);
-            if (trajectory && std::isfinite(st->sim_time)) {
-              // The reference the controller tracks, from its own trajectory configuration.
-              const Eigen::VectorXd q_d = trajectory->at(st->sim_time).q;
-              derive(s, reference, next_tf_reference, q_d, true);
-              track(s.receive_ns, st->step, {st->sim_time, q_d}, true);
-            }
-          } else if (type == msg::MessageTraits<msg::Reference>::type_name && *s.topic == o.reference_topic) {
-            const auto r = tp::deserialize<msg::Reference>(s.sample.cdr);
-            derive(s, reference, next_tf_reference, Eigen::VectorXd(tp::view(r->q_d)), true);
-            track(s.receive_ns, r->step, {r->sim_time, tp::view(r->q_d)}, true);
-          } else if (type == msg::MessageTraits<msg::ControllerStatus>::type_name) {
-            auto st = std::make_shared<tp::Sample<msg::ControllerStatus>>(
-                tp::deserialize<msg::ControllerStatus>(s.sample.cdr));
-            if (!post([&side, st] { side.report(side.requests->on_controller_status(st->get())); }))
-              ++overload_drops;
-          } else if (type == msg::MessageTraits<msg::WireStatus>::type_name) {
-            auto st =
-                std::make_shared<tp::Sample<msg::WireStatus>>(tp::deserialize<msg::WireStatus>(s.sample.cdr));
-            if (!post([&side, st] { side.report(side.requests->on_wire_status(st->get())); }))
-              ++overload_drops;
-          }
-        } catch (const std::invalid_argument&) {
-          ++bad_states;  // a sample that does not decode is still forwarded as it came
+  const auto on_topic = [&](const std::string& topic, const recorder::KnownType& type) {
+    ChannelInfo c{0, topic, "cdr", std::string(type.name), std::string(msg::idl_text()), "omgidl"};
+    const std::string* key = &topic;
+    const bool latched = type.name == msg::MessageTraits<msg::ControllerStatus>::type_name ||
+                         type.name == msg::MessageTraits<msg::WireStatus>::type_name ||
+                         type.name == msg::MessageTraits<msg::PlantStatus>::type_name ||
+                         type.name == msg::MessageTraits<msg::ParameterEstimate>::type_name;
+    // Never dropped: a channel the server does not know would lose all its samples.
+    server->post([&side, c, key, latched] {
+      const std::uint32_t id = side.bridge->add_channel(c);
+      side.channel_of_topic[key] = id;
+      if (latched) side.bridge->set_latched(id);
+    });
+  };
+  const auto on_sample = [&](ObservedSample& s) {
+    const std::string_view type = s.type->name;
+    try {
+      if (type == msg::MessageTraits<msg::JointState>::type_name && *s.topic == o.state_topic) {
+        const auto st = tp::deserialize<msg::JointState>(s.sample.cdr);
+        derive(s, measured, next_tf, Eigen::VectorXd(tp::view(st->q)), false);
+        track(s.receive_ns, {st->step, st->sim_time, tp::view(st->q)}, false);
+        if (trajectory && std::isfinite(st->sim_time)) {
+          // The reference the controller tracks, from its own trajectory configuration.
+          const Eigen::VectorXd q_d = trajectory->at(st->sim_time).q;
+          derive(s, reference, next_tf_reference, q_d, true);
+          track(s.receive_ns, {st->step, st->sim_time, q_d}, true);
         }
-        const std::string* topic = s.topic;
-        const std::uint64_t stamp = s.receive_ns;
-        if (!post([&side, topic, stamp, cdr = std::move(s.sample.cdr)] {
-              const auto it = side.channel_of_topic.find(topic);
-              if (it != side.channel_of_topic.end()) side.bridge->publish(it->second, stamp, bytes_of(cdr));
+      } else if (type == msg::MessageTraits<msg::Reference>::type_name && *s.topic == o.reference_topic) {
+        const auto r = tp::deserialize<msg::Reference>(s.sample.cdr);
+        derive(s, reference, next_tf_reference, Eigen::VectorXd(tp::view(r->q_d)), true);
+        track(s.receive_ns, {r->step, r->sim_time, tp::view(r->q_d)}, true);
+      } else if (type == msg::MessageTraits<msg::ControllerStatus>::type_name) {
+        auto st = std::make_shared<tp::Sample<msg::ControllerStatus>>(
+            tp::deserialize<msg::ControllerStatus>(s.sample.cdr));
+        if (!post([&side, st] {
+              if (side.requests) side.report(side.requests->on_controller_status(st->get()));
             }))
           ++overload_drops;
-      });
+      } else if (type == msg::MessageTraits<msg::WireStatus>::type_name) {
+        auto st =
+            std::make_shared<tp::Sample<msg::WireStatus>>(tp::deserialize<msg::WireStatus>(s.sample.cdr));
+        if (!post([&side, st] {
+              if (side.requests) side.report(side.requests->on_wire_status(st->get()));
+            }))
+          ++overload_drops;
+      }
+    } catch (const std::invalid_argument&) {
+      ++undecodable;  // still forwarded as it came
+    }
+    const std::string* topic = s.topic;
+    const std::uint64_t stamp = s.receive_ns;
+    if (!post([&side, topic, stamp, cdr = std::move(s.sample.cdr)] {
+          const auto it = side.channel_of_topic.find(topic);
+          if (it != side.channel_of_topic.end()) side.bridge->publish(it->second, stamp, bytes_of(cdr));
+        }))
+      ++overload_drops;
+  };
 
   BridgeOptions bridge_options;
   bridge_options.max_queued_bytes = o.max_queued_bytes;
@@ -258,14 +242,15 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
                              {"state_topic", o.state_topic},
                              {"reference_topic", o.reference_topic},
                              {"domain", std::to_string(o.domain_id)},
+                             {"run_id", o.find_run ? std::string() : o.participant.run_id},
                              {"robot_description_url", "/robot.urdf"}};
   for (const std::string& t : ControlRequests::topics()) bridge_options.publishable_topics.insert(t);
-  side.requests = std::make_unique<ControlRequests>(observer.participant());
-  side.bridge =
-      std::make_unique<Bridge>(side.sink, bridge_options,
-                               [&side](ClientId c, const ClientChannel& ch, std::span<const std::uint8_t> p) {
-                                 return side.requests->handle(c, ch, p, Clock::now());
-                               });
+  side.bridge = std::make_unique<Bridge>(
+      side.sink, bridge_options,
+      [&side](ClientId c, const ClientChannel& ch, std::span<const std::uint8_t> p) {
+        return side.requests ? side.requests->handle(c, ch, p, Clock::now())
+                             : std::string("not watching a run yet (waiting for its nodes)");
+      });
   const std::string frames_schema = frame_transforms_schema();
   const std::string string_schema =
       json{{"title", "std_msgs/String"}, {"type", "object"}, {"properties", {{"data", {{"type", "string"}}}}}}
@@ -274,18 +259,8 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
       side.bridge->add_channel({0, "tf", "json", "foxglove.FrameTransforms", frames_schema, "jsonschema"});
   side.tf_reference_channel = side.bridge->add_channel(
       {0, "tf_reference", "json", "foxglove.FrameTransforms", frames_schema, "jsonschema"});
-  const std::string error_schema = json{{"title", "ntvarm tracking error"},
-                                        {"type", "object"},
-                                        {"properties",
-                                         {{"step", {{"type", "integer"}}},
-                                          {"sim_time", {{"type", "number"}}},
-                                          {"e",
-                                           {{"type", "array"},
-                                            {"items", {{"type", "number"}}},
-                                            {"description", "q_d - q per joint [rad]"}}}}}}
-                                       .dump();
   side.error_channel = side.bridge->add_channel(
-      {0, "tracking_error", "json", "ntvarm.TrackingError", error_schema, "jsonschema"});
+      {0, "tracking_error", "json", "ntvarm.TrackingError", tracking_error_schema(), "jsonschema"});
   for (const auto& [topic, file] : {std::pair{"robot_description", "robot.urdf"},
                                     std::pair{"robot_description_reference", "robot_reference.urdf"}}) {
     const std::uint32_t id =
@@ -306,10 +281,7 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
   handlers.on_binary = [&side](ClientId c, const std::string& b) { side.bridge->on_binary(c, bytes_of(b)); };
   handlers.on_http = [&side, &files](const std::string& resource) {
     if (resource == "/stats") {
-      return HttpResponse{200, "application/json",
-                          json{{"bridge", bridge_json(side.bridge->counters(), side.bridge->clients())},
-                               {"requests", requests_json(side.requests->counters())}}
-                              .dump()};
+      return HttpResponse{200, "application/json", side.counters().dump()};
     }
     return files.get(resource);
   };
@@ -323,27 +295,64 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
       o.duration_s > 0.0
           ? started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s))
           : Clock::time_point::max();
-  auto next_tick = started;
-  while (!stop_requested() && Clock::now() < deadline) {
-    observer.poll(std::chrono::milliseconds(20));
+  const auto running = [&] { return !stop_requested() && Clock::now() < deadline; };
+
+  // The participant and, unless given, the run it watches: its partition decides which loop's traffic the
+  // readers and the request writers see, so both are made after it is known.
+  tp::Participant participant =
+      tp::node_participant(o.domain_id, o.loopback, {}, tp::as_observer(o.participant));
+  std::optional<std::string> run_id;
+  if (!o.find_run) run_id = o.participant.run_id;
+  if (o.find_run) {
+    if (o.log)
+      o.log("waiting for the nodes of a run on domain " + std::to_string(o.domain_id) +
+            " (or give --run-id)");
+    RunFinder finder(participant);
+    while (!run_id && running()) {
+      if (std::optional<FoundRun> found = finder.poll(std::chrono::milliseconds(100), Clock::now())) {
+        participant.set_run_partition(tp::run_partition(found->run_id));
+        run_id = found->run_id;
+        std::string nodes;
+        for (const std::string& n : found->nodes) nodes += (nodes.empty() ? "" : ", ") + n;
+        const std::string line =
+            "watching " + (run_id->empty() ? std::string("the nodes without a run id") : "run " + *run_id) +
+            " (" + nodes + ")";
+        if (o.log) o.log(line);
+        server->post([&side, line, id = *run_id] {
+          side.bridge->set_metadata("run_id", id);
+          side.bridge->send_status_all(StatusLevel::info, line);
+        });
+      }
+    }
+  }
+  if (run_id) {
+    observer = std::make_unique<BusObserver>(std::move(participant), bo, on_topic, on_sample);
+    server->post(
+        [&side, &observer] { side.requests = std::make_unique<ControlRequests>(observer->participant()); });
+  }
+
+  auto next_tick = Clock::now();
+  while (observer && running()) {
+    observer->poll(std::chrono::milliseconds(20));
     if (Clock::now() >= next_tick) {
       next_tick = Clock::now() + std::chrono::milliseconds(100);
-      server->post([&side] { side.report(side.requests->tick(Clock::now())); });
+      server->post([&side] {
+        if (side.requests) side.report(side.requests->tick(Clock::now()));
+      });
     }
   }
 
   std::promise<json> counters;
-  server->post([&] {
-    counters.set_value({{"bridge", bridge_json(side.bridge->counters(), side.bridge->clients())},
-                        {"requests", requests_json(side.requests->counters())}});
-  });
+  server->post([&] { counters.set_value(side.counters()); });
   json summary = counters.get_future().get();
   server.reset();  // joins the server thread before the objects its tasks use go
-  summary["samples"] = observer.samples();
+  summary["run_id"] = run_id ? json(*run_id) : json(nullptr);
+  summary["samples"] = observer ? observer->samples() : std::uint64_t{0};
   summary["overload_drops"] = overload_drops;
   summary["frame_messages"] = tf_messages;
-  summary["undecodable_samples"] = bad_states;
-  summary["skipped_topics"] = observer.skipped_topics();
+  summary["undecodable_samples"] = undecodable;
+  summary["unplottable_states"] = unplottable;
+  summary["skipped_topics"] = observer ? json(observer->skipped_topics()) : json::array();
   summary["wall_time_s"] = std::chrono::duration<double>(Clock::now() - started).count();
   return summary.dump();
 }

@@ -18,7 +18,7 @@ using Handle = websocketpp::connection_hdl;
 struct WsServer::Impl {
   WsServerOptions options;
   WsServerHandlers handlers;
-  Endpoint endpoint;
+  mutable Endpoint endpoint;  // get_con_from_hdl is not const
   std::map<ClientId, Handle> clients;
   std::map<Handle, ClientId, std::owner_less<Handle>> ids;
   ClientId next_id = 1;
@@ -43,7 +43,7 @@ struct WsServer::Impl {
     const auto it = clients.find(client);
     if (it == clients.end()) return nullptr;
     std::error_code ec;
-    auto con = const_cast<Endpoint&>(endpoint).get_con_from_hdl(it->second, ec);
+    auto con = endpoint.get_con_from_hdl(it->second, ec);
     return ec ? nullptr : con;
   }
 

@@ -2,8 +2,9 @@
 // fan-out of every message to the clients that subscribed to its channel. Used from one thread (the
 // server's); knows nothing of sockets (a ClientSink sends) or of DDS (channels and messages come in).
 //
-// A client can only cost itself: a message for a client whose send queue holds max_queued_bytes already is
-// dropped for that client and counted, text messages past four times that close its connection, and bad
+// A client can only cost itself: a message that would take a client's send queue past max_queued_bytes is
+// dropped for that client and counted (a latched channel's, four times that), text messages past four times
+// that close its connection, and bad
 // input (malformed JSON, unknown ops, unknown ids, frames that do not parse) is answered with a status
 // message and counted, never acted on.
 #pragma once
@@ -43,14 +44,15 @@ struct BridgeCounters {
   std::uint64_t disconnections = 0;
   std::uint64_t forwarded = 0;  // message data frames sent
   std::uint64_t forwarded_bytes = 0;
-  std::uint64_t dropped_slow = 0;       // message data frames dropped for a client with a full queue
-  std::uint64_t closed_slow = 0;        // clients closed because not even control messages fit
-  std::uint64_t malformed = 0;          // text or binary client messages that do not parse
-  std::uint64_t unknown_ops = 0;        // well-formed ops this server does not implement
-  std::uint64_t bad_ids = 0;            // subscribe/unsubscribe/publish naming an unknown or reused id
-  std::uint64_t publishes = 0;          // client messages handed to the publish handler
-  std::uint64_t refused_publishes = 0;  // advertisements or messages refused (topic, encoding, content)
-  std::uint64_t max_client_drops = 0;   // the most frames dropped for one client
+  std::uint64_t dropped_slow = 0;        // message data frames dropped for a client with a full queue
+  std::uint64_t closed_slow = 0;         // clients closed because not even control messages fit
+  std::uint64_t malformed = 0;           // text or binary client messages that do not parse
+  std::uint64_t unknown_ops = 0;         // well-formed ops this server does not implement
+  std::uint64_t bad_ids = 0;             // subscribe/unsubscribe/publish naming an unknown or reused id
+  std::uint64_t publishes = 0;           // client messages handed to the publish handler
+  std::uint64_t refused_publishes = 0;   // advertisements or messages refused (topic, encoding, content)
+  std::uint64_t max_client_drops = 0;    // the most frames dropped for one client
+  std::uint64_t clients_with_drops = 0;  // clients that had at least one frame dropped
 };
 
 // Handles a client's message on one of its advertised channels; returns an empty string when accepted, else
@@ -76,6 +78,9 @@ class Bridge {
   // Sends a message of a channel to each client subscribed to it.
   void publish(std::uint32_t channel_id, std::uint64_t timestamp_ns, std::span<const std::uint8_t> payload);
   void send_status(ClientId client, StatusLevel level, const std::string& message);
+  void send_status_all(StatusLevel level, const std::string& message);
+  // Changes a serverInfo metadata entry for the clients that connect from now on.
+  void set_metadata(const std::string& key, std::string value) { options_.metadata[key] = std::move(value); }
 
   const BridgeCounters& counters() const { return counters_; }
   std::size_t clients() const { return sessions_.size(); }

@@ -25,11 +25,8 @@
 namespace ntvarm::viz {
 
 struct BusObserverOptions {
-  std::uint32_t domain_id = 0;
-  bool loopback = true;
-  transport::ParticipantSettings participant;  // made an observer here
-  std::string topics_regex;                    // empty: every topic
-  int reader_depth = 32;                       // keep-last history of each best-effort reader
+  std::string topics_regex;  // empty: every topic
+  int reader_depth = 32;     // keep-last history of each best-effort reader
   std::function<void(const std::string&)> log;
 };
 
@@ -42,9 +39,10 @@ struct ObservedSample {
 
 class BusObserver {
  public:
-  // on_topic: a topic is subscribed (called before its first sample, with the string ObservedSample::topic
-  // will point to); on_sample: each valid sample.
-  BusObserver(const BusObserverOptions& options,
+  // `participant`: an observer's (transport::as_observer), its run partition set; on_topic: a topic is
+  // subscribed (called before its first sample, with the string ObservedSample::topic will point to);
+  // on_sample: each valid sample.
+  BusObserver(transport::Participant participant, const BusObserverOptions& options,
               std::function<void(const std::string& topic, const recorder::KnownType& type)> on_topic,
               std::function<void(ObservedSample&)> on_sample);
 

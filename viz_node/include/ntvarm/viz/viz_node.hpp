@@ -2,8 +2,8 @@
 // over the Foxglove WebSocket protocol (raw CDR, the omgidl schema of ntvarm.idl), adds derived channels
 // (the arm's frames from forward kinematics of the measured q and of q_d, the robot description), takes
 // ControllerSelect / WireControl from clients (control_requests.hpp), and answers plain HTTP GETs with the
-// built-in live page (viz_node/web). Three threads: DDS (discovery and takes), the server (every client
-// and the Bridge), and nothing else; the DDS thread hands samples over through a bounded queue, so a busy
+// built-in live page (viz_node/web). Two threads: DDS (discovery and takes) and the server (every client
+// and the Bridge); the DDS thread hands samples over through a bounded queue, so a busy
 // server drops samples (counted) rather than delay the takes.
 #pragma once
 
@@ -20,7 +20,10 @@ namespace ntvarm::viz {
 struct VizOptions {
   std::uint32_t domain_id = 0;
   bool loopback = true;
-  transport::ParticipantSettings participant;
+  transport::ParticipantSettings participant;  // its run_id: the run to watch, unless find_run
+  // Watch the run whose nodes announce themselves on the domain (run_finder.hpp) instead of
+  // participant.run_id; the server serves meanwhile.
+  bool find_run = false;
   std::string topics_regex;  // empty: every topic
   std::string bind_address = "127.0.0.1";
   std::uint16_t port = 8765;  // 0: any free port
