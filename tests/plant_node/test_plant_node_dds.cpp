@@ -172,8 +172,7 @@ TEST(PlantNode, RealtimeModeIsPacedByTheWallClockAndAppliesCommands) {
   // Paced by absolute slots: each step waits for its slot (after a stall the schedule moves later, never
   // earlier), so the run is never shorter than 500 periods; it is longer only by the listed slips (each
   // deadline miss moves the schedule by its window, to - from) plus the last step's work and the final write
-  // (one period each, unless late, which would be a listed miss). A schedule that drifts (a relative sleep)
-  // adds the work of every period, 500 x ~50 us.
+  // (one period each, unless late, which would be a listed miss).
   const double wall = s["wall_time_s"].get<double>();
   EXPECT_GE(wall, steps * kPeriod - 1e-6);
   ASSERT_LE(s["deadline_misses"].get<std::size_t>(), s["deadline_miss_windows"].size()) << "all listed";
@@ -181,10 +180,13 @@ TEST(PlantNode, RealtimeModeIsPacedByTheWallClockAndAppliesCommands) {
   for (const json& w : s["deadline_miss_windows"])
     slips += static_cast<double>(w[2].get<std::int64_t>() - w[1].get<std::int64_t>()) * 1e-9;
   EXPECT_LE(wall, steps * kPeriod + slips + 2 * kPeriod) << s.dump(1);
-  // Deadline statistics: a state published past its slot by more than a period is a deadline miss, so the
-  // median lateness of the state is below a period unless most steps missed; a period without a command is
-  // a missed period, and the peer's answer (a round trip, ~0.1 ms here) arrives within the period in most.
-  EXPECT_LT(s["state_lateness_p50_us"].get<double>(), kPeriod * 1e6) << s.dump(1);
+  // A state's lateness after its slot is the wake-up plus one step's work (~0.1 ms here at SCHED_FIFO), so
+  // its median stays under a quarter period. A schedule that drifts (each period slept relative to the last
+  // wake-up) grows the lateness by that work every period until it passes a period and restarts: lateness
+  // spread evenly over [0, period], median half a period.
+  EXPECT_LT(s["state_lateness_p50_us"].get<double>(), 0.25 * kPeriod * 1e6) << s.dump(1);
+  // A period without a command is a missed period; the peer's answer (a round trip, ~0.1 ms here) arrives
+  // within its period in most.
   EXPECT_LT(s["deadline_misses"].get<std::uint64_t>(), steps / 2) << s.dump(1);
   EXPECT_LT(s["latency_p50_us"].get<double>(), kPeriod * 1e6) << s.dump(1);
   EXPECT_LE(s["latency_p50_us"].get<double>(), s["latency_p99_us"].get<double>());

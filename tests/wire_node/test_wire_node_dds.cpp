@@ -465,6 +465,7 @@ TEST(WireNodeLockstep, ScheduledChangeThroughNtvTakesEffectAtItsStep) {
 struct LatencyFigures {
   std::size_t samples = 0;
   double mean = 0.0, stddev = 0.0, p01 = 0.0, median = 0.0, p99 = 0.0;
+  std::vector<double> sorted;
 };
 
 LatencyFigures figures(std::vector<double> d) {
@@ -481,6 +482,7 @@ LatencyFigures figures(std::vector<double> d) {
   f.p01 = at(0.01);
   f.median = at(0.5);
   f.p99 = at(0.99);
+  f.sorted = std::move(d);
   return f;
 }
 
@@ -564,6 +566,18 @@ TEST_P(WireNodeRealtime, AddedLatencyMatchesTheConfiguredDistribution) {
   const LatencyFigures& f = measured.send;
   // About 3000 states in 3 s (fewer when the realtime plant falls behind on a busy machine).
   ASSERT_GT(f.samples, 2000u);
+  // Judged without the wire's own figures: what the recording shows added is the drawn delay plus the hop
+  // and the wire's wake-up, both >= 0, so it is never earlier than the configured distribution: each of its
+  // quantiles is at least the configured one, less 5 standard errors of a sample quantile,
+  // sqrt(q (1 - q) / n) / density (2 ms +- 1 ms: uniform density 500 /s; normal 1 ms, quantiles 2 + z ms).
+  for (const auto& [q, z] : {std::pair{0.05, -1.6449}, std::pair{0.25, -0.6745}, std::pair{0.5, 0.0}}) {
+    const bool uniform = distribution == "uniform";
+    const double configured = uniform ? 0.001 + 0.002 * q : 0.002 + 0.001 * z;
+    const double density = uniform ? 500.0 : std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI) / 0.001;
+    const double se = std::sqrt(q * (1.0 - q) / static_cast<double>(f.samples)) / density;
+    const double sample = f.sorted[static_cast<std::size_t>(q * static_cast<double>(f.samples - 1))];
+    EXPECT_GE(sample, configured - kSigmas * se) << "quantile " << q;
+  }
   // The wire's own record of how late the kept samples left (after send time + drawn delay).
   const json late = state_relay["release_lateness_us"];
   const double late_mean = late["mean"].get<double>() * 1e-6, late_std = late["stddev"].get<double>() * 1e-6;
