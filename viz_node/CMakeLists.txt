@@ -7,6 +7,8 @@
 #  - build/bin/viz_node.
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # the robot description's XML (urdfdom's own)
 
 add_library(ntvarm_viz_ws STATIC src/ws_server.cpp)
 set_target_properties(ntvarm_viz_ws PROPERTIES CXX_STANDARD 17)
@@ -27,7 +29,8 @@ add_library(ntvarm_viz STATIC
   src/viz_node.cpp)
 target_include_directories(ntvarm_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_viz PUBLIC ntvarm_viz_ws ntvarm_recorder ntvarm_transport ntvarm_core ntvarm_io
-                      ntvarm_controller_node ntvarm_node_common ntvarm_node_identity PRIVATE nlohmann_json::nlohmann_json)
+                      ntvarm_controller_node ntvarm_node_common ntvarm_node_identity PRIVATE nlohmann_json::nlohmann_json
+                      PkgConfig::TINYXML)
 
 add_executable(viz_node main.cpp)
 target_link_libraries(viz_node PRIVATE ntvarm_viz CLI11::CLI11)

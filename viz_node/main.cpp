@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   o.web_dir = NTVARM_VIZ_WEB_DIR;
   int domain = -1;
   bool no_loopback = false;
-  std::string name = "viz", security_dir, summary_path, controllers;
+  std::string name = "viz", security_dir, summary_path;
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback, "use Cyclone's default network configuration");
   app.add_option("--name", name, "node name announced in discovery")->capture_default_str();
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--topics", o.topics_regex, "only topics matching this regex (default: every topic)");
   app.add_option("--robot", o.robot, "robot (built-in name or URDF path) for the frames and the 3D model")
       ->capture_default_str();
-  app.add_option("--controllers", controllers, "hosted controllers, comma-separated (the page's buttons)");
+  app.add_option("--controllers", o.controllers, "hosted controllers, comma-separated (the page's buttons)")
+      ->delimiter(',');
   app.add_option("--controller-config", o.controller_config,
                  "controller.yaml of the run: q_d from its trajectory (ghost arm, tracking error)");
   app.add_option("--state-topic", o.state_topic, "JointState topic the frames follow")->capture_default_str();
@@ -63,11 +64,6 @@ int main(int argc, char** argv) {
     o.participant = ntvarm::transport::node_settings(name, security_dir);
     o.participant.run_id = run_id;
     o.find_run = run_id_option->count() == 0;
-    for (std::size_t at = 0; !controllers.empty() && at <= controllers.size();) {
-      const std::size_t comma = std::min(controllers.find(',', at), controllers.size());
-      if (comma > at) o.controllers.push_back(controllers.substr(at, comma - at));
-      at = comma + 1;
-    }
     o.log = [](const std::string& line) { std::fprintf(stderr, "viz_node: %s\n", line.c_str()); };
     o.on_ready = [&o](std::uint16_t port) {
       std::printf("viz_node: serving ws://%s:%u (Foxglove) and http://%s:%u/ (live page)\n",

@@ -1,5 +1,6 @@
-# The live view (label "viz"): the Foxglove sessions, frames and robot description without sockets, then
-# the real clients (the official npm client, Chromium, hostile clients) against viz_node in a run.
+# The live view (label "viz"): the Foxglove sessions, frames, robot description and tracking error without
+# sockets, the choice of run from announced nodes, then the real clients (the official npm client, Chromium,
+# hostile clients) against viz_node in a run.
 find_package(nlohmann_json REQUIRED)
 ntvarm_add_test(test_viz_bridge viz SOURCES test_viz_bridge.cpp LIBS ntvarm_viz nlohmann_json::nlohmann_json)
 ntvarm_add_test(test_viz_frames viz SOURCES test_viz_frames.cpp LIBS ntvarm_viz ntvarm_io nlohmann_json::nlohmann_json)

@@ -82,8 +82,14 @@ TEST(FrameTransforms, SchemaIsAJsonSchemaOfFrameTransforms) {
 
 // The generated URDF read back by urdfdom has the model's kinematics: same tool pose at random q.
 TEST(RobotDescription, UrdfReadsBackToTheSameKinematics) {
-  for (const std::string name : {"thesis2link", "puma560"}) {
-    const Model m = builtin_robot(name);
+  // The third: names with XML's special characters (a user's URDF may have them, escaped) come back as
+  // they were.
+  Model odd = builtin_robot("thesis2link");
+  odd.name = "arm <&\"'>";
+  odd.links[0].name = "upper&arm";
+  odd.links[1].joint_name = "elbow \"2\"";
+  for (const std::string name : {"thesis2link", "puma560", "odd"}) {
+    const Model m = name == "odd" ? odd : builtin_robot(name);
     const std::string path = (std::filesystem::temp_directory_path() / ("viz_" + name + ".urdf")).string();
     std::ofstream(path) << robot_description_urdf(m, {});
     // load_urdf wants inertias; a visual-only URDF has none, so give each link a unit point mass.
@@ -106,6 +112,11 @@ TEST(RobotDescription, UrdfReadsBackToTheSameKinematics) {
     std::ofstream(path) << with_mass;
     const Model back = load_urdf(path);
     ASSERT_EQ(back.dof(), m.dof()) << name;
+    EXPECT_EQ(back.name, m.name);
+    for (std::size_t i = 0; i < m.dof(); ++i) {
+      EXPECT_EQ(back.links[i].name, m.links[i].name);
+      EXPECT_EQ(back.links[i].joint_name, m.links[i].joint_name);
+    }
     Data d1(m), d2(back);
     Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(static_cast<Eigen::Index>(m.dof()), -0.9, 1.3);
     forward_kinematics(m, d1, q);

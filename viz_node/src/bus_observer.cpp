@@ -3,6 +3,8 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "ntvarm/msg/messages.hpp"
+
 namespace ntvarm::viz {
 
 namespace tp = transport;
@@ -41,8 +43,10 @@ void BusObserver::subscribe(const std::string& topic, const recorder::KnownType&
   s->topic = topic;
   s->type = &type;
   s->dds_topic = std::make_unique<tp::UntypedTopic>(participant_, *type.descriptor, topic);
-  s->reader = std::make_unique<tp::SerializedReader>(participant_, *s->dds_topic,
-                                                     tp::QosProfile::best_effort(o_.reader_depth));
+  // NodeStatus is written across runs (how runs find each other): read where it is written.
+  tp::QosProfile qos = tp::QosProfile::best_effort(o_.reader_depth);
+  if (type.name == msg::MessageTraits<msg::NodeStatus>::type_name) qos = qos.across_runs();
+  s->reader = std::make_unique<tp::SerializedReader>(participant_, *s->dds_topic, qos);
   waitset_.attach(*s->reader, static_cast<std::int64_t>(subscriptions_.size()));
   topic_types_[topic] = &type;
   subscriptions_.push_back(std::move(s));
