@@ -230,8 +230,10 @@ TEST_P(EveryRobot, MatchesKdl) {
   // KDL's tree solver for every robot (a chain is a tree), its chain solvers where the robot is a chain:
   // inverse dynamics, M (JntToMass), the Coriolis vector V(qd, q) qd (JntToCoriolis, which checks V and
   // V_m against code that does not share ours) and G (JntToGravity). Tolerance: two independent O(n)
-  // recursions in double precision, each a few hundred ulps of the largest term; 1e-9 relative leaves
-  // room for KDL's different operation order.
+  // recursions in double precision on numbers of order one, each a few hundred ulps of the largest term
+  // (~1e-13 relative, as in test_dynamics_fast_paths.cpp); 1e-12 relative keeps a margin for KDL's
+  // different operation order and still catches any wrong term (a wrong axis, sign or frame is O(1)).
+  constexpr double kTol = 1e-12;
   const Model& model = GetParam();
   Data data(model);
   const auto n = static_cast<Eigen::Index>(model.dof());
@@ -251,26 +253,26 @@ TEST_P(EveryRobot, MatchesKdl) {
     ASSERT_GE(tree_id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd),
                                 KDL::WrenchMap(), tau_tree),
               0);
-    EXPECT_LT((tau - tau_tree.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
+    EXPECT_LT((tau - tau_tree.data).cwiseAbs().maxCoeff(), kTol * scale_of(tau)) << model.name;
     if (!chain_robot) continue;
     KDL::JntArray tau_kdl(static_cast<unsigned>(n));
     KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
     ASSERT_GE(
         id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl), 0);
-    EXPECT_LT((tau - tau_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(tau)) << model.name;
+    EXPECT_LT((tau - tau_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(tau)) << model.name;
     KDL::JntSpaceInertiaMatrix m_kdl(static_cast<unsigned>(n));
     ASSERT_GE(dyn.JntToMass(testing::to_kdl(q), m_kdl), 0);
     const MatrixXd m = inertia_matrix(model, data, q);
-    EXPECT_LT((m - m_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(m.diagonal())) << model.name;
+    EXPECT_LT((m - m_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(m.diagonal())) << model.name;
     KDL::JntArray coriolis_kdl(static_cast<unsigned>(n)), gravity_kdl(static_cast<unsigned>(n));
     ASSERT_GE(dyn.JntToCoriolis(testing::to_kdl(q), testing::to_kdl(qd), coriolis_kdl), 0);
     ASSERT_GE(dyn.JntToGravity(testing::to_kdl(q), gravity_kdl), 0);
     const VectorXd vqd = coriolis_matrix(model, data, q, qd) * qd;
-    EXPECT_LT((vqd - coriolis_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(vqd)) << model.name;
+    EXPECT_LT((vqd - coriolis_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(vqd)) << model.name;
     const VectorXd vm_qd = coriolis_tensor_matrix(model, data, q) * kronecker(qd, qd);  // Property 6.3
-    EXPECT_LT((vm_qd - coriolis_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(vm_qd)) << model.name;
+    EXPECT_LT((vm_qd - coriolis_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(vm_qd)) << model.name;
     const VectorXd g = gravity_torque(model, data, q);
-    EXPECT_LT((g - gravity_kdl.data).cwiseAbs().maxCoeff(), 1e-9 * scale_of(g)) << model.name;
+    EXPECT_LT((g - gravity_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(g)) << model.name;
   }
 }
 
