@@ -106,8 +106,10 @@ TEST(RecorderFiles, PlayedFileIsRecordedAgainByteForByteWithItsQos) {
 }
 
 TEST(RecorderFiles, PlayAtRecordedRateTakesTheRecordedTime) {
-  // 200 states 1 ms apart: 0.199 s at rate 1, 0.0995 s at rate 2. Allow 80 ms for scheduling (2 loaded
-  // cores).
+  // 200 states 1 ms apart: 0.199 s at rate 1, 0.0995 s at rate 2. The pacer releases no message before its
+  // due time and the wall time counts from before the first, so the run never takes less; its start-up
+  // (participant, writers) and the machine's scheduling (2 loaded cores) may add up to 80 ms. (The pacer's
+  // arithmetic itself is checked on an injected clock, test_replay_pacer.)
   const std::string dir = testing::scratch_dir("play_rate");
   write_file(dir + "/in.mcap");
   const std::string domain = std::to_string(tp::test_domain_id());
@@ -122,7 +124,8 @@ TEST(RecorderFiles, PlayAtRecordedRateTakesTheRecordedTime) {
     std::smatch wall_match;
     ASSERT_TRUE(std::regex_search(out, wall_match, std::regex("\"wall_time_s\":\\s*([-0-9.eE+]+)"))) << out;
     const double wall = std::stod(wall_match[1].str());
-    EXPECT_NEAR(wall, 0.199 / rate, 0.08) << out;
+    EXPECT_GE(wall, 0.199 / rate) << out;
+    EXPECT_LT(wall, 0.199 / rate + 0.08) << out;
     EXPECT_TRUE(std::regex_search(out, std::regex("\"published\":\\s*200\\b"))) << out;
   }
 }
