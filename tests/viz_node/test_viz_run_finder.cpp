@@ -88,5 +88,23 @@ TEST_F(RunFinderTest, NodesOfTwoRunsAreAmbiguousAndNamed) {
   }
 }
 
+// Two launches of one scenario: the same node names, told apart by their run ids.
+TEST_F(RunFinderTest, TwoRunsWithTheSameNodeNamesAreAmbiguous) {
+  AnnouncedNode a(domain, "plant", "ra", ntvarm_msg_NODE_RUNNING);
+  AnnouncedNode b(domain, "plant", "rb", ntvarm_msg_NODE_RUNNING);
+  RunFinder finder(viewer, 10s);
+  try {
+    for (int i = 0; i < 100; ++i) {
+      now += 10ms;
+      ASSERT_FALSE(finder.poll(50ms, now));
+    }
+    FAIL() << "two runs were not noticed";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("run ra"), std::string::npos) << what;
+    EXPECT_NE(what.find("run rb"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace ntvarm::viz

@@ -6,12 +6,24 @@
 namespace ntvarm::viz {
 
 RunFinder::RunFinder(const transport::Participant& participant, std::chrono::milliseconds settle)
-    : directory_(participant), domain_id_(participant.domain_id()), settle_(settle) {}
+    : directory_(participant), waitset_(participant), domain_id_(participant.domain_id()), settle_(settle) {
+  waitset_.attach(directory_.reader(), 1);
+}
 
 std::optional<FoundRun> RunFinder::poll(std::chrono::milliseconds timeout, Clock::time_point now) {
-  directory_.wait([] { return false; }, timeout);
+  waitset_.wait(timeout);
+  for (const node::Peer& p : directory_.update()) {
+    if (p.alive) {
+      nodes_[{p.run_id, p.name}] = p;
+      continue;
+    }
+    // The name's status has no writer left, in any run.
+    for (auto& [key, peer] : nodes_) {
+      if (key.second == p.name) peer.alive = false;
+    }
+  }
   std::map<std::string, std::vector<std::string>> runs;  // run id -> its ready nodes
-  for (const auto& [name, peer] : directory_.peers()) {
+  for (const auto& [key, peer] : nodes_) {
     if (peer.ready()) runs[peer.run_id].push_back(node::describe(peer));
   }
   if (runs.empty()) {

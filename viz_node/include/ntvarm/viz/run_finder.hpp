@@ -2,17 +2,21 @@
 // partition of its own (its run id); its nodes announce themselves, with that id, on NodeStatus in the
 // default partition, which every participant sees. The viewer takes the run of the ready nodes it sees; nodes
 // started by hand (no run id) are the default partition's run. When ready nodes of several runs are on the
-// domain it cannot choose, and says which runs they are.
+// domain it cannot choose, and says which runs they are. Two runs' nodes have the same names (NodeStatus's
+// key), so each status is kept by run and name as it arrives, not by name alone.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/transport/participant.hpp"
+#include "ntvarm/transport/waitset.hpp"
 
 namespace ntvarm::viz {
 
@@ -38,6 +42,8 @@ class RunFinder {
 
  private:
   node::PeerDirectory directory_;
+  transport::WaitSet waitset_;
+  std::map<std::pair<std::string, std::string>, node::Peer> nodes_;  // by (run id, node name)
   std::uint32_t domain_id_;
   std::chrono::milliseconds settle_;
   std::optional<Clock::time_point> first_seen_;
