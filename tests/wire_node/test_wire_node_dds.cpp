@@ -28,6 +28,8 @@
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "ntvarm/wire/delay_model.hpp"
+#include "ntvarm/wire/impairment_chain.hpp"
+#include "ntvarm/wire/impairment_settings.hpp"
 
 namespace ntvarm {
 namespace {
@@ -573,11 +575,56 @@ TEST_P(WireNodeRealtime, AddedLatencyMatchesTheConfiguredDistribution) {
   for (const auto& [q, z] : {std::pair{0.05, -1.6449}, std::pair{0.25, -0.6745}, std::pair{0.5, 0.0}}) {
     const bool uniform = distribution == "uniform";
     const double configured = uniform ? 0.001 + 0.002 * q : 0.002 + 0.001 * z;
-    const double density = uniform ? 500.0 : std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI) / 0.001;
+    const double density =
+        uniform ? 500.0 : std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi) / 0.001;
     const double se = std::sqrt(q * (1.0 - q) / static_cast<double>(f.samples)) / density;
     const double sample = f.sorted[static_cast<std::size_t>(q * static_cast<double>(f.samples - 1))];
     EXPECT_GE(sample, configured - kSigmas * se) << "quantile " << q;
   }
+  // Each sample's own lateness, from the recording: the draws are reproducible (the chain of the state relay
+  // of robot 0, seed 1, one decide() per input, and the wire took the plant's states in step order, all of
+  // them), so the added latency of step k less its draw is what the wire's timing added. It is never
+  // negative (due = the plant's send time + the draw; both stamps CLOCK_REALTIME, 2 us for the conversion
+  // from the steady clock the queue runs on), and its mean is the figure the wire reports (within the 20 us
+  // of the stamps taken around a write), so that figure is checked here, not trusted.
+  const auto topics_seen = read_recording(r.recording());
+  const auto& plant_states = topics_seen.at("ntvarm/joint_state");
+  ASSERT_EQ(state_relay["counts"]["received"].get<std::size_t>(), plant_states.size())
+      << "the wire took every state the plant wrote";
+  wire::ImpairmentSettings state_settings;
+  wire::apply_settings(state_settings, "delay=2ms,jitter=1ms,distribution=" + distribution, s.dt);
+  wire::ImpairmentChain chain(state_settings, 1, "ntvarm/joint_state/state/robot0");
+  std::vector<double> drawn(plant_states.size());
+  for (double& d : drawn) d = chain.decide(0.0).delay;
+  std::map<std::uint64_t, std::int64_t> plant_sent;
+  for (const Recorded& m : plant_states) {
+    plant_sent.emplace(tp::deserialize<msg::JointState>(m.cdr)->step,
+                       static_cast<std::int64_t>(m.publish_time));
+  }
+  std::vector<double> lateness;
+  std::set<std::uint64_t> relayed;
+  for (const Recorded& m : topics_seen.at("wire/ntvarm/joint_state")) {
+    const std::uint64_t step = tp::deserialize<msg::JointState>(m.cdr)->step;
+    if (!relayed.insert(step).second || stalled.contains(step) || !plant_sent.contains(step)) continue;
+    ASSERT_LT(step, drawn.size());
+    lateness.push_back(static_cast<double>(static_cast<std::int64_t>(m.publish_time) - plant_sent.at(step)) *
+                           1e-9 -
+                       drawn[step]);
+  }
+  ASSERT_GT(lateness.size(), 2000u);
+  const LatencyFigures own = figures(lateness);
+  std::printf(
+      "[ wire     ] per-sample lateness from the recording: min %.3f ms, mean %.3f ms, median %.3f ms\n",
+      own.sorted.front() * 1e3, own.mean * 1e3, own.median * 1e3);
+  EXPECT_GE(own.sorted.front(), -2e-6) << "a sample left before its send time + its draw";
+  EXPECT_NEAR(own.mean, state_relay["release_lateness_us"]["mean"].get<double>() * 1e-6, 20e-6);
+  // And it is small: a release is a timed wake-up like the plant's period, whose lateness (wake-up plus one
+  // step's work) the plant measures in the same run; the wire runs below the plant's priority, so its
+  // release may also wait for one plant step (Bullet plus a state write, < 0.1 ms here). A wire that holds
+  // samples past their draw shows a median beyond that.
+  const double plant_p50 = r.plant["state_lateness_p50_us"].get<double>() * 1e-6;
+  EXPECT_LT(own.median, plant_p50 + 100e-6)
+      << "the plant's median wake-up lateness " << plant_p50 * 1e3 << " ms";
   // The wire's own record of how late the kept samples left (after send time + drawn delay).
   const json late = state_relay["release_lateness_us"];
   const double late_mean = late["mean"].get<double>() * 1e-6, late_std = late["stddev"].get<double>() * 1e-6;

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <span>
 
@@ -228,7 +229,13 @@ class LoopRelay final : public Relay {
     } else if (fate.delivered()) {
       if (fate.delay > 0.0) content->flags |= LoopMessage<T>::delayed;
       const std::int64_t delay_ns = static_cast<std::int64_t>(fate.delay * 1e9), age = age_ns(info);
-      const std::int64_t due = now_ns + std::max<std::int64_t>(0, delay_ns - age);
+      // The age is read now, so the due time counts from now on the steady clock too: now_ns is the take's
+      // stamp, earlier by the time the samples handled before this one took (on a loaded machine tenths of a
+      // millisecond, by which the sample would leave before its send time + its draw).
+      const std::int64_t steady_now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          std::chrono::steady_clock::now().time_since_epoch())
+                                          .count();
+      const std::int64_t due = steady_now + std::max<std::int64_t>(0, delay_ns - age);
       const std::int64_t ideal = wall_time_ns() - age + delay_ns;
       counters_.duplicated += static_cast<std::uint64_t>(fate.copies - 1);
       for (int i = 1; i < fate.copies; ++i) c.queue.push(due, Pending{content, ideal});
