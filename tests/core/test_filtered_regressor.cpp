@@ -1,5 +1,5 @@
 // Identity (7.34): along a trajectory of the two-link arm integrated by RK4 under a known, sample-held
-// torque, W zeta_true + F_* equals the low-pass filtered torque tau / (D + sigma).
+// torque, W zeta_true + F_* equals the low-pass filtered torque tau / (D + sigma), solved in the test.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +14,8 @@ namespace {
 using Eigen::VectorXd;
 
 struct IdentityRun {
-  double max_error = 0.0;     // max |W zeta + F_* - u| over the run
+  double max_error = 0.0;     // max |W zeta + F_* - u| over the run, u computed here (below)
+  double max_u_error = 0.0;   // max |u - the filter's own LP(tau)|
   double tolerance = 0.0;     // bound derived from the step size
   double max_filtered = 0.0;  // max |u|, for scale
 };
@@ -24,7 +25,7 @@ IdentityRun run_identity(double dt, double sigma, double duration) {
   Data data(model);
   FilteredRegressor filter(model, {sigma, dt, {1}});
   const VectorXd zeta = inertial_parameters(model).segment<10>(10);
-  VectorXd q = VectorXd::Zero(2), qd = VectorXd::Zero(2);
+  VectorXd q = VectorXd::Zero(2), qd = VectorXd::Zero(2), u = VectorXd::Zero(2), tau_prev = VectorXd::Zero(2);
   IdentityRun run;
   // Differences of b along the run bound the first-order-hold interpolation error (see below).
   VectorXd b_prev2, b_prev;
@@ -37,10 +38,15 @@ IdentityRun run_identity(double dt, double sigma, double duration) {
     VectorXd tau = gravity_torque(model, data, q);
     tau(0) += 20.0 * std::sin(1.3 * t) + 5.0 * std::sin(4.1 * t);
     tau(1) += 4.0 * std::sin(2.1 * t + 0.3) - 6.0 * qd(1);
+    // The target u = tau / (D + sigma) from rest, solved here rather than taken from the filter: over each
+    // interval the torque is held, so u decays by e^(-sigma h) towards tau_prev / sigma.
+    if (k > 0) u = std::exp(-sigma * dt) * u + (1.0 - std::exp(-sigma * dt)) / sigma * tau_prev;
+    tau_prev = tau;
     filter.update(q, qd, tau);
     const VectorXd predicted = filter.regressor() * zeta + filter.known_part();
-    run.max_error = std::max(run.max_error, (predicted - filter.filtered_torque()).cwiseAbs().maxCoeff());
-    run.max_filtered = std::max(run.max_filtered, filter.filtered_torque().cwiseAbs().maxCoeff());
+    run.max_error = std::max(run.max_error, (predicted - u).cwiseAbs().maxCoeff());
+    run.max_u_error = std::max(run.max_u_error, (filter.filtered_torque() - u).cwiseAbs().maxCoeff());
+    run.max_filtered = std::max(run.max_filtered, u.cwiseAbs().maxCoeff());
     momentum_regressors(model, data, q, qd);
     const VectorXd b = data.Y_remainder * all;
     if (k >= 1) b_rate = std::max(b_rate, (b - b_prev).cwiseAbs().maxCoeff() / dt);
@@ -64,6 +70,8 @@ TEST(FilteredRegressor, IdentityHoldsAlongTrajectory) {
     const IdentityRun run = run_identity(1e-3, sigma, 5.0);
     SCOPED_TRACE("sigma = " + std::to_string(sigma));
     EXPECT_LT(run.max_error, run.tolerance);
+    // The same recursion written twice: each of the 5000 steps adds ~eps of |u|, so at most ~1e-12 |u|.
+    EXPECT_LT(run.max_u_error, 1e-12 * run.max_filtered);
     EXPECT_GT(run.max_filtered, 0.1);  // the identity is not trivially 0 = 0
     RecordProperty("max_error_sigma_" + std::to_string(static_cast<int>(sigma)),
                    std::to_string(run.max_error));
