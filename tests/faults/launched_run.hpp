@@ -35,8 +35,10 @@ struct Launched {
   json summary;
 };
 
+// fifo_priority > 0: the launcher and so every node it starts run at SCHED_FIFO (chrt), for a lockstep run
+// timed apart from the machine's time-shared load (scenario `scheduling` is for realtime runs only).
 inline Launched launch(const std::string& name, const std::string& scenario_text, int domain_offset,
-                       const std::vector<std::string>& extra_args = {}) {
+                       const std::vector<std::string>& extra_args = {}, int fifo_priority = 0) {
   Launched l;
   l.dir = "test_scratch/faults_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(l.dir);
@@ -46,10 +48,17 @@ inline Launched launch(const std::string& name, const std::string& scenario_text
   std::vector<std::string> args = {
       "launch", scenario, "--run-dir", l.dir, "--domain", domain(domain_offset), "--no-plot", "--quiet"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  ChildProcess p("bin/ntv", args, l.dir + "_in/launch.out");
+  if (fifo_priority > 0) args.insert(args.begin(), {"-f", std::to_string(fifo_priority), "bin/ntv"});
+  ChildProcess p(fifo_priority > 0 ? "/usr/bin/chrt" : "bin/ntv", args, l.dir + "_in/launch.out");
   l.exit = p.wait_for(std::chrono::seconds(150));
   l.summary = read_json(l.dir + "/summary.json");
   return l;
+}
+
+// Whether this process may start others at SCHED_FIFO `priority` (a container may refuse it).
+inline bool fifo_allowed(int priority) {
+  ChildProcess p("/usr/bin/chrt", {"-f", std::to_string(priority), "/bin/true"}, "/dev/null");
+  return p.wait_for(std::chrono::seconds(10)) == 0;
 }
 
 }  // namespace ntvarm::testing

@@ -1,11 +1,14 @@
 // A dead observer never stalls the loop, in realtime or lockstep: kill -9 of the recorder or the estimator
-// mid-run costs the plant at most a period, and kill -9 of the controller under supervision is a hold of a
-// few periods, then a take-over that does not stall. (Loop writers are QosProfile::never_blocking: a reliable
+// mid-run costs the plant no period, and kill -9 of the controller under supervision is a hold of a few
+// periods, then a take-over that does not stall. (Loop writers are QosProfile::never_blocking: a reliable
 // keep-all writer would wait for the dead reader's acknowledgments until discovery dropped it, 10 s.)
 //
-// On this shared 2-core VM a realtime run misses scattered periods under load whatever happens (single
-// periods, measured with no fault at all); a stall is a run of consecutive missed periods, so that is what
-// is bounded here, with the wall time.
+// The realtime runs use `scheduling: {priority: 70}` (the loop at SCHED_FIFO, as a realtime run is meant to
+// be run). Time-shared, the controller competes with every other process on this 2-core VM and misses
+// 400-3800 periods in 10 s under the other helpers' builds, with a kill or without one alike; at SCHED_FIFO
+// the same runs, with and without a kill, with two extra busy loops, miss 0
+// (docs/results/faults-2026-12-21.md). So the bound on missed periods is on all of them, the kill's and the
+// machine's together. Without SCHED_FIFO (a container that refuses it) the realtime cases report skipped.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,15 +38,34 @@ std::uint64_t longest_missed_run(const json& plant, std::uint64_t from = 0, std:
   return best;
 }
 
-// What the stall looked like before (issue 19): 6-11 s of extra wall time, 45-98 failed writes of ~98 ms.
-constexpr std::uint64_t kMaxMissedRun = 20;  // a Franka-style bound: 20 late periods in a row stop an arm
-constexpr double kWallSlackS = 1.0;          // start-up and the final period; a stall costs >= 6 s
+// Missed periods at steps in [from, to).
+std::uint64_t missed_between(const json& plant, std::uint64_t from, std::uint64_t to = ~0ull) {
+  std::uint64_t n = 0;
+  for (const json& w : plant["missed_period_windows"]) {
+    const std::uint64_t k = w[0].get<std::uint64_t>();
+    n += k >= from && k < to ? 1 : 0;
+  }
+  return n;
+}
 
+// What the stall looked like before (issue 19): 407 missed periods, 6-11 s of extra wall time, 45-98 failed
+// writes of ~98 ms.
+constexpr std::uint64_t kMaxMissed = 20;  // the issue's bound; Franka stops after 20 late periods in a row
+constexpr double kWallSlackS = 1.0;       // start-up and the final period; a stall costs >= 6 s
+constexpr int kLoopPriority = 70;         // the plant runs at it + 2
+constexpr int kLockstepFifo = 60;         // every node of a lockstep run (chrt), below a realtime loop's
+
+// 1 kHz, the observer killed at 1 s: 5000 samples to the dead reader, enough for a keep-all writer's
+// unacknowledged bytes to pass Cyclone's high-water mark and block. Checked: with never_blocking made
+// keep-all, the realtime runs took 13.6 s of wall time with 76 missed periods and 76 failed writes, the
+// lockstep ones had 28-44 failed writes, and the controller's case 15.6 s and 97 failed writes.
 std::string scenario(const std::string& name, const std::string& mode, const std::string& controller,
                      const std::string& rest) {
-  return "name: " + name + "\nrobot: thesis2link\ndt: 0.002\nduration: 6\nmode: " + mode +
+  const std::string scheduling =
+      mode == "realtime" ? "scheduling: {priority: " + std::to_string(kLoopPriority) + "}\n" : "";
+  return "name: " + name + "\nrobot: thesis2link\ndt: 0.001\nduration: 6\nmode: " + mode +
          "\nseed: 7\nplant: {hold_after: 50}\ncontroller:\n  controllers:\n    - " + controller +
-         "\n  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n" + rest;
+         "\n  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n" + scheduling + rest;
 }
 
 const char* kPd = "{name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}";
@@ -52,10 +74,10 @@ const char* kStct =
     "initial_unknown_parameters: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}}";
 const char* kKillRecorder =
     "recorder: {compression: zstd}\nsupervise: {tolerate: [recorder]}\nfaults:\n  - {kill: recorder, at: "
-    "2.0}\n";
+    "1.0}\n";
 const char* kKillEstimator =
     "estimator: {every: 10}\nrecorder: {compression: zstd}\nsupervise: {tolerate: [estimator]}\n"
-    "faults:\n  - {kill: estimator, at: 2.0}\n";
+    "faults:\n  - {kill: estimator, at: 1.0}\n";
 
 void report(const char* what, const Launched& l) {
   const json& p = l.summary["plant"];
@@ -67,80 +89,123 @@ void report(const char* what, const Launched& l) {
       p["hold_engagements"].get<unsigned long long>());
 }
 
+// True when the loop ran at SCHED_FIFO; a realtime bound on missed periods means nothing time-shared.
+bool loop_at_fifo(const Launched& l) {
+  return l.summary.is_object() && l.summary["plant"]["fifo_priority"] == kLoopPriority + 2;
+}
+
+std::string why_not_fifo(const Launched& l) {
+  return "the loop did not get SCHED_FIFO (plant fifo_priority " +
+         (l.summary.is_object() ? l.summary["plant"]["fifo_priority"].dump() : std::string("-")) +
+         "): its missed periods would be the machine's scheduler's";
+}
+
 void expect_no_stall(const Launched& l, const std::string& lost) {
   ASSERT_TRUE(l.summary.is_object()) << read_text(l.dir + "_in/launch.out");
   const json& s = l.summary;
   const json& p = s["plant"];
   ASSERT_EQ(s["lost"].size(), 1u) << s.dump(1);
   EXPECT_EQ(s["lost"][0]["node"], lost);
-  EXPECT_EQ(p["steps"], 3000);
+  EXPECT_EQ(p["steps"], 6000);
   EXPECT_EQ(p["failed_writes"], 0);
-  EXPECT_LE(longest_missed_run(p), kMaxMissedRun);
+  EXPECT_EQ(p["hold_engagements"], 0);
+  EXPECT_LE(p["missed_periods"].get<std::uint64_t>(), kMaxMissed) << p["missed_period_windows"].dump();
+  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure"];
 }
 
 TEST(DeadObservers, KilledRecorderCostsTheRealtimeLoopNoStall) {
   const Launched l = launch("rt_recorder", scenario("rt_recorder", "realtime", kPd, kKillRecorder), 70);
-  report("realtime, recorder killed at 2 s", l);
+  report("realtime, recorder killed at 1 s", l);
+  if (!loop_at_fifo(l)) GTEST_SKIP() << why_not_fifo(l);
   expect_no_stall(l, "recorder");
   EXPECT_LE(l.summary["plant"]["wall_time_s"].get<double>(), 6.0 + kWallSlackS);
 }
 
 TEST(DeadObservers, KilledRecorderCostsTheLockstepLoopNoStall) {
-  const Launched l = launch("ls_recorder", scenario("ls_recorder", "lockstep", kPd, kKillRecorder), 71);
-  report("lockstep, recorder killed at 2 s", l);
+  if (!ntvarm::testing::fifo_allowed(kLockstepFifo)) GTEST_SKIP() << "SCHED_FIFO refused here (chrt -f)";
+  const Launched l =
+      launch("ls_recorder", scenario("ls_recorder", "lockstep", kPd, kKillRecorder), 71, {}, kLockstepFifo);
+  report("lockstep, recorder killed at 1 s", l);
   expect_no_stall(l, "recorder");
-  ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
-  EXPECT_TRUE(l.summary["success"].get<bool>()) << l.summary["failure"];
   EXPECT_EQ(l.summary["plant"]["missed_periods"], 0);  // not one lockstep timeout
-  // A lockstep step here takes ~0.2 ms (3000 in < 1 s); the stall made it 10 s and more.
+  // The nodes at SCHED_FIFO: 6000 steps in 0.7-0.9 s, with the kill or without (time-shared under this VM's
+  // load a 3000-step run took 0.9-9.7 s, with the kill or without). Lockstep keeps at least real time.
   EXPECT_LE(l.summary["plant"]["wall_time_s"].get<double>(), 6.0);
 }
 
 TEST(DeadObservers, KilledEstimatorCostsTheRealtimeLoopNoStall) {
   const Launched l = launch("rt_estimator", scenario("rt_estimator", "realtime", kStct, kKillEstimator), 72);
-  report("realtime, estimator killed at 2 s", l);
+  report("realtime, estimator killed at 1 s", l);
+  if (!loop_at_fifo(l)) GTEST_SKIP() << why_not_fifo(l);
   expect_no_stall(l, "estimator");
   EXPECT_LE(l.summary["plant"]["wall_time_s"].get<double>(), 6.0 + kWallSlackS);
 }
 
+// In lockstep the controller waits for each estimate it is due (every 10 steps): killed, the estimator costs
+// three estimate timeouts (the controller then goes on with its last estimate), never a lockstep timeout of
+// the plant. A wait on the dead reader until discovery dropped it would add the lease, 10 s.
+TEST(DeadObservers, KilledEstimatorCostsTheLockstepLoopNoStall) {
+  if (!ntvarm::testing::fifo_allowed(kLockstepFifo)) GTEST_SKIP() << "SCHED_FIFO refused here (chrt -f)";
+  const Launched l = launch("ls_estimator", scenario("ls_estimator", "lockstep", kStct, kKillEstimator), 74,
+                            {}, kLockstepFifo);
+  report("lockstep, estimator killed at 1 s", l);
+  expect_no_stall(l, "estimator");
+  EXPECT_EQ(l.summary["plant"]["missed_periods"], 0);
+  // Lockstep keeps at least real time, the three estimate timeouts (0.3 s) included.
+  EXPECT_LE(l.summary["plant"]["wall_time_s"].get<double>(), 6.0 + kWallSlackS);
+}
+
 // The controller is a loop peer: killed, the plant holds after hold_after periods (detected within
-// hold_after * dt), the launcher restarts it, it takes over from the hold, and the loop runs on at its
-// period. A held run is not a success.
+// hold_after * dt = 10 ms), the launcher restarts it, it takes over from the hold, and the loop runs on at
+// its period. A held run is not a success.
 TEST(DeadObservers, KilledControllerHoldsAndTheRestartDoesNotStallTheRealtimeLoop) {
   const std::string text =
       "name: rt_controller\nrobot: thesis2link\ndt: 0.002\nduration: 6\nmode: realtime\n"
       "seed: 8\nplant: {hold_after: 5}\ncontroller:\n  controllers:\n    - " +
       std::string(kPd) +
       "\n  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n"
-      "recorder: {compression: zstd}\nsupervise: {restart: [controller]}\n"
+      "recorder: {compression: zstd}\nscheduling: {priority: " +
+      std::to_string(kLoopPriority) +
+      "}\nsupervise: {restart: [controller]}\n"
       "faults:\n  - {kill: controller, at: 2.0}\n";
   const Launched l = launch("rt_controller", text, 73);
   ASSERT_TRUE(l.summary.is_object()) << read_text(l.dir + "_in/launch.out");
   const json& s = l.summary;
   const json& p = s["plant"];
   report("realtime, controller killed at 2 s and restarted", l);
+  if (!loop_at_fifo(l)) GTEST_SKIP() << why_not_fifo(l);
   EXPECT_EQ(l.exit, 1);
   EXPECT_FALSE(s["success"].get<bool>());
   EXPECT_NE(s["failure"].get<std::string>().find("the plant's safe hold engaged"), std::string::npos)
       << s["failure"];
   ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
-  ASSERT_GE(p["hold_episodes"].size(), 1u);
+  ASSERT_EQ(p["hold_episodes"].size(), 1u) << p["hold_episodes"].dump();
   const json& hold = p["hold_episodes"][0];
   const auto engaged = hold["engaged_step"].get<std::uint64_t>();
   const auto last = hold["last_commanded_step"].get<std::uint64_t>();
   const auto released = hold["released_step"].get<std::uint64_t>();
+  const std::uint64_t before = missed_between(p, 0, last + 1), after = missed_between(p, released);
   std::printf(
       "[ faults   ] hold engaged %llu periods after the last command, released %llu periods later "
-      "(%.0f ms: the restart); restart at %.3f s of wall time\n",
+      "(%.0f ms: the restart, at %.3f s of wall time); missed periods before the kill %llu, after the "
+      "take-over %llu\n",
       static_cast<unsigned long long>(engaged - last), static_cast<unsigned long long>(released - engaged),
-      (released - engaged) * 2.0, s["restarts"][0]["wall_s"].get<double>());
+      (released - engaged) * 2.0, s["restarts"][0]["wall_s"].get<double>(),
+      static_cast<unsigned long long>(before), static_cast<unsigned long long>(after));
   EXPECT_EQ(engaged - last, 5u);  // detected at hold_after periods without a command
   ASSERT_GT(released, engaged) << "the restarted controller never took over";
+  // The restart is a new process that discovers the plant and answers: 73-94 periods measured (146-188 ms).
+  // 0.5 s bounds it; the lease stall of issue 19 was 10 s.
+  EXPECT_LE(released - engaged, 250u);
   EXPECT_EQ(p["steps"], 3000);
   EXPECT_EQ(p["failed_writes"], 0);
   EXPECT_LE(p["wall_time_s"].get<double>(), 6.0 + kWallSlackS);
-  // After the take-over the loop keeps its period: no stall on the dead controller's reader.
-  EXPECT_LE(longest_missed_run(p, released), kMaxMissedRun);
+  // The missed periods are the kill's (from the last command to the take-over); after the take-over the loop
+  // keeps its period: no stall on the dead controller's reader (measured: 0 before the kill, 0 after).
+  EXPECT_LE(before, kMaxMissed);
+  EXPECT_LE(after, kMaxMissed) << p["missed_period_windows"].dump();
+  EXPECT_LE(p["missed_periods"].get<std::uint64_t>(), (released - last - 1) + kMaxMissed);
 }
 
 }  // namespace
