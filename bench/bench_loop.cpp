@@ -1,6 +1,7 @@
 // Closed-loop rate of the distributed simulation against raw Cyclone DDS ping-pong, measured in one run:
 //   build/bin/bench_loop [--steps N] [--rounds R] [--realtime-seconds S] [--rt-priority P] [--realtime-cpu C]
-//                        [--full [--plan P] [--impair SETTINGS] [--viz [--viz-rounds R]]] [--robots N]
+//                        [--full [--plan P] [--impair SETTINGS] [--viz [--viz-rounds R] [--viz-attack]]]
+//                        [--robots N]
 //                        [--skip-lockstep]
 //                        [--skip-realtime]
 // prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process),
@@ -24,7 +25,8 @@
 // machine's stalls (--stall-baseline-s S: first S s of the stall monitor alone, the machine's own rate), and
 // how many of the plant's deadline misses a stall explains. --viz: the full node set alternately without and
 // with the live view (viz_node plus one client subscribed to every channel), A B B A ... over --viz-rounds
-// pairs, and the p50 state->command latency of each side (median of its runs) and their ratio. --robots N:
+// pairs, and the p50 state->command latency of each side (median of its runs) and their ratio; with
+// --viz-attack the viewer is attacked meanwhile (bench/viz_attacker.mjs) beside its one client. --robots N:
 // also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks).
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -222,6 +224,10 @@ int main(int argc, char** argv) {
   int viz_rounds = 2;
   app.add_flag("--viz", viz,
                "--full: compare the node set without and with viz_node and one subscribed client");
+  bool viz_attack = false;
+  app.add_flag(
+      "--viz-attack", viz_attack,
+      "--viz: the client is bench/viz_attacker.mjs: one subscribed client while others attack the viewer");
   app.add_option("--viz-rounds", viz_rounds, "--viz: pairs of runs (A B B A ...)")
       ->capture_default_str()
       ->check(CLI::Range(1, 20));
@@ -311,7 +317,8 @@ int main(int argc, char** argv) {
       full_options.seconds = realtime_seconds;
       full_options.rt_priority = rt_priority;
       full_options.stall_monitor = !no_stall_monitor;
-      full_options.viz_client_script = std::string(NTVARM_SOURCE_DIR) + "/bench/viz_subscriber.mjs";
+      full_options.viz_client_script = std::string(NTVARM_SOURCE_DIR) +
+                                       (viz_attack ? "/bench/viz_attacker.mjs" : "/bench/viz_subscriber.mjs");
       full_options.js_dir = std::string(NTVARM_SOURCE_DIR) + "/tests/js";
       std::vector<double> with, without;
       json runs = json::array();
@@ -333,7 +340,8 @@ int main(int argc, char** argv) {
         return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
       };
       out["realtime_seconds"] = realtime_seconds;
-      out["viz_comparison"] = {{"runs", runs},
+      out["viz_comparison"] = {{"client", full_options.viz_client_script},
+                               {"runs", runs},
                                {"p50_without_us", median(without)},
                                {"p50_with_us", median(with)},
                                {"p50_ratio", median(with) / median(without)},
