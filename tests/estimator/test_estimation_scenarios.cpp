@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "arm_data.hpp"
+#include "bullet_data.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/estimation/gradient_estimator.hpp"
 #include "ntvarm/estimation/recursive_least_squares.hpp"
@@ -93,6 +94,39 @@ TEST(ArmEstimation, LeastSquaresAndQrRecoverZeta) {
   const VectorXd full = rls.parameters();
   EXPECT_EQ(full.head(10), inertial_parameters(model).head(10));
   EXPECT_LT((full.segment(10, 10) - inertial_parameters(model).segment(10, 10)).norm(), 1e-6 * zeta.norm());
+}
+
+// The same recovery on data the project's dynamics did not make: Bullet's arm under the same torque law.
+// Its semi-implicit Euler step leaves the filtered identity an O(dt) error rather than O(dt^2), which the
+// least-squares perturbation bound takes as measured (|E| over the rows, against the true zeta): any
+// estimate further from zeta than that bound is the estimator's error, not the data's. And the data are
+// good enough for the claim of 7.5 that the node tests hold on the Bullet plant: zeta within 1 %.
+TEST(ArmEstimation, LeastSquaresAndQrRecoverZetaFromBulletData) {
+  const Model model = builtin_robot("thesis2link");
+  const VectorXd zeta = test::planar_zeta(model);
+  const auto samples =
+      test::simulate_bullet(model, test::exciting_torque, 10.0, kDt, VectorXd::Zero(2), VectorXd::Zero(2));
+  const double delta = 1e-6;
+  SelfTuningEstimator rls(
+      model, pipeline_options(), ParameterSelection::planar(1),
+      std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{1.0, delta}));
+  SelfTuningEstimator qr(model, pipeline_options(), ParameterSelection::planar(1),
+                         std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{1.0}));
+  const FeedResult data = feed(rls, samples, zeta);
+  feed(qr, samples, zeta);
+  const double bound =
+      data.identity_error_norm / std::sqrt(data.lambda_min) + delta * zeta.norm() / data.lambda_min;
+  const double rls_error = (rls.estimate() - zeta).norm(), qr_error = (qr.estimate() - zeta).norm();
+  std::printf(
+      "[measured] Bullet data: identity |E| = %.3e, bound = %.3e; error RLS %.3e, QR %.3e (relative "
+      "%.3e, %.3e)\n",
+      data.identity_error_norm, bound, rls_error, qr_error, rls_error / zeta.norm(), qr_error / zeta.norm());
+  EXPECT_LT(rls_error, bound);
+  EXPECT_LT(qr_error, bound);
+  EXPECT_LT(rls_error, 0.01 * zeta.norm());
+  EXPECT_LT(qr_error, 0.01 * zeta.norm());
+  EXPECT_EQ(rls.estimator().rank(), 4);
+  EXPECT_EQ(qr.estimator().rank(), 4);
 }
 
 TEST(ArmEstimation, GradientLawConverges) {
