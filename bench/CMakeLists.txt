@@ -9,7 +9,7 @@ target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 find_package(nlohmann_json REQUIRED)
 # --full runs the node set the launcher library builds (node_set), --robots several plant/controller pairs.
-add_executable(bench_loop bench_loop.cpp full_node_set.cpp multi_robot.cpp)
+add_executable(bench_loop bench_loop.cpp full_node_set.cpp full_lockstep.cpp multi_robot.cpp)
 target_link_libraries(bench_loop PRIVATE ntvarm_launch ntvarm_transport CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bench_loop starts these programs from build/bin.
 add_dependencies(bench_loop plant_node ntvarm_pd_peer controller_node estimator_node recorder wire_node viz_node)

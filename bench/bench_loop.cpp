@@ -2,7 +2,8 @@
 //   build/bin/bench_loop [--steps N] [--rounds R] [--realtime-seconds S] [--rt-priority P] [--realtime-cpu C]
 //                        [--full [--plan P] [--impair SETTINGS] [--viz [--viz-rounds R] [--viz-attack]]]
 //                        [--robots N]
-//                        [--skip-lockstep]
+//                        [--skip-lockstep] [--full-lockstep [--build LABEL=BIN_DIR ...] [--full-steps N]
+//                        [--full-reps R] [--callgrind [--callgrind-steps N]]]
 //                        [--skip-realtime]
 // prints JSON: loop_steps_per_s (lockstep plant_node + a trivial controller process),
 // pingpong_roundtrips_per_s (two processes exchanging a JointState and a JointCommand of the same size and
@@ -27,7 +28,9 @@
 // with the live view (viz_node plus one client subscribed to every channel), A B B A ... over --viz-rounds
 // pairs, and the p50 state->command latency of each side (median of its runs) and their ratio; with
 // --viz-attack the viewer is attacked meanwhile (bench/viz_attacker.mjs) beside its one client. --robots N:
-// also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks).
+// also N arms in one domain in lockstep (aggregate steps/s, cross-talk checks). --full-lockstep: the full
+// node set in lockstep, of this build or of each --build (interleaved A B B A ...), steps/s and each node's
+// CPU time per step, and with --callgrind each node's instructions per step (see full_lockstep.cpp).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -239,6 +242,22 @@ int main(int argc, char** argv) {
   app.add_option("--robots-duration", robots_duration, "simulated seconds of each arm")
       ->capture_default_str();
   app.add_option("--robots-dt", robots_dt, "the arms' step [s]")->capture_default_str();
+  bool full_lockstep = false;
+  std::vector<std::string> build_dirs;
+  ntvarm::bench::FullLockstepOptions lockstep_options;
+  app.add_flag("--full-lockstep", full_lockstep,
+               "also the full node set in lockstep: steps/s, CPU time per step per node");
+  app.add_option("--build", build_dirs,
+                 "--full-lockstep: LABEL=BIN_DIR of a build to compare (repeatable; default: this one's)");
+  app.add_option("--full-steps", lockstep_options.steps, "--full-lockstep: steps per run")
+      ->capture_default_str();
+  app.add_option("--full-reps", lockstep_options.reps, "--full-lockstep: runs per build")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
+  app.add_flag("--callgrind", lockstep_options.callgrind,
+               "--full-lockstep: one more run per build with every node under callgrind (instructions/step)");
+  app.add_option("--callgrind-steps", lockstep_options.callgrind_steps, "--callgrind: steps of that run")
+      ->capture_default_str();
   std::string work_dir;
   app.add_option("--work-dir", work_dir, "keep the runs' files (logs, summaries) in this folder");
   const CLI::Option* pong_option =
@@ -300,6 +319,18 @@ int main(int argc, char** argv) {
       out["rounds"] = rounds;
       out["loop_steps_per_s_by_round"] = loop_rounds;
       out["pingpong_roundtrips_per_s_by_round"] = pingpong_rounds;
+    }
+    if (full_lockstep) {
+      for (const std::string& b : build_dirs) {
+        const auto eq = b.find('=');
+        if (eq == std::string::npos || eq == 0)
+          throw std::invalid_argument("--build wants LABEL=BIN_DIR: " + b);
+        lockstep_options.builds.emplace_back(b.substr(0, eq), b.substr(eq + 1));
+      }
+      if (lockstep_options.builds.empty()) lockstep_options.builds.emplace_back("this", bin);
+      lockstep_options.dir = dir + "/full_lockstep";
+      lockstep_options.domain = domain;
+      out["full_lockstep"] = ntvarm::bench::run_full_lockstep(lockstep_options);
     }
     if (robots > 0) {
       ntvarm::bench::RobotsOptions ro;

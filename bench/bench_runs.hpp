@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ntvarm::bench {
 
@@ -34,6 +36,24 @@ struct FullNodeSetOptions {
 /// recorder) for `seconds` in realtime at 1 kHz and returns the figures (deadline misses, latency, the CPU
 /// share of every node, stalls of the machine). Throws std::runtime_error when the node set fails.
 nlohmann::json run_full_node_set(const FullNodeSetOptions& options);
+
+struct FullLockstepOptions {
+  // The builds to compare, as (label, bin folder), run interleaved A B B A ...
+  std::vector<std::pair<std::string, std::string>> builds;
+  std::string dir;
+  std::uint32_t domain = 0;
+  std::uint64_t steps = 5000;  // per timed run
+  int reps = 3;                // timed runs per build
+  // One more run per build with every node under callgrind (valgrind at this path), this many steps.
+  bool callgrind = false;
+  std::uint64_t callgrind_steps = 1000;
+  std::string valgrind = "/usr/bin/valgrind";
+};
+
+/// The full node set (as run_full_node_set, but in lockstep and unimpaired) of each build: steps/s and every
+/// node's CPU time per step (medians over the repetitions), the rate ratio of the last build to the first,
+/// whether every run wrote the same plant.csv, and with `callgrind` each node's instructions per step.
+nlohmann::json run_full_lockstep(const FullLockstepOptions& options);
 
 struct RobotsOptions {
   std::string bin_dir, dir;

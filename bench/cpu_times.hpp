@@ -6,6 +6,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -32,6 +33,30 @@ inline std::optional<double> process_cpu_s(pid_t pid) {
     if (i == 15) stime = std::stoull(field);
   }
   return static_cast<double>(utime + stime) * clock_tick_s();
+}
+
+/// Context switches of a process (voluntary: it blocked, e.g. waiting for a sample; involuntary: it was
+/// preempted), summed over its threads that are alive (/proc/PID/task/*/status); empty when it is gone.
+struct ContextSwitches {
+  double voluntary = 0.0, involuntary = 0.0;
+};
+inline std::optional<ContextSwitches> process_context_switches(pid_t pid) {
+  const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::error_code error;
+  ContextSwitches c;
+  bool any = false;
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    std::ifstream in(task.path() / "status");
+    for (std::string line; std::getline(in, line);) {
+      const auto colon = line.find(':');
+      if (colon == std::string::npos) continue;
+      const std::string key = line.substr(0, colon);
+      if (key == "voluntary_ctxt_switches") c.voluntary += std::stod(line.substr(colon + 1)), any = true;
+      if (key == "nonvoluntary_ctxt_switches") c.involuntary += std::stod(line.substr(colon + 1));
+    }
+  }
+  if (!any) return std::nullopt;
+  return c;
 }
 
 /// One CPU's line of /proc/stat, in seconds.
