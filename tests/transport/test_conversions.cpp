@@ -136,5 +136,51 @@ TEST(SampleOwnership, CopiesAreDeepAndMovesSteal) {
   EXPECT_EQ(serialize(*b), serialize(*c));
 }
 
+template <class T>
+class SampleCopy : public ::testing::Test {};
+
+using AllMessages = ::testing::Types<msg::JointState, msg::JointCommand, msg::Reference,
+                                     msg::ParameterEstimate, msg::ControllerSelect, msg::ControllerStatus,
+                                     msg::PlantEvent, msg::PlantStatus, msg::NodeStatus, msg::SimControl>;
+TYPED_TEST_SUITE(SampleCopy, AllMessages);
+
+// Whichever way a type is copied (member by member for plain types, through CDR for the others), the copy
+// serializes to the same bytes, also when it overwrites a sample that held other values.
+TYPED_TEST(SampleCopy, CopyHasTheSameBytesAsTheOriginal) {
+  using T = TypeParam;
+  Sample<T> a;
+  testing::fill(*a, 3);
+  ASSERT_NE(serialize(*a), serialize(T{}));  // fill() set members away from their zero defaults
+  const Sample<T> b(a);
+  EXPECT_EQ(serialize(*b), serialize(*a));
+  Sample<T> c;
+  testing::fill(*c, 1);
+  c = a;
+  EXPECT_EQ(serialize(*c), serialize(*a));
+  c = Sample<T>();
+  EXPECT_EQ(serialize(*c), serialize(T{}));
+}
+
+TEST(SampleOwnership, JointStateAndCommandCopiesOwnTheirSequences) {
+  Sample<msg::JointState> s;
+  testing::fill(*s, 2);
+  Sample<msg::JointState> t = s;
+  for (auto [from, to] :
+       {std::pair{&s->q, &t->q}, {&s->qd, &t->qd}, {&s->q_true, &t->q_true}, {&s->qd_true, &t->qd_true}}) {
+    ASSERT_GT(from->_length, 0u);
+    ASSERT_EQ(to->_length, from->_length);
+    ASSERT_NE(to->_buffer, from->_buffer);
+    const double before = from->_buffer[0];
+    to->_buffer[0] = before + 1.0;
+    EXPECT_EQ(from->_buffer[0], before);
+  }
+  Sample<msg::JointCommand> c;
+  testing::fill(*c, 2);
+  const Sample<msg::JointCommand> d = c;
+  ASSERT_GT(c->tau._length, 0u);
+  EXPECT_NE(d->tau._buffer, c->tau._buffer);
+  EXPECT_EQ(to_string_view(d->source), to_string_view(c->source));
+}
+
 }  // namespace
 }  // namespace ntvarm::transport
