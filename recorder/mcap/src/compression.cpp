@@ -30,10 +30,10 @@ std::optional<Compression> parse_compression(std::string_view name) {
 
 namespace {
 
-Bytes zstd_compress(std::span<const std::uint8_t> in, int level) {
+Bytes zstd_compress(ZSTD_CCtx* ctx, std::span<const std::uint8_t> in, int level) {
   Bytes out(ZSTD_compressBound(in.size()));
-  const std::size_t n =
-      ZSTD_compress(out.data(), out.size(), in.data(), in.size(), level == 0 ? ZSTD_CLEVEL_DEFAULT : level);
+  const std::size_t n = ZSTD_compressCCtx(ctx, out.data(), out.size(), in.data(), in.size(),
+                                          level == 0 ? ZSTD_CLEVEL_DEFAULT : level);
   if (ZSTD_isError(n))
     throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
   out.resize(n);
@@ -106,11 +106,24 @@ Bytes lz4_decompress(std::span<const std::uint8_t> in, std::uint64_t size) {
 }  // namespace
 
 Bytes compress(Compression c, std::span<const std::uint8_t> input, int level) {
-  switch (c) {
+  return Compressor(c, level).compress(input);
+}
+
+Compressor::Compressor(Compression c, int level) : compression_(c), level_(level) {
+  if (c == Compression::kZstd) {
+    zstd_ = ZSTD_createCCtx();
+    if (!zstd_) throw std::runtime_error("zstd: cannot create a compression context");
+  }
+}
+
+Compressor::~Compressor() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_)); }
+
+Bytes Compressor::compress(std::span<const std::uint8_t> input) {
+  switch (compression_) {
     case Compression::kZstd:
-      return zstd_compress(input, level);
+      return zstd_compress(static_cast<ZSTD_CCtx*>(zstd_), input, level_);
     case Compression::kLz4:
-      return lz4_compress(input, level);
+      return lz4_compress(input, level_);
     case Compression::kNone:
       break;
   }

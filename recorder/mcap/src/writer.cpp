@@ -21,7 +21,8 @@ namespace ntvarm::mcap {
 using Clock = std::chrono::steady_clock;
 
 struct Writer::Impl {
-  Impl(const std::string& p, WriterOptions o) : path(p), options(std::move(o)) {}
+  Impl(const std::string& p, WriterOptions o)
+      : path(p), options(std::move(o)), compressor(options.compression, options.compression_level) {}
   ~Impl() {
     stop_flusher();
     if (fd >= 0) ::close(fd);
@@ -31,6 +32,7 @@ struct Writer::Impl {
 
   std::string path;
   WriterOptions options;
+  Compressor compressor;  // its context lives from chunk to chunk
   int fd = -1;
   bool closed = false;
   std::uint64_t offset = 0;
@@ -88,7 +90,7 @@ struct Writer::Impl {
   void close_chunk() {
     if (chunk.empty()) return;
     const Compression comp = options.compression;
-    const Bytes compressed = compress(comp, chunk, options.compression_level);
+    const Bytes compressed = compressor.compress(chunk);
 
     detail::ChunkRecord rec;
     rec.message_start_time = chunk_start;
