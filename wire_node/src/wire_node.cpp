@@ -120,7 +120,7 @@ class WireNode {
     }
     far_side_ready_ = wait_for_far_side(stop);
     for (const auto& r : relays_) r->open_plant_side();
-    if (c_.mode == Mode::realtime) relay_in_receive_thread();
+    relay_in_receive_thread();
     publish_node(ntvarm_msg_NODE_RUNNING, "relaying");
     std::optional<Clock::time_point> finish_at;
     const std::optional<Clock::time_point> end_of_duration =
@@ -188,10 +188,11 @@ class WireNode {
   static constexpr std::int64_t kControlToken = 1000000;
   static constexpr std::int64_t kNodeToken = 1000001;
 
-  // Realtime: a relay takes, impairs and writes its inputs in DDS's receive thread, as they arrive, instead
-  // of the receive thread waking this one (a wake-up and a switch fewer on each hop of the loop). This thread
-  // still releases delayed samples at their due time (woken when an arrival queued one), answers controls and
-  // publishes the status; relays_mutex_ keeps the two apart.
+  // A relay takes, impairs and writes its inputs in DDS's receive thread, as they arrive, instead of the
+  // receive thread waking this one (a wake-up and a switch fewer on each hop of the loop, in realtime and in
+  // lockstep alike: a lockstep relay's output is a function of the step, whichever thread computes it). This
+  // thread still releases delayed samples at their due time (woken when an arrival queued one), answers
+  // controls and publishes the status; relays_mutex_ keeps the two apart.
   void relay_in_receive_thread() {
     for (std::size_t i = 0; i < relays_.size(); ++i) {
       waitset_.detach(static_cast<std::int64_t>(i));
@@ -366,7 +367,7 @@ class WireNode {
   std::uint64_t failed_node_status_writes_ =
       0;  // counted and logged, not thrown: the wire outlives its readers
   tp::WaitSet waitset_;
-  std::mutex relays_mutex_;  // realtime: between this thread and the receive thread's relaying
+  std::mutex relays_mutex_;  // between this thread and the receive thread's relaying
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;
   std::uint64_t wakeups_ = 0;
