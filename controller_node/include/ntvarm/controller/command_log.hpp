@@ -20,6 +20,7 @@ class CommandLog {
  private:
   std::ofstream out_;
   std::size_t dof_;
+  std::string line_;  // reused: no allocation per line
 };
 
 }  // namespace ntvarm::controller
