@@ -15,6 +15,7 @@
 
 #include "../support/kdl_chain.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
+#include "ntvarm/dynamics/filtered_regressor.hpp"
 
 namespace ntvarm {
 namespace {
@@ -322,6 +323,98 @@ TEST(DynamicsFastPaths, RegressorsTimesParametersAreTheDynamicsOnMixedChains) {
       const VectorXd p = inertia_matrix(model, data, q) * qd;
       momentum_regressors(model, data, q, qd);
       EXPECT_LT((data.Y_momentum * zeta - p).cwiseAbs().maxCoeff(), kTol * scale_of(p));
+    }
+  }
+}
+
+// The filtered regressor (7.56) straight from its definition: momentum_regressors' full n x 10 n matrices
+// through the filter, W = the unknown links' columns, F_* = (the whole filtered matrix) times the known
+// parameters. FilteredRegressor forms only the unknown links' columns and gets F_* from O(n) recursions.
+struct ReferenceFilter {
+  const Model& model;
+  Data data;
+  std::vector<int> unknown;
+  VectorXd known_parameters;
+  double decay, hold, ramp_now, ramp_previous, sigma;
+  MatrixXd yp_prev, yb_prev, lp_yp, lp_yb;
+  VectorXd tau_prev, u;
+  bool first = true;
+  MatrixXd w;
+  VectorXd known;
+
+  ReferenceFilter(const Model& m, double sigma_, double dt, std::vector<int> unknown_)
+      : model(m),
+        data(m),
+        unknown(std::move(unknown_)),
+        known_parameters(inertial_parameters(m)),
+        sigma(sigma_) {
+    for (int link : unknown) known_parameters.segment(10 * link, 10).setZero();
+    const double e = std::exp(-sigma * dt);
+    decay = e;
+    hold = (1.0 - e) / sigma;
+    ramp_now = (sigma * dt - 1.0 + e) / (sigma * sigma * dt);
+    ramp_previous = hold - ramp_now;
+    const auto n = static_cast<Eigen::Index>(m.dof());
+    lp_yp = lp_yb = MatrixXd::Zero(n, 10 * n);
+    tau_prev = u = VectorXd::Zero(n);
+  }
+
+  void update(const VectorXd& q, const VectorXd& qd, const VectorXd& tau) {
+    momentum_regressors(model, data, q, qd);
+    if (!first) {
+      lp_yp = decay * lp_yp + ramp_previous * yp_prev + ramp_now * data.Y_momentum;
+      lp_yb = decay * lp_yb + ramp_previous * yb_prev + ramp_now * data.Y_remainder;
+      u = decay * u + hold * tau_prev;
+    }
+    first = false;
+    yp_prev = data.Y_momentum;
+    yb_prev = data.Y_remainder;
+    tau_prev = tau;
+    const MatrixXd full = data.Y_momentum - sigma * lp_yp - lp_yb;
+    w.resize(full.rows(), 10 * static_cast<Eigen::Index>(unknown.size()));
+    for (std::size_t c = 0; c < unknown.size(); ++c)
+      w.middleCols(10 * static_cast<Eigen::Index>(c), 10) = full.middleCols(10 * unknown[c], 10);
+    known = full * known_parameters;
+    // The magnitude of the terms F_* sums, the scale of its rounding error.
+    known_scale = std::max(1.0, (full.cwiseAbs() * known_parameters.cwiseAbs()).maxCoeff());
+  }
+  double known_scale = 1.0;
+};
+
+TEST(DynamicsFastPaths, FilteredRegressorMatchesTheFullMatrixFilter) {
+  std::mt19937 rng(16);
+  std::vector<Model> models = test_chains();
+  Model tree =
+      test_chains().back();  // branches: links 3 and 7 hang off link 1, link 9 off link 7 beside link 8
+  tree.links[3].parent = 1;
+  tree.links[7].parent = 1;
+  tree.links[9].parent = 7;
+  validate(tree, "random tree");
+  models.push_back(tree);
+  for (const Model& model : models) {
+    const int n = static_cast<int>(model.dof());
+    for (const std::vector<int>& unknown :
+         {std::vector<int>{n - 1}, std::vector<int>{0, n / 2}, std::vector<int>{0, 1, n - 1}}) {
+      SCOPED_TRACE(model.name + ", " + std::to_string(unknown.size()) + " unknown links");
+      FilteredRegressor filter(model, {10.0, 1e-3, unknown});
+      ReferenceFilter ref(model, 10.0, 1e-3, unknown);
+      for (int step = 0; step < 30; ++step) {
+        const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                       tau = random_vector(rng, n, 5.0);
+        filter.update(q, qd, tau);
+        ref.update(q, qd, tau);
+        // W takes the same operations on the same numbers; F_* sums the same terms in another order
+        // (O(n) recursions against a 10 n-term dot product per row): kTol of the terms' magnitude.
+        ASSERT_LT((filter.regressor() - ref.w).cwiseAbs().maxCoeff(), kTol * scale_of(ref.w));
+        ASSERT_LT((filter.known_part() - ref.known).cwiseAbs().maxCoeff(), kTol * ref.known_scale);
+        ASSERT_LT((filter.filtered_torque() - ref.u).cwiseAbs().maxCoeff(), kTol * scale_of(ref.u));
+      }
+      filter.reset();
+      ReferenceFilter fresh(model, 10.0, 1e-3, unknown);
+      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0);
+      filter.update(q, qd, qd);
+      fresh.update(q, qd, qd);
+      EXPECT_LT((filter.known_part() - fresh.known).cwiseAbs().maxCoeff(), kTol * fresh.known_scale);
     }
   }
 }

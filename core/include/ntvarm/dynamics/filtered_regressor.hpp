@@ -51,9 +51,6 @@ class FilteredRegressor {
   std::size_t samples() const { return samples_; }
 
  private:
-  // Filter state advance x <- e x + b0 s_prev + b1 s_now.
-  void advance(Eigen::MatrixXd& state, const Eigen::MatrixXd& previous, const Eigen::MatrixXd& now) const;
-
   Model model_;
   Data data_;
   FilteredRegressorOptions options_;
@@ -62,9 +59,12 @@ class FilteredRegressor {
 
   double decay_ = 0.0, hold_gain_ = 0.0, ramp_previous_ = 0.0, ramp_now_ = 0.0;
 
-  // Full-parameter signals (n x 10 n): momentum and remainder regressors at the previous sample, their
-  // filter states LP(Y_p), LP(Y_b), and W for every parameter (7.56).
-  Eigen::MatrixXd yp_prev_, yb_prev_, lp_yp_, lp_yb_, full_;
+  // The unknown links' columns of the momentum and remainder regressors (n x 10 m) at this sample and the
+  // previous one, and their filter states LP(Y_p), LP(Y_b). The known links enter only through
+  // p_* = Y_p zeta_* and b_* = Y_b zeta_* (n): the filters are linear, so F_* = p_* - sigma LP(p_*) - LP(b_*)
+  // is (7.56) times zeta_* without filtering their columns.
+  Eigen::MatrixXd yp_now_, yb_now_, yp_prev_, yb_prev_, lp_yp_, lp_yb_;
+  Eigen::VectorXd p_now_, b_now_, p_prev_, b_prev_, lp_p_, lp_b_;
   Eigen::VectorXd tau_prev_, u_, known_;
   Eigen::MatrixXd w_;
   std::size_t samples_ = 0;
