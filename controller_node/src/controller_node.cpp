@@ -123,7 +123,7 @@ class Node {
         handle_states(stop);  // whatever the plant sent before it finished
         finished_ = true;
       }
-      if (!o_.lockstep && running_ && !answering_in_receive_thread_) answer_in_receive_thread(stop);
+      if (running_ && !answering_in_receive_thread_) answer_in_receive_thread(stop);
     }
     state_reader_.set_data_listener({});  // waits for a call in progress
     publish_status(last_step_.value_or(0));
@@ -337,20 +337,28 @@ class Node {
     return (k - latency) / every * every;
   }
 
-  // Realtime, once running: states are answered in DDS's receive thread as they arrive, instead of the
-  // receive thread waking this one (a wake-up and a switch fewer on the loop's hop through the controller).
-  // This thread goes on with estimates, selections, node states and the end of the run; mutex_ keeps the
-  // two apart. (The first state is answered here: it waits for the plant's command reader.)
+  // Once running: states are answered in DDS's receive thread as they arrive, instead of the receive
+  // thread waking this one (a wake-up and a switch fewer on the loop's hop through the controller). This
+  // thread goes on with estimates, selections, node states and the end of the run; mutex_ keeps the two
+  // apart. (The first state is answered here: it waits for the plant's command reader.) In lockstep a state
+  // whose estimate has not come is left to this thread, and so is a state that arrives while this thread
+  // holds the mutex: the receive thread must not wait, as the estimate may come through it.
   void answer_in_receive_thread(const StopFlag& stop) {
     waitset_.detach(1);
     answering_in_receive_thread_ = true;
     state_reader_.set_data_listener([this, &stop] {
       // Nothing may leave a DDS callback; a failed write is counted where it happens.
       try {
-        const std::lock_guard lock(mutex_);
+        std::unique_lock lock(mutex_, std::defer_lock);
+        if (!o_.lockstep) {
+          lock.lock();
+        } else if (!lock.try_lock()) {
+          waitset_.wake();
+          return;
+        }
         if (finished_) return;
         const std::uint64_t before = states_;
-        handle_states(stop);
+        handle_states(stop, /*may_wait=*/!o_.lockstep);
         receive_thread_states_ += states_ - before;
         if (finished_) waitset_.wake();
       } catch (const std::exception& e) {
@@ -425,9 +433,21 @@ class Node {
     return false;
   }
 
-  void handle_states(const StopFlag& stop) {
+  // Whether step k's estimate is here (or k needs none): then answering k does not wait.
+  bool estimate_at_hand(std::uint64_t k) {
+    const auto stamp = awaited_stamp(k);
+    if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
+    if (estimates_silent_) return false;  // wait_for_estimate decides what that means
+    handle_estimates();
+    return arrived_stamp_ && *arrived_stamp_ >= *stamp;
+  }
+
+  // may_wait false (the receive thread): a state that would wait for its estimate, and those after it, are
+  // kept for this thread, which is woken to answer them.
+  void handle_states(const StopFlag& stop, bool may_wait = true) {
     // keep_all may hand over several states; answer them in step order.
-    std::vector<tp::Sample<msg::JointState>> states;
+    std::vector<tp::Sample<msg::JointState>> states = std::move(deferred_states_);
+    deferred_states_.clear();
     state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo& info) {
       if (s.robot_id != o_.robot_id) {
         ++other_robot_;
@@ -453,9 +473,15 @@ class Node {
     });
     std::stable_sort(states.begin(), states.end(),
                      [](const auto& a, const auto& b) { return a->step < b->step; });
-    for (const auto& s : states) {
+    for (std::size_t i = 0; i < states.size(); ++i) {
       if (stop.requested() || finished_) return;
-      handle_state(*s, stop);
+      if (!may_wait && !estimate_at_hand(states[i]->step)) {
+        deferred_states_.assign(std::make_move_iterator(states.begin() + static_cast<std::ptrdiff_t>(i)),
+                                std::make_move_iterator(states.end()));
+        waitset_.wake();
+        return;
+      }
+      handle_state(*states[i], stop);
     }
   }
 
@@ -718,6 +744,7 @@ class Node {
   // that it outlives their listeners.
   std::mutex mutex_;
   bool answering_in_receive_thread_ = false;
+  std::vector<tp::Sample<msg::JointState>> deferred_states_;  // taken by the receive thread, left to this one
   ControllerHost host_;
   JointwiseTrajectory trajectory_;
   tp::Participant participant_;

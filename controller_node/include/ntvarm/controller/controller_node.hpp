@@ -73,7 +73,7 @@ struct NodeOptions {
 struct NodeSummary {
   std::uint64_t states = 0, commands = 0, shadow_commands = 0;
   std::uint64_t failed_writes = 0;  // samples a writer could not write (a reader's history stayed full)
-  std::uint64_t receive_thread_states = 0;  // realtime: states answered in DDS's receive thread
+  std::uint64_t receive_thread_states = 0;  // states answered in DDS's receive thread
   std::uint64_t bad_states = 0, duplicate_states = 0, other_robot_states = 0, foreign_states = 0;
   std::uint64_t selects = 0, estimates = 0, estimate_timeouts = 0;
   std::uint64_t slow_estimates = 0;  // lockstep: awaited longer than estimate_timeout (waited, not skipped)
