@@ -45,6 +45,72 @@ void regressor_block(const Vec3& w_, const Vec3& dw_, const Vec3& a_, Eigen::Ind
   }
 }
 
+// The chain's step of regressor(): carries the axes u_j (j < count) from the parent's frame into link k's,
+// placed at (r, t), in place (u <- X^-1 u, as axes_to_child), and contracts each with link k's motion
+// (w, dw, a) into rows j of block k (as regressor_block), in one pass over j: each axis is loaded once and
+// the two loops' overheads are paid once.
+void carry_axes_and_block(const Mat3& r, const Vec3& t, const Vec3& w_, const Vec3& dw_, const Vec3& a_,
+                          Eigen::Index count, double* __restrict uwx, double* __restrict uwy,
+                          double* __restrict uwz, double* __restrict uvx, double* __restrict uvy,
+                          double* __restrict uvz, double* __restrict y0, double* __restrict y1,
+                          double* __restrict y2, double* __restrict y3, double* __restrict y4,
+                          double* __restrict y5, double* __restrict y6, double* __restrict y7,
+                          double* __restrict y8, double* __restrict y9) {
+  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2),
+               r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2), tx = t.x(), ty = t.y(), tz = t.z();
+  const double w0 = w_.x(), w1 = w_.y(), w2 = w_.z(), d0 = dw_.x(), d1 = dw_.y(), d2 = dw_.z(), a0 = a_.x(),
+               a1 = a_.y(), a2 = a_.z();
+  const double ww = w0 * w0 + w1 * w1 + w2 * w2;
+  for (Eigen::Index j = 0; j < count; ++j) {
+    const double px = uwx[j], py = uwy[j], pz = uwz[j];
+    const double lx = uvx[j] - (ty * pz - tz * py);
+    const double ly = uvy[j] - (tz * px - tx * pz);
+    const double lz = uvz[j] - (tx * py - ty * px);
+    const double wx = r00 * px + r10 * py + r20 * pz;
+    const double wy = r01 * px + r11 * py + r21 * pz;
+    const double wz = r02 * px + r12 * py + r22 * pz;
+    const double vx = r00 * lx + r10 * ly + r20 * lz;
+    const double vy = r01 * lx + r11 * ly + r21 * lz;
+    const double vz = r02 * lx + r12 * ly + r22 * lz;
+    uwx[j] = wx;
+    uwy[j] = wy;
+    uwz[j] = wz;
+    uvx[j] = vx;
+    uvy[j] = vy;
+    uvz[j] = vz;
+    y0[j] = vx * a0 + vy * a1 + vz * a2;
+    const double wv = w0 * vx + w1 * vy + w2 * vz;
+    y1[j] = w0 * wv - vx * ww - (d1 * vz - d2 * vy) + (a1 * wz - a2 * wy);
+    y2[j] = w1 * wv - vy * ww - (d2 * vx - d0 * vz) + (a2 * wx - a0 * wz);
+    y3[j] = w2 * wv - vz * ww - (d0 * vy - d1 * vx) + (a0 * wy - a1 * wx);
+    const double ex = wy * w2 - wz * w1;
+    const double ey = wz * w0 - wx * w2;
+    const double ez = wx * w1 - wy * w0;
+    y4[j] = wx * d0 + ex * w0;
+    y5[j] = wx * d1 + wy * d0 + ex * w1 + ey * w0;
+    y6[j] = wy * d1 + ey * w1;
+    y7[j] = wx * d2 + wz * d0 + ex * w2 + ez * w0;
+    y8[j] = wy * d2 + wz * d1 + ey * w2 + ez * w1;
+    y9[j] = wz * d2 + ez * w2;
+  }
+}
+
+// Row k of block k for a revolute joint about link k's own z axis: regressor_block's formulas with u = e_z
+// (u_w = e_z, u_v = 0), where every term with a zero factor drops out exactly.
+void own_z_axis_row(const Vec3& w, const Vec3& dw, const Vec3& a, double* y, Eigen::Index rows) {
+  const double w0 = w.x(), w1 = w.y(), w2 = w.z();
+  y[0] = 0.0;
+  y[rows] = a.y();
+  y[2 * rows] = -a.x();
+  y[3 * rows] = 0.0;
+  y[4 * rows] = -w1 * w0;  // e = e_z x w = (-w1, w0, 0)
+  y[5 * rows] = -w1 * w1 + w0 * w0;
+  y[6 * rows] = w0 * w1;
+  y[7 * rows] = dw.x() + -w1 * w2;
+  y[8 * rows] = dw.y() + w0 * w2;
+  y[9 * rows] = dw.z();
+}
+
 }  // namespace
 
 BodyRegressor body_regressor(const Vec6& m) {
@@ -91,14 +157,40 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   data.Y.setZero();  // rows j > k of block k stay zero; one fill is cheaper than many short ones
   for (std::size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
-    double* const u = detail::ancestor_axes(model, data, chain, k, 6);
+    double* const y = data.Y.data() + 10 * kk * rows;
     const Link& link = model.links[k];
+    if (chain) {
+      // One pass over the ancestors' axes (carried in place), then the joint's own row.
+      double* const u = data.axis_scratch.data();
+      const Placement& x = data.parent_to_link[k];
+      carry_axes_and_block(x.rotation, x.translation, data.angular_velocity[k], data.angular_acceleration[k],
+                           data.origin_acceleration[k], kk, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld,
+                           u + 5 * ld, y, y + rows, y + 2 * rows, y + 3 * rows, y + 4 * rows, y + 5 * rows,
+                           y + 6 * rows, y + 7 * rows, y + 8 * rows, y + 9 * rows);
+      const bool revolute = link.joint_type == JointType::Revolute;
+      for (Eigen::Index c = 0; c < 3; ++c) {
+        u[c * ld + kk] = revolute ? link.axis(c) : 0.0;
+        u[(3 + c) * ld + kk] = revolute ? 0.0 : link.axis(c);
+      }
+      if (detail::joint_kind(link) == detail::JointKind::RevoluteZ) {
+        own_z_axis_row(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
+                       y + kk, rows);
+      } else {
+        double* const o = u + kk;
+        double* const yo = y + kk;
+        regressor_block(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
+                        1, o, o + ld, o + 2 * ld, o + 3 * ld, o + 4 * ld, o + 5 * ld, yo, yo + rows,
+                        yo + 2 * rows, yo + 3 * rows, yo + 4 * rows, yo + 5 * rows, yo + 6 * rows,
+                        yo + 7 * rows, yo + 8 * rows, yo + 9 * rows);
+      }
+      continue;
+    }
+    double* const u = detail::ancestor_axes(model, data, chain, k, 6);
     const bool revolute = link.joint_type == JointType::Revolute;
     for (Eigen::Index c = 0; c < 3; ++c) {
       u[c * ld + kk] = revolute ? link.axis(c) : 0.0;
       u[(3 + c) * ld + kk] = revolute ? 0.0 : link.axis(c);
     }
-    double* const y = data.Y.data() + 10 * kk * rows;
     regressor_block(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
                     kk + 1, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld, u + 5 * ld, y, y + rows,
                     y + 2 * rows, y + 3 * rows, y + 4 * rows, y + 5 * rows, y + 6 * rows, y + 7 * rows,
