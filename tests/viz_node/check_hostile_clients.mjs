@@ -57,8 +57,10 @@ for (const t of malformedText) bad.send(t);
 for (const t of unknownOps) bad.send(t);
 for (const b of malformedBinary) bad.send(b);
 bad.send(JSON.stringify({ op: "advertise", channels: [{ id: 1, topic: "ntvarm/joint_command", encoding: "cdr", schemaName: "x" }] }));
-await sleep(1500);
+// Each bad message is answered; on a loaded machine the answers may take a while.
 const expectStatuses = malformedText.length + unknownOps.length + malformedBinary.length + 1;
+for (const until = Date.now() + 15000; statuses.length < expectStatuses && Date.now() < until;) await sleep(100);
+await sleep(500);  // and no more than that
 if (statuses.length !== expectStatuses) fail(`${statuses.length} status answers to ${expectStatuses} bad messages`);
 if (bad.readyState !== WebSocket.OPEN) fail("the server closed the connection that sent bad JSON");
 

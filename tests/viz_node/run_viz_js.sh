@@ -69,6 +69,10 @@ controller:
 YAML
   [ "$5" = viz ] && printf 'viz: {port: 0}\n' >>"$1"
   [ "$6" = estimator ] && printf 'estimator: {every: 10}\n' >>"$1"
+  # Realtime beside Chromium on two loaded cores: the time-shared controller misses tens of ms now and then,
+  # and a safe hold fails the run. The live page is what is checked here (the loop's realtime behaviour has
+  # its own tests), so the hold waits half a second.
+  [ "$2" = realtime ] && printf 'plant: {hold_after: 250}\n' >>"$1"
   return 0
 }
 
@@ -94,7 +98,10 @@ npm_client|live_page)
   ;;
 hostile)
   scenario "$work/s.yaml" lockstep 0.001 60 none none adaptive performance_adaptive
-  "$bindir/viz_node" --domain "$domain" --port 0 --client-queue-bytes 65536 --summary "$work/viz_summary.json" \
+  # A send queue of 256 KiB: the client that never reads fills it within seconds, the healthy one (in the
+  # attacker's node process, whose event loop the attack keeps busy) has about a second of its joint state
+  # as headroom.
+  "$bindir/viz_node" --domain "$domain" --port 0 --client-queue-bytes 262144 --summary "$work/viz_summary.json" \
     >"$work/viz.log" 2>&1 &
   viz=$!
   port=$(port_from "$work/viz.log" 30) || { echo "viz_node did not start"; cat "$work/viz.log"; kill $viz; exit 1; }
