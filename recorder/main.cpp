@@ -106,6 +106,12 @@ int main(int argc, char** argv) {
   record->add_option("--split-size", ro.split_bytes, "start a new file after this many bytes");
   record->add_option("--split-duration", ro.split_duration_s, "start a new file after this many seconds");
   record->add_option("--duration", ro.duration_s, "stop after this many seconds (0: on SIGINT/SIGTERM)");
+  int batch_ms = 0;
+  record
+      ->add_option("--batch-ms", batch_ms,
+                   "take at most once per this many ms (fewer wake-ups; log times later by up to as much)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   std::string summary_path;
   record->add_option("--summary", summary_path,
                      "write the summary JSON (counts and writer QoS per topic) here too");
@@ -179,6 +185,7 @@ int main(int argc, char** argv) {
       ro.participant = common.participant();
       ro.compression = compression_from(compression);
       ro.subscribe_default_topics = !no_default_topics;
+      ro.batch = std::chrono::milliseconds(batch_ms);
       ro.log = log_line;
       const rec::RecordSummary s = rec::record(ro, control);
       const std::string summary = s.to_json();

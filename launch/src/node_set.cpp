@@ -104,6 +104,8 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     if (!files.run_id.empty()) n.args.insert(n.args.end(), {"--run-id", files.run_id});
     if (!s.security_dir.empty())
       n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
+    // Lockstep: the recorder takes in batches (a lockstep recording's log times carry no timing).
+    if (s.lockstep) n.args.insert(n.args.end(), {"--batch-ms", "2"});
     nodes.push_back(std::move(n));
   }
   if (s.viz) {

@@ -179,9 +179,13 @@ class Recorder {
       }
       for (const tp::DiscoveredPublication& p : monitor_.take()) on_publication(p);
       const auto timeout = std::min<Clock::duration>(std::chrono::milliseconds(20), deadline - Clock::now());
+      bool drained = false;
       for (const std::int64_t token : waitset_.wait(timeout)) {
         if (token >= 0) drain(static_cast<std::size_t>(token));
+        drained = drained || token >= 0;
       }
+      if (drained && o_.batch.count() > 0)
+        std::this_thread::sleep_for(std::min<Clock::duration>(o_.batch, deadline - Clock::now()));
     }
     // Whatever arrived up to the stop is still recorded.
     for (const tp::DiscoveredPublication& p : monitor_.take()) on_publication(p);

@@ -42,6 +42,10 @@ struct RecordOptions {
   std::uint64_t split_bytes = 0;  // 0: no split by size
   double split_duration_s = 0.0;  // 0: no split by duration (of log time)
   double duration_s = 0.0;        // 0: until stopped
+  // At least this long from one wake-up's takes to the next wait (0: none): samples arriving meanwhile
+  // wait in the readers (keep-all), so a busy loop wakes the recorder once per batch instead of once per
+  // sample, and their receive times (log times) are later by up to this much.
+  std::chrono::milliseconds batch{0};
   bool start_paused = false;
   std::function<void(const std::string&)> log;  // progress and warnings (may be empty)
 };
