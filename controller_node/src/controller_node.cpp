@@ -381,7 +381,7 @@ class Node {
       spdlog::info("{}: estimates are back (stamp {}); waiting for them again", o_.node_name,
                    *arrived_stamp_);
     }
-    handle_estimates();
+    if (!have()) handle_estimates();  // a newer one may wait: the host applies it by its stamp
     if (have()) {
       consecutive_timeouts_ = 0;
       return true;
@@ -438,8 +438,11 @@ class Node {
     const auto stamp = awaited_stamp(k);
     if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
     if (estimates_silent_) return false;  // wait_for_estimate decides what that means
-    handle_estimates();
-    return arrived_stamp_ && *arrived_stamp_ >= *stamp;
+    const auto have = [&] { return arrived_stamp_ && *arrived_stamp_ >= *stamp; };
+    // The host applies an estimate by its stamp, so a newer one may as well be taken later (this thread is
+    // woken by every estimate anyway).
+    if (!have()) handle_estimates();
+    return have();
   }
 
   // may_wait false (the receive thread): a state that would wait for its estimate, and those after it, are
