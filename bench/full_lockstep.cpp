@@ -83,6 +83,20 @@ void callgrind_control(const std::string& arg, pid_t pid, const std::string& log
   throw std::runtime_error("callgrind_control " + arg + " did not return");
 }
 
+// Whether `program sub --help` lists `option`.
+bool help_mentions(const std::string& program, const std::string& sub, const std::string& option) {
+  launch::ChildProcess c(program, {sub, "--help"});
+  std::string text;
+  const auto give_up = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < give_up) {
+    for (const std::string& line : c.read_lines()) text += line + "\n";
+    if (c.poll_exit()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (const std::string& line : c.read_lines()) text += line + "\n";
+  return text.find(option) != std::string::npos;
+}
+
 // The instructions of a callgrind dump ("totals: N" or "summary: N").
 double callgrind_total(const std::string& file) {
   std::ifstream in(file);
@@ -126,6 +140,11 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
   for (launch::NodeSpec& spec : specs) {
     std::string program = spec.program;
     std::vector<std::string> args = spec.args;
+    // A recorder from before --batch-ms records as it did then, without it.
+    if (spec.role == launch::NodeRole::recorder && !help_mentions(program, "record", "--batch-ms")) {
+      const auto at = std::find(args.begin(), args.end(), "--batch-ms");
+      if (at != args.end()) args.erase(at, at + 2);
+    }
     if (spec.role == launch::NodeRole::plant && callgrind) {
       args.insert(args.end(), {"--lockstep-timeout", "60"});
     }
