@@ -302,8 +302,9 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
   tp::Participant participant =
       tp::node_participant(o.domain_id, o.loopback, {}, tp::as_observer(o.participant));
   std::optional<std::string> run_id;
-  if (!o.find_run) run_id = o.participant.run_id;
-  if (o.find_run) {
+  if (!o.find_run) {
+    run_id = o.participant.run_id;
+  } else {
     if (o.log)
       o.log("waiting for the nodes of a run on domain " + std::to_string(o.domain_id) +
             " (or give --run-id)");
