@@ -157,7 +157,8 @@ json run_full_node_set(const FullNodeSetOptions& o) {
   fs::create_directories(o.dir);
   const launch::Scenario scenario =
       launch::parse_scenario(YAML::Load(scenario_text(o)), "<bench_loop --full>", o.dir);
-  const launch::RunFiles files{fs::absolute(o.dir).string()};
+  // No run id: the nodes use the default partition (viz_node finds their run by their NodeStatus).
+  const launch::RunFiles files{fs::absolute(o.dir).string(), {}};
   launch::write_node_files(scenario, files);
   const std::vector<int> run_cpus = launch::usable_cpus();
   const std::vector<launch::NodeSpec> specs =

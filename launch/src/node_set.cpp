@@ -109,7 +109,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   if (s.viz) {
-    NodeSpec n{"viz", NodeRole::viz, bin_dir + "/viz_node", {}, false, {}};
+    NodeSpec n{"viz", NodeRole::viz, bin_dir + "/viz_node", {}, false, {}, {}};
     common(n.args);
     std::string controllers;
     for (const auto& c : s.controller.host.controllers)
