@@ -70,6 +70,25 @@ Refused launch_refused(const std::string& name, const std::string& text, const s
   return r;
 }
 
+// A valid URDF chain of `joints` revolute joints (issue 19 tried 200): more than the messages carry.
+std::string chain_urdf(int joints) {
+  fs::create_directories("test_scratch");
+  const std::string path = fs::absolute("test_scratch/chain" + std::to_string(joints) + "_" +
+                                        std::to_string(::getpid()) + ".urdf");
+  std::ofstream out(path);
+  out << "<robot name=\"chain\">\n<link name=\"l0\"/>\n";
+  for (int i = 1; i <= joints; ++i) {
+    out << "<link name=\"l" << i << "\"><inertial><mass value=\"1\"/><origin xyz=\"0.1 0 0\"/>"
+        << "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" "
+           "iyz=\"0\"/></inertial></link>\n"
+        << "<joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"l" << i - 1 << "\"/><child link=\"l"
+        << i << "\"/><origin xyz=\"0.1 0 0\"/><axis xyz=\"0 0 1\"/>"
+        << "<limit effort=\"100\" velocity=\"10\" lower=\"-3\" upper=\"3\"/></joint>\n";
+  }
+  out << "</robot>\n";
+  return path;
+}
+
 TEST(FailedRuns, BadScenariosAreRefusedBeforeAnyNodeStarts) {
   const std::string base = read_text(NTVARM_SCENARIOS_DIR "/default.yaml");
   struct Case {
@@ -95,15 +114,31 @@ TEST(FailedRuns, BadScenariosAreRefusedBeforeAnyNodeStarts) {
        "", ":15: controller.controllers[1].name: duplicate controller name 'adaptive'"},
       {"binary_state", base + "initial_controller_state: /bin/sh\n", "",
        ":18: initial_controller_state: /bin/sh:1: not a saved adaptive state"},
+      {"amplitude", edit("amplitude: 1,", "amplitude: 1e308,"), "",
+       ":15: controller.trajectory: the reference's velocity of joint 1 at t = 0 s is inf"},
+      {"q0", base + "plant: {q0: [1e308, 0]}\n", "", ":18: plant.q0[0]: 1e+308 is beyond +-1000 rad"},
+      {"joints200", edit("robot: thesis2link", "robot: " + chain_urdf(200)), "", ":6: robot: "},
+      {"cycle", edit("robot: thesis2link", "robot: " NTVARM_SCENARIOS_DIR "/../robots/test/cycle.urdf"), "",
+       ":6: robot: "},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
+    const auto started = std::chrono::steady_clock::now();
     const Refused r = launch_refused(c.name, c.text, c.set);
+    // A parse: well under a second here. The URDF cycle used to grow to 1.35 GB in 10 s, then bad_alloc.
+    EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));
     EXPECT_EQ(r.exit, 2) << r.output;
     EXPECT_NE(r.output.find("ntv launch: scenario refused: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(c.name + ".yaml" + c.expected), std::string::npos) << r.output;
     EXPECT_FALSE(r.run_folder) << "a run folder was made: nodes may have started";
     EXPECT_EQ(r.output.find("[plant]"), std::string::npos) << r.output;
+    if (c.name == "cycle") {
+      EXPECT_NE(r.output.find("the links form a cycle"), std::string::npos) << r.output;
+    }
+    if (c.name == "joints200") {
+      EXPECT_NE(r.output.find(": 200 moving joints, more than the 16 a robot may have"), std::string::npos)
+          << r.output;
+    }
   }
 }
 
@@ -118,7 +153,7 @@ TEST(FailedRuns, DynamicsJsonHoldsNoNonFiniteNumber) {
   ASSERT_FALSE(j.is_discarded()) << read_text(out);
   EXPECT_FALSE(j["finite"].get<bool>());
   EXPECT_TRUE(j["tau"][0].is_null()) << j.dump();  // the damping-free arm: tau holds qd^2 terms
-  EXPECT_TRUE(j["G"][0].is_number());  // gravity does not depend on qd
+  EXPECT_TRUE(j["G"][0].is_number());              // gravity does not depend on qd
 }
 
 }  // namespace

@@ -139,6 +139,14 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   EXPECT_LE(h.engaged - h.last_commanded, 2u);
   EXPECT_GE(h.engaged - h.last_commanded, 1u);
   EXPECT_GT(h.gap, 5.0) << "no torque gap to bridge: the test shows nothing";
+  // No stall after the take-over: every lockstep timeout of the run lies between the last command of the
+  // killed controller and the first of the restarted one (none before the kill, none after the release), and
+  // the 4 s run keeps at least real time (measured 0.5 s; a wait on the dead controller's reader until
+  // discovery dropped it is the 10 s lease).
+  EXPECT_EQ(s["plant"]["missed_periods"].get<std::uint64_t>(), h.released - h.last_commanded - 1)
+      << s["plant"]["hold_episodes"].dump();
+  EXPECT_EQ(s["plant"]["failed_writes"], 0);
+  EXPECT_LE(s["plant"]["wall_time_s"].get<double>(), 4.0);
   // Bumpless: over a blend of N steps the applied torque moves from the hold torque to the controller's in
   // steps of (tau_controller - tau_hold) / (N + 1), each law moving on by at most its own per-step change
   // meanwhile. |tau_controller - tau_hold| at the release is at most the gap measured across the blend plus
