@@ -114,6 +114,25 @@ TEST_F(PlayTest, StartOffsetBeginsAtTheFirstMessageLoggedAtOrAfterIt) {
   }
 }
 
+// Past the last message: 1e10 s is 1e19 ns, below 2^64; 1e11 s is 1e20 ns, which wrapped to a small offset
+// and played every message (issue 19). Both publish nothing.
+TEST_F(PlayTest, StartOffsetPastTheEndPublishesNothing) {
+  testing::write_file(dir + "/in.mcap");
+  for (const std::string offset : {"1e10", "1e11", "1e300"}) {
+    SCOPED_TRACE("--start-offset " + offset);
+    Subscriber<msg::JointState> states(participant, "ntvarm/joint_state");
+    std::string out;
+    ASSERT_EQ(testing::run_recorder(
+                  play_args({"--start-offset", offset, "--rate", "0", "--topics", "ntvarm/joint_state"}), dir,
+                  "play", &out),
+              0)
+        << testing::read_file(dir + "/play.log");
+    // A sample published before the player exited arrives within milliseconds on loopback.
+    EXPECT_FALSE(states.wait_for(1, std::chrono::milliseconds(500))) << states.received.size() << " received";
+    EXPECT_EQ(json_count(out, "published"), 0u) << out;
+  }
+}
+
 TEST_F(PlayTest, StepsWhilePausedPublishOneMessageEachAndResumePlaysTheRest) {
   testing::write_file(dir + "/in.mcap");
   Subscriber<msg::JointState> states(participant, "ntvarm/joint_state");
