@@ -31,9 +31,9 @@ inline tp::Sample<msg::JointState> state(std::uint64_t step) {
   return s;
 }
 
-inline tp::Sample<msg::NodeStatus> node_status(int i) {
+inline tp::Sample<msg::NodeStatus> node_status(int i, const std::string& prefix = "node, \"quoted\" ") {
   tp::Sample<msg::NodeStatus> s;
-  tp::assign_string(s->node, "node, \"quoted\" " + std::to_string(i), "node");
+  tp::assign_string(s->node, prefix + std::to_string(i), "node");
   tp::assign_string(s->role, "plant", "role");
   s->state = ntvarm_msg_NODE_RUNNING;
   return s;
@@ -45,11 +45,12 @@ struct SyntheticFile {
 
 // A recording as `record` writes it: `states` JointStates 1 ms apart (reliable keep-all; state k has step k,
 // log time kT0 + k ms), a latched node status every 80 states, and 5 commands on a channel whose schema is
-// given by the caller.
+// given by the caller; each status's node name is `status_prefix` and its number.
 inline SyntheticFile write_file(const std::string& path,
                                 mcap::Compression compression = mcap::Compression::kZstd,
                                 const std::string& command_schema_text = std::string(msg::idl_text()),
-                                std::uint32_t states = 200) {
+                                std::uint32_t states = 200,
+                                const std::string& status_prefix = "node, \"quoted\" ") {
   SyntheticFile f;
   mcap::WriterOptions o;
   o.compression = compression;
@@ -71,7 +72,7 @@ inline SyntheticFile write_file(const std::string& path,
     f.states.push_back(tp::serialize(state(k).get()));
     w.write(c_state, k, t0 + k * 1000000ull, t0 + k * 1000000ull - 1000, u8(f.states.back()));
     if (k % 80 == 0) {
-      f.statuses.push_back(tp::serialize(node_status(static_cast<int>(k)).get()));
+      f.statuses.push_back(tp::serialize(node_status(static_cast<int>(k), status_prefix).get()));
       w.write(c_node, k / 80, t0 + k * 1000000ull, t0 + k * 1000000ull, u8(f.statuses.back()));
     }
     if (k < 5) {

@@ -201,5 +201,35 @@ TEST(RecorderFiles, ChannelWithASchemaThatDoesNotParseIsSkippedTheOthersKept) {
   EXPECT_NE(out.find("cannot be decoded"), std::string::npos) << out;
 }
 
+// A string field that is not UTF-8 (a rogue's node name) is written to the CSV as valid UTF-8: U+FFFD for
+// each byte that does not belong to a valid sequence (issue 19: the raw bytes went through).
+TEST(RecorderFiles, CsvStringFieldsAreValidUtf8) {
+  const std::string dir = testing::scratch_dir("utf8_csv");
+  write_file(dir + "/in.mcap", mcap::Compression::kZstd, std::string(msg::idl_text()), 200,
+             "bad \xFF\xC3 \xE2\x82\xAC ");
+  std::string out;
+  ASSERT_EQ(testing::run_recorder({"export", dir + "/in.mcap", "--csv", dir + "/csv"}, dir, "export", &out),
+            0)
+      << testing::read_file(dir + "/export.log");
+  const std::string csv = testing::read_file(dir + "/csv/ntvarm_node_status.csv");
+  // 0xFF is never UTF-8, 0xC3 starts a two-byte sequence that a space cuts short, the euro sign is valid.
+  const std::string fffd = "\xEF\xBF\xBD";
+  EXPECT_NE(csv.find("bad " + fffd + fffd + " \xE2\x82\xAC 80"), std::string::npos) << csv;
+  // The whole file decodes (a strict check: lead byte, continuation bytes 10xxxxxx, no overlong form).
+  for (std::size_t i = 0; i < csv.size();) {
+    const auto b = static_cast<unsigned char>(csv[i]);
+    const std::size_t n = b < 0x80                     ? 1
+                          : (b >> 5) == 6 && b >= 0xC2 ? 2
+                          : (b >> 4) == 14             ? 3
+                          : (b >> 3) == 30             ? 4
+                                                       : 0;
+    ASSERT_NE(n, 0u) << "byte " << i << ": " << static_cast<int>(b);
+    ASSERT_LE(i + n, csv.size());
+    for (std::size_t k = 1; k < n; ++k)
+      ASSERT_EQ(static_cast<unsigned char>(csv[i + k]) >> 6, 2) << "byte " << i + k;
+    i += n;
+  }
+}
+
 }  // namespace
 }  // namespace ntvarm
