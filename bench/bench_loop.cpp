@@ -88,8 +88,8 @@ json run_loop(const std::string& bin, unsigned domain, const std::string& mode, 
   std::vector<std::string> peer_args{"--domain", std::to_string(domain),
                                      mode == "lockstep" ? "--trivial" : "--kp=0"};
   if (mode == "realtime") {
-    plant_args.insert(plant_args.end(),
-                      {"--rt-priority", std::to_string(rt_priority), "--cpu", std::to_string(cpu)});
+    plant_args.insert(plant_args.end(), {"--realtime-priority", std::to_string(rt_priority), "--realtime-cpu",
+                                         std::to_string(cpu)});
     peer_args.insert(peer_args.end(),
                      {"--rt-priority", std::to_string(rt_priority), "--cpu", std::to_string(cpu)});
   }

@@ -275,7 +275,7 @@ json null_phase(const tp::Participant& p, const Settings& s, int round) {
 json record_phase(const tp::Participant& p, const Settings& s, int round) {
   const std::string stem = s.dir + "/record_" + std::to_string(round);
   auto child = start(s.bin + "/recorder",
-                     {"record", "--domain", std::to_string(s.domain), "-o", stem + ".mcap", "--topics",
+                     {"record", "--domain", std::to_string(s.domain), "--output", stem + ".mcap", "--topics",
                       "ntvarm/joint_state"},
                      stem + ".out", stem + ".log");
   const Published pub = publish(p, s.joints, s.seconds, s.messages, child->pid());

@@ -7,8 +7,9 @@ target_include_directories(ntvarm_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(ntvarm_node_common PUBLIC ntvarm_core spdlog::spdlog yaml-cpp)
 
 # ntvarm_node_bus: what the node executables share on top of the transport (which the DDS-free users of
-# ntvarm_node_common do not link): the common command-line options and the NodeStatus writer.
-add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_writer.cpp)
+# ntvarm_node_common do not link): the common command-line options, the options generated from a declared
+# configuration and the NodeStatus writer.
+add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_writer.cpp src/config_options.cpp)
 target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport CLI11::CLI11)
 
 # ntvarm_node_identity: which node wrote a sample (discovery's announced names), for the nodes' input filters.

@@ -1,6 +1,11 @@
 add_subdirectory(sim)
 find_package(nlohmann_json REQUIRED)
 
+# ntvarm_plant_config: the plant's declared configuration (read by the launcher as well as the node).
+add_library(ntvarm_plant_config STATIC src/plant_config.cpp)
+target_include_directories(ntvarm_plant_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntvarm_plant_config PUBLIC ntvarm_node_common)
+
 # ntvarm_plant: the plant node's logic (command gate and intake, rogue writers, safe hold, noise, events, the
 # bus, the two loops, the log and the summary); the executable is a thin command-line front.
 add_library(ntvarm_plant STATIC
@@ -23,7 +28,7 @@ add_library(ntvarm_plant STATIC
   src/realtime_loop.cpp
   src/plant_node.cpp)
 target_include_directories(ntvarm_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ntvarm_plant PUBLIC ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common ntvarm_node_bus
+target_link_libraries(ntvarm_plant PUBLIC ntvarm_plant_config ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common ntvarm_node_bus
                                    PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(plant_node main.cpp)

@@ -1,6 +1,7 @@
 // recorder: record a DDS domain into MCAP, play it back, inspect, export and repair recordings.
-//   recorder record -o FILE [--domain D] [--topics REGEX] [--compression zstd|lz4|none] [--split-size BYTES]
-//                   [--split-duration S] [--duration S] [--paused]
+//   recorder record --output FILE [--domain D] [--topics REGEX] [--compression zstd|lz4|none] [--split-size
+//   B]
+//                   [--split-duration S] [--duration S] [--paused]   (or --config FILE: record_config.hpp)
 //   recorder play FILE [--rate X] [--loop] [--start-offset S] [--topics REGEX] [--remap FROM=TO]...
 //   [--paused]
 //                 [--realtime-priority P] [--spin-us U]
@@ -21,7 +22,10 @@
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/recover.hpp"
 #include "ntvarm/node/common_node_options.hpp"
+#include "ntvarm/node/config_archives.hpp"
+#include "ntvarm/node/config_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/csv_export.hpp"
@@ -29,6 +33,7 @@
 #include "ntvarm/recorder/lockstep_replay.hpp"
 #include "ntvarm/recorder/play.hpp"
 #include "ntvarm/recorder/record.hpp"
+#include "ntvarm/recorder/record_config.hpp"
 
 namespace rec = ntvarm::recorder;
 
@@ -95,30 +100,16 @@ int main(int argc, char** argv) {
   common.domain = ntvarm::domain_from_environment(0);
   ntvarm::add_bus_options(app, common);
 
-  rec::RecordOptions ro;
-  std::string compression = "zstd";
-  bool no_default_topics = false;
+  rec::RecordConfig rc;
   CLI::App* record = app.add_subcommand("record", "record the domain's topics into MCAP");
-  record->add_option("-o,--output", ro.output, "output file (a stem when splitting)")->required();
+  record->fallthrough();  // --no-loopback after `record`, as the launcher writes the common flags
   record->add_option("--domain", common.domain, "DDS domain id");
-  record->add_option("--topics", ro.topics_regex, "record only topics matching this regex (whole name)");
-  record->add_option("--compression", compression, "zstd, lz4 or none")->capture_default_str();
-  record->add_option("--split-size", ro.split_bytes, "start a new file after this many bytes");
-  record->add_option("--split-duration", ro.split_duration_s, "start a new file after this many seconds");
-  record->add_option("--duration", ro.duration_s, "stop after this many seconds (0: on SIGINT/SIGTERM)");
-  int batch_ms = 0;
-  record
-      ->add_option("--batch-ms", batch_ms,
-                   "take at most once per this many ms (fewer wake-ups; log times later by up to as much)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1000));
-  std::string summary_path;
-  record->add_option("--summary", summary_path,
-                     "write the summary JSON (counts and writer QoS per topic) here too");
-  record->add_flag("--paused", ro.start_paused, "start paused (SIGUSR2 resumes)");
-  record->add_flag(
-      "--no-default-topics", no_default_topics,
-      "subscribe only through discovery (no readers on the known types' default topics up front)");
+  std::string config_file;
+  record->add_option("--config", config_file,
+                     "YAML configuration (`ntv describe node recorder`); options given as well override it");
+  unsigned restart = 0;
+  record->add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
+  const ntvarm::ConfigOptions record_flags(*record, rc);
 
   rec::PlayOptions po;
   rec::LockstepReplayOptions lo;
@@ -180,16 +171,28 @@ int main(int argc, char** argv) {
     rec::RunControl control;
     rec::install_signal_handlers(control);
     if (*record) {
+      if (!config_file.empty())
+        ntvarm::read_yaml(ntvarm::load_yaml_file(config_file), ntvarm::YamlFields(config_file), "", rc);
+      record_flags.apply(rc);
+      if (rc.output.empty()) throw std::invalid_argument("record: no output file (--output or output:)");
+      rec::RecordOptions ro;
+      ro.output = ntvarm::restart_output_path(rc.output, restart);
+      ro.topics_regex = rc.settings.topics;
+      ro.compression = compression_from(rc.settings.compression);
+      ro.split_bytes = rc.settings.split_size;
+      ro.split_duration_s = rc.settings.split_duration;
+      ro.subscribe_default_topics = rc.settings.default_topics;
+      ro.duration_s = rc.duration;
+      ro.start_paused = rc.paused;
+      ro.batch = std::chrono::milliseconds(rc.settings.batch_ms);
       ro.domain_id = common.domain;
       ro.loopback = common.loopback();
       ro.participant = common.participant();
-      ro.compression = compression_from(compression);
-      ro.subscribe_default_topics = !no_default_topics;
-      ro.batch = std::chrono::milliseconds(batch_ms);
       ro.log = log_line;
       const rec::RecordSummary s = rec::record(ro, control);
       const std::string summary = s.to_json();
       std::printf("%s\n", summary.c_str());
+      const std::string summary_path = ntvarm::restart_output_path(rc.summary, restart);
       if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, summary);
       return 0;
     }

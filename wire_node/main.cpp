@@ -8,7 +8,9 @@
 #include <exception>
 
 #include "ntvarm/node/common_node_options.hpp"
+#include "ntvarm/node/config_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/wire/wire_node.hpp"
 
 namespace {
@@ -18,7 +20,8 @@ Topics: a relay of direction `state` reads TOPIC and writes PREFIX+TOPIC (plant 
 wire); `command` reads PREFIX+TOPIC and writes TOPIC. Start the nodes behind the wire with
   --remap ntvarm/joint_state=wire/ntvarm/joint_state --remap ntvarm/joint_command=wire/ntvarm/joint_command
 Default relays: ntvarm/joint_state@state and ntvarm/joint_command@command, unimpaired. Other ntvarm types
-may be relayed (--relay TOPIC@DIRECTION[:TYPE]) and are passed on unimpaired.
+may be relayed (--relay TOPIC@DIRECTION[:TYPE]) and are passed on unimpaired. Configuration keys:
+`ntv describe node wire`.
 
 Impairment settings (SETTINGS = key=value[,key=value...]; durations 0.002, 2ms, 500us, 5steps (x --dt);
 probabilities 0.05 or 5%):
@@ -39,8 +42,8 @@ Modes:
   realtime   delays in wall-clock time: each sample is released at its send time (DDS source timestamp)
              + its drawn delay, from a timer queue, so the hop into the wire is part of the delay; loss,
              duplication and reordering act on the real samples. The wire's writers keep the last 64
-             samples (a slow reader loses the oldest instead of stalling the link). --rt-priority runs the
-             node at SCHED_FIFO; the summary reports how late releases left (release_lateness_us) and lists
+             samples (a slow reader loses the oldest instead of stalling the link). --realtime-priority runs
+             the node at SCHED_FIFO; the summary reports how late releases left (release_lateness_us) and lists
              those more than 20 ms late (late_releases: the machine did not run the wire or the sender).
   lockstep   the plant waits for the command of step k, so nothing can be held back in time. Each input j
              gets an arrival step j + round(delay_j / dt) unless lost; on the input of step k the wire
@@ -61,69 +64,43 @@ int main(int argc, char** argv) {
       "wire_node: relays topics between the plant side and the nodes behind the wire, with seeded "
       "impairments (delay/jitter, loss, burst loss, duplication, reordering, noise, rate limit)"};
   app.footer(kFooter);
-  std::string config_file, mode, prefix;
+  std::string config_file;
   std::vector<std::string> relay_options, impair_options, state_settings, command_settings;
-  double dt = 0.0, status_period = 0.0, start_timeout = -1.0, start_settle = -1.0, duration = -1.0;
-  long long seed = -1, status_every = -1, expect_far = -1, rt_priority = -1;
   bool check_only = false;
+  unsigned restart = 0;
   ntvarm::wire::WireNodeOptions o;
-  app.add_option("--config", config_file, "YAML configuration (keys: see ntvarm/wire/wire_config.hpp)");
+  app.add_option("--config", config_file,
+                 "YAML configuration (`ntv describe node wire`); options given as well override it");
+  app.add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
   ntvarm::CommonNodeOptions common;  // no --remap: the wire's topics are its configuration's
   common.name_help = "node name (default wire)";
   ntvarm::add_identity_options(app, common);
   ntvarm::add_bus_options(app, common);
-  app.add_option("--mode", mode,
-                 "lockstep (delays in steps, deterministic) or realtime (wall clock); default "
-                 "lockstep");
-  app.add_option("--dt", dt,
-                 "the plant's step [s] (lockstep delays in steps of dt; the unit 'steps'); "
-                 "default 0.001");
-  app.add_option("--seed", seed, "seed of every random draw (default 1)");
-  app.add_option("--prefix", prefix, "topic prefix behind the wire (default wire/)");
+  ntvarm::add_log_level_option(app, common);
+  const ntvarm::ConfigOptions flags(app, o.config);
   app.add_option("--relay", relay_options, "TOPIC@DIRECTION[:TYPE]: relay another topic (repeatable)");
   app.add_option("--impair", impair_options, "TOPIC[@DIRECTION]:SETTINGS: impair a relay (repeatable)");
   app.add_option("--state", state_settings, "SETTINGS for ntvarm/joint_state@state (= --impair ...)");
   app.add_option("--command", command_settings, "SETTINGS for ntvarm/joint_command@command");
-  app.add_option("--status-period", status_period, "realtime: s between WireStatus samples (default 1)");
-  app.add_option("--status-every", status_every,
-                 "lockstep: inputs between WireStatus samples (default 1000)");
-  app.add_option("--expect-far", expect_far,
-                 "peers behind the wire to wait for per required relay (default 1)");
-  app.add_option("--start-timeout", start_timeout, "s to wait for them (default 30)");
-  app.add_option("--start-settle", start_settle,
-                 "s between seeing them and opening the plant side (default 0.3)");
-  app.add_option("--duration", duration, "wall s to run; 0: until the plant finishes (default 0)");
-  app.add_option("--rt-priority", rt_priority, "realtime mode: run at SCHED_FIFO priority 1..99 (0: normal)");
-  app.add_option("--summary", o.summary_path, "write the summary JSON (counts per relay) here too");
   app.add_flag("--check", check_only, "validate the configuration, print it resolved (JSON) and exit");
-  ntvarm::add_log_level_option(app, common);
   CLI11_PARSE(app, argc, argv);
 
   try {
     namespace w = ntvarm::wire;
-    const std::optional<double> dt_override = app.count("--dt") ? std::optional(dt) : std::nullopt;
     w::WireConfig& c = o.config;
+    const auto options = [&](w::WireConfig& config) { flags.apply(config); };
     if (!config_file.empty()) {
-      c = w::load_wire_config(config_file, dt_override);
-    } else if (dt_override) {
-      c.dt = *dt_override;
+      c = w::load_wire_config(config_file, options);
+    } else {
+      options(c);
     }
     if (!common.name.empty()) c.name = common.name;
-    if (!mode.empty()) c.mode = w::parse_mode(mode);
-    if (seed >= 0) c.seed = static_cast<std::uint64_t>(seed);
-    if (!prefix.empty()) c.prefix = prefix;
-    if (app.count("--status-period")) c.status_period = status_period;
-    if (status_every >= 0) c.status_every = static_cast<std::uint64_t>(status_every);
-    if (expect_far >= 0) c.expect_far = static_cast<int>(expect_far);
-    if (start_timeout >= 0.0) c.start_timeout = start_timeout;
-    if (start_settle >= 0.0) c.start_settle = start_settle;
-    if (duration >= 0.0) c.duration = duration;
-    if (rt_priority >= 0) c.realtime_priority = static_cast<int>(rt_priority);
     for (const auto& r : relay_options) w::add_relay_option(c, r);
     for (const auto& s : state_settings) w::apply_impair_option(c, "ntvarm/joint_state@state:" + s);
     for (const auto& s : command_settings) w::apply_impair_option(c, "ntvarm/joint_command@command:" + s);
     for (const auto& i : impair_options) w::apply_impair_option(c, i);
     c.resolve();
+    o.summary_path = ntvarm::restart_output_path(c.summary, restart);
     ntvarm::setup_node_logging(c.name, common.log_level);
     o.domain_id = common.domain_id(app);
     o.loopback = common.loopback();

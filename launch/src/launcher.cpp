@@ -30,6 +30,7 @@
 #include "ntvarm/launch/recording_contents.hpp"
 #include "ntvarm/launch/run_metrics.hpp"
 #include "ntvarm/launch/run_verdict.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::launch {
@@ -129,32 +130,19 @@ struct RunningNode {
   std::uint64_t restarts = 0;
 };
 
-// A restarted node writes its files next to its predecessor's ("commands.csv" -> "commands.restart1.csv"),
-// and a controller resumes the adaptive state its predecessor saved (save_state_every in its configuration).
+// A restarted node starts again on the same configuration file with --restart N: it writes its files next to
+// its predecessor's ("commands.csv" -> "commands.restart1.csv") and a controller resumes the adaptive state
+// its predecessor saved. A node without a file of its own (the viewer) has its summary path renamed so.
 std::vector<std::string> restart_args(const NodeSpec& spec, std::uint64_t restart) {
   std::vector<std::string> args = spec.args;
-  std::string saved_state;
+  if (!spec.config_file.empty()) {
+    args.insert(args.end(), {"--restart", std::to_string(restart)});
+    return args;
+  }
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (flag == "--log-commands" || flag == "--log" || flag == "-o" || flag == "--summary") {
-      fs::path path(args[i + 1]);
-      args[i + 1] = (path.parent_path() / (path.stem().string() + ".restart" + std::to_string(restart) +
-                                           path.extension().string()))
-                        .string();
-    }
-    if (flag == "--save-state") saved_state = args[i + 1];
+    if (args[i] == "--summary")
+      args[i + 1] = restart_output_path(args[i + 1], static_cast<unsigned>(restart));
   }
-  if (spec.role == NodeRole::controller && !saved_state.empty() && fs::exists(saved_state)) {
-    bool replaced = false;
-    for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-      if (args[i] == "--load-state") {
-        args[i + 1] = saved_state;
-        replaced = true;
-      }
-    }
-    if (!replaced) args.insert(args.end(), {"--load-state", saved_state});
-  }
-  if (!spec.config_file.empty()) args.insert(args.end(), {"--restart", std::to_string(restart)});
   return args;
 }
 
@@ -295,7 +283,10 @@ class NodeSetRun {
       n.exit = n.process->poll_exit();
       if (!n.exit) continue;
       drain(n);
-      print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
+      if (o_.verbose || !n.exit->success()) {
+        print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + "; logs/" + n.spec.name +
+              ".log)");
+      }
       if (n.stop_sent) continue;
       const bool failed = !n.exit->success() || (!n.spec.stops_by_itself && !plant_done);
       if (failed && !plant_done && supervised(n)) {
@@ -389,8 +380,18 @@ class NodeSetRun {
   void emit(RunningNode& n, const std::string& line) {
     ++lines_seen_[n.spec.name];
     n.log << line << std::endl;  // flushed: the log shows a live run
+    if (!o_.verbose && !is_warning(line)) return;
     // spdlog lines already carry "[name]"; others (JSON summaries, tools) get it here.
     print(line.find("[" + n.spec.name + "]") != std::string::npos ? line : "[" + n.spec.name + "] " + line);
+  }
+
+  // A line the console shows without --verbose: spdlog's warning and error levels, and the "error:" lines of
+  // the nodes that log without spdlog (wire_node, recorder).
+  static bool is_warning(const std::string& line) {
+    for (const char* mark : {"[warning]", "[error]", "[critical]", "error:", "warning:"}) {
+      if (line.find(mark) != std::string::npos) return true;
+    }
+    return false;
   }
 
   void pump(std::chrono::milliseconds timeout) {
@@ -462,7 +463,8 @@ class NodeSetRun {
         n.exit = n.process->poll_exit();
         if (n.exit) {
           drain(n);
-          print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
+          if (o_.verbose || !n.exit->success())
+            print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() + ")");
         }
       }
     };

@@ -8,6 +8,7 @@
 
 #include "ntvarm/launch/placement.hpp"
 #include "ntvarm/node/config_archives.hpp"
+#include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -17,15 +18,6 @@ std::string number(double v) {
   s.precision(17);
   s << v;
   return s.str();
-}
-
-std::string joined(const std::vector<double>& v) {
-  std::string out;
-  for (double x : v) {
-    if (!out.empty()) out += ',';
-    out += number(x);
-  }
-  return out;
 }
 
 void write_file(const YAML::Node& node, const std::string& path) {
@@ -88,26 +80,27 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
                                std::uint32_t domain, const std::vector<int>& cpus) {
   std::vector<NodeSpec> nodes;
   const std::string dom = std::to_string(domain);
-  const std::string mode = s.lockstep ? "lockstep" : "realtime";
   const auto common = [&](std::vector<std::string>& a) {
     a.insert(a.end(), {"--domain", dom});
     if (!files.run_id.empty()) a.insert(a.end(), {"--run-id", files.run_id});
     if (!s.loopback) a.push_back("--no-loopback");
     if (!s.security_dir.empty()) a.insert(a.end(), {"--security", s.security_dir});
   };
-  if (s.recorder) {
-    NodeSpec n{"recorder", NodeRole::recorder, bin_dir + "/recorder", {"record"}, false, {}, {}};
-    n.args.insert(n.args.end(), {"-o", files.path("recording.mcap"), "--topics", s.recorder->topics,
-                                 "--compression", s.recorder->compression, "--domain", dom, "--summary",
-                                 files.path("recorder_summary.json")});
-    if (!s.loopback) n.args.insert(n.args.begin(), "--no-loopback");
-    if (!files.run_id.empty()) n.args.insert(n.args.end(), {"--run-id", files.run_id});
-    if (!s.security_dir.empty())
-      n.args.insert(n.args.end(), {"--name", "recorder", "--security", s.security_dir});
-    // Lockstep: the recorder takes in batches (a lockstep recording's log times carry no timing).
-    if (s.lockstep) n.args.insert(n.args.end(), {"--batch-ms", "2"});
-    nodes.push_back(std::move(n));
-  }
+  // A node with a file of its own: --config plus the common flags (a restart adds --restart N).
+  const auto configured = [&](const char* name, NodeRole role, const char* program, bool stops_by_itself,
+                              std::vector<std::string> subcommand = {}) {
+    NodeSpec n{name,
+               role,
+               bin_dir + "/" + program,
+               std::move(subcommand),
+               stops_by_itself,
+               {},
+               files.path(std::string(name) + ".yaml")};
+    common(n.args);
+    n.args.insert(n.args.end(), {"--name", name, "--config", n.config_file});
+    return n;
+  };
+  if (s.recorder) nodes.push_back(configured("recorder", NodeRole::recorder, "recorder", false, {"record"}));
   if (s.viz) {
     NodeSpec n{"viz", NodeRole::viz, bin_dir + "/viz_node", {}, false, {}, {}};
     common(n.args);
@@ -120,73 +113,20 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
                                  "--summary", files.path("viz_summary.json")});
     nodes.push_back(std::move(n));
   }
-  if (s.wire) {
-    NodeSpec n{"wire", NodeRole::wire, bin_dir + "/wire_node", {}, true, {},
-               {}};  // ends when the plant finishes
-    common(n.args);
-    n.args.insert(n.args.end(), {"--name", "wire", "--mode", mode, "--dt", number(s.dt), "--config",
-                                 files.path("wire.yaml"), "--seed", std::to_string(s.seed + 1000), "--prefix",
-                                 kWirePrefix, "--summary", files.path("wire_summary.json")});
-    nodes.push_back(std::move(n));
-  }
+  if (s.wire) nodes.push_back(configured("wire", NodeRole::wire, "wire_node", true));  // ends with the plant
   if (s.estimator) {
-    NodeSpec n{"estimator", NodeRole::estimator, bin_dir + "/estimator_node", {}, true, {}, {}};
-    common(n.args);
-    n.args.insert(n.args.end(), {"--name", "estimator", "--config", files.path("estimator.yaml")});
+    NodeSpec n = configured("estimator", NodeRole::estimator, "estimator_node", true);
     add_peer_args(s, NodeRole::estimator, n.args);
     add_wire_remaps(s, n.args);
-    n.config_file = files.path("estimator.yaml");
     nodes.push_back(std::move(n));
   }
   {
-    NodeSpec n{"controller", NodeRole::controller, bin_dir + "/controller_node", {}, true, {}, {}};
-    common(n.args);
-    n.args.insert(n.args.end(), {"--name", "controller", "--config", files.path("controller.yaml")});
+    NodeSpec n = configured("controller", NodeRole::controller, "controller_node", true);
     add_peer_args(s, NodeRole::controller, n.args);
     add_wire_remaps(s, n.args);
-    n.config_file = files.path("controller.yaml");
     nodes.push_back(std::move(n));
   }
-  {
-    NodeSpec n{"plant", NodeRole::plant, bin_dir + "/plant_node", {}, true, {}, {}};
-    common(n.args);
-    const PlantSpec& p = s.plant;
-    n.args.insert(n.args.end(), {"--name",
-                                 "plant",
-                                 "--robot",
-                                 s.robot,
-                                 "--mode",
-                                 mode,
-                                 "--dt",
-                                 number(s.dt),
-                                 "--duration",
-                                 number(s.duration),
-                                 "--source",
-                                 "controller",
-                                 "--seed",
-                                 std::to_string(s.seed),
-                                 "--log",
-                                 files.path("plant.csv"),
-                                 "--summary",
-                                 files.path("plant_summary.json"),
-                                 "--expect-controllers",
-                                 "1"});
-    if (!p.q0.empty()) n.args.insert(n.args.end(), {"--q0", joined(p.q0)});
-    if (!p.qd0.empty()) n.args.insert(n.args.end(), {"--qd0", joined(p.qd0)});
-    if (!p.torque_limit.empty()) n.args.insert(n.args.end(), {"--torque-limit", joined(p.torque_limit)});
-    if (p.hold_after) n.args.insert(n.args.end(), {"--hold-after", std::to_string(*p.hold_after)});
-    if (!p.hold_mode.empty()) n.args.insert(n.args.end(), {"--hold-mode", p.hold_mode});
-    if (p.noise != "none") {
-      n.args.insert(n.args.end(),
-                    {"--noise", p.noise, "--noise-q", number(p.noise_q), "--noise-qd", number(p.noise_qd)});
-    }
-    for (const PayloadChangeSpec& c : p.payload_changes) {
-      n.args.insert(n.args.end(), {"--payload-change",
-                                   number(c.time) + ":" + std::to_string(c.link) + ":" + number(c.mass)});
-    }
-    if (!p.disturbances.empty()) n.args.insert(n.args.end(), {"--events", files.path("plant_events.yaml")});
-    nodes.push_back(std::move(n));
-  }
+  nodes.push_back(configured("plant", NodeRole::plant, "plant_node", true));
   if (s.scheduling) {
     const std::map<NodeRole, Placement> plan = realtime_placement(
         s.scheduling->placement, s.scheduling->priority, cpus.empty() ? usable_cpus() : cpus);
@@ -201,15 +141,13 @@ YAML::Node controller_file(const Scenario& s, const RunFiles& files) {
   // A restarted controller blends in from the torque the plant holds with, which it computes from the hold
   // mode: it gets the plant's, so the two cannot disagree (a disagreement is a torque jump at the take-over).
   YAML::Node controller = YAML::Clone(s.controller_yaml);
-  if (!s.plant.hold_mode.empty()) {
-    if (const YAML::Node given = controller["takeover_hold_mode"];
-        given && given.IsScalar() && given.as<std::string>() != s.plant.hold_mode) {
-      throw std::invalid_argument("controller.takeover_hold_mode '" + given.as<std::string>() +
-                                  "' differs from plant.hold_mode '" + s.plant.hold_mode +
-                                  "' (leave it out: the launcher passes the plant's)");
-    }
-    controller["takeover_hold_mode"] = s.plant.hold_mode;
+  if (const YAML::Node given = controller["takeover_hold_mode"];
+      given && given.IsScalar() && given.as<std::string>() != s.plant.hold_mode) {
+    throw std::invalid_argument("controller.takeover_hold_mode '" + given.as<std::string>() +
+                                "' differs from plant.hold_mode '" + s.plant.hold_mode +
+                                "' (leave it out: the launcher passes the plant's)");
   }
+  controller["takeover_hold_mode"] = s.plant.hold_mode;
   if (s.estimator) controller["estimate_every"] = s.estimator->settings.every;
   controller::ControllerRunConfig run;
   run.robot = s.robot;
@@ -236,22 +174,54 @@ YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
   return write_yaml(c);
 }
 
+YAML::Node plant_file(const Scenario& s, const RunFiles& files) {
+  plant::PlantNodeConfig c;
+  c.settings = s.plant;
+  c.robot = s.robot;
+  c.mode = s.lockstep ? "lockstep" : "realtime";
+  c.dt = s.dt;
+  c.duration = s.duration;
+  c.seed = s.seed;
+  c.source = "controller";
+  c.expect_controllers = 1;
+  c.log = files.path("plant.csv");
+  c.summary = files.path("plant_summary.json");
+  return plant::write_plant_config(c);
+}
+
+YAML::Node recorder_file(const Scenario& s, const RunFiles& files) {
+  recorder::RecordConfig c;
+  if (s.recorder) c.settings = *s.recorder;
+  // Lockstep: the recorder takes in batches (a lockstep recording's log times carry no timing).
+  if (s.lockstep) c.settings.batch_ms = 2;
+  c.output = files.path("recording.mcap");
+  c.summary = files.path("recorder_summary.json");
+  return write_yaml(c);
+}
+
+YAML::Node wire_file(const Scenario& s, const RunFiles& files) {
+  // The section's relays as given (wire_node reads their "steps" with this dt); the top level is the
+  // launcher's where it decides (mode, dt, seed, prefix, outputs), the section's elsewhere.
+  const YAML::Node section = s.wire ? s.wire->config : YAML::Node();
+  wire::WireConfig c = wire::parse_wire_config(section, YamlFields("wire"), [&](wire::WireConfig& w) {
+    w.name = "wire";
+    w.mode = s.lockstep ? wire::Mode::lockstep : wire::Mode::realtime;
+    w.dt = s.dt;
+    w.seed = s.seed + 1000;
+    w.prefix = kWirePrefix;
+    w.summary = files.path("wire_summary.json");
+  });
+  YAML::Node node = write_yaml(c);
+  if (section && section["relays"]) node["relays"] = YAML::Clone(section["relays"]);
+  return node;
+}
+
 void write_node_files(const Scenario& s, const RunFiles& files) {
   write_file(controller_file(s, files), files.path("controller.yaml"));
+  write_file(plant_file(s, files), files.path("plant.yaml"));
   if (s.estimator) write_file(estimator_file(s, files), files.path("estimator.yaml"));
-  if (s.wire) write_file(s.wire->config, files.path("wire.yaml"));
-  if (!s.plant.disturbances.empty()) {
-    YAML::Node events;
-    for (const DisturbanceSpec& d : s.plant.disturbances) {
-      YAML::Node item;
-      item["start"] = d.start;
-      item["stop"] = d.stop;
-      item["frequency"] = d.frequency;
-      for (double a : d.amplitude) item["amplitude"].push_back(a);
-      events["disturbances"].push_back(item);
-    }
-    write_file(events, files.path("plant_events.yaml"));
-  }
+  if (s.recorder) write_file(recorder_file(s, files), files.path("recorder.yaml"));
+  if (s.wire) write_file(wire_file(s, files), files.path("wire.yaml"));
 }
 
 }  // namespace ntvarm::launch

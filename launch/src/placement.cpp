@@ -89,16 +89,16 @@ void apply_placement(NodeSpec& n, const Placement& p) {
   const auto add = [&](std::initializer_list<std::string> a) { n.args.insert(n.args.end(), a); };
   switch (n.role) {
     case NodeRole::plant:
-      add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
+      add({"--realtime-priority", std::to_string(p.priority), "--realtime-cpu", std::to_string(p.own_cpu)});
       if (p.state_write_priority > 0) add({"--state-write-priority", std::to_string(p.state_write_priority)});
-      if (p.priority == 0) add({"--no-mlock"});  // locked memory is for a node that runs at SCHED_FIFO
+      if (p.priority == 0) add({"--no-lock-memory"});  // locked memory is for a node that runs at SCHED_FIFO
       break;
     case NodeRole::controller:
       if (p.priority > 0 || p.own_cpu >= 0)
         add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
       break;
     case NodeRole::wire:
-      if (p.priority > 0) add({"--rt-priority", std::to_string(p.priority)});
+      if (p.priority > 0) add({"--realtime-priority", std::to_string(p.priority)});
       break;
     case NodeRole::estimator:
     case NodeRole::recorder:

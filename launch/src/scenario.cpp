@@ -69,85 +69,6 @@ std::string resolve_robot(const YamlFields& f, const YAML::Node& node, const std
   return robot;
 }
 
-double positive(const YamlFields& f, const YAML::Node& node, const std::string& key) {
-  const double v = f.number(node, key);
-  if (v <= 0.0) f.fail(node, key, "must be positive");
-  return v;
-}
-
-std::vector<double> joint_values(const YamlFields& f, const YAML::Node& node, const std::string& key,
-                                 std::size_t dof, bool one_allowed) {
-  std::vector<double> v = f.numbers(node, key);
-  if (v.size() != dof && !(one_allowed && v.size() == 1)) {
-    f.fail(node, key,
-           "expected " + std::string(one_allowed ? "one value or " : "") + std::to_string(dof) +
-               " values (one per joint), got " + std::to_string(v.size()));
-  }
-  return v;
-}
-
-PlantSpec parse_plant(const YamlFields& f, const YAML::Node& node, std::size_t dof) {
-  PlantSpec p;
-  f.only_keys(
-      node, "plant",
-      {"q0", "qd0", "torque_limit", "hold_after", "hold_mode", "noise", "payload_changes", "disturbances"});
-  if (node["q0"]) p.q0 = joint_values(f, node["q0"], "plant.q0", dof, false);
-  if (node["qd0"]) p.qd0 = joint_values(f, node["qd0"], "plant.qd0", dof, false);
-  if (node["torque_limit"]) {
-    p.torque_limit = joint_values(f, node["torque_limit"], "plant.torque_limit", dof, true);
-    for (double t : p.torque_limit) {
-      if (t <= 0.0) f.fail(node["torque_limit"], "plant.torque_limit", "must be positive");
-    }
-  }
-  if (node["hold_after"]) p.hold_after = f.count(node["hold_after"], "plant.hold_after");
-  if (node["hold_mode"]) {
-    p.hold_mode = f.text(node["hold_mode"], "plant.hold_mode");
-    if (p.hold_mode != "gravity" && p.hold_mode != "zero")
-      f.fail(node["hold_mode"], "plant.hold_mode", "expected gravity or zero");
-  }
-  if (const YAML::Node n = node["noise"]) {
-    f.only_keys(n, "plant.noise", {"type", "q", "qd"});
-    p.noise = f.text(f.required(n, "plant.noise", "type"), "plant.noise.type");
-    if (p.noise != "none" && p.noise != "uniform" && p.noise != "gaussian")
-      f.fail(n["type"], "plant.noise.type", "expected none, uniform or gaussian");
-    if (n["q"]) p.noise_q = f.number(n["q"], "plant.noise.q");
-    if (n["qd"]) p.noise_qd = f.number(n["qd"], "plant.noise.qd");
-    if (p.noise_q < 0.0) f.fail(n["q"], "plant.noise.q", "must not be negative");
-    if (p.noise_qd < 0.0) f.fail(n["qd"], "plant.noise.qd", "must not be negative");
-  }
-  if (const YAML::Node list = node["payload_changes"]) {
-    if (!list.IsSequence()) f.fail(list, "plant.payload_changes", "expected a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string where = "plant.payload_changes[" + std::to_string(i) + "]";
-      f.only_keys(list[i], where, {"time", "link", "mass"});
-      PayloadChangeSpec c;
-      c.time = f.number(f.required(list[i], where, "time"), where + ".time");
-      const std::uint64_t link = f.count(f.required(list[i], where, "link"), where + ".link");
-      if (link >= dof)
-        f.fail(list[i]["link"], where + ".link", "the robot has links 0.." + std::to_string(dof - 1));
-      c.link = static_cast<int>(link);
-      c.mass = positive(f, f.required(list[i], where, "mass"), where + ".mass");
-      p.payload_changes.push_back(c);
-    }
-  }
-  if (const YAML::Node list = node["disturbances"]) {
-    if (!list.IsSequence()) f.fail(list, "plant.disturbances", "expected a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string where = "plant.disturbances[" + std::to_string(i) + "]";
-      f.only_keys(list[i], where, {"start", "stop", "frequency", "amplitude"});
-      DisturbanceSpec d;
-      if (list[i]["start"]) d.start = f.number(list[i]["start"], where + ".start");
-      if (list[i]["stop"]) d.stop = f.number(list[i]["stop"], where + ".stop");
-      if (list[i]["frequency"]) d.frequency = f.number(list[i]["frequency"], where + ".frequency");
-      d.amplitude =
-          joint_values(f, f.required(list[i], where, "amplitude"), where + ".amplitude", dof, false);
-      if (d.stop <= d.start) f.fail(list[i], where, "stop must come after start");
-      p.disturbances.push_back(std::move(d));
-    }
-  }
-  return p;
-}
-
 EstimatorSpec parse_estimator(const YamlFields& f, const YAML::Node& node, std::size_t dof) {
   EstimatorSpec e;
   read_yaml(node, f, "estimator", e.settings, dof);
@@ -162,16 +83,10 @@ EstimatorSpec parse_estimator(const YamlFields& f, const YAML::Node& node, std::
   return e;
 }
 
-RecorderSpec parse_recorder(const YamlFields& f, const YAML::Node& node) {
-  RecorderSpec r;
-  if (node.IsNull()) return r;
-  f.only_keys(node, "recorder", {"topics", "compression"});
-  if (node["topics"]) r.topics = f.text(node["topics"], "recorder.topics");
-  if (node["compression"]) {
-    r.compression = f.text(node["compression"], "recorder.compression");
-    if (r.compression != "zstd" && r.compression != "lz4" && r.compression != "none")
-      f.fail(node["compression"], "recorder.compression", "expected zstd, lz4 or none");
-  }
+recorder::RecorderSettings parse_recorder(const YamlFields& f, const YAML::Node& node) {
+  recorder::RecorderSettings r;
+  r.topics = "ntvarm/.*|wire/.*";  // the loop's topics and the wire's side of them
+  read_yaml(node, f, "recorder", r);
   return r;
 }
 
@@ -336,7 +251,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     s.initial_controller_state = fs::absolute(path, ec).lexically_normal().string();
   }
   const std::size_t dof = s.model.dof();
-  if (root["plant"]) s.plant = parse_plant(f, root["plant"], dof);
+  if (root["plant"]) s.plant = plant::read_plant_settings(root["plant"], f, "plant", dof);
   s.controller_yaml = YAML::Clone(f.required(root, "", "controller"));
   s.controller = controller::parse_node_config(root["controller"], source, "controller.", &registry);
   for (const std::string& key : config::FieldNames::of(controller::ControllerRunConfig{})) {
@@ -382,7 +297,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
     s.wire = WireSpec{YAML::Clone(root["wire"])};
     // wire_node would refuse a bad section too, but only once started: check it here with its own parser.
     try {
-      wire::WireConfig config = wire::parse_wire_config(root["wire"], YamlFields(source, "wire."), s.dt);
+      wire::WireConfig config = wire::parse_wire_config(root["wire"], YamlFields(source, "wire."),
+                                                        [&](wire::WireConfig& w) { w.dt = s.dt; });
       config.resolve();
     } catch (const YamlError&) {
       throw;

@@ -60,11 +60,11 @@ void check_robot(const Scenario& s, const YAML::Node& root, const YamlFields& f)
 void check_initial_state(const Scenario& s, const YAML::Node& root, const YamlFields& f,
                          const ScenarioBounds& b) {
   const YAML::Node plant = at(root, "plant");
-  const auto within = [&](const std::vector<double>& v, double bound, const char* key, const char* unit) {
-    for (std::size_t j = 0; j < v.size(); ++j) {
-      if (std::abs(v[j]) > bound)
+  const auto within = [&](const Eigen::VectorXd& v, double bound, const char* key, const char* unit) {
+    for (Eigen::Index j = 0; j < v.size(); ++j) {
+      if (std::abs(v(j)) > bound)
         f.fail(at(plant, key), std::string("plant.") + key + "[" + std::to_string(j) + "]",
-               number(v[j]) + " is beyond +-" + number(bound) + " " + unit);
+               number(v(j)) + " is beyond +-" + number(bound) + " " + unit);
     }
   };
   within(s.plant.q0, b.max_position, "q0", "rad");

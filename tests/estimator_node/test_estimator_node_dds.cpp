@@ -207,7 +207,7 @@ TEST(EstimatorNodeDds, StaysBoundedWithoutExcitationAndWithNoise) {
   // A 1 s minimum-jerk move to 1 rad, then held: no excitation afterwards, only measurement noise.
   sc.trajectory = {"--trajectory", "minimum_jerk"};
   sc.duration = NTVARM_HOLD_SECONDS;
-  sc.plant_extra = {"--noise", "uniform", "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", "7"};
+  sc.plant_extra = {"--noise-type", "uniform", "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", "7"};
   const Result r = run(sc, domain_for(3));
   ASSERT_EQ(r.plant_exit, 0) << r.plant_summary;
   EXPECT_EQ(json_number(r.plant_summary, "steps"), sc.duration * 1000.0) << r.plant_summary;

@@ -14,6 +14,9 @@
 #include "ntvarm/launch/scenario.hpp"
 #include "ntvarm/launch/scenario_settings.hpp"
 #include "ntvarm/launch/sweep.hpp"
+#include "ntvarm/node/config_archives.hpp"
+#include "ntvarm/plant/plant_config.hpp"
+#include "ntvarm/recorder/record_config.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
@@ -123,7 +126,8 @@ std::string load(const YAML::Node& doc, const std::string& where) {
     return "sweep";
   }
   if (doc["relays"]) {
-    wire::WireConfig c = wire::parse_wire_config(doc, YamlFields(where), 0.001);
+    wire::WireConfig c =
+        wire::parse_wire_config(doc, YamlFields(where), [](wire::WireConfig& w) { w.dt = 0.001; });
     c.resolve();
     return "wire";
   }
@@ -144,6 +148,22 @@ std::string load(const YAML::Node& doc, const std::string& where) {
     }
     (void)parse_scenario(whole, where, (kRoot / "scenarios").string());  // where scenario files live
     return "scenario section";
+  }
+  // A node's own file: every key one its configuration declares.
+  const auto keys_of = [&](const std::vector<std::string>& names) {
+    for (const auto& kv : doc) {
+      if (std::find(names.begin(), names.end(), kv.first.as<std::string>()) == names.end()) return false;
+    }
+    return true;
+  };
+  if (keys_of(config::FieldNames::of(plant::PlantNodeConfig{}))) {
+    (void)plant::read_plant_config(doc, YamlFields(where));
+    return "plant node";
+  }
+  if (keys_of(config::FieldNames::of(recorder::RecordConfig{}))) {
+    recorder::RecordConfig c;
+    read_yaml(doc, YamlFields(where), "", c);
+    return "recorder node";
   }
   throw std::invalid_argument(
       "no loader takes this snippet (not a scenario, a section, a node file, a wire "

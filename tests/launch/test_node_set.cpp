@@ -22,6 +22,25 @@ controller: {controllers: [{type: pd_gravity}]}
                         "s.yaml", ".");
 }
 
+// The flags every node takes the same way (add_common_node_options) and --config.
+bool only_common_flags(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "record" && i == 0) continue;  // the recorder's subcommand
+    if (args[i] == "--no-loopback") continue;
+    for (const char* flag : {"--domain", "--run-id", "--security", "--name", "--config"}) {
+      if (args[i] == flag && i + 1 < args.size()) {
+        ++i;
+        goto next;
+      }
+    }
+    return false;
+  next:;
+  }
+  return true;
+}
+
+const RunFiles kRun{"/r", ""};
+
 bool has_pair(const std::vector<std::string>& args, const std::string& flag, const std::string& value) {
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == flag && args[i + 1] == value) return true;
@@ -30,7 +49,7 @@ bool has_pair(const std::vector<std::string>& args, const std::string& flag, con
 }
 
 TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
-  const auto nodes = node_set(parse(""), RunFiles{"/r"}, "/b", 17);
+  const auto nodes = node_set(parse(""), kRun, "/b", 17);
   ASSERT_EQ(nodes.size(), 2u);
   EXPECT_EQ(nodes[0].role, NodeRole::controller);
   EXPECT_EQ(nodes[1].role, NodeRole::plant);
@@ -39,15 +58,21 @@ TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
     EXPECT_TRUE(has_pair(n.args, "--domain", "17")) << n.name;
     EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--remap"), 0) << n.name;
   }
-  EXPECT_TRUE(has_pair(nodes[1].args, "--mode", "lockstep"));
-  EXPECT_TRUE(has_pair(nodes[1].args, "--dt", "0.001"));
-  EXPECT_TRUE(has_pair(nodes[1].args, "--seed", "7"));
-  EXPECT_TRUE(has_pair(nodes[1].args, "--source", "controller"));
+  // The plant takes everything but the common flags from its file.
+  EXPECT_TRUE(only_common_flags(nodes[1].args)) << testing::PrintToString(nodes[1].args);
+  EXPECT_EQ(nodes[1].config_file, "/r/plant.yaml");
+  const YAML::Node plant = plant_file(parse(""), kRun);
+  EXPECT_EQ(plant["mode"].as<std::string>(), "lockstep");
+  EXPECT_EQ(plant["dt"].as<double>(), 0.001);
+  EXPECT_EQ(plant["seed"].as<int>(), 7);
+  EXPECT_EQ(plant["source"].as<std::string>(), "controller");
+  EXPECT_EQ(plant["log"].as<std::string>(), "/r/plant.csv");
+  EXPECT_EQ(plant["summary"].as<std::string>(), "/r/plant_summary.json");
   // The controller takes everything else from its file, which the launcher completes.
   EXPECT_TRUE(has_pair(nodes[0].args, "--config", "/r/controller.yaml"));
   EXPECT_EQ(nodes[0].config_file, "/r/controller.yaml");
   EXPECT_FALSE(has_pair(nodes[0].args, "--mode", "lockstep"));
-  const YAML::Node file = controller_file(parse(""), RunFiles{"/r"});
+  const YAML::Node file = controller_file(parse(""), kRun);
   EXPECT_EQ(file["mode"].as<std::string>(), "lockstep");
   EXPECT_EQ(file["log_commands"].as<std::string>(), "/r/commands.csv");
   EXPECT_EQ(file["summary"].as<std::string>(), "/r/controller_summary.json");
@@ -63,7 +88,7 @@ TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
 TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   const auto nodes = node_set(parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\nplant: "
                                     "{noise: {type: uniform, q: 0.01}}\n"),
-                              RunFiles{"/r"}, "/b", 3);
+                              kRun, "/b", 3);
   ASSERT_EQ(nodes.size(), 5u);
   const std::vector<NodeRole> order{NodeRole::recorder, NodeRole::wire, NodeRole::estimator,
                                     NodeRole::controller, NodeRole::plant};
@@ -75,27 +100,39 @@ TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   EXPECT_EQ(std::count(nodes[4].args.begin(), nodes[4].args.end(), "--remap"), 0);
   EXPECT_TRUE(has_pair(nodes[2].args, "--config", "/r/estimator.yaml"));
   const Scenario full = parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\n");
-  const YAML::Node estimator = estimator_file(full, RunFiles{"/r"});
+  const YAML::Node estimator = estimator_file(full, kRun);
   EXPECT_EQ(estimator["every"].as<int>(), 5);
   EXPECT_EQ(estimator["method"].as<std::string>(), "qr");
   EXPECT_EQ(estimator["dt"].as<double>(), full.dt);
   EXPECT_EQ(estimator["log"].as<std::string>(), "/r/estimates.csv");
-  EXPECT_EQ(controller_file(full, RunFiles{"/r"})["estimate_every"].as<int>(), 5);
-  EXPECT_TRUE(has_pair(nodes[4].args, "--noise", "uniform"));
-  EXPECT_TRUE(has_pair(nodes[4].args, "--noise-q", "0.01"));
-  EXPECT_TRUE(has_pair(nodes[0].args, "-o", "/r/recording.mcap"));
+  EXPECT_EQ(controller_file(full, kRun)["estimate_every"].as<int>(), 5);
+  for (const auto* n : {&nodes[0], &nodes[1], &nodes[4]})
+    EXPECT_TRUE(only_common_flags(n->args)) << n->name << ": " << testing::PrintToString(n->args);
+  const YAML::Node plant = plant_file(parse("plant: {noise: {type: uniform, q: 0.01}}\n"), kRun);
+  EXPECT_EQ(plant["noise"]["type"].as<std::string>(), "uniform");
+  EXPECT_EQ(plant["noise"]["q"].as<double>(), 0.01);
+  const YAML::Node recorder = recorder_file(full, kRun);
+  EXPECT_EQ(recorder["output"].as<std::string>(), "/r/recording.mcap");
+  EXPECT_EQ(recorder["topics"].as<std::string>(), "ntvarm/.*|wire/.*");
+  EXPECT_EQ(recorder["summary"].as<std::string>(), "/r/recorder_summary.json");
+  const YAML::Node wire = wire_file(full, kRun);
+  EXPECT_EQ(wire["mode"].as<std::string>(), "lockstep");
+  EXPECT_EQ(wire["dt"].as<double>(), full.dt);
+  EXPECT_EQ(wire["seed"].as<int>(), 1007);
+  EXPECT_EQ(wire["prefix"].as<std::string>(), "wire/");
+  EXPECT_EQ(wire["summary"].as<std::string>(), "/r/wire_summary.json");
 }
 
 TEST(NodeSet, TheControllerIsToldThePlantsHoldModeForItsTakeOver) {
   namespace fs = std::filesystem;
   const RunFiles files{
-      (fs::temp_directory_path() / ("ntvarm_node_files_" + std::to_string(::getpid()))).string()};
+      (fs::temp_directory_path() / ("ntvarm_node_files_" + std::to_string(::getpid()))).string(), ""};
   fs::create_directories(files.dir);
   write_node_files(parse("plant: {hold_mode: zero}\n"), files);
   EXPECT_EQ(YAML::LoadFile(files.path("controller.yaml"))["takeover_hold_mode"].as<std::string>(), "zero");
-  // Left to the controller's default (gravity, the plant's default) when the scenario names no hold mode.
+  // The plant's default (gravity) when the scenario names no hold mode.
   write_node_files(parse(""), files);
-  EXPECT_FALSE(YAML::LoadFile(files.path("controller.yaml"))["takeover_hold_mode"]);
+  EXPECT_EQ(YAML::LoadFile(files.path("controller.yaml"))["takeover_hold_mode"].as<std::string>(), "gravity");
   // A controller told otherwise would blend from a torque the plant does not apply.
   const Scenario conflicting = parse_scenario(YAML::Load(R"(name: t
 robot: thesis2link
@@ -113,24 +150,26 @@ plant: {hold_mode: zero}
 // nodes keep their own defaults.
 TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
   const std::string full = "estimator: {}\nrecorder: {}\nwire: {}\nmode: realtime\n";
-  const auto nodes = node_set(parse(full + "scheduling: {priority: 50, placement: shared}\n"), RunFiles{"/r"},
-                              "/b", 3, {0, 1});
+  const auto nodes =
+      node_set(parse(full + "scheduling: {priority: 50, placement: shared}\n"), kRun, "/b", 3, {0, 1});
   ASSERT_EQ(nodes.size(), 5u);
   const NodeSpec &recorder = nodes[0], &wire = nodes[1], &estimator = nodes[2], &controller = nodes[3],
                  &plant = nodes[4];
-  EXPECT_TRUE(has_pair(plant.args, "--rt-priority", "52"));
-  EXPECT_TRUE(has_pair(plant.args, "--cpu", "1"));
+  EXPECT_TRUE(has_pair(plant.args, "--realtime-priority", "52"));
+  EXPECT_TRUE(has_pair(plant.args, "--realtime-cpu", "1"));
   EXPECT_TRUE(has_pair(plant.args, "--state-write-priority", "49"));
-  EXPECT_TRUE(has_pair(wire.args, "--rt-priority", "51"));
+  EXPECT_TRUE(has_pair(wire.args, "--realtime-priority", "51"));
   EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
   EXPECT_TRUE(has_pair(controller.args, "--rt-priority", "50"));
   EXPECT_TRUE(has_pair(controller.args, "--cpu", "1"));
   EXPECT_EQ(estimator.start_cpus, std::vector<int>{0});
   EXPECT_EQ(recorder.start_cpus, std::vector<int>{0});
 
-  for (const NodeSpec& n : node_set(parse(full), RunFiles{"/r"}, "/b", 3, {0, 1})) {
+  for (const NodeSpec& n : node_set(parse(full), kRun, "/b", 3, {0, 1})) {
     EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--rt-priority"), 0) << n.name;
     EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--cpu"), 0) << n.name;
+    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--realtime-priority"), 0) << n.name;
+    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--realtime-cpu"), 0) << n.name;
     EXPECT_TRUE(n.start_cpus.empty()) << n.name;
   }
 }

@@ -99,19 +99,19 @@ TEST(Placement, RefusesWhatCannotBePlaced) {
 
 TEST(Placement, NodesGetTheirOptions) {
   const auto plan = realtime_placement("one_cpu", 70, {0, 1});
-  NodeSpec plant{"plant", R::plant, "/b/plant_node", {}, true, {}};
+  NodeSpec plant{"plant", R::plant, "/b/plant_node", {}, true, {}, {}};
   apply_placement(plant, plan.at(R::plant));
-  EXPECT_TRUE(has_pair(plant.args, "--rt-priority", "72"));
-  EXPECT_TRUE(has_pair(plant.args, "--cpu", "1"));
+  EXPECT_TRUE(has_pair(plant.args, "--realtime-priority", "72"));
+  EXPECT_TRUE(has_pair(plant.args, "--realtime-cpu", "1"));
   EXPECT_TRUE(has_pair(plant.args, "--state-write-priority", "69"));
-  EXPECT_FALSE(has(plant.args, "--no-mlock"));
-  NodeSpec controller{"controller", R::controller, "/b/controller_node", {}, true, {}};
+  EXPECT_FALSE(has(plant.args, "--no-lock-memory"));
+  NodeSpec controller{"controller", R::controller, "/b/controller_node", {}, true, {}, {}};
   apply_placement(controller, plan.at(R::controller));
   EXPECT_TRUE(has_pair(controller.args, "--rt-priority", "70"));
   EXPECT_TRUE(has_pair(controller.args, "--cpu", "1"));
-  NodeSpec wire{"wire", R::wire, "/b/wire_node", {}, true, {}};
+  NodeSpec wire{"wire", R::wire, "/b/wire_node", {}, true, {}, {}};
   apply_placement(wire, plan.at(R::wire));
-  EXPECT_TRUE(has_pair(wire.args, "--rt-priority", "71"));
+  EXPECT_TRUE(has_pair(wire.args, "--realtime-priority", "71"));
   EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
   for (R r : {R::estimator, R::recorder}) {
     NodeSpec n{role_name(r), r, "/b/x", {}, true, {}, {}};
@@ -120,10 +120,10 @@ TEST(Placement, NodesGetTheirOptions) {
     EXPECT_EQ(n.start_cpus, std::vector<int>{1}) << role_name(r);
   }
   // Time-shared, the plant does not lock its memory (a locked heap is for a SCHED_FIFO node).
-  NodeSpec shared_plant{"plant", R::plant, "/b/plant_node", {}, true, {}};
+  NodeSpec shared_plant{"plant", R::plant, "/b/plant_node", {}, true, {}, {}};
   apply_placement(shared_plant, realtime_placement("none", 70, {0, 1}).at(R::plant));
-  EXPECT_TRUE(has_pair(shared_plant.args, "--rt-priority", "0"));
-  EXPECT_TRUE(has(shared_plant.args, "--no-mlock"));
+  EXPECT_TRUE(has_pair(shared_plant.args, "--realtime-priority", "0"));
+  EXPECT_TRUE(has(shared_plant.args, "--no-lock-memory"));
   EXPECT_FALSE(has(shared_plant.args, "--state-write-priority"));
 }
 

@@ -100,13 +100,14 @@ TEST(Scenario, MalformedRobotFileIsRefused) {
 }
 
 TEST(Scenario, ValuesAreCheckedAgainstTheRobot) {
-  EXPECT_NE(refusal(std::string(kValid) + "plant: {q0: [0, 0, 0]}\n").find("plant.q0: expected 2 values"),
+  EXPECT_NE(refusal(std::string(kValid) + "plant: {q0: [0, 0, 0]}\n")
+                .find("plant.q0: expected n values (n = 2), got 3"),
             std::string::npos);
   EXPECT_NE(refusal(std::string(kValid) + "plant: {payload_changes: [{time: 1, link: 2, mass: 1}]}\n")
                 .find("plant.payload_changes[0].link: the robot has links 0..1"),
             std::string::npos);
   EXPECT_NE(refusal(std::string(kValid) + "plant: {payload_changes: [{time: 1, link: 1, mass: -1}]}\n")
-                .find("mass: must be positive"),
+                .find("plant.payload_changes[0].mass: must be > 0"),
             std::string::npos);
   EXPECT_NE(
       refusal(std::string(kValid) + "estimator: {unknown_links: [5]}\n").find("estimator.unknown_links[0]"),

@@ -11,6 +11,7 @@
 #include "ntvarm/model/builtin_robots.hpp"
 #include "ntvarm/plant/command_gate.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
+#include "ntvarm/plant/plant_config.hpp"
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
 
@@ -68,14 +69,20 @@ TEST(MeasurementNoise, SeededAndBounded) {
   EXPECT_THROW(parse_noise_distribution("pink"), std::invalid_argument);
 }
 
-TEST(PlantEvents, LoadsYamlAndReportsErrorsWithLine) {
-  const std::string good = testing::TempDir() + "events_good.yaml";
-  std::ofstream(good) << "payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\n"
-                         "disturbances:\n  - {start: 1.0, stop: 2.0, amplitude: [1.5, 0.0]}\n"
-                         "noise: {distribution: uniform, position: 0.1, velocity: 0.1, seed: 9}\n";
-  const PlantEvents e = load_plant_events(good);
+TEST(PlantEvents, ReadFromThePlantFileWithErrorsAtTheirLine) {
+  const YAML::Node good = YAML::Load(
+      "payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\n"
+      "disturbances:\n  - {start: 1.0, stop: 2.0, amplitude: [1.5, 0.0]}\n"
+      "noise: {type: uniform, q: 0.1, qd: 0.1}\nseed: 9\n");
+  const PlantNodeConfig c = read_plant_config(good, YamlFields("good.yaml"), 2);
+  PlantEvents e;
+  e.payload_changes = c.settings.payload_changes;
+  e.disturbances = c.settings.disturbances;
   ASSERT_EQ(e.payload_changes.size(), 1u);
   EXPECT_EQ(e.payload_changes[0].mass, 10.0);
+  EXPECT_EQ(e.payload_changes[0].link, 1);
+  EXPECT_EQ(c.settings.noise.type, "uniform");
+  EXPECT_EQ(c.seed, 9u);
   EXPECT_NO_THROW(e.validate(2));
   EXPECT_EQ(e.disturbance(1.5, 2)(0), 1.5);
   EXPECT_EQ(e.disturbance(2.5, 2)(0), 0.0);
@@ -91,26 +98,35 @@ TEST(PlantEvents, LoadsYamlAndReportsErrorsWithLine) {
   two.disturbance_into(2.0, into);  // sin(2 pi 0.25 * 1) = 1
   EXPECT_NEAR(into(0), 1.0, 1e-15);
   EXPECT_NEAR(into(1), 6.0, 1e-15);
-  EXPECT_EQ(e.noise.seed, 9u);
 
-  const std::string bad = testing::TempDir() + "events_bad.yaml";
-  std::ofstream(bad) << "payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\nnoize: {}\n";
-  try {
-    load_plant_events(bad);
-    FAIL() << "unknown key accepted";
-  } catch (const std::invalid_argument& ex) {
-    EXPECT_NE(std::string(ex.what()).find("events_bad.yaml:3"), std::string::npos) << ex.what();
-    EXPECT_NE(std::string(ex.what()).find("noize"), std::string::npos) << ex.what();
-  }
-  const std::string wrong_type = testing::TempDir() + "events_type.yaml";
-  std::ofstream(wrong_type) << "payload_changes:\n  - {time: soon, link: 1, mass: 10.0}\n";
-  EXPECT_THROW(load_plant_events(wrong_type), std::invalid_argument);
-  EXPECT_THROW(load_plant_events("/nonexistent/events.yaml"), std::invalid_argument);
+  // What the file writer writes reads back the same.
+  const PlantNodeConfig again = read_plant_config(write_plant_config(c), YamlFields("again.yaml"), 2);
+  EXPECT_EQ(again.settings.disturbances[0].amplitude, c.settings.disturbances[0].amplitude);
+  EXPECT_EQ(again.settings.payload_changes[0].time, 3.0);
+
+  const auto error = [](const std::string& text) {
+    try {
+      read_plant_config(YAML::Load(text), YamlFields("bad.yaml"), 2);
+    } catch (const YamlError& ex) {
+      return std::string(ex.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error("payload_changes:\n  - {time: 3.0, link: 1, mass: 10.0}\nnoize: {}\n")
+                .find("bad.yaml:3: noize: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error("payload_changes:\n  - {time: soon, link: 1, mass: 10.0}\n")
+                .find("bad.yaml:2: payload_changes[0].time: 'soon' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error("payload_changes:\n  - {time: 1, link: 5, mass: 10.0}\n")
+                .find("payload_changes[0].link: the robot has links 0..1"),
+            std::string::npos);
+  EXPECT_NE(
+      error("disturbances:\n  - {start: 1, amplitude: [1]}\n").find("disturbances[0].amplitude: expected n"),
+      std::string::npos);
   PlantEvents out_of_range;
   out_of_range.payload_changes.push_back({1.0, 5, 1.0});
   EXPECT_THROW(out_of_range.validate(2), std::invalid_argument);
-  EXPECT_EQ(parse_payload_change("3:1:10").mass, 10.0);
-  EXPECT_THROW(parse_payload_change("3-1-10"), std::invalid_argument);
 }
 
 TEST(SafeHold, CompensatesGravityAndDamps) {

@@ -95,7 +95,7 @@ std::pair<std::uint64_t, std::uint64_t> recorded_run(const std::string& name, co
   StateRecorder recorder(domain);
   ChildProcess plant(
       "bin/plant_node",
-      {"--domain", std::to_string(domain), "--duration", "1", "--q0", "0.1,0.2", "--noise", "uniform",
+      {"--domain", std::to_string(domain), "--duration", "1", "--q0", "0.1,0.2", "--noise-type", "uniform",
        "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", seed, "--summary", dir + "/summary.json",
        // Repeatability is the property here, not the timeout: on a loaded machine a process can stall
        // longer than the default 0.2 s.

@@ -134,7 +134,7 @@ inline LockstepRun record_lockstep_run(const transport::Participant& participant
   r.dir = scratch_dir(name);
   r.recording = r.dir + "/run.mcap";
   r.domain = std::to_string(participant.domain_id());
-  auto recorder = start_recorder({"record", "--domain", r.domain, "-o", r.recording}, r.dir);
+  auto recorder = start_recorder({"record", "--domain", r.domain, "--output", r.recording}, r.dir);
   wait_for_log(r.dir + "/recorder.log", "recording domain", std::chrono::seconds(20));
   HeldLockstep h =
       start_held_lockstep(participant, r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},

@@ -33,7 +33,7 @@ wait_log() {  # file text seconds
     sleep 0.05
   done
 }
-"$bindir/recorder" record --domain "$domain" -o "$workdir/bus.mcap" >"$workdir/record.out" 2>"$workdir/record.log" &
+"$bindir/recorder" record --domain "$domain" --output "$workdir/bus.mcap" >"$workdir/record.out" 2>"$workdir/record.log" &
 rec=$!
 wait_log "$workdir/record.log" "recording domain" 20 || { echo "recorder did not start"; kill $rec; exit 1; }
 "$bindir/ntvarm_pd_peer" --domain "$domain" --setpoint 0.7,0.4 --idle-exit 2 >"$workdir/peer.out" &

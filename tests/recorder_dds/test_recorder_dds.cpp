@@ -220,7 +220,7 @@ TEST(RecorderDds, RecoverAfterKillNineKeepsEverythingOlderThanOneSecond) {
   };
 
   const std::string recording = dir + "/killed.mcap";
-  auto recorder = testing::start_recorder({"record", "--domain", domain, "-o", recording}, dir);
+  auto recorder = testing::start_recorder({"record", "--domain", domain, "--output", recording}, dir);
   ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));
   testing::HeldLockstep h = testing::start_held_lockstep(participant, dir, domain, {"--duration", "600"},
                                                          {"--setpoint", "0.5,0.5"});

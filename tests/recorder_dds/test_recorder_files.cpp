@@ -68,7 +68,7 @@ TEST(RecorderFiles, PlayedFileIsRecordedAgainByteForByteWithItsQos) {
   const std::string domain = std::to_string(tp::test_domain_id());
   // Discovery only (no default-topic readers): the recorder's readers follow the player's writers' QoS.
   auto recorder =
-      testing::start_recorder({"record", "--domain", domain, "-o", dir + "/again.mcap", "--compression",
+      testing::start_recorder({"record", "--domain", domain, "--output", dir + "/again.mcap", "--compression",
                                "lz4", "--no-default-topics", "--topics", "ntvarm/(joint_state|node_status)"},
                               dir);
   ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));

@@ -22,7 +22,7 @@ TEST(RecorderSplit, SplitDurationStartsANewFileEveryDurationOfLogTime) {
   const std::string dir = testing::scratch_dir("split_duration");
   constexpr double kSplit = 0.5;  // s
   auto recorder =
-      testing::start_recorder({"record", "--domain", std::to_string(domain), "-o", dir + "/split.mcap",
+      testing::start_recorder({"record", "--domain", std::to_string(domain), "--output", dir + "/split.mcap",
                                "--split-duration", "0.5", "--topics", "ntvarm/joint_state"},
                               dir);
   ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));

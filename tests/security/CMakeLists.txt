@@ -2,7 +2,8 @@
 find_package(nlohmann_json REQUIRED)
 
 add_executable(ntvarm_rogue_peer rogue_peer.cpp)
-target_link_libraries(ntvarm_rogue_peer PRIVATE ntvarm_transport ntvarm_node_common CLI11::CLI11)
+target_link_libraries(ntvarm_rogue_peer PRIVATE ntvarm_transport ntvarm_node_common CLI11::CLI11
+                                        nlohmann_json::nlohmann_json)
 set_target_properties(ntvarm_rogue_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 ntvarm_add_test(test_security_files security SOURCES test_security_files.cpp

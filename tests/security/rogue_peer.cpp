@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -16,15 +17,6 @@
 namespace {
 
 namespace tp = ntvarm::transport;
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
-  }
-  return out + "\"";
-}
 
 }  // namespace
 
@@ -116,15 +108,18 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(period);
     }
   }
-  std::printf(
-      "{\"participant_created\": %s, \"participant_error\": %s, \"writer_created\": %s, \"writer_error\": "
-      "%s, "
-      "\"reader_created\": %s, \"reader_error\": %s, \"commands_written\": %llu, \"write_errors\": %llu, "
-      "\"states_received\": %llu, \"max_matched_command_readers\": %d, \"max_matched_state_writers\": %d}\n",
-      participant ? "true" : "false", json_string(participant_error).c_str(),
-      writer_created ? "true" : "false", json_string(writer_error).c_str(), reader_created ? "true" : "false",
-      json_string(reader_error).c_str(), static_cast<unsigned long long>(written),
-      static_cast<unsigned long long>(write_errors), static_cast<unsigned long long>(states),
-      max_matched_readers, max_matched_writers);
+  const nlohmann::ordered_json j = {{"participant_created", participant},
+                                    {"participant_error", participant_error},
+                                    {"writer_created", writer_created},
+                                    {"writer_error", writer_error},
+                                    {"reader_created", reader_created},
+                                    {"reader_error", reader_error},
+                                    {"commands_written", written},
+                                    {"write_errors", write_errors},
+                                    {"states_received", states},
+                                    {"max_matched_command_readers", max_matched_readers},
+                                    {"max_matched_state_writers", max_matched_writers}};
+  // DDS's error texts may hold any bytes: one that is not UTF-8 is replaced, not refused.
+  std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
   return 0;
 }

@@ -103,7 +103,8 @@ TEST(WireConfig, ReadsAFileAndResolvesTheRelays) {
   EXPECT_EQ(c.relays[2].type, "Reference");
   EXPECT_FALSE(c.relays[2].is_required());
   // The command line's dt replaces the file's before "steps" are converted.
-  EXPECT_DOUBLE_EQ(load_wire_config(path, 0.001).relays[0].impairments.delay.delay, 0.002);
+  EXPECT_DOUBLE_EQ(
+      load_wire_config(path, [](WireConfig& w) { w.dt = 0.001; }).relays[0].impairments.delay.delay, 0.002);
 }
 
 TEST(WireConfig, DefaultsAndCommandLineOptions) {
@@ -135,9 +136,9 @@ void expect_error(const std::string& yaml, const std::string& needle) {
 
 TEST(WireConfig, MalformedFilesNameTheFileLineAndKey) {
   expect_error("mode: lockstep\nspeed: 3\n", "wire_bad.yaml:2: speed: unknown key");
-  expect_error("mode: sometimes\n", "wire_bad.yaml:1: mode: unknown mode 'sometimes'");
+  expect_error("mode: sometimes\n", "wire_bad.yaml:1: mode: expected lockstep or realtime, got 'sometimes'");
   expect_error("relays:\n  - topic: ntvarm/joint_state\n    direction: sideways\n",
-               "wire_bad.yaml:3: relays[0].direction: unknown direction");
+               "wire_bad.yaml:3: relays[0].direction: expected state or command");
   expect_error(
       "relays:\n  - topic: ntvarm/joint_state\n    direction: state\n    impair: {delay: 2 parsecs}\n",
       "wire_bad.yaml:4: relays[0].impair.delay");

@@ -98,7 +98,7 @@ LoopRun run_loop(const LoopSpec& s, const std::string& domain, const std::string
   r.domain = domain;
   std::optional<ChildProcess> recorder, wire;
   if (s.record) {
-    const std::vector<std::string> args = {"record", "-o", r.recording(), "--domain", domain};
+    const std::vector<std::string> args = {"record", "--output", r.recording(), "--domain", domain};
     if (s.recorder_fifo && fifo_allowed()) {
       recorder.emplace("/usr/bin/chrt", concat({"-f", "10", "bin/recorder"}, args), r.dir + "/recorder.out");
     } else {
@@ -529,9 +529,12 @@ TEST_P(WireNodeRealtime, AddedLatencyMatchesTheConfiguredDistribution) {
   s.duration = 3.0;
   s.recorder_fifo = true;
   // The wire at SCHED_FIFO (where allowed) so a busy machine delays its releases less.
-  s.wire_args = {"--rt-priority", "20",
-                 "--state",       "delay=2ms,jitter=1ms,distribution=" + distribution,
-                 "--command",     "duplicate=5%,loss=2%"};
+  s.wire_args = {"--realtime-priority",
+                 "20",
+                 "--state",
+                 "delay=2ms,jitter=1ms,distribution=" + distribution,
+                 "--command",
+                 "duplicate=5%,loss=2%"};
   // This 2-core VM, shared with builds, now and then does not run any process for ~100 ms (the host
   // throttles it); a sample caught in such a pause measures the machine, not the wire. The wire lists every
   // sample that left more than 20 ms after its send time + drawn delay (normal: p99 ~0.3 ms). A run with such

@@ -26,6 +26,7 @@ struct LaunchVerbOptions {
   int domain = -1;
   bool no_plot = false;
   bool quiet = false;
+  bool verbose = false;
 };
 
 int run_launch(const LaunchVerbOptions& o) {
@@ -45,6 +46,7 @@ int run_launch(const LaunchVerbOptions& o) {
   lo.run_dir = o.run_dir;
   if (o.domain >= 0) lo.domain = static_cast<std::uint32_t>(o.domain);
   lo.progress = !o.quiet;
+  lo.verbose = o.verbose;
   StopFlag& stop = StopFlag::process();
   lo.stop_requested = [&stop] { return stop.requested(); };
   const launch::LaunchResult r = launch::launch(scenario, lo);
@@ -76,6 +78,9 @@ Run add_launch_verb(CLI::App& app) {
   sub->add_option("--domain", o->domain, "DDS domain id (default: the scenario's, else chosen)");
   sub->add_flag("--no-plot", o->no_plot, "do not draw run.png");
   sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_flag("--verbose", o->verbose,
+                "every node's output on the console too (always in <run>/logs/<node>.log; without it the "
+                "console shows the nodes' warnings and errors)");
   return [o] { return run_launch(*o); };
 }
 

@@ -4,6 +4,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "ntvarm/node/config_archives.hpp"
+
 namespace ntvarm::wire {
 
 namespace {
@@ -147,15 +149,12 @@ void WireConfig::resolve() {
   }
 }
 
-WireConfig parse_wire_config(const YAML::Node& node, const YamlFields& f, std::optional<double> dt_override) {
+WireConfig parse_wire_config(const YAML::Node& node, const YamlFields& f,
+                             const std::function<void(WireConfig&)>& before_relays) {
   WireConfig c;
-  if (!node || node.IsNull()) {
-    if (dt_override) c.dt = *dt_override;
-    return c;
-  }
-  f.only_keys(node, "",
-              {"name", "mode", "dt", "seed", "prefix", "status_period", "status_every", "expect_far",
-               "start_timeout", "start_settle", "duration", "realtime_priority", "relays"});
+  if (node && !node.IsNull()) read_yaml(node, f, "", c);
+  if (before_relays) before_relays(c);
+  if (!node || node.IsNull()) return c;
   const auto wrap = [&](const YAML::Node& n, const std::string& key, auto&& body) {
     try {
       body();
@@ -165,62 +164,35 @@ WireConfig parse_wire_config(const YAML::Node& node, const YamlFields& f, std::o
       f.fail(n, key, e.what());
     }
   };
-  if (node["name"]) c.name = f.text(node["name"], "name");
-  if (node["mode"]) wrap(node["mode"], "mode", [&] { c.mode = parse_mode(f.text(node["mode"], "mode")); });
-  if (node["dt"]) c.dt = f.number(node["dt"], "dt");
-  if (dt_override) c.dt = *dt_override;
-  if (!(c.dt > 0.0)) f.fail(node["dt"] ? node["dt"] : node, "dt", "must be > 0");
-  if (node["seed"]) c.seed = f.count(node["seed"], "seed");
-  if (node["prefix"]) c.prefix = f.text(node["prefix"], "prefix");
-  if (node["status_period"]) c.status_period = f.number(node["status_period"], "status_period");
-  if (node["status_every"]) c.status_every = f.count(node["status_every"], "status_every");
-  if (node["expect_far"]) c.expect_far = static_cast<int>(f.count(node["expect_far"], "expect_far"));
-  if (node["start_timeout"]) c.start_timeout = f.number(node["start_timeout"], "start_timeout");
-  if (node["start_settle"]) c.start_settle = f.number(node["start_settle"], "start_settle");
-  if (node["duration"]) c.duration = f.number(node["duration"], "duration");
-  if (node["realtime_priority"]) {
-    c.realtime_priority = static_cast<int>(f.count(node["realtime_priority"], "realtime_priority"));
-  }
-  if (const YAML::Node relays = node["relays"]) {
-    if (!relays.IsSequence()) f.fail(relays, "relays", "expected a list of relays");
-    for (std::size_t i = 0; i < relays.size(); ++i) {
-      const YAML::Node r = relays[i];
-      const std::string where = "relays[" + std::to_string(i) + "]";
-      f.only_keys(r, where, {"topic", "direction", "type", "qos", "required", "impair"});
-      RelaySpec spec;
-      spec.topic = f.text(f.required(r, where, "topic"), where + ".topic");
-      const YAML::Node dir = f.required(r, where, "direction");
-      wrap(dir, where + ".direction",
-           [&] { spec.direction = parse_direction(f.text(dir, where + ".direction")); });
-      if (r["type"]) spec.type = f.text(r["type"], where + ".type");
-      if (r["qos"])
-        wrap(r["qos"], where + ".qos", [&] { spec.qos = parse_relay_qos(f.text(r["qos"], where + ".qos")); });
-      if (r["required"]) spec.required = f.boolean(r["required"], where + ".required");
-      if (const YAML::Node imp = r["impair"]) {
-        const std::string key = where + ".impair";
-        if (imp.IsScalar()) {
-          wrap(imp, key, [&] { apply_settings(spec.impairments, imp.Scalar(), c.dt); });
-        } else if (imp.IsMap()) {
-          for (const auto& kv : imp) {
-            const std::string k = kv.first.as<std::string>();
-            if (!kv.second.IsScalar()) f.fail(kv.second, key + "." + k, "expected a value");
-            wrap(kv.first, key + "." + k,
-                 [&] { apply_setting(spec.impairments, k, kv.second.Scalar(), c.dt); });
-          }
-          wrap(imp, key, [&] { spec.impairments.validate(); });
-        } else {
-          f.fail(imp, key, "expected a mapping of impairments or a string \"key=value,...\"");
+  c.relays = read_yaml_list<RelaySpec>(node["relays"], f, "relays");
+  for (std::size_t i = 0; i < c.relays.size(); ++i) {
+    const YAML::Node r = node["relays"][i];
+    const std::string where = "relays[" + std::to_string(i) + "]";
+    RelaySpec& spec = c.relays[i];
+    if (r["required"]) spec.required = f.boolean(r["required"], where + ".required");
+    if (const YAML::Node imp = r["impair"]) {
+      const std::string key = where + ".impair";
+      if (imp.IsScalar()) {
+        wrap(imp, key, [&] { apply_settings(spec.impairments, imp.Scalar(), c.dt); });
+      } else if (imp.IsMap()) {
+        for (const auto& kv : imp) {
+          const std::string k = kv.first.as<std::string>();
+          if (!kv.second.IsScalar()) f.fail(kv.second, key + "." + k, "expected a value");
+          wrap(kv.first, key + "." + k,
+               [&] { apply_setting(spec.impairments, k, kv.second.Scalar(), c.dt); });
         }
+        wrap(imp, key, [&] { spec.impairments.validate(); });
+      } else {
+        f.fail(imp, key, "expected a mapping of impairments or a string \"key=value,...\"");
       }
-      c.relays.push_back(std::move(spec));
     }
   }
   return c;
 }
 
-WireConfig load_wire_config(const std::string& path, std::optional<double> dt_override) {
+WireConfig load_wire_config(const std::string& path, const std::function<void(WireConfig&)>& before_relays) {
   const YAML::Node root = load_yaml_file(path);
-  return parse_wire_config(root, YamlFields(path), dt_override);
+  return parse_wire_config(root, YamlFields(path), before_relays);
 }
 
 void add_relay_option(WireConfig& c, std::string_view text) {

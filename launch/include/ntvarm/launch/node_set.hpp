@@ -22,8 +22,9 @@ struct NodeSpec {
   bool stops_by_itself = false;
   // The CPUs it starts on (empty: the launcher's); it keeps them unless it binds itself elsewhere.
   std::vector<int> start_cpus;
-  // The node's configuration file in the run folder (empty: the node takes everything on its command line).
-  // A restart starts it again on the same file with --restart N.
+  // The node's configuration file in the run folder, started as --config FILE plus the common flags (empty:
+  // the node takes everything on its command line). A restart starts it again on the same file with
+  // --restart N.
   std::string config_file;
 };
 
@@ -38,20 +39,22 @@ struct RunFiles {
 inline constexpr const char* kWirePrefix = "wire/";
 
 /// The nodes in start order: recorder, viz, wire, estimator, controller, plant. `bin_dir` holds the
-/// executables. Files the nodes need (controller.yaml, wire.yaml, plant_events.yaml) are named, not written,
-/// here. With the scenario's `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may
-/// use) by realtime_placement (placement.hpp).
+/// executables. The nodes' files (<run>/<node>.yaml) are named, not written, here. With the scenario's
+/// `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may use) by realtime_placement
+/// (placement.hpp).
 std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, const std::string& bin_dir,
                                std::uint32_t domain, const std::vector<int>& cpus = {});
 
-/// The controller's configuration, the plant's events and the wire's configuration as files in the run
-/// folder.
+/// Every node's configuration file in the run folder: <run>/<node>.yaml.
 void write_node_files(const Scenario& scenario, const RunFiles& files);
 
-/// The controller's and the estimator's configuration files: the scenario's section, completed with what the
-/// launcher decides (robot, step, duration, mode, the run folder's output paths).
+/// The nodes' configuration files: the scenario's section, completed with what the launcher decides (robot,
+/// step, duration, mode, seeds, the run folder's output paths).
 YAML::Node controller_file(const Scenario& scenario, const RunFiles& files);
 YAML::Node estimator_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node plant_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node recorder_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node wire_file(const Scenario& scenario, const RunFiles& files);
 
 const char* role_name(NodeRole role);
 

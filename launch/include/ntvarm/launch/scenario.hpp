@@ -61,41 +61,15 @@
 #include "ntvarm/estimator/estimator_config.hpp"
 #include "ntvarm/model/model.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
+#include "ntvarm/plant/plant_config.hpp"
+#include "ntvarm/recorder/record_config.hpp"
 
 namespace ntvarm::launch {
 
 using ScenarioError = YamlError;
 
-struct PayloadChangeSpec {
-  double time = 0.0;
-  int link = 0;
-  double mass = 0.0;
-};
-
-struct DisturbanceSpec {
-  double start = 0.0;
-  double stop = 1e300;
-  double frequency = 0.0;
-  std::vector<double> amplitude;
-};
-
-struct PlantSpec {
-  std::vector<double> q0, qd0, torque_limit;
-  std::optional<std::uint64_t> hold_after;
-  std::string hold_mode;                 // empty: the plant's default
-  std::string noise = "none";            // none | uniform | gaussian
-  double noise_q = 0.0, noise_qd = 0.0;  // half-width (uniform) or standard deviation (gaussian)
-  std::vector<PayloadChangeSpec> payload_changes;
-  std::vector<DisturbanceSpec> disturbances;
-};
-
 struct EstimatorSpec {
   estimator::EstimatorSettings settings;  // the section, as estimator_node's configuration declares it
-};
-
-struct RecorderSpec {
-  std::string topics = "ntvarm/.*|wire/.*";
-  std::string compression = "zstd";
 };
 
 struct VizSpec {
@@ -143,11 +117,11 @@ struct Scenario {
   double transient = 0.0;
   std::string initial_controller_state;  // absolute path, empty: none
   std::string security_dir;              // absolute path of the DDS Security folder, empty: off
-  PlantSpec plant;
+  plant::PlantSettings plant;            // the `plant:` section (plant_config.hpp)
   controller::NodeConfig controller;
   YAML::Node controller_yaml;  // the section as given, written to the run folder for controller_node
   std::optional<EstimatorSpec> estimator;
-  std::optional<RecorderSpec> recorder;
+  std::optional<recorder::RecorderSettings> recorder;  // the `recorder:` section (record_config.hpp)
   std::optional<WireSpec> wire;
   std::optional<VizSpec> viz;
   SuperviseSpec supervise;        // restart empty: no supervision

@@ -30,7 +30,7 @@ struct ScenarioSettings {
     config::External plant{"mapping (plant settings)", "{}"};
     config::External controller{"mapping", "required"};
     config::External estimator{"mapping", "none: no estimator"};
-    config::External recorder{"mapping {topics, compression}", "none: not recorded"};
+    config::External recorder{"mapping", "none: not recorded"};
     config::External wire{"mapping (wire_node's configuration)", "none: no wire"};
     config::External viz{"mapping (viz_node's settings)", "none: no live view"};
     config::External supervise{"mapping {restart, max_restarts, tolerate}", "none"};
@@ -62,17 +62,16 @@ struct ScenarioSettings {
     a->Visit(NTVARM_FIELD(initial_controller_state)
                  .doc("start the active controller from a saved adaptive state (an earlier run's "
                       "controller_state.txt)"));
-    a->Visit(config::field("plant", &plant)
-                 .doc("the plant: q0, qd0, torque_limit, hold_after, hold_mode, noise, payload_changes, "
-                      "disturbances"));
+    a->Visit(config::field("plant", &plant).doc("the plant's settings (`ntv describe node plant`)"));
     a->Visit(config::field("controller", &controller)
                  .doc("the controller node's configuration (`ntv describe node controller`)")
                  .required());
     a->Visit(
         config::field("estimator", &estimator).doc("runs estimator_node (`ntv describe node estimator`)"));
-    a->Visit(config::field("recorder", &recorder).doc("records the run to recording.mcap"));
+    a->Visit(config::field("recorder", &recorder)
+                 .doc("records the run to recording.mcap (`ntv describe node recorder`)"));
     a->Visit(config::field("wire", &wire)
-                 .doc("wire_node between the plant and the nodes behind it (wire_config.hpp)"));
+                 .doc("wire_node between the plant and the nodes behind it (`ntv describe node wire`)"));
     a->Visit(config::field("viz", &viz)
                  .doc("viz_node: the live view over the Foxglove WebSocket protocol {port, bind, tf_rate}"));
     a->Visit(config::field("supervise", &supervise)

@@ -126,12 +126,45 @@ void read_yaml(const YAML::Node& map, const YamlFields& fields, const std::strin
   archive.finish();
 }
 
+/// Reads a list of declared structs (an External field's value): each item as read_yaml reads a mapping,
+/// its keys reported as `where[i].key`. An absent or null list gives none.
+template <class T>
+std::vector<T> read_yaml_list(const YAML::Node& list, const YamlFields& fields, const std::string& where,
+                              std::size_t dof = 0) {
+  std::vector<T> out;
+  if (!list.IsDefined() || list.IsNull()) return out;
+  if (!list.IsSequence()) fields.fail(list, where, "expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    T item;
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (!list[i].IsMap()) fields.fail(list[i], at, "expected a mapping");
+    read_yaml(list[i], fields, at, item, dof);
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
+/// The list form of read_yaml_list for writing.
+template <class T>
+YAML::Node write_yaml_list(const std::vector<T>& items);
+
 template <class T>
 YAML::Node write_yaml(const T& value) {
   T copy = value;
   YamlWriteArchive archive;
   copy.Serialize(&archive);
   return archive.node();
+}
+
+template <class T>
+YAML::Node write_yaml_list(const std::vector<T>& items) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const T& item : items) {
+    YAML::Node node = write_yaml(item);
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    list.push_back(node);
+  }
+  return list;
 }
 
 template <class T>

@@ -1,11 +1,12 @@
 // Scheduled changes of the simulated plant: payload changes, external disturbance torques, measurement noise.
-// From the command line, from a YAML file, or at run time from PlantEvent messages.
+// From the plant's configuration (plant_config.hpp) or at run time from PlantEvent messages.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/plant/measurement_noise.hpp"
 
 namespace ntvarm::plant {
@@ -14,6 +15,17 @@ struct PayloadChange {
   double time = 0.0;  // s of simulated time
   int link = 0;       // 0-based
   double mass = 0.0;  // new link mass, kg (centre of mass and inertia about it kept)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NTVARM_FIELD(time).doc("when, in simulated time").unit("s").required());
+    a->Visit(NTVARM_FIELD(link).doc("0-based link").min(0).required());
+    a->Visit(NTVARM_FIELD(mass)
+                 .doc("new link mass (centre of mass and inertia about it kept)")
+                 .unit("kg")
+                 .positive()
+                 .required());
+  }
 };
 
 /// tau_d(t) = amplitude * (frequency > 0 ? sin(2 pi frequency (t - start)) : 1) for start <= t < stop.
@@ -22,6 +34,18 @@ struct Disturbance {
   double stop = 1e300;
   double frequency = 0.0;  // Hz
   Eigen::VectorXd amplitude;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NTVARM_FIELD(start).doc("first time it acts").unit("s"));
+    a->Visit(NTVARM_FIELD(stop).doc("first time it no longer acts").unit("s"));
+    a->Visit(NTVARM_FIELD(frequency).doc("sine frequency; 0: a constant torque").unit("Hz").non_negative());
+    a->Visit(NTVARM_FIELD(amplitude)
+                 .doc("torque per joint")
+                 .unit("N m")
+                 .shape(config::Shape::per_joint)
+                 .required());
+  }
 };
 
 struct PlantEvents {
@@ -36,15 +60,5 @@ struct PlantEvents {
   /// Throws std::invalid_argument for a link out of range, a non-positive mass, a wrong amplitude size.
   void validate(std::size_t dof) const;
 };
-
-/// YAML:
-///   payload_changes: [{time: 3.0, link: 1, mass: 10.0}]
-///   disturbances: [{start: 1.0, stop: 2.0, frequency: 0.0, amplitude: [1.0, 0.0]}]
-///   noise: {distribution: uniform, position: 0.1, velocity: 0.1, seed: 7}
-/// Unknown keys and wrong types are errors naming the file, line and key.
-PlantEvents load_plant_events(const std::string& path);
-
-/// "TIME:LINK:MASS" (the command-line form).
-PayloadChange parse_payload_change(const std::string& text);
 
 }  // namespace ntvarm::plant

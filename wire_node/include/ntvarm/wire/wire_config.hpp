@@ -1,20 +1,11 @@
 // The configuration of a wire node: which topics it relays in which direction, with which impairments, in
-// which mode. Read from YAML (a file of its own, or the `wire:` section of a scenario) and from the command
-// line (which overrides the file).
+// which mode. Declared once (WireConfig::Serialize, RelaySpec::Serialize; `ntv describe node wire` lists
+// the keys), read from YAML (a file of its own, or the `wire:` section of a scenario) and from the flags
+// generated from the same declaration (which override the file). For example:
 //
-//   name: wire                 # node name (NodeStatus, WireStatus.node), 1..31 characters
-//   mode: lockstep             # lockstep (delays in steps of dt, deterministic) or realtime (wall clock)
-//   dt: 0.001                  # the plant's step [s]: lockstep delays count in steps of dt; "5steps" = 5 dt
-//   seed: 1                    # every random draw derives from it
-//   prefix: wire/              # topics behind the wire: prefix + topic
-//   status_period: 1.0         # realtime: s between periodic WireStatus samples
-//   status_every: 1000         # lockstep: input steps between periodic WireStatus samples (0: never)
-//   expect_far: 1              # readers/writers behind the wire each required relay waits for (a recorder's
-//                              # reader counts too; the command relay's writer is the controller's own)
-//   start_timeout: 30          # s to wait for them (then it starts anyway, with a warning)
-//   start_settle: 0.3          # s between seeing them and opening the plant side
-//   duration: 0                # wall s to run; 0: until the plant reports FINISHED (or SIGINT/SIGTERM)
-//   realtime_priority: 0       # realtime: SCHED_FIFO priority 1..99 for the node (0: normal scheduling)
+//   mode: lockstep
+//   dt: 0.001
+//   seed: 1
 //   relays:                    # default: the two below, unimpaired
 //     - topic: ntvarm/joint_state     # the plant-side name
 //       direction: state              # state: reads TOPIC, writes PREFIX+TOPIC; command: the reverse
@@ -23,20 +14,21 @@
 //       direction: command
 //       impair: {loss: 0.05}
 //     - {topic: ntvarm/reference, direction: command, type: Reference, qos: keep_all, required: false}
-// Relay keys: topic (required), direction (required), type (default: the type whose default topic it is),
-// qos (keep_all [default], reliable, best_effort, latched), required (default: true for JointState and
-// JointCommand relays; wait for the far side before opening the plant side), impair (see
-// impairment_settings.hpp; only JointState and JointCommand relays take impairments, noise only JointState).
+// Only JointState and JointCommand relays take impairments (impairment_settings.hpp), noise only JointState.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "ntvarm/config/field.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/message_types.hpp"
@@ -46,6 +38,18 @@ namespace ntvarm::wire {
 enum class Direction { state, command };
 enum class Mode { lockstep, realtime };
 enum class RelayQos { keep_all, reliable, best_effort, latched };
+
+inline auto enum_names(Direction) {
+  return std::array{std::pair{Direction::state, "state"}, std::pair{Direction::command, "command"}};
+}
+inline auto enum_names(Mode) {
+  return std::array{std::pair{Mode::lockstep, "lockstep"}, std::pair{Mode::realtime, "realtime"}};
+}
+inline auto enum_names(RelayQos) {
+  using Q = RelayQos;
+  return std::array{std::pair{Q::keep_all, "keep_all"}, std::pair{Q::reliable, "reliable"},
+                    std::pair{Q::best_effort, "best_effort"}, std::pair{Q::latched, "latched"}};
+}
 
 /// "state"/"command", "lockstep"/"realtime", "keep_all"/...; throw std::invalid_argument naming the value.
 Direction parse_direction(std::string_view text);
@@ -65,6 +69,22 @@ struct RelaySpec {
 
   const WireMessageType& message_type() const;  // after resolve(); throws std::logic_error before
   bool is_required() const { return required.value_or(false); }
+
+  // `required` and `impair` are read by parse_wire_config (an optional flag; a mapping or a string).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    config::External required_text{"bool", "true for JointState and JointCommand relays"};
+    config::External impair{"mapping or \"key=value,...\"", "none"};
+    a->Visit(NTVARM_FIELD(topic).doc("the plant-side topic name").required());
+    a->Visit(NTVARM_FIELD(direction)
+                 .doc("state: reads TOPIC, writes PREFIX+TOPIC; command: the reverse")
+                 .required());
+    a->Visit(NTVARM_FIELD(type).doc("short type name; empty: the type whose default topic it is"));
+    a->Visit(NTVARM_FIELD(qos).doc("the relay's reader and writer QoS"));
+    a->Visit(
+        config::field("required", &required_text).doc("wait for the far side before opening the plant side"));
+    a->Visit(config::field("impair", &impair).doc("impairments (impairment_settings.hpp)"));
+  }
 };
 
 struct WireConfig {
@@ -81,6 +101,47 @@ struct WireConfig {
   double duration = 0.0;
   int realtime_priority = 0;
   std::vector<RelaySpec> relays;  // empty after parsing: default_relays() are used by resolve()
+  std::string summary;            // write the summary JSON here too
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    config::External relay_list{"list of {" + config::field_names_of(RelaySpec{}) + "}",
+                                "ntvarm/joint_state@state, ntvarm/joint_command@command"};
+    a->Visit(NTVARM_FIELD(name).doc("node name (NodeStatus, WireStatus.node), 1..31 characters"));
+    a->Visit(
+        NTVARM_FIELD(mode).doc("lockstep (delays in steps of dt, deterministic) or realtime (wall clock)"));
+    a->Visit(NTVARM_FIELD(dt)
+                 .doc("the plant's step: lockstep delays count in steps of dt; \"5steps\" = 5 dt")
+                 .unit("s")
+                 .positive());
+    a->Visit(NTVARM_FIELD(seed).doc("every random draw derives from it"));
+    a->Visit(NTVARM_FIELD(prefix).doc("topics behind the wire: prefix + topic"));
+    a->Visit(
+        NTVARM_FIELD(status_period).doc("realtime: time between WireStatus samples").unit("s").positive());
+    a->Visit(NTVARM_FIELD(status_every).doc("lockstep: input steps between WireStatus samples (0: never)"));
+    a->Visit(NTVARM_FIELD(expect_far)
+                 .doc("readers/writers behind the wire each required relay waits for (a recorder's reader "
+                      "counts too)")
+                 .min(0));
+    a->Visit(NTVARM_FIELD(start_timeout)
+                 .doc("time to wait for them (then it starts anyway, with a warning)")
+                 .unit("s")
+                 .non_negative());
+    a->Visit(NTVARM_FIELD(start_settle)
+                 .doc("time between seeing them and opening the plant side")
+                 .unit("s")
+                 .non_negative());
+    a->Visit(NTVARM_FIELD(duration)
+                 .doc("wall time to run; 0: until the plant reports FINISHED (or SIGINT/SIGTERM)")
+                 .unit("s")
+                 .non_negative());
+    a->Visit(NTVARM_FIELD(realtime_priority)
+                 .doc("realtime: SCHED_FIFO priority for the node (0: normal scheduling)")
+                 .min(0)
+                 .max(99));
+    a->Visit(config::field("relays", &relay_list).doc("the relayed topics"));
+    a->Visit(NTVARM_FIELD(summary).doc("summary JSON (counts per relay; empty: printed only)"));
+  }
 
   std::string input_topic(const RelaySpec& relay) const;
   std::string output_topic(const RelaySpec& relay) const;
@@ -101,11 +162,13 @@ std::vector<RelaySpec> default_relays();
 /// not (impairments on a pass-through relay, noise on commands).
 void check_applicable(const ImpairmentSettings& settings, PayloadKind kind, std::string_view topic);
 
-/// Reads a mapping with the keys above. `dt_override` (the command line's --dt) replaces the file's dt before
-/// any "steps" unit is converted. Throws YamlError "source:line: key: what". Does not resolve().
+/// Reads a mapping of the declared keys. `before_relays` (the command line's options) is applied to the
+/// top-level fields before the relays are read, so a dt given there is the one "steps" units convert with.
+/// Throws YamlError "source:line: key: what". Does not resolve().
 WireConfig parse_wire_config(const YAML::Node& node, const YamlFields& fields,
-                             std::optional<double> dt_override = std::nullopt);
-WireConfig load_wire_config(const std::string& path, std::optional<double> dt_override = std::nullopt);
+                             const std::function<void(WireConfig&)>& before_relays = {});
+WireConfig load_wire_config(const std::string& path,
+                            const std::function<void(WireConfig&)>& before_relays = {});
 
 /// --relay TOPIC@DIRECTION[:TYPE]: adds a relay (to the default ones when the configuration has none yet);
 /// an existing topic and direction is kept (its type replaced when TYPE is given).
