@@ -10,7 +10,7 @@ target_link_libraries(ntvarm_node_common PUBLIC ntvarm_core spdlog::spdlog yaml-
 # ntvarm_node_common do not link): the common command-line options, the options generated from a declared
 # configuration and the NodeStatus writer.
 add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_writer.cpp src/config_options.cpp)
-target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport CLI11::CLI11)
+target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport ntvarm_io CLI11::CLI11)
 
 # ntvarm_node_identity: which node wrote a sample (discovery's announced names), for the nodes' input filters.
 add_library(ntvarm_node_identity STATIC src/writer_names.cpp src/peer_directory.cpp)

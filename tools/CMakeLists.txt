@@ -2,7 +2,7 @@
 # through verbs.hpp.
 file(GLOB NTV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ntv/*.cpp)
 add_executable(ntv ${NTV_SOURCES})
-target_link_libraries(ntv PRIVATE ntvarm_node_identity ntvarm_launch ntvarm_security ntvarm_wire ntvarm_io ntvarm_core ntvarm_transport ntvarm_node_common CLI11::CLI11)
+target_link_libraries(ntv PRIVATE ntvarm_node_bus ntvarm_node_identity ntvarm_launch ntvarm_security ntvarm_wire ntvarm_io ntvarm_core ntvarm_transport ntvarm_node_common CLI11::CLI11)
 target_compile_definitions(ntv PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # A minimal PD-plus-gravity controller process used by the plant tests and bench_loop.

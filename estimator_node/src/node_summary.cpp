@@ -4,26 +4,15 @@
 
 namespace ntvarm::estimator {
 
+// Every counter under its member's name (published is a map of its own).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NodeSummary, states, commands, pairs, other_source_commands, duplicates,
+                                   old, bad_size, not_finite, missing, dropped, estimates, valid_estimates,
+                                   failed_writes, rejected_samples, first_step, last_step)
+
 std::string NodeSummary::to_json() const {
-  nlohmann::ordered_json j;
-  j["states"] = states;
-  j["commands"] = commands;
-  j["pairs"] = pairs;
-  j["other_source_commands"] = other_source_commands;
-  j["duplicates"] = duplicates;
-  j["old"] = old;
-  j["bad_size"] = bad_size;
-  j["not_finite"] = not_finite;
-  j["missing"] = missing;
-  j["dropped"] = dropped;
-  j["estimates"] = estimates;
-  j["valid_estimates"] = valid_estimates;
-  j["failed_writes"] = failed_writes;
-  j["rejected_samples"] = rejected_samples;
-  j["first_step"] = first_step;
-  j["last_step"] = last_step;
+  nlohmann::json j = *this;
   j["published"] = published.by_topic();
-  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace ntvarm::estimator

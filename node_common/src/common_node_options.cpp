@@ -1,5 +1,8 @@
 #include "ntvarm/node/common_node_options.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include "ntvarm/node/node_logging.hpp"
 
 namespace ntvarm {
@@ -51,6 +54,39 @@ void add_common_node_options(CLI::App& app, CommonNodeOptions& o) {
 void add_robot_options(CLI::App& app, std::string& robot, std::uint32_t& robot_id) {
   app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
   app.add_option("--robot-id", robot_id, "robot id (DDS key)")->capture_default_str();
+}
+
+RobotReduction RobotReductionOptions::reduction() const {
+  RobotReduction r;
+  for (const std::string& item : lock) {
+    const auto eq = item.find('=');
+    std::size_t used = 0;
+    double q = 0.0;
+    if (eq != std::string::npos && eq > 0) {
+      try {
+        q = std::stod(item.substr(eq + 1), &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+    }
+    if (used == 0 || used != item.size() - eq - 1 || !std::isfinite(q)) {
+      throw std::invalid_argument("--lock expects JOINT=VALUE with a finite VALUE, got '" + item + "'");
+    }
+    r.lock.emplace_back(item.substr(0, eq), q);
+  }
+  if (!chain.empty()) {
+    if (chain.size() != 2) throw std::invalid_argument("--chain expects BASE,TIP (two link names)");
+    r.chain_base = chain[0];
+    r.chain_tip = chain[1];
+  }
+  r.strict = strict;
+  return r;
+}
+
+void add_robot_reduction_options(CLI::App& app, RobotReductionOptions& o) {
+  app.add_option("--lock", o.lock, "joints held at a position, JOINT=VALUE comma separated")->delimiter(',');
+  app.add_option("--chain", o.chain, "only the serial chain BASE,TIP (link names)")->delimiter(',');
+  app.add_flag("--strict", o.strict, "refuse what would load with a warning");
 }
 
 }  // namespace ntvarm

@@ -13,6 +13,7 @@
 
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -22,39 +23,9 @@ namespace {
 struct DynamicsOptions {
   std::string robot = "thesis2link";
   std::vector<double> q, qd, qdd;
-  std::vector<std::string> lock;   // JOINT=VALUE
-  std::vector<std::string> chain;  // BASE, TIP
-  bool strict = false;
+  RobotReductionOptions reduction;
   bool json = false;
 };
-
-RobotReduction reduction_of(const DynamicsOptions& o) {
-  RobotReduction r;
-  for (const std::string& item : o.lock) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw std::invalid_argument("--lock expects JOINT=VALUE, got '" + item + "'");
-    std::size_t used = 0;
-    const std::string value = item.substr(eq + 1);
-    double q = 0.0;
-    try {
-      q = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size() || !std::isfinite(q)) {
-      throw std::invalid_argument("--lock " + item + ": the value is not a finite number");
-    }
-    r.lock.emplace_back(item.substr(0, eq), q);
-  }
-  if (!o.chain.empty()) {
-    if (o.chain.size() != 2) throw std::invalid_argument("--chain expects BASE,TIP (two link names)");
-    r.chain_base = o.chain[0];
-    r.chain_tip = o.chain[1];
-  }
-  r.strict = o.strict;
-  return r;
-}
 
 Eigen::VectorXd as_vector(const std::vector<double>& values, std::size_t n, const char* name) {
   if (values.empty()) return Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
@@ -84,7 +55,7 @@ nlohmann::ordered_json json_matrix(const Eigen::MatrixXd& m) {
 }
 
 int run_dynamics(const DynamicsOptions& o) {
-  const LoadedRobot robot = load_robot_spec(o.robot, reduction_of(o));
+  const LoadedRobot robot = load_robot_spec(o.robot, o.reduction.reduction());
   const Model& model = robot.model;
   for (const std::string& w : robot.warnings) std::fprintf(stderr, "ntv dynamics: warning: %s\n", w.c_str());
   Data data(model);
@@ -134,10 +105,7 @@ Run add_dynamics_verb(CLI::App& app) {
   sub->add_option("--q", options->q, "joint positions, comma separated (default 0)")->delimiter(',');
   sub->add_option("--qd", options->qd, "joint velocities (default 0)")->delimiter(',');
   sub->add_option("--qdd", options->qdd, "joint accelerations (default 0)")->delimiter(',');
-  sub->add_option("--lock", options->lock, "joints held at a position, JOINT=VALUE comma separated")
-      ->delimiter(',');
-  sub->add_option("--chain", options->chain, "only the serial chain BASE,TIP (link names)")->delimiter(',');
-  sub->add_flag("--strict", options->strict, "refuse what would load with a warning");
+  add_robot_reduction_options(*sub, options->reduction);
   sub->add_flag("--json", options->json, "print one JSON object");
   return [options] { return run_dynamics(*options); };
 }

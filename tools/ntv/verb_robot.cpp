@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/common_node_options.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -18,38 +19,9 @@ namespace {
 
 struct RobotInfoOptions {
   std::string robot;
-  std::vector<std::string> lock;
-  std::vector<std::string> chain;
-  bool strict = false;
+  RobotReductionOptions reduction;
   bool json = false;
 };
-
-RobotReduction reduction_of(const RobotInfoOptions& o) {
-  RobotReduction r;
-  for (const std::string& item : o.lock) {
-    const auto eq = item.find('=');
-    std::size_t used = 0;
-    double q = 0.0;
-    if (eq != std::string::npos && eq > 0) {
-      try {
-        q = std::stod(item.substr(eq + 1), &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-    }
-    if (used == 0 || used != item.size() - eq - 1 || !std::isfinite(q)) {
-      throw std::invalid_argument("--lock expects JOINT=VALUE with a finite VALUE, got '" + item + "'");
-    }
-    r.lock.emplace_back(item.substr(0, eq), q);
-  }
-  if (!o.chain.empty()) {
-    if (o.chain.size() != 2) throw std::invalid_argument("--chain expects BASE,TIP (two link names)");
-    r.chain_base = o.chain[0];
-    r.chain_tip = o.chain[1];
-  }
-  r.strict = o.strict;
-  return r;
-}
 
 std::string type_of(const Link& link) {
   if (link.joint_type == JointType::Prismatic) return "prismatic";
@@ -66,7 +38,7 @@ std::string text(double v) {
 }
 
 int run_robot_info(const RobotInfoOptions& o) {
-  const LoadedRobot robot = load_robot_spec(o.robot, reduction_of(o));
+  const LoadedRobot robot = load_robot_spec(o.robot, o.reduction.reduction());
   const Model& model = robot.model;
   const auto parent_name = [&](std::size_t i) {
     const int p = model.parent(i);
@@ -143,10 +115,7 @@ Run add_robot_verb(CLI::App& app) {
       sub->add_subcommand("info", "The tree as loaded: joints, links, limits, masses, notes, warnings");
   info->add_option("robot", options->robot, "built-in robot name, URDF path or robot specification")
       ->required();
-  info->add_option("--lock", options->lock, "joints held at a position, JOINT=VALUE comma separated")
-      ->delimiter(',');
-  info->add_option("--chain", options->chain, "only the serial chain BASE,TIP (link names)")->delimiter(',');
-  info->add_flag("--strict", options->strict, "refuse what would load with a warning");
+  add_robot_reduction_options(*info, options->reduction);
   info->add_flag("--json", options->json, "print one JSON object");
   return [options] { return run_robot_info(*options); };
 }

@@ -24,17 +24,8 @@ Eigen::VectorXd ComputedTorque::update(const ControlInput& in) {
   return rnea(model_, data_, in.q, in.qd, acceleration);
 }
 
-namespace {
-struct ComputedTorqueConfig {
-  ComputedTorqueParams law;
-  ModelMismatch model;
-  template <class Archive>
-  void Serialize(Archive* a) {
-    law.Serialize(a);
-    model.Serialize(a);
-  }
-};
-}  // namespace
+// The law's parameters and the model it is given.
+using ComputedTorqueConfig = WithModelMismatch<ComputedTorqueParams>;
 
 NTVARM_REGISTER_CONTROLLER(computed_torque) {
   return make_registration<ComputedTorqueConfig>(

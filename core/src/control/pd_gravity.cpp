@@ -25,18 +25,8 @@ Eigen::VectorXd PdGravity::update(const ControlInput& in) {
          gravity_torque(model_, data_, in.q);
 }
 
-namespace {
-// The law's gains and the model it compensates gravity with.
-struct PdGravityConfig {
-  PdGravityParams law;
-  ModelMismatch model;
-  template <class Archive>
-  void Serialize(Archive* a) {
-    law.Serialize(a);
-    model.Serialize(a);
-  }
-};
-}  // namespace
+// The law's parameters and the model it is given.
+using PdGravityConfig = WithModelMismatch<PdGravityParams>;
 
 NTVARM_REGISTER_CONTROLLER(pd_gravity) {
   return make_registration<PdGravityConfig>("pd_gravity", "PD plus gravity compensation (4.1)",

@@ -64,17 +64,8 @@ Eigen::VectorXd VariableStructure::update(const ControlInput& in) {
   return rnea(model_, data_, in.q, in.qd, acceleration);
 }
 
-namespace {
-struct VariableStructureConfig {
-  VariableStructureParams law;
-  ModelMismatch model;
-  template <class Archive>
-  void Serialize(Archive* a) {
-    law.Serialize(a);
-    model.Serialize(a);
-  }
-};
-}  // namespace
+// The law's parameters and the model it is given.
+using VariableStructureConfig = WithModelMismatch<VariableStructureParams>;
 
 NTVARM_REGISTER_CONTROLLER(variable_structure) {
   return make_registration<VariableStructureConfig>(

@@ -36,4 +36,17 @@ struct ModelMismatch {
   Model apply(const Model& model) const;
 };
 
+/// A model-based law's registered configuration: its own parameters and the model it is given.
+template <class Law>
+struct WithModelMismatch {
+  Law law;
+  ModelMismatch model;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    law.Serialize(a);
+    model.Serialize(a);
+  }
+};
+
 }  // namespace ntvarm

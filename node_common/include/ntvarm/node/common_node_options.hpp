@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/io/robots.hpp"
 #include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
@@ -48,5 +49,17 @@ void add_common_node_options(CLI::App& app, CommonNodeOptions& o);
 
 /// --robot (a built-in robot's name or a URDF path) and --robot-id (the DDS key of the robot's samples).
 void add_robot_options(CLI::App& app, std::string& robot, std::uint32_t& robot_id);
+
+/// How a loaded robot is reduced (docs/robots.md), as the command line gives it: --lock JOINT=VALUE,...,
+/// --chain BASE,TIP and --strict.
+struct RobotReductionOptions {
+  std::vector<std::string> lock;   // JOINT=VALUE
+  std::vector<std::string> chain;  // BASE, TIP
+  bool strict = false;
+
+  /// Throws std::invalid_argument for a malformed --lock or --chain.
+  RobotReduction reduction() const;
+};
+void add_robot_reduction_options(CLI::App& app, RobotReductionOptions& o);
 
 }  // namespace ntvarm
