@@ -86,7 +86,7 @@ void apply_param_flag(const std::string& text, NodeConfig& config) {
 
 int main(int argc, char** argv) {
   CLI::App app{"controller_node: hosts the controllers of one robot on the DDS bus"};
-  std::string robot = "thesis2link", config_file, mode = "lockstep", active;
+  std::string robot = "thesis2link", mode = "lockstep", active;
   std::vector<std::string> controllers, params, shadow;
   std::string trajectory;
   std::map<std::string, double> profile_values;
@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   common.name_help = "node name, also the commands' source";
   ntvarm::add_robot_options(app, robot, o.robot_id);
   ntvarm::add_common_node_options(app, common);
-  app.add_option("--config", config_file, "YAML configuration (see ntvarm/controller/node_config.hpp)");
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(app, file, "controller");
   app.add_option("--controller", controllers, "TYPE or NAME=TYPE (repeatable; added to the configuration)");
   app.add_option("--param", params, "NAME.KEY=v1,v2,.. parameter of a configured controller (repeatable)");
   app.add_option("--active", active, "controller active at the start (default: the first)");
@@ -152,9 +153,6 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", rt_cpu, "bind the node's threads to this CPU (-1: any)")->capture_default_str();
-  unsigned restart = 0;
-  app.add_option("--restart", restart,
-                 "the launcher's N-th restart: outputs get .restartN, the saved adaptive state is resumed");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -172,8 +170,8 @@ int main(int argc, char** argv) {
     o.lockstep = mode == "lockstep";
     o.model = ntvarm::load_robot(robot);
     NodeConfig& c = o.config;
-    if (!config_file.empty()) {
-      c = ntvarm::controller::load_node_config(config_file);
+    if (!file.path.empty()) {
+      c = ntvarm::controller::load_node_config(file.path);
       // What the launcher filled in; an option given on the command line as well wins.
       const ntvarm::controller::ControllerRunConfig& r = c.run;
       if (!app.count("--robot") && !r.robot.empty() && r.robot != robot) {
@@ -187,12 +185,12 @@ int main(int argc, char** argv) {
       if (!app.count("--load-state")) o.load_state = r.load_state;
       if (!app.count("--summary")) summary_path = r.summary;
     }
-    if (restart > 0) {
-      o.command_log = ntvarm::restart_output_path(o.command_log, restart);
-      summary_path = ntvarm::restart_output_path(summary_path, restart);
+    if (file.restart > 0) {
+      o.command_log = ntvarm::restart_output_path(o.command_log, file.restart);
+      summary_path = ntvarm::restart_output_path(summary_path, file.restart);
       if (!o.save_state.empty() && std::filesystem::exists(o.save_state)) o.load_state = o.save_state;
     }
-    if (config_file.empty() && controllers.empty()) controllers = {"pd_gravity"};
+    if (file.path.empty() && controllers.empty()) controllers = {"pd_gravity"};
     for (const auto& text : controllers) c.host.controllers.push_back(parse_controller_flag(text));
     for (const auto& text : params) apply_param_flag(text, c);
     if (!active.empty()) {

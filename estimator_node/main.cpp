@@ -99,20 +99,17 @@ int main(int argc, char** argv) {
   app.add_option("--command-writers", command_writers, "take commands only from these nodes (default: any)");
   app.add_option("--max-step-gap", o.max_step_gap, "drop a state or command whose step jumps further")
       ->capture_default_str();
-  std::string config_file;
-  app.add_option("--config", config_file,
-                 "YAML configuration (`ntv describe node estimator`); options given as well override it");
-  unsigned restart = 0;
-  app.add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(app, file, "estimator");
   CLI11_PARSE(app, argc, argv);
 
   try {
     o.node_name = common.name;
-    if (!config_file.empty())
-      apply_config_file(config_file, app, o, robot, forgetting, planar, no_planar, summary_path);
+    if (!file.path.empty())
+      apply_config_file(file.path, app, o, robot, forgetting, planar, no_planar, summary_path);
     common.name = o.node_name;
-    o.log_path = ntvarm::restart_output_path(o.log_path, restart);
-    summary_path = ntvarm::restart_output_path(summary_path, restart);
+    o.log_path = ntvarm::restart_output_path(o.log_path, file.restart);
+    summary_path = ntvarm::restart_output_path(summary_path, file.restart);
     ntvarm::setup_node_logging(o.node_name, common.log_level);
     if (planar && no_planar) throw std::invalid_argument("--planar and --no-planar exclude each other");
     if (forgetting != "directional" && forgetting != "exponential")

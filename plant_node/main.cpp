@@ -10,6 +10,7 @@
 #include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/config_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/plant/plant_config.hpp"
 #include "ntvarm/plant/plant_node.hpp"
 
@@ -68,16 +69,17 @@ int main(int argc, char** argv) {
   ntvarm::CommonNodeOptions common;
   common.name = c.name;
   ntvarm::add_common_node_options(app, common);
-  std::string config_file;
-  app.add_option("--config", config_file,
-                 "YAML configuration (`ntv describe node plant`); options given as well override it");
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(app, file, "plant");
   const ntvarm::ConfigOptions flags(app, c);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!config_file.empty())
-      c = p::read_plant_config(ntvarm::load_yaml_file(config_file), ntvarm::YamlFields(config_file));
+    if (!file.path.empty())
+      c = p::read_plant_config(ntvarm::load_yaml_file(file.path), ntvarm::YamlFields(file.path));
     flags.apply(c);
+    c.log = ntvarm::restart_output_path(c.log, file.restart);
+    c.summary = ntvarm::restart_output_path(c.summary, file.restart);
     if (app.count("--name")) c.name = common.name;
     ntvarm::setup_node_logging(c.name, common.log_level);
     p::PlantOptions o = plant_options(c);

@@ -104,11 +104,8 @@ int main(int argc, char** argv) {
   CLI::App* record = app.add_subcommand("record", "record the domain's topics into MCAP");
   record->fallthrough();  // --no-loopback after `record`, as the launcher writes the common flags
   record->add_option("--domain", common.domain, "DDS domain id");
-  std::string config_file;
-  record->add_option("--config", config_file,
-                     "YAML configuration (`ntv describe node recorder`); options given as well override it");
-  unsigned restart = 0;
-  record->add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(*record, file, "recorder");
   const ntvarm::ConfigOptions record_flags(*record, rc);
 
   rec::PlayOptions po;
@@ -171,12 +168,12 @@ int main(int argc, char** argv) {
     rec::RunControl control;
     rec::install_signal_handlers(control);
     if (*record) {
-      if (!config_file.empty())
-        ntvarm::read_yaml(ntvarm::load_yaml_file(config_file), ntvarm::YamlFields(config_file), "", rc);
+      if (!file.path.empty())
+        ntvarm::read_yaml(ntvarm::load_yaml_file(file.path), ntvarm::YamlFields(file.path), "", rc);
       record_flags.apply(rc);
       if (rc.output.empty()) throw std::invalid_argument("record: no output file (--output or output:)");
       rec::RecordOptions ro;
-      ro.output = ntvarm::restart_output_path(rc.output, restart);
+      ro.output = ntvarm::restart_output_path(rc.output, file.restart);
       ro.topics_regex = rc.settings.topics;
       ro.compression = compression_from(rc.settings.compression);
       ro.split_bytes = rc.settings.split_size;
@@ -192,7 +189,7 @@ int main(int argc, char** argv) {
       const rec::RecordSummary s = rec::record(ro, control);
       const std::string summary = s.to_json();
       std::printf("%s\n", summary.c_str());
-      const std::string summary_path = ntvarm::restart_output_path(rc.summary, restart);
+      const std::string summary_path = ntvarm::restart_output_path(rc.summary, file.restart);
       if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, summary);
       return 0;
     }

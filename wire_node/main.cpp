@@ -64,14 +64,11 @@ int main(int argc, char** argv) {
       "wire_node: relays topics between the plant side and the nodes behind the wire, with seeded "
       "impairments (delay/jitter, loss, burst loss, duplication, reordering, noise, rate limit)"};
   app.footer(kFooter);
-  std::string config_file;
   std::vector<std::string> relay_options, impair_options, state_settings, command_settings;
   bool check_only = false;
-  unsigned restart = 0;
   ntvarm::wire::WireNodeOptions o;
-  app.add_option("--config", config_file,
-                 "YAML configuration (`ntv describe node wire`); options given as well override it");
-  app.add_option("--restart", restart, "the launcher's N-th restart: outputs get .restartN");
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(app, file, "wire");
   ntvarm::CommonNodeOptions common;  // no --remap: the wire's topics are its configuration's
   common.name_help = "node name (default wire)";
   ntvarm::add_identity_options(app, common);
@@ -89,8 +86,8 @@ int main(int argc, char** argv) {
     namespace w = ntvarm::wire;
     w::WireConfig& c = o.config;
     const auto options = [&](w::WireConfig& config) { flags.apply(config); };
-    if (!config_file.empty()) {
-      c = w::load_wire_config(config_file, options);
+    if (!file.path.empty()) {
+      c = w::load_wire_config(file.path, options);
     } else {
       options(c);
     }
@@ -100,7 +97,7 @@ int main(int argc, char** argv) {
     for (const auto& s : command_settings) w::apply_impair_option(c, "ntvarm/joint_command@command:" + s);
     for (const auto& i : impair_options) w::apply_impair_option(c, i);
     c.resolve();
-    o.summary_path = ntvarm::restart_output_path(c.summary, restart);
+    o.summary_path = ntvarm::restart_output_path(c.summary, file.restart);
     ntvarm::setup_node_logging(c.name, common.log_level);
     o.domain_id = common.domain_id(app);
     o.loopback = common.loopback();

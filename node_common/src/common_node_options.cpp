@@ -51,6 +51,15 @@ void add_common_node_options(CLI::App& app, CommonNodeOptions& o) {
   add_log_level_option(app, o);
 }
 
+void add_config_file_options(CLI::App& app, ConfigFileOptions& o, const std::string& node_name) {
+  app.add_option(
+      "--config", o.path,
+      "YAML configuration (`ntv describe node " + node_name + "`); options given as well override it");
+  app.add_option("--restart", o.restart,
+                 "the launcher's N-th restart, on the same file: outputs get .restartN (a controller resumes "
+                 "its saved adaptive state)");
+}
+
 void add_robot_options(CLI::App& app, std::string& robot, std::uint32_t& robot_id) {
   app.add_option("--robot", robot, "built-in robot name or URDF path")->capture_default_str();
   app.add_option("--robot-id", robot_id, "robot id (DDS key)")->capture_default_str();

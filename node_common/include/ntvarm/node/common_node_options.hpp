@@ -47,6 +47,14 @@ void add_log_level_option(CLI::App& app, CommonNodeOptions& o);
 /// All of the above, in that order.
 void add_common_node_options(CLI::App& app, CommonNodeOptions& o);
 
+/// A node that reads a declared configuration: --config FILE (`ntv describe node NAME`; options given as well
+/// override it) and --restart N (the launcher's N-th restart, on the same file: outputs get .restartN).
+struct ConfigFileOptions {
+  std::string path;
+  unsigned restart = 0;
+};
+void add_config_file_options(CLI::App& app, ConfigFileOptions& o, const std::string& node_name);
+
 /// --robot (a built-in robot's name or a URDF path) and --robot-id (the DDS key of the robot's samples).
 void add_robot_options(CLI::App& app, std::string& robot, std::uint32_t& robot_id);
 

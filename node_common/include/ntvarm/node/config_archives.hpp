@@ -12,6 +12,21 @@
 #include "ntvarm/config/field.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 
+// The FieldVisitor methods every archive below defines out of line, declared once.
+#define NTVARM_ARCHIVE_OVERRIDES                                                         \
+  void number(const config::FieldInfo& info, double& value) override;                    \
+  void flag(const config::FieldInfo& info, bool& value) override;                        \
+  void count(const config::FieldInfo& info, std::uint64_t& value) override;              \
+  void integer(const config::FieldInfo& info, std::int64_t& value) override;             \
+  void text(const config::FieldInfo& info, std::string& value) override;                 \
+  void numbers(const config::FieldInfo& info, Eigen::VectorXd& value) override;          \
+  void matrix(const config::FieldInfo& info, Eigen::MatrixXd& value) override;           \
+  void indices(const config::FieldInfo& info, std::vector<std::size_t>& value) override; \
+  void texts(const config::FieldInfo& info, std::vector<std::string>& value) override;   \
+  void external(const config::FieldInfo& info, const config::External& value) override;  \
+  StructStart begin_struct(const config::FieldInfo& info) override;                      \
+  void end_struct(const config::FieldInfo& info) override;
+
 namespace ntvarm {
 
 /// Reads the fields of a struct from a YAML mapping. A field not given keeps its value; a key that no field
@@ -26,18 +41,7 @@ class YamlReadArchive final : public config::FieldVisitor {
   void finish() const;
 
  protected:
-  void number(const config::FieldInfo& info, double& value) override;
-  void flag(const config::FieldInfo& info, bool& value) override;
-  void count(const config::FieldInfo& info, std::uint64_t& value) override;
-  void integer(const config::FieldInfo& info, std::int64_t& value) override;
-  void text(const config::FieldInfo& info, std::string& value) override;
-  void numbers(const config::FieldInfo& info, Eigen::VectorXd& value) override;
-  void matrix(const config::FieldInfo& info, Eigen::MatrixXd& value) override;
-  void indices(const config::FieldInfo& info, std::vector<std::size_t>& value) override;
-  void texts(const config::FieldInfo& info, std::vector<std::string>& value) override;
-  void external(const config::FieldInfo& info, const config::External& value) override;
-  StructStart begin_struct(const config::FieldInfo& info) override;
-  void end_struct(const config::FieldInfo& info) override;
+  NTVARM_ARCHIVE_OVERRIDES
 
  private:
   struct Level {
@@ -66,18 +70,7 @@ class YamlWriteArchive final : public config::FieldVisitor {
   const YAML::Node& node() const { return levels_.front(); }
 
  protected:
-  void number(const config::FieldInfo& info, double& value) override;
-  void flag(const config::FieldInfo& info, bool& value) override;
-  void count(const config::FieldInfo& info, std::uint64_t& value) override;
-  void integer(const config::FieldInfo& info, std::int64_t& value) override;
-  void text(const config::FieldInfo& info, std::string& value) override;
-  void numbers(const config::FieldInfo& info, Eigen::VectorXd& value) override;
-  void matrix(const config::FieldInfo& info, Eigen::MatrixXd& value) override;
-  void indices(const config::FieldInfo& info, std::vector<std::size_t>& value) override;
-  void texts(const config::FieldInfo& info, std::vector<std::string>& value) override;
-  void external(const config::FieldInfo& info, const config::External& value) override;
-  StructStart begin_struct(const config::FieldInfo& info) override;
-  void end_struct(const config::FieldInfo& info) override;
+  NTVARM_ARCHIVE_OVERRIDES
 
  private:
   std::vector<YAML::Node> levels_;
@@ -94,18 +87,7 @@ class DescribeArchive final : public config::FieldVisitor {
   const std::vector<FieldRow>& rows() const { return rows_; }
 
  protected:
-  void number(const config::FieldInfo& info, double& value) override;
-  void flag(const config::FieldInfo& info, bool& value) override;
-  void count(const config::FieldInfo& info, std::uint64_t& value) override;
-  void integer(const config::FieldInfo& info, std::int64_t& value) override;
-  void text(const config::FieldInfo& info, std::string& value) override;
-  void numbers(const config::FieldInfo& info, Eigen::VectorXd& value) override;
-  void matrix(const config::FieldInfo& info, Eigen::MatrixXd& value) override;
-  void indices(const config::FieldInfo& info, std::vector<std::size_t>& value) override;
-  void texts(const config::FieldInfo& info, std::vector<std::string>& value) override;
-  void external(const config::FieldInfo& info, const config::External& value) override;
-  StructStart begin_struct(const config::FieldInfo& info) override;
-  void end_struct(const config::FieldInfo& info) override;
+  NTVARM_ARCHIVE_OVERRIDES
 
  private:
   void add(const config::FieldInfo& info, std::string type, std::string value);
