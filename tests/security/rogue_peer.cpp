@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(period);
     }
   }
-  const nlohmann::ordered_json j = {{"participant_created", participant},
+  const nlohmann::ordered_json j = {{"participant_created", participant.has_value()},
                                     {"participant_error", participant_error},
                                     {"writer_created", writer_created},
                                     {"writer_error", writer_error},
