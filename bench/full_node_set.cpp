@@ -205,20 +205,32 @@ json run_full_node_set(const FullNodeSetOptions& o) {
     }
     return "";
   };
-  // In the launcher's order, each once the one before it is ready (see launch/launcher.hpp).
+  // As the launcher does (see launch/launcher.hpp): every node but the plant at once, the plant once each of
+  // them is ready (a node's READY waits for the peers it needs, some of which start after it).
+  std::vector<const launch::NodeSpec*> started;
   for (const launch::NodeSpec& spec : specs) {
+    if (spec.role == launch::NodeRole::plant) {
+      for (const launch::NodeSpec* s : started) {
+        NodeProcesses::Node& node = procs.node(s->name);
+        const bool by_status = s->role != launch::NodeRole::viz;
+        const bool ready = procs.pump_until(
+            [&] {
+              watch.take();
+              return (by_status ? watch.ready(s->name) : node.lines > 0) || node.exit.has_value();
+            },
+            std::chrono::seconds(30));
+        if (!ready) fail("node '" + s->name + "' was not ready after 30 s");
+        if (const std::string e = ended_early(); !e.empty()) fail(e);
+      }
+      procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
+      break;
+    }
     NodeProcesses::Node& node = procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
-    if (spec.role == launch::NodeRole::plant) break;
-    const bool by_status = spec.role != launch::NodeRole::recorder && spec.role != launch::NodeRole::viz;
-    const bool ready = procs.pump_until(
-        [&] {
-          watch.take();
-          return (by_status ? watch.ready(spec.name) : node.lines > 0) || node.exit.has_value();
-        },
-        std::chrono::seconds(30));
-    if (!ready) fail("node '" + spec.name + "' was not ready after 30 s");
-    if (const std::string e = ended_early(); !e.empty()) fail(e);
+    started.push_back(&spec);
     if (spec.role == launch::NodeRole::viz) {
+      if (!procs.pump_until([&] { return node.lines > 0 || node.exit.has_value(); },
+                            std::chrono::seconds(30)))
+        fail("node '" + spec.name + "' printed nothing in 30 s");
       const std::string url = "ws://127.0.0.1:" + viz_port(o.dir + "/logs/viz.log") + "/";
       NodeProcesses::Node& client =
           procs.start("viz_client", o.node_program, {o.viz_client_script, o.js_dir, url}, spec.start_cpus);

@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
                  "take estimates only from these nodes (default: any)");
   app.add_option(
       "--command-readers", command_readers,
-      "before the first command, wait for the command readers of these nodes (default: any reader)");
+      "before the first command, wait for the command readers of these nodes (default: the reader of the "
+      "node whose state it answers)");
   app.add_option("--max-step-gap", o.max_step_gap, "drop a state or estimate whose step jumps further")
       ->capture_default_str();
   app.add_option("--estimate-wait-limit", o.estimate_wait_limit,

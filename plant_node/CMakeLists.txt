@@ -29,7 +29,7 @@ add_library(ntvarm_plant STATIC
   src/plant_node.cpp)
 target_include_directories(ntvarm_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_plant PUBLIC ntvarm_plant_config ntvarm_sim ntvarm_core ntvarm_transport ntvarm_node_common ntvarm_node_bus
-                                   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
+                                   PRIVATE ntvarm_node_identity yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
 
 add_executable(plant_node main.cpp)
 target_link_libraries(plant_node PRIVATE ntvarm_plant ntvarm_io ntvarm_node_bus CLI11::CLI11 spdlog::spdlog)

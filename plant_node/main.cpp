@@ -38,7 +38,9 @@ p::PlantOptions plant_options(const p::PlantNodeConfig& c) {
   o.lockstep_timeout = c.lockstep_timeout;
   o.start_timeout = c.start_timeout;
   o.expect_controllers = static_cast<int>(c.expect_controllers);
-  o.start_settle = c.start_settle;
+  o.peers = c.peers;
+  o.state_readers = c.state_readers;
+  o.command_writers = c.command_writers;
   o.status_every = static_cast<int>(c.status_every);
   o.realtime_priority = static_cast<int>(c.realtime_priority);
   o.state_write_priority = static_cast<int>(c.state_write_priority);

@@ -10,7 +10,7 @@ file(GLOB NTVARM_RECORDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(ntvarm_recorder STATIC ${NTVARM_RECORDER_SOURCES})
 target_include_directories(ntvarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(ntvarm_recorder PUBLIC ntvarm_mcap ntvarm_transport ntvarm_node_identity PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(ntvarm_recorder PUBLIC ntvarm_mcap ntvarm_transport ntvarm_node_identity ntvarm_node_bus PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(recorder main.cpp)
 target_link_libraries(recorder PRIVATE ntvarm_recorder ntvarm_recorder_config ntvarm_node_bus CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,5 +8,5 @@ target_compile_definitions(ntv PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # A minimal PD-plus-gravity controller process used by the plant tests and bench_loop.
 add_executable(ntvarm_pd_peer pd_peer.cpp)
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(ntvarm_pd_peer PRIVATE ntvarm_node_identity ntvarm_io ntvarm_core ntvarm_transport ntvarm_node_common CLI11::CLI11
+target_link_libraries(ntvarm_pd_peer PRIVATE ntvarm_node_identity ntvarm_node_bus ntvarm_io ntvarm_core ntvarm_transport ntvarm_node_common CLI11::CLI11
                                      nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/io/robots.hpp"
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/writer_names.hpp"
@@ -74,6 +75,9 @@ int main(int argc, char** argv) {
   tp::Topic<ntvarm::msg::JointCommand> command_topic(participant);
   tp::Reader<ntvarm::msg::JointState> states(participant, state_topic, tp::QosProfile::keep_all());
   tp::Writer<ntvarm::msg::JointCommand> commands(participant, command_topic, tp::QosProfile::keep_all());
+  tp::Topic<ntvarm::msg::NodeStatus> node_topic(participant);
+  ntvarm::NodeStatusWriter node_status(participant, node_topic, source, "controller");
+  std::uint64_t failed_status_writes = 0;
   tp::WaitSet waitset(participant);
   waitset.attach(states, 1);
   const ntvarm::StopFlag& stop = ntvarm::StopFlag::process();
@@ -87,6 +91,9 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
+  // READY (as a controller) once its endpoints exist and the named readers are matched: a plant or a player
+  // waits for it by name.
+  node_status.publish(ntvarm_msg_NODE_READY, 0, "answering", failed_status_writes);
   std::uint64_t answered = 0, sequence = 0;
   auto last_state = std::chrono::steady_clock::now();
   bool seen_any = false;
@@ -141,6 +148,7 @@ int main(int argc, char** argv) {
       break;
   }
   commands.wait_for_acknowledgments(std::chrono::seconds(1));
+  node_status.publish(ntvarm_msg_NODE_FINISHED, answered, "finished", failed_status_writes);
   std::printf("%s\n", nlohmann::json({{"answered", answered}}).dump().c_str());
   return 0;
 }

@@ -22,7 +22,8 @@ target_include_directories(ntvarm_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(ntvarm_wire PUBLIC ntvarm_msgs ntvarm_node_common)
 
 add_library(ntvarm_wire_node STATIC src/relay.cpp src/loop_relay.cpp src/wire_node.cpp)
-target_link_libraries(ntvarm_wire_node PUBLIC ntvarm_wire ntvarm_transport PRIVATE ntvarm_node_bus nlohmann_json::nlohmann_json)
+target_link_libraries(ntvarm_wire_node PUBLIC ntvarm_wire ntvarm_transport PRIVATE ntvarm_node_bus ntvarm_node_identity
+                                                                        nlohmann_json::nlohmann_json)
 
 add_executable(wire_node main.cpp)
 target_link_libraries(wire_node PRIVATE ntvarm_wire_node ntvarm_node_bus CLI11::CLI11)

@@ -23,6 +23,7 @@
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/peer_directory.hpp"
+#include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
@@ -100,6 +101,8 @@ class Node {
   }
 
   NodeSummary run(const StopFlag& stop) {
+    publish_node(ntvarm_msg_NODE_STARTING, "waiting for its peers");
+    wait_for_peers(stop);
     publish_node(ntvarm_msg_NODE_READY, "waiting for the plant");
     publish_status(0);
     spdlog::info("{}: robot {} ({} joints), controllers [{}], active '{}'", o_.node_name, o_.robot_id,
@@ -566,13 +569,34 @@ class Node {
       save_state();
   }
 
+  // READY once this side matched the estimator (its estimate writer, and its command reader): the peer that,
+  // like this node, starts before the plant. What goes to the plant or the wire is checked by its writer
+  // before the first write (wait_for_command_readers here), so READY never waits for a node started after
+  // it.
+  void wait_for_peers(const StopFlag& stop) {
+    node::PeerMatches matches(participant_);
+    matches.need(command_writer_, node::among(o_.command_readers, o_.estimate_writers));
+    matches.need(estimate_reader_, node::without(o_.estimate_writers, o_.state_writers));
+    matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
+  }
+
   // The state's writer can see us before our command writer has discovered the plant's reader; a command
   // written before that would not reach it. With the readers named, wait for those (an observer's reader,
-  // a recorder's, does not count); else for any.
+  // a recorder's, does not count); else for the reader of the node whose state this answers.
   void wait_for_command_readers(const StopFlag& stop) {
     if (o_.command_readers.empty()) {
-      if (!command_writer_.wait_for_readers(1, std::chrono::seconds(2)))
-        spdlog::warn("{}: no reader of the commands yet; sending anyway", o_.node_name);
+      const auto source = plant_writer_ ? reader_names_.participant_of(*plant_writer_) : std::nullopt;
+      const auto reached = [&] {
+        if (!source) return false;
+        const auto matched = command_writer_.matched_reader_participants();
+        return std::find(matched.begin(), matched.end(), *source) != matched.end();
+      };
+      // Bounded as short as before: a test may read the commands in another participant than its states'.
+      const auto until = Clock::now() + std::chrono::seconds(2);
+      while (!reached() && !stop.requested() && Clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (!reached())
+        spdlog::warn("{}: the state's sender has no command reader matched; sending anyway", o_.node_name);
       return;
     }
     const auto started = Clock::now();

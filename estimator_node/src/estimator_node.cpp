@@ -19,6 +19,7 @@
 #include "ntvarm/estimator/sample_pairing.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/peer_directory.hpp"
+#include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/writer_names.hpp"
@@ -133,6 +134,8 @@ class Node {
   }
 
   NodeSummary run(const StopFlag& stop) {
+    publish_node(ntvarm_msg_NODE_STARTING, "waiting for its peers");
+    wait_for_peers(stop);
     publish_node(ntvarm_msg_NODE_READY, "waiting for states");
     spdlog::info("{}: {} estimator, {} parameters, an estimate every {} steps, commands of '{}'",
                  o_.node_name, o_.method, estimator_.selection().size(), o_.every, o_.source);
@@ -234,6 +237,15 @@ class Node {
       if (o_.duration > 0.0 && static_cast<double>(p.step + 1) * o_.dt >= o_.duration - 1e-12)
         finished_ = true;
     }
+  }
+
+  // READY once this side matched the controller (its command writer and its estimate reader), which starts
+  // before the plant as this node does; the states' writer is the plant's or the wire's business.
+  void wait_for_peers(const StopFlag& stop) {
+    node::PeerMatches matches(participant_);
+    matches.need(command_reader_, node::among(o_.command_writers, o_.estimate_readers));
+    matches.need(estimate_writer_, node::without(o_.estimate_readers, o_.state_writers));
+    matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
   }
 
   void wait_for_estimate_readers() {

@@ -208,11 +208,15 @@ class NodeSetRun {
     out << "# as run by ntv launch from " << s_.source << "\n" << doc << "\n";
   }
 
-  // Starts the nodes in order, each once the ones before it are ready; then follows the run until the plant
-  // ends. Returns the failure, empty when the run completed.
+  // Starts every node but the plant at once (each says READY when its endpoints matched those of the peers
+  // it needs, some of which start after it), then the plant once every one of them is READY; then follows
+  // the run until the plant ends. Returns the failure, empty when the run completed.
   std::string start_and_run(std::vector<NodeSpec>& specs) {
     for (NodeSpec& spec : specs) {
       const bool is_plant = spec.role == NodeRole::plant;
+      if (is_plant) {
+        if (std::string f = wait_ready(); !f.empty()) return f;
+      }
       try {
         running_.push_back(
             RunningNode{spec,
@@ -224,26 +228,36 @@ class NodeSetRun {
       }
       running_.back().log.open(files_.path("logs/" + spec.name + ".log"));
       if (is_plant) break;
-      if (std::string f = wait_ready(running_.back()); !f.empty()) return f;
     }
     return follow_plant();
   }
 
-  // Nodes that publish NodeStatus are ready when they say so; the recorder and the wire when they printed
-  // their first line (they subscribe as topics appear, before the plant's first step).
-  std::string wait_ready(RunningNode& node) {
+  // Every node started so far is ready when its NodeStatus in this run says READY (by its name); the viewer,
+  // which announces none, when it printed its first line. On timeout the failure names who is not.
+  std::string wait_ready() {
     const auto deadline = Clock::now() + std::chrono::duration<double>(o_.ready_timeout_s);
-    const bool by_status = node.spec.role == NodeRole::controller || node.spec.role == NodeRole::estimator ||
-                           node.spec.role == NodeRole::wire;
-    const std::size_t lines_before = lines_seen_[node.spec.name];
-    while (Clock::now() < deadline) {
+    const auto not_ready = [&] {
+      std::vector<std::string> out;
+      for (const RunningNode& n : running_) {
+        const bool ready =
+            n.spec.role == NodeRole::viz ? lines_seen_[n.spec.name] > 0 : ready_.count(n.spec.name) != 0;
+        if (!ready) out.push_back(n.spec.name);
+      }
+      return out;
+    };
+    for (;;) {
       pump(std::chrono::milliseconds(20));
       if (std::string f = check_exits(); !f.empty()) return f;
       if (stop_requested()) return "stopped on request";
-      if (by_status ? ready_.count(node.spec.name) != 0 : lines_seen_[node.spec.name] > lines_before)
-        return "";
+      const std::vector<std::string> missing = not_ready();
+      if (missing.empty()) return "";
+      if (Clock::now() >= deadline) {
+        std::string names;
+        for (const std::string& m : missing) names += (names.empty() ? "'" : ", '") + m + "'";
+        return "node " + names + " was not ready after " + number(o_.ready_timeout_s) +
+               " s (no READY in its NodeStatus; the plant was not started)";
+      }
     }
-    return "node '" + node.spec.name + "' was not ready after " + number(o_.ready_timeout_s) + " s";
   }
 
   std::string follow_plant() {

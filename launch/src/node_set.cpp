@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,6 +35,13 @@ void add_wire_remaps(const Scenario& s, std::vector<std::string>& args) {
   }
 }
 
+// Whether the scenario's recorder records this topic (its readers are then waited for, so the recording
+// holds the run from step 0).
+bool recorded(const Scenario& s, const std::string& topic) {
+  return s.recorder &&
+         (s.recorder->topics.empty() || std::regex_match(topic, std::regex(s.recorder->topics)));
+}
+
 // Who each node takes its loop samples from and waits for, by node name: the plant's states and the
 // controller's commands reach the nodes behind a wire through the wire.
 void add_peer_args(const Scenario& s, NodeRole role, std::vector<std::string>& args) {
@@ -41,6 +49,8 @@ void add_peer_args(const Scenario& s, NodeRole role, std::vector<std::string>& a
   if (role == NodeRole::controller) {
     std::string readers = s.wire ? "wire" : "plant";
     if (s.estimator) readers += ",estimator";
+    if (recorded(s, s.wire ? std::string(kWirePrefix) + "ntvarm/joint_command" : "ntvarm/joint_command"))
+      readers += ",recorder";
     args.insert(args.end(), {"--state-writers", state_source, "--command-readers", readers});
     if (s.estimator) args.insert(args.end(), {"--estimate-writers", "estimator"});
     // A scenario that goes on without a dead estimator (supervise.tolerate) lets the controller go on with
@@ -184,6 +194,20 @@ YAML::Node plant_file(const Scenario& s, const RunFiles& files) {
   c.seed = s.seed;
   c.source = "controller";
   c.expect_controllers = 1;
+  // Step 0 waits for every loop peer's READY, then for this side's endpoints to match theirs (the
+  // recorder's too when it records the states).
+  c.peers = {"controller"};
+  c.state_readers = {"controller"};
+  if (s.estimator) {
+    c.peers.push_back("estimator");
+    c.state_readers.push_back("estimator");
+  }
+  if (s.wire) {
+    c.peers.push_back("wire");
+    c.state_readers = {"wire"};
+  }
+  if (recorded(s, "ntvarm/joint_state")) c.state_readers.push_back("recorder");
+  c.command_writers = {s.wire ? "wire" : "controller"};
   c.log = files.path("plant.csv");
   c.summary = files.path("plant_summary.json");
   return plant::write_plant_config(c);
@@ -210,6 +234,11 @@ YAML::Node wire_file(const Scenario& s, const RunFiles& files) {
     w.seed = s.seed + 1000;
     w.prefix = kWirePrefix;
     w.summary = files.path("wire_summary.json");
+    // The far side (readers of its states, writer of its commands) and the plant it waits for, by name.
+    w.far_readers = {"controller"};
+    if (s.estimator) w.far_readers.push_back("estimator");
+    w.far_writers = {"controller"};
+    w.plant = "plant";
   });
   YAML::Node node = write_yaml(c);
   if (section && section["relays"]) node["relays"] = YAML::Clone(section["relays"]);

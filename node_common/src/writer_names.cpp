@@ -38,6 +38,15 @@ const std::string& WriterNames::participant_name(const std::array<std::uint8_t, 
   return none_;
 }
 
+std::optional<std::array<std::uint8_t, 16>> WriterNames::participant_of(std::uint64_t publication_handle) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const auto w = writer_participant_.find(publication_handle);
+    if (w != writer_participant_.end()) return w->second;
+    if (attempt == 0) refresh();
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> unreached_nodes(const transport::WriterBase& writer, WriterNames& names,
                                          const std::vector<std::string>& nodes) {
   std::set<std::string> reached;

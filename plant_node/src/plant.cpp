@@ -6,6 +6,8 @@
 #include <cmath>
 #include <thread>
 
+#include "ntvarm/node/peer_directory.hpp"
+#include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 
 namespace ntvarm::plant {
@@ -48,9 +50,10 @@ Plant::Plant(const PlantOptions& o, const RealtimeGrant& grant)
 }
 
 PlantSummary Plant::run(const StopFlag& stop) {
-  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_READY}, step_, "waiting for a controller",
+  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_STARTING}, step_, "waiting for its peers",
                            failed_writes_);
-  wait_for_controllers();
+  wait_for_peers(stop);
+  bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_READY}, step_, "peers matched", failed_writes_);
   intake_.rogues().watch();
   bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_RUNNING}, step_, "running", failed_writes_);
   spdlog::info("{}: {} mode, dt = {} s, {} steps", o_.node_name,
@@ -69,26 +72,68 @@ PlantSummary Plant::run(const StopFlag& stop) {
   return summary();
 }
 
-void Plant::wait_for_controllers() {
+// Before step 0: every named peer says READY in this run (by its NodeStatus), then this side's endpoints
+// matched theirs: the state writer their readers (a sample is kept for a reader only once the writer matched
+// it), the command reader their writers. Each peer checks its own side the same way before it says READY or
+// writes, so nothing needs a settle delay. On timeout the run starts anyway, in the safe hold, naming who
+// was missing.
+void Plant::wait_for_peers(const StopFlag& stop) {
+  const auto timeout = to_ns(o_.start_timeout);
+  if (o_.peers.empty() && o_.state_readers.empty() && o_.command_writers.empty()) {
+    wait_for_any_controller(timeout);
+    return;
+  }
+  const auto until = Clock::now() + timeout;
+  const auto stopping = [&] { return stop.requested() || stop_requested_; };
+  if (!o_.peers.empty()) {
+    node::PeerDirectory directory(bus_.participant);
+    const std::string& run = o_.participant.run_id;
+    auto next_note = Clock::now() + std::chrono::seconds(2);
+    const bool all_ready = directory.wait(
+        [&] {
+          if (stopping()) return true;
+          const auto missing = directory.not_ready(o_.peers, run);
+          if (!missing.empty() && Clock::now() >= next_note) {
+            spdlog::info("{}: waiting for '{}' to be ready", o_.node_name, missing.front());
+            next_note = Clock::now() + std::chrono::seconds(2);
+          }
+          return missing.empty();
+        },
+        until - Clock::now());
+    if (!all_ready) {
+      spdlog::warn("{}: '{}' not ready after {} s; starting anyway (safe hold)", o_.node_name,
+                   directory.not_ready(o_.peers, run).front(), o_.start_timeout);
+      return;
+    }
+  }
+  node::PeerMatches matches(bus_.participant);
+  matches.need(bus_.state_writer, o_.state_readers);
+  matches.need(bus_.command_reader, o_.command_writers);
+  const auto left = std::max(Clock::duration::zero(), until - Clock::now());
+  const std::vector<std::string> missing = matches.wait(o_.node_name, left, stopping);
+  if (!missing.empty() && !stopping()) {
+    spdlog::warn("{}: no match with {} after {} s; starting anyway (safe hold)", o_.node_name,
+                 missing.front(), o_.start_timeout);
+    return;
+  }
+  controllers_seen_ = true;
+}
+
+// A plant started by hand, its peers not named: some command writer, and as many state readers as command
+// writers (a count, which any observer satisfies; the launcher names the peers).
+void Plant::wait_for_any_controller(std::chrono::nanoseconds timeout) {
   const int expected = std::max(1, o_.expect_controllers);
-  if (!bus_.command_reader.wait_for_writers(expected, to_ns(o_.start_timeout))) {
+  if (!bus_.command_reader.wait_for_writers(expected, timeout)) {
     spdlog::warn("{}: fewer than {} command writers after {} s; starting anyway (safe hold)", o_.node_name,
                  expected, o_.start_timeout);
     return;
   }
   controllers_seen_ = true;
-  // Discovery is per endpoint: a controller whose command writer we see may not see our state writer yet,
-  // and would miss state 0. Every command writer belongs to a process that also reads the state, so wait
-  // until there are at least as many state readers as command writers.
-  const auto until = Clock::now() + to_ns(o_.start_timeout);
+  const auto until = Clock::now() + timeout;
   while (bus_.state_writer.matched_readers() < bus_.command_reader.matched_writers() &&
          Clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  // Matching is seen first on one side: a reader we already count may not know our writer yet and would
-  // drop state 0. A short settle lets the other side finish (a launcher gating on NodeStatus is the real
-  // fix).
-  std::this_thread::sleep_for(to_ns(o_.start_settle));
 }
 
 // Returns whether the state went out (see write_state).
@@ -125,6 +170,8 @@ void Plant::publish_status() {
   s->deadline_misses = schedule_.deadline_misses();
   s->rogue_writers = intake_.rogues().rogue_writers();
   s->rogue_commands = intake_.rogues().rogue_commands();
+  s->paused = paused_;
+  s->last_request_id = last_request_id_;
   publish_or_count(bus_.status_writer, s, o_.node_name, failed_writes_);
 }
 
@@ -149,15 +196,27 @@ CommandIntake::Taken Plant::wait_and_take(Clock::time_point until, bool exact_st
   return taken;
 }
 
+// Requesters re-send until they see their id answered in PlantStatus: the first copy of an id acts, every
+// copy is answered (a late copy of an old PAUSE must not pause the run again after a RESUME).
 void Plant::take_control() {
+  bool answer = false;
   const auto handle = [&](const msg::SimControl& c, const tp::SampleInfo&) {
     if (c.robot_id != o_.robot_id) return;
+    answer = answer || c.request_id != 0;
+    if (c.request_id != 0) last_request_id_ = c.request_id;
+    if (!sim_requests_.first_time(c.request_id)) {
+      sim_requests_.count_repeat();
+      return;
+    }
+    if (c.request_id != 0) ++distinct_sim_requests_;
     if (c.command == ntvarm_msg_SIM_STOP) stop_requested_ = true;
     if (c.command == ntvarm_msg_SIM_PAUSE) paused_ = true;
     if (c.command == ntvarm_msg_SIM_RESUME) paused_ = false;
+    sim_requests_.decide(c.request_id, true);
   };
   while (bus_.control_reader.take_each(handle, kTakeBatch) == kTakeBatch) {
   }
+  if (answer) publish_status();
 }
 
 void Plant::take_events() {
@@ -239,6 +298,8 @@ PlantSummary Plant::summary() const {
   s.memory_locked = grant_.memory_locked;
   s.cpu = grant_.cpu;
   s.start_resends = start_resends_;
+  s.sim_requests = distinct_sim_requests_;
+  s.repeated_sim_requests = sim_requests_.repeats();
   s.rogue_writers = intake_.rogues().rogue_writers();
   s.rogue_commands = intake_.rogues().rogue_commands();
   const sim::JointState st = arm_.state();

@@ -49,6 +49,8 @@ std::string PlantSummary::to_json() const {
   j["memory_locked"] = memory_locked;
   j["cpu"] = cpu;
   j["start_resends"] = start_resends;
+  j["sim_requests"] = sim_requests;
+  j["repeated_sim_requests"] = repeated_sim_requests;
   if (diverged_at_step) {
     j["diverged_at_step"] = *diverged_at_step;
   } else {

@@ -8,7 +8,8 @@
 
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/writer.hpp"
-#include "ntvarm/node/writer_names.hpp"
+#include "ntvarm/node/peer_directory.hpp"
+#include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/csv_export.hpp"
 #include "ntvarm/recorder/known_types.hpp"
@@ -146,24 +147,42 @@ LockstepReplaySummary lockstep_replay(const LockstepReplayOptions& o, RunControl
   tp::SerializedReader command_reader(participant, command_topic, tp::QosProfile::keep_all());
   tp::WaitSet waitset(participant);
   waitset.attach(command_reader, 0);
-  if (!o.controller.empty()) {
-    node::WriterNames names(participant);
-    const auto until = Clock::now() + seconds(o.start_timeout_s);
-    while (!node::unreached_nodes(state_writer, names, {o.controller}).empty()) {
-      if (Clock::now() > until) {
-        throw std::runtime_error("play --lockstep: no JointState reader of '" + o.controller + "' within " +
-                                 std::to_string(o.start_timeout_s) + " s");
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // By identity: the controller named, else the one controller that says READY on the bus (in this
+  // participant's run); then this side's state writer matched its reader and the command reader its writer.
+  std::string controller = o.controller;
+  const auto until = Clock::now() + seconds(o.start_timeout_s);
+  if (controller.empty()) {
+    node::PeerDirectory directory(participant);
+    std::vector<std::string> found;
+    directory.wait(
+        [&] {
+          found.clear();
+          for (const auto& [name, p] : directory.peers()) {
+            if (p.ready() && p.role == "controller" && p.run_id == o.participant.run_id)
+              found.push_back(name);
+          }
+          return !found.empty() || control.stop_requested();
+        },
+        until - Clock::now());
+    if (found.empty()) {
+      throw std::runtime_error("play --lockstep: no controller said READY within " +
+                               std::to_string(o.start_timeout_s) + " s");
     }
-  } else if (!command_reader.wait_for_writers(1, seconds(o.start_timeout_s)) ||
-             !state_writer.wait_for_readers(1, seconds(o.start_timeout_s))) {
-    throw std::runtime_error(
-        "play --lockstep: no controller (JointState reader and JointCommand writer) within " +
-        std::to_string(o.start_timeout_s) + " s");
-  } else {
-    // Matching is seen from our side only; without a name to wait for, give the controller's side a moment.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (found.size() > 1) {
+      throw std::runtime_error("play --lockstep: several controllers are ready ('" + found[0] + "', '" +
+                               found[1] + "'); name one with --controller");
+    }
+    controller = found.front();
+  }
+  node::PeerMatches matches(participant);
+  matches.need(state_writer, {controller});
+  matches.need(command_reader, {controller});
+  const auto missing =
+      matches.wait("play --lockstep", std::max(Clock::duration::zero(), until - Clock::now()),
+                   [&] { return control.stop_requested(); });
+  if (!missing.empty() && !control.stop_requested()) {
+    throw std::runtime_error("play --lockstep: no match with " + missing.front() + " within " +
+                             std::to_string(o.start_timeout_s) + " s");
   }
 
   CommandSink sink(o);

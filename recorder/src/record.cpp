@@ -12,6 +12,7 @@
 
 #include "ntvarm/mcap/rotating_writer.hpp"
 #include "ntvarm/mcap/writer.hpp"
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/recorder/saturating_time.hpp"
@@ -139,7 +140,10 @@ class Recorder {
         participant_(tp::node_participant(o.domain_id, o.loopback, {}, tp::as_observer(o.participant))),
         monitor_(participant_),
         waitset_(participant_),
-        sink_(o) {
+        sink_(o),
+        node_topic_(participant_),
+        node_status_(participant_, node_topic_,
+                     o.participant.node_name.empty() ? "recorder" : o.participant.node_name, "recorder") {
     if (!o.topics_regex.empty()) {
       try {
         filter_ = std::regex(o.topics_regex);
@@ -171,6 +175,9 @@ class Recorder {
                                                               std::chrono::duration<double>(o_.duration_s))
                                               : Clock::time_point::max();
     log("recording domain " + std::to_string(o_.domain_id) + " to " + o_.output);
+    // Its readers of the known topics exist now (others follow their writers' discovery): others can wait
+    // for it by identity.
+    node_status_.publish(ntvarm_msg_NODE_READY, 0, "recording", failed_status_writes_);
     bool was_paused = control_.paused();
     while (!control_.stop_requested() && Clock::now() < deadline) {
       if (control_.paused() != was_paused) {
@@ -194,6 +201,7 @@ class Recorder {
     summary_.files = sink_.files();
     summary_.skipped_topics.assign(skipped_.begin(), skipped_.end());
     summary_.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+    node_status_.publish(ntvarm_msg_NODE_FINISHED, 0, "finished", failed_status_writes_);
     return summary_;
   }
 
@@ -352,6 +360,9 @@ class Recorder {
   tp::PublicationMonitor monitor_;
   tp::WaitSet waitset_;
   Sink sink_;
+  tp::Topic<msg::NodeStatus> node_topic_;
+  NodeStatusWriter node_status_;
+  std::uint64_t failed_status_writes_ = 0;
   std::optional<std::regex> filter_;
   std::map<std::string, TopicEntry> topics_;
   std::vector<tp::SerializedSample> batch_;  // drain()'s take buffer

@@ -46,6 +46,8 @@ TEST(PlantSummary, JsonKeepsItsKeysAndWritesNullForNonFiniteNumbers) {
                           "memory_locked",
                           "cpu",
                           "start_resends",
+                          "sim_requests",
+                          "repeated_sim_requests",
                           "rogue_writers",
                           "rogue_commands",
                           "final_q",

@@ -83,51 +83,43 @@ inline std::uint64_t peer_answered(const std::string& peer_out) {
                                                                                  : 0;
 }
 
-// Starts plant_node and the controller peer with the plant held before step 0 until all of them (and the
-// recorder already running) have discovered each other.
-//
-// plant_node starts step 0 as soon as it sees a JointCommand writer and its state writer has ONE matched
-// reader; with a recorder on the bus that reader can be the recorder's before the peer's is matched (the peer
-// misses state 0) or the peer's before the recorder's (the recorder misses the first states), and the peer's
-// first commands can go out before its writer matched the recorder. Unheld, one of these happened in about
-// half the runs here. The plant reads SimControl before publishing each state, so a SIM_PAUSE delivered while
-// it waits for a controller holds it before step 0, and SIM_RESUME, once everything is discovered, starts it.
-struct HeldLockstep {
+// Starts plant_node and the controller peer, each waiting for the others by identity: the plant for the
+// READY of the peer and of the recorder (already running) and for its state writer to have matched both
+// their readers; the peer for the plant's and the recorder's command readers before it says READY. So state
+// 0 and command 0 reach the recorder and each other, with no pause and no settle delay. (By count, the
+// plant's one state reader could be the recorder's before the peer's was matched, or the other way round.)
+struct IdentifiedLockstep {
   std::unique_ptr<ChildProcess> plant, peer;
 };
-inline HeldLockstep start_held_lockstep(const transport::Participant& participant, const std::string& dir,
-                                        const std::string& domain, const std::vector<std::string>& plant_args,
-                                        const std::vector<std::string>& peer_args) {
-  namespace tp = transport;
-  const tp::Topic<msg::SimControl> topic(participant);
-  const tp::Writer<msg::SimControl> control(participant, topic, tp::QosProfile::keep_all());
-  auto send = [&](msg::SimCommandKind kind) {
-    tp::Sample<msg::SimControl> c;
-    c->command = kind;
-    control.write(c);
-    control.wait_for_acknowledgments(std::chrono::seconds(5));
-  };
-  HeldLockstep h;
-  std::vector<std::string> pa{"--domain", domain, "--log-level", "warn"};
+inline IdentifiedLockstep start_identified_lockstep(const std::string& dir, const std::string& domain,
+                                                    const std::vector<std::string>& plant_args,
+                                                    const std::vector<std::string>& peer_args) {
+  IdentifiedLockstep h;
+  std::vector<std::string> pa{"--domain",
+                              domain,
+                              "--log-level",
+                              "warn",
+                              "--name",
+                              "plant",
+                              "--peers",
+                              "pd_peer,recorder",
+                              "--state-readers",
+                              "pd_peer,recorder",
+                              "--command-writers",
+                              "pd_peer"};
   pa.insert(pa.end(), plant_args.begin(), plant_args.end());
   h.plant = std::make_unique<ChildProcess>("bin/plant_node", pa, dir + "/plant.out");
-  control.wait_for_readers(2, std::chrono::seconds(20));  // the plant's and the recorder's
-  send(ntvarm_msg_SIM_PAUSE);
-  std::vector<std::string> ca{"--domain", domain};
+  std::vector<std::string> ca{"--domain", domain, "--command-readers", "plant,recorder"};
   ca.insert(ca.end(), peer_args.begin(), peer_args.end());
   h.peer = std::make_unique<ChildProcess>("bin/ntvarm_pd_peer", ca, dir + "/peer.out");
-  wait_for_log(dir + "/recorder.log", "writer on 'ntvarm/joint_command'", std::chrono::seconds(20));
-  std::this_thread::sleep_for(
-      std::chrono::milliseconds(500));  // discovery is symmetric: let the far sides match
-  send(ntvarm_msg_SIM_RESUME);
   return h;
 }
 
-// A lockstep run recorded in full: recorder first, then the held plant and peer (start_held_lockstep).
+// A lockstep run recorded in full: recorder first, then the plant and peer (start_identified_lockstep).
 // With `require_complete`, a recording that lacks a prefix of the run, or whose peer did not answer every
-// state, is the plant start-up race the hold is there to prevent: it fails the calling test, naming the race,
-// and is not run again (a retry would hide it). A gap anywhere else is returned as is, for the test to fail
-// on.
+// state, is the plant start-up race the identity waits are there to prevent: it fails the calling test,
+// naming the race, and is not run again (a retry would hide it). A gap anywhere else is returned as is, for
+// the test to fail on.
 inline LockstepRun record_lockstep_run(const transport::Participant& participant, const std::string& name,
                                        const std::string& duration, bool require_complete = true) {
   LockstepRun r;
@@ -136,9 +128,9 @@ inline LockstepRun record_lockstep_run(const transport::Participant& participant
   r.domain = std::to_string(participant.domain_id());
   auto recorder = start_recorder({"record", "--domain", r.domain, "--output", r.recording}, r.dir);
   wait_for_log(r.dir + "/recorder.log", "recording domain", std::chrono::seconds(20));
-  HeldLockstep h =
-      start_held_lockstep(participant, r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},
-                          {"--setpoint", "0.7,0.4", "--idle-exit", "2"});
+  IdentifiedLockstep h =
+      start_identified_lockstep(r.dir, r.domain, {"--duration", duration, "--q0", "0.2,-0.3"},
+                                {"--setpoint", "0.7,0.4", "--idle-exit", "2"});
   r.plant_rc = h.plant->wait_for(std::chrono::seconds(240));
   h.peer->wait_for(std::chrono::seconds(10));
   r.peer_out = read_file(r.dir + "/peer.out");

@@ -209,8 +209,7 @@ TEST(RecorderDds, RecoverAfterKillNineKeepsEverythingOlderThanOneSecond) {
   const std::string domain = std::to_string(tp::test_domain_id());
   tp::Participant participant(static_cast<std::uint32_t>(std::stoi(domain)), tp::loopback_config());
   // The clock of the run, seen on the commands: command k follows state k, so both are older than its
-  // arrival. (Not a JointState reader: the plant starts step 0 once its state writer has one reader, which
-  // must be the recorder's or the peer's; see record_lockstep_run.)
+  // arrival.
   tp::Topic<msg::JointCommand> command_topic(participant);
   tp::Reader<msg::JointCommand> commands(participant, command_topic, tp::QosProfile::keep_all());
   std::vector<std::pair<std::uint64_t, std::uint64_t>> seen;  // (step, receive time)
@@ -222,8 +221,8 @@ TEST(RecorderDds, RecoverAfterKillNineKeepsEverythingOlderThanOneSecond) {
   const std::string recording = dir + "/killed.mcap";
   auto recorder = testing::start_recorder({"record", "--domain", domain, "--output", recording}, dir);
   ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));
-  testing::HeldLockstep h = testing::start_held_lockstep(participant, dir, domain, {"--duration", "600"},
-                                                         {"--setpoint", "0.5,0.5"});
+  testing::IdentifiedLockstep h =
+      testing::start_identified_lockstep(dir, domain, {"--duration", "600"}, {"--setpoint", "0.5,0.5"});
   ChildProcess& plant = *h.plant;
   ChildProcess& peer = *h.peer;
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2500);

@@ -108,32 +108,66 @@ LoopRun run_loop(const LoopSpec& s, const std::string& domain, const std::string
     // plant starts only after the wire has opened its side (below), so nothing is missed.
     std::this_thread::sleep_for(milliseconds(500));
   }
+  // Every node waits for the ones it sends to by identity (as in a launch), the recorder included, so the
+  // recording holds the run from step 0.
+  const std::string recorder_too = s.record ? ",recorder" : "";
   if (s.wire) {
     wire.emplace("bin/wire_node",
                  concat({"--domain", domain, "--mode", s.mode, "--dt", std::to_string(s.dt), "--summary",
-                         r.dir + "/wire.json", "--log-level", "warn"},
+                         r.dir + "/wire.json", "--log-level", "warn", "--far-readers", "ctrl" + recorder_too,
+                         "--far-writers", "ctrl", "--plant", "plant"},
                         s.wire_args),
                  r.dir + "/wire.out");
   }
   // The controller stops after the state of the plant's last step (its duration one step shorter): the
   // state the plant publishes after its last step is answered by nobody, in every run alike.
-  std::vector<std::string> ca = {"--domain",       domain,
-                                 "--name",         "ctrl",
-                                 "--mode",         s.mode,
-                                 "--duration",     std::to_string(s.duration - s.dt),
-                                 "--log-commands", r.dir + "/commands.csv",
-                                 "--log-level",    "warn"};
+  std::vector<std::string> ca = {"--domain",
+                                 domain,
+                                 "--name",
+                                 "ctrl",
+                                 "--mode",
+                                 s.mode,
+                                 "--duration",
+                                 std::to_string(s.duration - s.dt),
+                                 "--log-commands",
+                                 r.dir + "/commands.csv",
+                                 "--log-level",
+                                 "warn",
+                                 "--command-readers",
+                                 (s.wire ? "wire" : "plant") + recorder_too};
   ca = concat(ca, s.controller_args);
   if (s.wire) ca = concat(ca, kBehindTheWire);
   ChildProcess controller("bin/controller_node", ca, r.dir + "/controller.out");
   if (s.before_plant) s.before_plant(domain);
-  ChildProcess plant(
-      "bin/plant_node",
-      concat({"--domain", domain, "--mode", s.mode, "--dt", std::to_string(s.dt), "--duration",
-              std::to_string(s.duration), "--source", "ctrl", "--lockstep-timeout", "5", "--log",
-              r.plant_log(), "--summary", r.dir + "/plant.json", "--log-level", "warn"},
-             s.plant_args),
-      r.dir + "/plant.out");
+  ChildProcess plant("bin/plant_node",
+                     concat({"--domain",
+                             domain,
+                             "--mode",
+                             s.mode,
+                             "--dt",
+                             std::to_string(s.dt),
+                             "--duration",
+                             std::to_string(s.duration),
+                             "--source",
+                             "ctrl",
+                             "--lockstep-timeout",
+                             "5",
+                             "--log",
+                             r.plant_log(),
+                             "--summary",
+                             r.dir + "/plant.json",
+                             "--log-level",
+                             "warn",
+                             "--name",
+                             "plant",
+                             "--peers",
+                             (s.wire ? "ctrl,wire" : "ctrl") + recorder_too,
+                             "--state-readers",
+                             (s.wire ? "wire" : "ctrl") + recorder_too,
+                             "--command-writers",
+                             s.wire ? "wire" : "ctrl"},
+                            s.plant_args),
+                     r.dir + "/plant.out");
   r.plant_exit = plant.wait_for(seconds(150));
   r.controller_exit = controller.wait_for(seconds(10));
   if (wire) r.wire_exit = wire->wait_for(seconds(10));

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   };
   add(ntvarm::cli::add_dynamics_verb);
   add(ntvarm::cli::add_switch_verb);
+  add(ntvarm::cli::add_sim_verb);
   add(ntvarm::cli::add_wire_verb);
   add(ntvarm::cli::add_launch_verb);
   add(ntvarm::cli::add_experiment_verb);

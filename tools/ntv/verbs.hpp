@@ -14,6 +14,7 @@ std::string executable_dir();
 
 Run add_dynamics_verb(CLI::App& app);
 Run add_switch_verb(CLI::App& app);
+Run add_sim_verb(CLI::App& app);
 Run add_wire_verb(CLI::App& app);
 Run add_launch_verb(CLI::App& app);
 Run add_experiment_verb(CLI::App& app);

@@ -93,6 +93,7 @@ class LoopRelay final : public Relay {
   }
 
   const tp::ReaderBase& input() const override { return reader_; }
+  const tp::WriterBase* output() const override { return writer_ ? &*writer_ : nullptr; }
   void set_input_listener(std::function<void()> callback) override {
     reader_.set_data_listener(std::move(callback));
   }
@@ -266,6 +267,7 @@ class PassThroughRelay final : public Relay {
   }
 
   const tp::ReaderBase& input() const override { return reader_; }
+  const tp::WriterBase* output() const override { return writer_ ? &*writer_ : nullptr; }
   void set_input_listener(std::function<void()> callback) override {
     reader_.set_data_listener(std::move(callback));
   }

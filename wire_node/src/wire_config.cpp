@@ -116,8 +116,8 @@ void WireConfig::resolve() {
     throw std::invalid_argument("status_period must be > 0");
   }
   if (expect_far < 0) throw std::invalid_argument("expect_far must be >= 0");
-  if (!(start_timeout >= 0.0) || !(start_settle >= 0.0) || !(duration >= 0.0)) {
-    throw std::invalid_argument("start_timeout, start_settle and duration must be >= 0");
+  if (!(start_timeout >= 0.0) || !(duration >= 0.0)) {
+    throw std::invalid_argument("start_timeout and duration must be >= 0");
   }
   if (realtime_priority < 0 || realtime_priority > 99)
     throw std::invalid_argument("realtime_priority must be 0..99");

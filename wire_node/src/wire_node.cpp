@@ -6,10 +6,13 @@
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <unordered_set>
 
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/peer_directory.hpp"
+#include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
@@ -112,14 +115,19 @@ class WireNode {
 
   WireSummary run(const StopFlag& stop) {
     const auto started = Clock::now();
-    publish_node(ntvarm_msg_NODE_READY, "waiting for the nodes behind the wire");
+    publish_node(ntvarm_msg_NODE_STARTING, "waiting for the nodes behind the wire");
     for (const auto& r : relays_) publish_status(*r);
     for (const auto& r : relays_) {
       spdlog::info("{}: {} {} -> {} ({}, {}): {}", c_.name, to_string(r->spec().direction), r->input_topic(),
                    r->output_topic(), r->spec().type, to_string(c_.mode), r->active().to_text());
     }
+    // Reading statuses from the start, so the plant's READY is known as soon as it is written.
+    std::optional<node::PeerDirectory> directory;
+    if (!c_.plant.empty()) directory.emplace(participant_);
     far_side_ready_ = wait_for_far_side(stop);
     for (const auto& r : relays_) r->open_plant_side();
+    publish_node(ntvarm_msg_NODE_READY, "waiting for the plant");
+    wait_for_plant(stop, directory);
     relay_in_receive_thread();
     publish_node(ntvarm_msg_NODE_RUNNING, "relaying");
     std::optional<Clock::time_point> finish_at;
@@ -210,15 +218,39 @@ class WireNode {
     }
   }
 
+  // Before the plant side opens: the named nodes behind the wire matched on this side (none named: a
+  // count of endpoints of any node, expect_far per required relay). The wire says READY after it, so the
+  // plant, which starts once every node is READY, finds the far side there.
   bool wait_for_far_side(const StopFlag& stop) {
-    const auto deadline = Clock::now() + seconds_ns(c_.start_timeout);
+    const auto timeout = seconds_ns(c_.start_timeout);
+    const auto stopping = [&] {
+      handle_controls();
+      return stop.requested();
+    };
+    if (!c_.far_readers.empty() || !c_.far_writers.empty()) {
+      node::PeerMatches matches(participant_);
+      for (const auto& r : relays_) {
+        if (!r->spec().is_required()) continue;
+        if (r->spec().direction == Direction::state && r->output() != nullptr) {
+          matches.need(*r->output(), c_.far_readers);
+        } else if (r->spec().direction == Direction::command) {
+          matches.need(r->input(), c_.far_writers);
+        }
+      }
+      const std::vector<std::string> missing = matches.wait(c_.name, timeout, stopping);
+      if (!missing.empty() && !stop.requested()) {
+        spdlog::warn("{}: no match with {} behind the wire after {} s; opening the plant side anyway",
+                     c_.name, missing.front(), c_.start_timeout);
+      }
+      return missing.empty();
+    }
+    const auto deadline = Clock::now() + timeout;
     const auto ready = [&] {
       return std::all_of(relays_.begin(), relays_.end(), [&](const auto& r) {
         return !r->spec().is_required() || r->far_side_ready(c_.expect_far);
       });
     };
-    while (!ready() && Clock::now() < deadline && !stop.requested()) {
-      handle_controls();
+    while (!ready() && Clock::now() < deadline && !stopping()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     if (!ready()) {
@@ -227,10 +259,68 @@ class WireNode {
           c_.name, c_.start_timeout);
       return false;
     }
-    // Matching is seen on one side first: give the far side's readers time to know our writers before the
-    // plant can start (the same settle the plant allows its peers).
-    std::this_thread::sleep_for(seconds_ns(c_.start_settle));
     return true;
+  }
+
+  // The plant writes state 0 once it is READY (its side matched ours); the wire relays nothing before its
+  // own side matched the plant's endpoints too, or a command relayed before its writer knew the plant's
+  // reader would be lost. Inputs that came meanwhile wait in the readers.
+  void wait_for_plant(const StopFlag& stop, std::optional<node::PeerDirectory>& directory) {
+    const auto stopping = [&] {
+      handle_controls();
+      return stop.requested();
+    };
+    if (c_.plant.empty()) {
+      // Unnamed: the plant is whoever writes the plant-side states; every command output must have matched
+      // a reader of each such participant (an observer's reader does not count).
+      const auto there = [&] {
+        std::vector<std::array<std::uint8_t, 16>> plants;
+        for (const auto& r : relays_) {
+          if (!r->spec().is_required() || r->spec().direction != Direction::state) continue;
+          for (const auto& p : r->input().matched_writer_participants()) plants.push_back(p);
+        }
+        if (plants.empty()) return false;
+        return std::all_of(relays_.begin(), relays_.end(), [&](const auto& r) {
+          if (!r->spec().is_required() || r->spec().direction != Direction::command || !r->output())
+            return true;
+          const auto readers = r->output()->matched_reader_participants();
+          return std::all_of(plants.begin(), plants.end(), [&](const auto& p) {
+            return std::find(readers.begin(), readers.end(), p) != readers.end();
+          });
+        });
+      };
+      const auto until = Clock::now() + seconds_ns(c_.start_timeout);
+      while (!there() && !stopping() && Clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      return;
+    }
+    const std::string& run = o_.participant.run_id;
+    auto next_note = Clock::now() + std::chrono::seconds(2);
+    directory->wait(
+        [&] {
+          if (stopping()) return true;
+          const bool ready = directory->not_ready({c_.plant}, run).empty();
+          if (!ready && Clock::now() >= next_note) {
+            spdlog::info("{}: waiting for the plant '{}' to be ready", c_.name, c_.plant);
+            next_note = Clock::now() + std::chrono::seconds(2);
+          }
+          return ready;
+        },
+        std::chrono::hours(24 * 365));
+    if (stop.requested()) return;
+    node::PeerMatches matches(participant_);
+    for (const auto& r : relays_) {
+      if (!r->spec().is_required()) continue;
+      if (r->spec().direction == Direction::command && r->output() != nullptr) {
+        matches.need(*r->output(), {c_.plant});
+      } else if (r->spec().direction == Direction::state) {
+        matches.need(r->input(), {c_.plant});
+      }
+    }
+    const std::vector<std::string> missing = matches.wait(c_.name, seconds_ns(c_.start_timeout), stopping);
+    if (!missing.empty() && !stop.requested())
+      spdlog::warn("{}: no match with {} after {} s; relaying anyway", c_.name, missing.front(),
+                   c_.start_timeout);
   }
 
   bool plant_finished() {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ class WriterNames {
   const std::string& node_of(std::uint64_t publication_handle);
   /// The node name a participant announced (empty: unknown or none).
   const std::string& participant_name(const std::array<std::uint8_t, 16>& guid);
+  /// The participant of this writer (empty: not discovered yet).
+  std::optional<std::array<std::uint8_t, 16>> participant_of(std::uint64_t publication_handle);
 
  private:
   void refresh();

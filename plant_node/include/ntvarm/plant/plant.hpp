@@ -12,6 +12,7 @@
 
 #include "ntvarm/node/priority_inheritance_mutex.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
+#include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/plant/command_intake.hpp"
 #include "ntvarm/plant/event_schedule.hpp"
@@ -39,7 +40,8 @@ class Plant {
   using Clock = std::chrono::steady_clock;
 
   // plant.cpp
-  void wait_for_controllers();
+  void wait_for_peers(const StopFlag& stop);
+  void wait_for_any_controller(std::chrono::nanoseconds timeout);
   bool publish_state();  // prepare_state and write_state
   void prepare_state();
   bool write_state();
@@ -88,11 +90,13 @@ class Plant {
   std::uint64_t failed_writes_ = 0;  // states and statuses a writer could not write
   std::uint64_t start_resends_ = 0;
   double wall_time_s_ = 0.0;
-  bool controllers_seen_ = false;  // the expected command writers were matched before step 0
+  bool controllers_seen_ = false;  // the peers were there (and matched) before step 0
   bool refused_current_ = false;
   std::optional<std::uint64_t>
       diverged_at_step_;  // lockstep: the selected source's answer to this step was refused
   bool stop_requested_ = false, paused_ = false;
+  node::RequestLedger<bool> sim_requests_;  // SimControl request ids acted on
+  std::uint64_t distinct_sim_requests_ = 0, last_request_id_ = 0;
   // Realtime: a valid command was accepted by the receive thread in the current period; commands it
   // accepted in all.
   bool received_ = false;

@@ -45,10 +45,14 @@ struct PlantOptions {
   HoldMode hold_mode = HoldMode::gravity_damping;
   double hold_damping = 5.0;
   double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
-  double start_timeout = 30.0;    // s to wait for a command writer before step 0
-  int expect_controllers = 1;     // command writers to wait for before step 0
-  double start_settle = 0.3;      // s to let discovery settle on the peers' side before step 0
-  int status_every = 100;         // steps between PlantStatus samples
+  double start_timeout = 30.0;    // s to wait for the peers before step 0
+  // Before step 0, by identity (node names): the peers whose NodeStatus must say READY in this run, the
+  // nodes whose state readers the state writer must have matched, and those whose command writers the
+  // command reader must have matched (both checked on this side: see PeerMatches). With none named (a
+  // plant started by hand), it waits for expect_controllers command writers of any node.
+  std::vector<std::string> peers, state_readers, command_writers;
+  int expect_controllers = 1;
+  int status_every = 100;  // steps between PlantStatus samples
   // Realtime mode only: SCHED_FIFO priority for the node's threads (0: stay time-shared) and mlockall; each
   // is skipped quietly when the OS refuses it, and the summary says what was granted.
   int realtime_priority = 70;

@@ -37,6 +37,8 @@ struct PlantSummary {
   bool memory_locked = false;                 // mlockall granted
   int cpu = -1;                               // the CPU its threads were bound to (-1: any)
   std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
+  // SimControl requests acted on (distinct ids) and the repeated copies only answered.
+  std::uint64_t sim_requests = 0, repeated_sim_requests = 0;
   // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
   // that sent commands of a source other than the selected one; and the commands they sent that way.
   std::uint64_t rogue_writers = 0, rogue_commands = 0;

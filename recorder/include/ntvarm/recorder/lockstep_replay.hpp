@@ -26,7 +26,8 @@ struct LockstepReplayOptions {
       10.0;  // wall time to wait for a controller (a reader of states, a writer of commands)
   double step_timeout_s = 2.0;  // wall time to wait for the answer to one state
   // The controller by the node name its participant announces: the first state goes out once its state
-  // reader is matched (an observer's reader does not count). Empty: any reader of the states.
+  // reader is matched (an observer's reader does not count). Empty: the one controller whose NodeStatus says
+  // READY.
   std::string controller;
   std::function<void(const std::string&)> log;
 };

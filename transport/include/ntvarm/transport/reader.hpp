@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -34,6 +35,9 @@ class ReaderBase {
   std::int32_t matched_writers() const;
   // Polls until at least `count` writers are matched; false on timeout.
   bool wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  // The participant GUIDs of the matched writers, so a node can tell whose writers it has matched (the
+  // counterpart of WriterBase::matched_reader_participants).
+  std::vector<std::array<std::uint8_t, 16>> matched_writer_participants() const;
   // Takes up to max samples as their serialized CDR (with the 4-byte encapsulation header), for a recorder.
   std::vector<SerializedSample> take_serialized(std::size_t max = 256) const;
   // The same into `out` (resized to the count taken, which it returns): its samples' byte buffers are reused,

@@ -89,6 +89,8 @@ class Relay {
   /// direction, writers of the input for the command direction).
   virtual bool far_side_ready(int expect) const = 0;
   virtual void open_plant_side() = 0;
+  /// The output writer (null: the plant side is not open yet), to check whose readers it matched.
+  virtual const transport::WriterBase* output() const = 0;
   /// Takes and handles every waiting input; `now_ns` is the steady clock.
   virtual void take(std::int64_t now_ns) = 0;
   /// Realtime: writes every sample due at now_ns.

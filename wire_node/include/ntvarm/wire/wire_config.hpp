@@ -97,7 +97,12 @@ struct WireConfig {
   std::uint64_t status_every = 1000;
   int expect_far = 1;
   double start_timeout = 30.0;
-  double start_settle = 0.3;
+  // By identity (node names), each checked on the wire's side: the nodes behind the wire whose readers
+  // the state relays' outputs and whose writers the command relays' inputs must have matched before the
+  // plant side opens (none named: expect_far endpoints of any node), and the plant whose READY the wire
+  // waits for, and whose endpoints the plant side must have matched, before it relays.
+  std::vector<std::string> far_readers, far_writers;
+  std::string plant;
   double duration = 0.0;
   int realtime_priority = 0;
   std::vector<RelaySpec> relays;  // empty after parsing: default_relays() are used by resolve()
@@ -120,17 +125,20 @@ struct WireConfig {
         NTVARM_FIELD(status_period).doc("realtime: time between WireStatus samples").unit("s").positive());
     a->Visit(NTVARM_FIELD(status_every).doc("lockstep: input steps between WireStatus samples (0: never)"));
     a->Visit(NTVARM_FIELD(expect_far)
-                 .doc("readers/writers behind the wire each required relay waits for (a recorder's reader "
-                      "counts too)")
+                 .doc("without far_readers/far_writers: readers/writers behind the wire (of any node, a "
+                      "recorder's too) each required relay waits for")
                  .min(0));
     a->Visit(NTVARM_FIELD(start_timeout)
                  .doc("time to wait for them (then it starts anyway, with a warning)")
                  .unit("s")
                  .non_negative());
-    a->Visit(NTVARM_FIELD(start_settle)
-                 .doc("time between seeing them and opening the plant side")
-                 .unit("s")
-                 .non_negative());
+    a->Visit(NTVARM_FIELD(far_readers)
+                 .doc("nodes behind the wire whose readers the state relays must have matched (by name)"));
+    a->Visit(NTVARM_FIELD(far_writers)
+                 .doc("nodes behind the wire whose writers the command relays must have matched (by name)"));
+    a->Visit(
+        NTVARM_FIELD(plant).doc("the plant (by name): wait for its READY before relaying (empty: the "
+                                "node that writes the plant-side states)"));
     a->Visit(NTVARM_FIELD(duration)
                  .doc("wall time to run; 0: until the plant reports FINISHED (or SIGINT/SIGTERM)")
                  .unit("s")
