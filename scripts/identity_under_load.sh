@@ -9,7 +9,7 @@ shift 2 2>/dev/null || shift $#
 here=$(cd "$(dirname "$0")/.." && pwd)
 rm -rf "$out"
 mkdir -p "$out"
-spin() { sh -c 'while :; do :; done' & echo $!; }
+spin() { sh -c 'while :; do :; done' > /dev/null 2>&1 & echo $!; }
 s1=$(spin)
 s2=$(spin)
 trap 'kill "$s1" "$s2" 2>/dev/null || true' EXIT INT TERM
