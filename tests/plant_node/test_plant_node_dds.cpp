@@ -211,19 +211,39 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
   const std::string domain = domain_arg();
   const int hold_after = 5;
   ChildProcess plant("bin/plant_node",
-                     {"--domain", domain, "--duration", "1.5", "--q0", "0.4,0.3", "--hold-after",
-                      std::to_string(hold_after), "--lockstep-timeout", "0.1", "--expect-controllers", "2",
-                      "--summary", dir + "/summary.json", "--log-level", "warn"},
+                     {"--domain",
+                      domain,
+                      "--duration",
+                      "1.5",
+                      "--q0",
+                      "0.4,0.3",
+                      "--hold-after",
+                      std::to_string(hold_after),
+                      "--lockstep-timeout",
+                      "0.1",
+                      "--peers",
+                      "first,second",
+                      "--state-readers",
+                      "first,second",
+                      "--command-writers",
+                      "first,second",
+                      "--summary",
+                      dir + "/summary.json",
+                      "--log-level",
+                      "warn"},
                      dir + "/plant.out");
   // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 520 on,
   // so the plant runs 20 periods without a valid command in between. The lockstep timeout (one such period
   // in wall time) is 0.1 s so that a process stalled for a few tens of ms on a loaded machine does not miss
-  // step 499 or 520 as well.
+  // step 499 or 520 as well. The plant waits for both by name (a count of matched endpoints would let state 0
+  // go out before a peer's reader knew the plant's writer, and the peer would answer it twice).
   ChildProcess first("bin/ntvarm_pd_peer",
-                     {"--domain", domain, "--setpoint", "0.4,0.3", "--exit-after", "500", "--crash"},
+                     {"--domain", domain, "--source", "first", "--setpoint", "0.4,0.3", "--exit-after", "500",
+                      "--crash", "--command-readers", "plant"},
                      dir + "/first.out");
   ChildProcess second("bin/ntvarm_pd_peer",
-                      {"--domain", domain, "--setpoint", "0.4,0.3", "--start-at", "520"},
+                      {"--domain", domain, "--source", "second", "--setpoint", "0.4,0.3", "--start-at", "520",
+                       "--command-readers", "plant"},
                       dir + "/second.out");
   ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
   second.kill(SIGTERM);
