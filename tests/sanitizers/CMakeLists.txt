@@ -11,8 +11,8 @@ if(NOT NTVARM_CLANGXX OR NOT NTVARM_CLANG)
   return()
 endif()
 
-set(NTVARM_SANITIZER_LIBS ntvarm_launch ntvarm_security ntvarm_wire ntvarm_io ntvarm_controller_node
-                          ntvarm_controller_host ntvarm_core ntvarm_transport ntvarm_msgs ntvarm_node_common)
+set(NTVARM_SANITIZER_LIBS ntvarm_launch ntvarm_plant_config ntvarm_security ntvarm_wire ntvarm_io
+                          ntvarm_controller_node ntvarm_controller_host ntvarm_core ntvarm_transport ntvarm_msgs ntvarm_node_common)
 set(paths_content "set(NTVARM_INCLUDES \"$<TARGET_PROPERTY:ntvarm_launch,INCLUDE_DIRECTORIES>\")\n")
 foreach(lib ${NTVARM_SANITIZER_LIBS})
   string(APPEND paths_content "list(APPEND NTVARM_MAIN_LIBS \"$<TARGET_LINKER_FILE:${lib}>\")\n")
