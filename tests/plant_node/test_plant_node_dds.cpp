@@ -220,7 +220,7 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
                       "--hold-after",
                       std::to_string(hold_after),
                       "--lockstep-timeout",
-                      "0.1",
+                      "0.3",
                       "--peers",
                       "first,second",
                       "--state-readers",
@@ -234,9 +234,10 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
                      dir + "/plant.out");
   // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 520 on,
   // so the plant runs 20 periods without a valid command in between. The lockstep timeout (one such period
-  // in wall time) is 0.1 s so that a process stalled for a few tens of ms on a loaded machine does not miss
-  // step 499 or 520 as well. The plant waits for both by name (a count of matched endpoints would let state 0
-  // go out before a peer's reader knew the plant's writer, and the peer would answer it twice).
+  // in wall time) is 0.3 s so that a peer time-shared on a loaded machine does not miss step 499 or 520 as
+  // well (at 0.1 s one run in nine here had step 499's command arrive after it, with the CPUs busy). The
+  // plant waits for both by name (a count of matched endpoints would let state 0 go out before a peer's
+  // reader knew the plant's writer, and the peer would answer it twice).
   ChildProcess first("bin/ntvarm_pd_peer",
                      {"--domain", domain, "--source", "first", "--setpoint", "0.4,0.3", "--exit-after", "500",
                       "--crash", "--command-readers", "plant"},
