@@ -214,7 +214,7 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
                                      "active: pd\n"
                                      "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n",
                                      2.0, {"--rt-priority", "70"}, "realtime",
-                                     {"--rt-priority", "72", "--state-write-priority", "69"});
+                                     {"--realtime-priority", "72", "--state-write-priority", "69"});
   EXPECT_EQ(r.plant_exit, 0) << r.plant_stderr;
   EXPECT_EQ(r.node_exit, 0) << r.node_stderr;
   const double states = json_number(r.node_stdout, "states");
