@@ -111,16 +111,37 @@ Result run(const Scenario& sc, int domain) {
                                         "--log-level",
                                         "warn"};
   ctrl_args.insert(ctrl_args.end(), sc.trajectory.begin(), sc.trajectory.end());
+  // The loop's peers by name, as the launcher names them: step 0 waits until the plant's state writer and
+  // the controller's command writer have matched every reader that must see the run from its first sample
+  // (an estimator that missed the first states would estimate from other data: a run that depends on timing).
+  const std::string loop_peers = sc.estimator ? "ctrl,est" : "ctrl";
+  ctrl_args.insert(ctrl_args.end(),
+                   {"--state-writers", "plant", "--command-readers", sc.estimator ? "plant,est" : "plant"});
   ChildProcess controller(NTVARM_CONTROLLER_NODE_BIN, ctrl_args, ctrl_out);
-  std::vector<std::string> plant_args = {"--domain",    d,
-                                         "--robot",     "thesis2link",
-                                         "--mode",      "lockstep",
-                                         "--dt",        "0.001",
-                                         "--duration",  std::to_string(sc.duration),
-                                         "--source",    "ctrl",
-                                         "--summary",   summary,
-                                         "--log",       plant_log,
-                                         "--log-level", "warn"};
+  std::vector<std::string> plant_args = {"--domain",
+                                         d,
+                                         "--robot",
+                                         "thesis2link",
+                                         "--mode",
+                                         "lockstep",
+                                         "--dt",
+                                         "0.001",
+                                         "--duration",
+                                         std::to_string(sc.duration),
+                                         "--source",
+                                         "ctrl",
+                                         "--summary",
+                                         summary,
+                                         "--log",
+                                         plant_log,
+                                         "--log-level",
+                                         "warn",
+                                         "--peers",
+                                         loop_peers,
+                                         "--state-readers",
+                                         loop_peers,
+                                         "--command-writers",
+                                         "ctrl"};
   plant_args.insert(plant_args.end(), sc.plant_extra.begin(), sc.plant_extra.end());
   ChildProcess plant(NTVARM_PLANT_NODE_BIN, plant_args, plant_out);
   Result r;
