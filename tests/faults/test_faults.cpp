@@ -68,11 +68,14 @@ double largest_step(const PlantLog& log, std::size_t from, std::size_t to) {
 // The plant holds with zero torque, so the torque gap the restarted controller has to bridge is its whole
 // torque, gravity included, wherever the kill lands. (With the gravity hold the gap is only the PD's feedback
 // part, which passes through zero as the sine goes on: a kill that lands there leaves nothing to show.)
+// The kill comes from the launcher once it sees the plant's simulated time pass 1 s; a lockstep run of a few
+// seconds can finish in tens of milliseconds, before the launcher has seen a status sample, so the run is 40
+// s.
 std::string controller_kill_scenario(int blend_steps) {
   return R"(name: controller_kill
 robot: thesis2link
 dt: 0.002
-duration: 4
+duration: 40
 mode: lockstep
 seed: 3
 plant: {hold_after: 1, hold_mode: zero}
