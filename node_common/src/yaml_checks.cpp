@@ -29,7 +29,12 @@ struct Walk {
     } else if (n.IsMap()) {
       std::map<std::string, int> first_line;
       for (const auto& kv : n) {
-        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>");
+        // YAML allows a sequence, a mapping or nothing as a key (`? [a, b]: 1`); no configuration has one.
+        if (!kv.first.IsScalar()) {
+          throw YamlError(source + ":" + std::to_string(line_of(kv.first)) + ": " +
+                          (path.empty() ? std::string("top level") : path) + ": a key must be a plain name");
+        }
+        const std::string key = kv.first.Scalar();
         const std::string where = path.empty() ? key : path + "." + key;
         const auto [it, inserted] = first_line.emplace(key, line_of(kv.first));
         if (!inserted) {

@@ -20,7 +20,9 @@ void YamlFields::only_keys(const YAML::Node& map, const std::string& where,
                            const std::set<std::string>& allowed) const {
   if (!map.IsMap()) fail(map, where, "expected a mapping");
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    // YAML allows a sequence or a mapping as a key (`? [a, b]: 1`); no configuration has such a key.
+    if (!kv.first.IsScalar()) fail(kv.first, where, "a key must be a plain name");
+    const std::string key = kv.first.Scalar();
     if (!allowed.contains(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
