@@ -295,6 +295,7 @@ PlantSummary Plant::summary() const {
   s.fifo_priority = grant_.fifo_priority;
   s.state_write_priority = write_priority_.effective();
   s.receive_thread_commands = receive_thread_commands_;
+  s.answers_after_period_end = answers_after_period_end_;
   s.memory_locked = grant_.memory_locked;
   s.cpu = grant_.cpu;
   s.start_resends = start_resends_;

@@ -46,6 +46,7 @@ std::string PlantSummary::to_json() const {
   j["fifo_priority"] = fifo_priority;
   j["state_write_priority"] = state_write_priority;
   j["receive_thread_commands"] = receive_thread_commands;
+  j["answers_after_period_end"] = answers_after_period_end;
   j["memory_locked"] = memory_locked;
   j["cpu"] = cpu;
   j["start_resends"] = start_resends;

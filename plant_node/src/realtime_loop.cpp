@@ -37,7 +37,10 @@ void Plant::take_commands_in_receive_thread() {
     const CommandIntake::Taken t = take_commands(false);
     received_ = t.accepted || received_;
     receive_thread_commands_ += intake_.applied() - before;
-    if (t.answers_current) write_priority_.command_answered();
+    if (t.answers_current) {
+      answered_current_ = true;
+      write_priority_.command_answered();
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}: taking a command: {}", o_.node_name, e.what());
   }
@@ -73,6 +76,8 @@ void Plant::run_realtime(const StopFlag& stop) {
     unlocked([&] { sleep_until(schedule_.period_end()); });
     take_control();
     take_events();
+    if (!answered_current_) ++answers_after_period_end_;
+    answered_current_ = false;
     const bool got = take_commands(false).accepted || received_;  // any the listener has not seen yet
     received_ = false;
     if (got) {

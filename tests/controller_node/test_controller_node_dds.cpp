@@ -226,8 +226,14 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
   for (std::size_t i = 1; i < r.commands.size(); ++i) ASSERT_GT(r.commands[i].step, r.commands[i - 1].step);
   const double applied = json_number(r.plant_summary, "commands_applied");
   EXPECT_GT(applied, 0.9 * states) << r.plant_summary;
-  // Every command but those of the last period (taken at its end) came through the plant's receive thread.
-  EXPECT_GE(json_number(r.plant_summary, "receive_thread_commands"), applied - 1) << r.plant_summary;
+  // The plant's stepping thread holds the command lock from a period's end until it writes the next state, so
+  // it takes a command only when that command came after its own period had ended (commands of one source
+  // arrive in step order): at most one per such period. Nearly all came through the receive thread, as the
+  // controller's states do.
+  const double receive_thread = json_number(r.plant_summary, "receive_thread_commands");
+  EXPECT_LE(applied - receive_thread, json_number(r.plant_summary, "answers_after_period_end"))
+      << r.plant_summary;
+  EXPECT_GT(receive_thread, 0.9 * applied) << r.plant_summary;
   if (const std::string refused = ntvarm::testing::fifo_refused(72); !refused.empty())
     GTEST_SKIP() << refused;
   EXPECT_EQ(json_number(r.plant_summary, "fifo_priority"), 72.0) << r.plant_summary;

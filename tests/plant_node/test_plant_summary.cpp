@@ -43,6 +43,7 @@ TEST(PlantSummary, JsonKeepsItsKeysAndWritesNullForNonFiniteNumbers) {
                           "fifo_priority",
                           "state_write_priority",
                           "receive_thread_commands",
+                          "answers_after_period_end",
                           "memory_locked",
                           "cpu",
                           "start_resends",

@@ -97,10 +97,10 @@ class Plant {
   bool stop_requested_ = false, paused_ = false;
   node::RequestLedger<bool> sim_requests_;  // SimControl request ids acted on
   std::uint64_t distinct_sim_requests_ = 0, last_request_id_ = 0;
-  // Realtime: a valid command was accepted by the receive thread in the current period; commands it
-  // accepted in all.
-  bool received_ = false;
-  std::uint64_t receive_thread_commands_ = 0;
+  // Realtime: a valid command was accepted by the receive thread in the current period, and one answering
+  // the current step; commands it accepted in all; periods that ended before their own command was taken.
+  bool received_ = false, answered_current_ = false;
+  std::uint64_t receive_thread_commands_ = 0, answers_after_period_end_ = 0;
 };
 
 }  // namespace ntvarm::plant

@@ -34,8 +34,11 @@ struct PlantSummary {
   int fifo_priority = 0;                      // SCHED_FIFO priority the node ran at (0: time-shared)
   int state_write_priority = 0;               // ... and that it wrote the state at (realtime)
   std::uint64_t receive_thread_commands = 0;  // realtime: commands accepted in DDS's receive thread
-  bool memory_locked = false;                 // mlockall granted
-  int cpu = -1;                               // the CPU its threads were bound to (-1: any)
+  // Realtime: periods whose own command had not been taken when they ended (it came later, or never). Only
+  // such a command can be taken by the stepping thread instead of the receive thread.
+  std::uint64_t answers_after_period_end = 0;
+  bool memory_locked = false;       // mlockall granted
+  int cpu = -1;                     // the CPU its threads were bound to (-1: any)
   std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
   // SimControl requests acted on (distinct ids) and the repeated copies only answered.
   std::uint64_t sim_requests = 0, repeated_sim_requests = 0;
