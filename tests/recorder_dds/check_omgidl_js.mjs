@@ -88,7 +88,7 @@ for (const [id, ch] of reader.channelsById) {
 }
 
 let decoded = 0, values = 0;
-const perTopic = {};
+const perTopic = {}, stepsByTopic = {};
 for await (const msg of reader.readMessages()) {
   const message = decoders.get(msg.channelId).readMessage(msg.data);
   const csv = csvByChannel.get(msg.channelId);
@@ -104,14 +104,22 @@ for await (const msg of reader.readMessages()) {
     values++;
   }
   perTopic[csv.topic] = (perTopic[csv.topic] ?? 0) + 1;
+  if ("step" in message) (stepsByTopic[csv.topic] ??= []).push(BigInt(message.step));
   decoded++;
 }
 for (const [id, csv] of csvByChannel) {
   if ((perTopic[csv.topic] ?? 0) !== csv.bySequence.size) fail(`${csv.topic}: ${perTopic[csv.topic]} decoded, ${csv.bySequence.size} exported`);
 }
-// The run has 301 states; the recorder may miss a prefix of them to plant_node's start-up race (see
-// tests/recorder_dds/recorder_harness.hpp), so only ask for most of them.
-if ((perTopic["ntvarm/joint_state"] ?? 0) < 150) fail(`only ${perTopic["ntvarm/joint_state"]} joint states decoded`);
-if ((perTopic["ntvarm/joint_command"] ?? 0) < 150) fail(`only ${perTopic["ntvarm/joint_command"]} commands decoded`);
+// The run is 300 steps of 1 ms (plant_node --duration 0.3): states 0..300, each answered by the peer. The plant
+// takes step 0 only once the recorder's readers are matched (run_omgidl_check.sh), so the recording holds all
+// of them, in step order, and every decoded step must be there exactly once.
+const kSteps = 300;
+for (const topic of ["ntvarm/joint_state", "ntvarm/joint_command"]) {
+  const steps = stepsByTopic[topic] ?? [];
+  if (steps.length !== kSteps + 1) fail(`${topic}: ${steps.length} decoded, the run has ${kSteps + 1}`);
+  steps.forEach((step, i) => {
+    if (step !== BigInt(i)) fail(`${topic}: message ${i} in log order is step ${step}, expected ${i}`);
+  });
+}
 console.log(`OK: ${decoded} messages decoded with the embedded omgidl schemas, ${values} values equal the export`);
 console.log(JSON.stringify(perTopic));

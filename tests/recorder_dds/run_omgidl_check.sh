@@ -36,15 +36,20 @@ wait_log() {  # file text seconds
 "$bindir/recorder" record --domain "$domain" --output "$workdir/bus.mcap" >"$workdir/record.out" 2>"$workdir/record.log" &
 rec=$!
 wait_log "$workdir/record.log" "recording domain" 20 || { echo "recorder did not start"; kill $rec; exit 1; }
-"$bindir/ntvarm_pd_peer" --domain "$domain" --setpoint 0.7,0.4 --idle-exit 2 >"$workdir/peer.out" &
+# Readiness by identity, as tests/recorder_dds/recorder_harness.hpp starts a recorded lockstep run: the plant
+# takes step 0 only once the peer and the recorder are READY and its state writer matched both readers and its
+# command reader the peer's writer, and the peer answers only once the plant's and the recorder's command
+# readers are matched; so the recording holds every state and every command of the run.
+"$bindir/ntvarm_pd_peer" --domain "$domain" --setpoint 0.7,0.4 --idle-exit 2 --command-readers plant,recorder \
+  >"$workdir/peer.out" &
 peer=$!
-wait_log "$workdir/record.log" "writer on 'ntvarm/joint_command'" 20 || { echo "no controller seen"; kill $rec $peer; exit 1; }
-sleep 0.3
-"$bindir/plant_node" --domain "$domain" --duration 0.3 --q0 0.2,-0.3 --log-level warn >"$workdir/plant.out" || {
+"$bindir/plant_node" --domain "$domain" --name plant --peers pd_peer,recorder --state-readers pd_peer,recorder \
+  --command-writers pd_peer --duration 0.3 --q0 0.2,-0.3 --log-level warn >"$workdir/plant.out" || {
   echo "plant_node failed"; kill $rec $peer; exit 1; }
+wait $peer
+# The plant waited for its last samples to be acknowledged; the recorder has them.
 sleep 0.3
 kill -INT $rec
 wait $rec || { echo "recorder failed:"; cat "$workdir/record.log"; exit 1; }
-wait $peer
 "$bindir/recorder" export "$workdir/bus.mcap" --csv "$workdir/csv" || { echo "export failed"; exit 1; }
 exec "$(dirname "$0")/../recorder/run_node.sh" "$node" "$jsdir" "$script" "$jsdir" "$workdir/bus.mcap" "$workdir/csv"
