@@ -18,37 +18,41 @@ PeerDirectory::PeerDirectory(const tp::Participant& participant, bool check_name
 
 std::vector<Peer> PeerDirectory::update() {
   std::vector<Peer> changed;
-  reader_.take_each([&](const msg::NodeStatus& s, const tp::SampleInfo& info) {
+  // take(), not take_each(): the samples without data are the ones that say a status lost its writer.
+  for (const tp::Received<msg::NodeStatus>& r : reader_.take()) {
+    const msg::NodeStatus& s = r.data.get();
+    const tp::SampleInfo& info = r.info;
     const std::string name(tp::to_string_view(s.node));
+    const std::string run_id(tp::to_string_view(s.run_id));
     if (!info.valid_data) {
-      // Only the key: the status has no writer any more.
-      if (info.instance_alive) return;
-      const auto it = peers_.find(name);
-      if (it == peers_.end()) return;
+      // Only the key (node, run id): the status has no writer any more.
+      if (info.instance_alive) continue;
+      const auto it = peers_.find({run_id, name});
+      if (it == peers_.end()) continue;
       it->second.alive = false;
       changed.push_back(it->second);
-      return;
+      continue;
     }
     if (names_ && names_->node_of(info.publication_handle) != name) {
       ++spoofed_;
-      return;
+      continue;
     }
     Peer p;
     p.name = name;
     p.role = std::string(tp::to_string_view(s.role));
-    p.run_id = std::string(tp::to_string_view(s.run_id));
+    p.run_id = run_id;
     p.detail = std::string(tp::to_string_view(s.detail));
     p.robot_id = s.robot_id;
     p.state = s.state;
     p.step = s.step;
-    peers_[name] = p;
+    peers_[{run_id, name}] = p;
     changed.push_back(p);
-  });
+  }
   return changed;
 }
 
-std::optional<Peer> PeerDirectory::find(const std::string& name) const {
-  const auto it = peers_.find(name);
+std::optional<Peer> PeerDirectory::find(const std::string& name, const std::string& run_id) const {
+  const auto it = peers_.find({run_id, name});
   if (it == peers_.end()) return std::nullopt;
   return it->second;
 }
@@ -56,7 +60,7 @@ std::optional<Peer> PeerDirectory::find(const std::string& name) const {
 std::vector<Peer> PeerDirectory::ready(const std::string& role, std::uint32_t robot_id,
                                        const std::string& run_id) const {
   std::vector<Peer> out;
-  for (const auto& [name, p] : peers_) {
+  for (const auto& [key, p] : peers_) {
     if (p.ready() && p.role == role && p.robot_id == robot_id && (run_id.empty() || p.run_id == run_id))
       out.push_back(p);
   }
@@ -78,8 +82,8 @@ std::vector<std::string> PeerDirectory::not_ready(const std::vector<std::string>
                                                   const std::string& run_id) const {
   std::vector<std::string> out;
   for (const std::string& n : names) {
-    const auto it = peers_.find(n);
-    if (it == peers_.end() || !it->second.ready() || it->second.run_id != run_id) out.push_back(n);
+    const auto it = peers_.find({run_id, n});
+    if (it == peers_.end() || !it->second.ready()) out.push_back(n);
   }
   return out;
 }

@@ -157,9 +157,9 @@ LockstepReplaySummary lockstep_replay(const LockstepReplayOptions& o, RunControl
     directory.wait(
         [&] {
           found.clear();
-          for (const auto& [name, p] : directory.peers()) {
+          for (const auto& [key, p] : directory.peers()) {
             if (p.ready() && p.role == "controller" && p.run_id == o.participant.run_id)
-              found.push_back(name);
+              found.push_back(p.name);
           }
           return !found.empty() || control.stop_requested();
         },

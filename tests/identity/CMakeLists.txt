@@ -10,3 +10,8 @@ ntvarm_add_test(test_identity identity
 target_compile_definitions(test_identity PRIVATE NTVARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(test_identity PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 add_dependencies(test_identity ntv plant_node controller_node estimator_node recorder wire_node)
+
+# PeerDirectory with two runs on one domain that use the same node names.
+ntvarm_add_test(test_peer_directory identity
+  SOURCES test_peer_directory.cpp
+  LIBS ntvarm_node_identity ntvarm_node_bus)

@@ -12,7 +12,7 @@ std::optional<node::Peer> find_peer(transport::Participant& participant, const P
   std::vector<node::Peer> found;
   const auto matching = [&] {
     found.clear();
-    for (const auto& [name, p] : directory.peers()) {
+    for (const auto& [key, p] : directory.peers()) {
       if (!p.ready() || p.role != q.role) continue;
       if (q.robot_id && p.robot_id != *q.robot_id) continue;
       if (!q.name.empty() && p.name != q.name) continue;
@@ -26,7 +26,7 @@ std::optional<node::Peer> find_peer(transport::Participant& participant, const P
   matching();
   if (found.empty()) {
     std::string seen;
-    for (const auto& [name, p] : directory.peers()) seen += (seen.empty() ? "" : ", ") + node::describe(p);
+    for (const auto& [key, p] : directory.peers()) seen += (seen.empty() ? "" : ", ") + node::describe(p);
     std::fprintf(stderr, "%s: no ready %s node%s%s on domain %u within %g s (nodes seen: %s)\n", tool,
                  q.role.c_str(), q.robot_id ? (" for robot " + std::to_string(*q.robot_id)).c_str() : "",
                  q.run_id.empty() ? "" : (" in run " + q.run_id).c_str(), participant.domain_id(),

@@ -17,10 +17,8 @@ std::optional<FoundRun> RunFinder::poll(std::chrono::milliseconds timeout, Clock
       nodes_[{p.run_id, p.name}] = p;
       continue;
     }
-    // The name's status has no writer left, in any run.
-    for (auto& [key, peer] : nodes_) {
-      if (key.second == p.name) peer.alive = false;
-    }
+    // This run's node of that name has no status writer left (the others of that name are not concerned).
+    if (const auto it = nodes_.find({p.run_id, p.name}); it != nodes_.end()) it->second.alive = false;
   }
   std::map<std::string, std::vector<std::string>> runs;  // run id -> its ready nodes
   for (const auto& [key, peer] : nodes_) {

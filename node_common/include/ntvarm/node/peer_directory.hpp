@@ -1,7 +1,8 @@
 // The nodes on the domain as their NodeStatus announces them (name, role, robot, run, state), so a tool or a
 // node that needs a peer waits for that peer by identity, never for a count of matched endpoints (which any
 // observer, a recorder say, satisfies). A status is accepted only from a participant that announces the same
-// node name, so one participant cannot speak for another.
+// node name, so one participant cannot speak for another. Peers are kept by (run id, name), as NodeStatus is
+// keyed: two runs on one domain use the same node names, and one must never stand for the other.
 #pragma once
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ntvarm/msg/messages.hpp"
@@ -35,8 +37,10 @@ class PeerDirectory {
 
   /// Takes what arrived; returns the peers that changed.
   std::vector<Peer> update();
-  const std::map<std::string, Peer>& peers() const { return peers_; }
-  std::optional<Peer> find(const std::string& name) const;
+  /// By (run id, node name).
+  const std::map<std::pair<std::string, std::string>, Peer>& peers() const { return peers_; }
+  /// The node of this name in run `run_id` ("": the nodes of no run).
+  std::optional<Peer> find(const std::string& name, const std::string& run_id) const;
   /// Ready peers with this role and robot (and run, unless run_id is empty).
   std::vector<Peer> ready(const std::string& role, std::uint32_t robot_id,
                           const std::string& run_id = {}) const;
@@ -54,7 +58,7 @@ class PeerDirectory {
   transport::Reader<msg::NodeStatus> reader_;
   transport::WaitSet waitset_;
   std::optional<WriterNames> names_;
-  std::map<std::string, Peer> peers_;
+  std::map<std::pair<std::string, std::string>, Peer> peers_;  // by (run id, name)
   std::uint64_t spoofed_ = 0;
 };
 
