@@ -3,6 +3,7 @@
 // strict about names, sizes, ranges and enum names.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "ntvarm/config/param_map.hpp"
@@ -101,6 +102,35 @@ TEST(ControllerRegistry, ShapesRangesAndInfinity) {
   const std::string unknown = message_of([&] { read({{"alpha_inv", {1}}}); });
   EXPECT_NE(unknown.find("'alpha_inv'"), std::string::npos);
   EXPECT_NE(unknown.find("alpha_m"), std::string::npos);
+}
+
+// 2^64 - 1 and 2^63 - 1 have no double: as limits they round up to 2^64 and 2^63, which the integer types
+// cannot hold (the conversion is undefined; on x86-64 2^64 came out as 0, turning a seed or a period into 0).
+struct WideIntegers {
+  std::uint64_t count = 1;
+  std::int64_t offset = -1;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NTVARM_FIELD(count).doc("a count"));
+    a->Visit(NTVARM_FIELD(offset).doc("an offset"));
+  }
+};
+
+TEST(ControllerRegistry, SixtyFourBitIntegersRefuseValuesTheyCannotHold) {
+  const auto read = [](const config::ParamMap& p) {
+    WideIntegers w;
+    config::ParamMapReader reader(p, 2, "test");
+    w.Serialize(&reader);
+    reader.finish();
+    return w;
+  };
+  const double two_64 = 18446744073709551616.0, two_63 = 9223372036854775808.0;
+  EXPECT_NE(message_of([&] { read({{"count", {two_64}}}); }).find("'count'"), std::string::npos);
+  EXPECT_NE(message_of([&] { read({{"offset", {two_63}}}); }).find("'offset'"), std::string::npos);
+  // The largest doubles below the limits, and the signed minimum (exact), still read.
+  EXPECT_EQ(read({{"count", {std::nextafter(two_64, 0.0)}}}).count, 18446744073709549568ULL);
+  EXPECT_EQ(read({{"offset", {std::nextafter(two_63, 0.0)}}}).offset, 9223372036854774784LL);
+  EXPECT_EQ(read({{"offset", {-two_63}}}).offset, std::numeric_limits<std::int64_t>::min());
 }
 
 }  // namespace

@@ -179,6 +179,14 @@ std::string enum_name(T value) {
   }
   throw std::invalid_argument("an enum value without a name");
 }
+
+// An integer type's largest value as a field's limit. A 64-bit one has no double: it rounds up to 2^64
+// (2^63), which the type cannot hold, so that limit is open.
+template <class T>
+void type_max(FieldInfo& info, T largest) {
+  info.max = static_cast<double>(largest);
+  info.max_open = std::numeric_limits<T>::digits > std::numeric_limits<double>::digits;
+}
 }  // namespace detail
 
 template <class T>
@@ -199,13 +207,13 @@ void FieldVisitor::Visit(const Field<T>& f) {
     }
   } else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) {
     FieldInfo info = f.info;
-    if (!info.max) info.max = static_cast<double>(std::numeric_limits<T>::max());
+    if (!info.max) detail::type_max(info, std::numeric_limits<T>::max());
     std::uint64_t x = v;
     count(info, x);
     v = static_cast<T>(x);
   } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
     FieldInfo info = f.info;
-    if (!info.max) info.max = static_cast<double>(std::numeric_limits<T>::max());
+    if (!info.max) detail::type_max(info, std::numeric_limits<T>::max());
     if (!info.min) info.min = static_cast<double>(std::numeric_limits<T>::min());
     std::int64_t x = v;
     integer(info, x);
