@@ -1,11 +1,13 @@
-// The estimators on data of the thesis's two-link arm (Appendix A) integrated by RK4 at 1 ms: recovery of
-// zeta = [Izz, m, mcx, mcy] of link 2 (Section 7.5), rank detection, behaviour without excitation, payload
-// change and the self-tuning pipeline.
+// The estimators on data of the thesis's two-link arm (Appendix A): recovery of zeta = [Izz, m, mcx, mcy] of
+// link 2 (Section 7.5), rank detection, behaviour without excitation, payload change and the self-tuning
+// pipeline. Recovery, the gradient law and the no-excitation case run on RK4 of the project's dynamics (their
+// 1e-6 bounds need O(dt^2) data); recovery again, rank, payload change and decimation on Bullet's arm.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "arm_data.hpp"
@@ -60,6 +62,17 @@ FeedResult feed(SelfTuningEstimator& pipeline, const std::vector<Sample>& sample
 
 std::vector<Sample> exciting_run(const Model& plant, double duration) {
   return test::simulate(plant, test::exciting_torque, duration, kDt, VectorXd::Zero(2), VectorXd::Zero(2));
+}
+
+// Bullet's steps per 1 ms sample for the data of the rank, payload and decimation tests: its semi-implicit
+// Euler leaves the filtered identity an error O(dt / substeps), which the bounds of those tests take as
+// measured (the least-squares perturbation bound).
+constexpr int kSubsteps = 10;
+
+std::vector<Sample> bullet_exciting_run(const Model& plant, double duration,
+                                        const test::MassChange& change = {}) {
+  return test::simulate_bullet(plant, test::exciting_torque, duration, kDt, VectorXd::Zero(2),
+                               VectorXd::Zero(2), kSubsteps, change);
 }
 
 TEST(ArmEstimation, LeastSquaresAndQrRecoverZeta) {
@@ -179,10 +192,13 @@ TEST(ArmEstimation, RankReflectsExcitation) {
   // [0, 0, g c12/sigma, -g s12/sigma] (7.83): rank 2 (m, and one combination of mcx, mcy).
   {
     const Model model = builtin_robot("thesis2link");
-    Data data(model);
     const VectorXd q = (VectorXd(2) << 0.4, -0.7).finished();
     const VectorXd qd = VectorXd::Zero(2);
-    const VectorXd hold = gravity_torque(model, data, q);
+    // The holding torque from Appendix A's G(q) (point masses m1 = 10, m2 = 5 kg at l1 = 0.7, l2 = 0.5 m,
+    // g = 9.8), not from the project's dynamics.
+    const double g = 9.8, cos1 = std::cos(q(0)), cos12 = std::cos(q(0) + q(1));
+    const VectorXd hold =
+        (VectorXd(2) << g * (15.0 * 0.7 * cos1 + 5.0 * 0.5 * cos12), g * 5.0 * 0.5 * cos12).finished();
     SelfTuningEstimator rls(
         model, pipeline_options(), planar,
         std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), RecursiveLeastSquaresOptions{}));
@@ -196,10 +212,17 @@ TEST(ArmEstimation, RankReflectsExcitation) {
     EXPECT_EQ(qr.estimator().rank(), 2);
     // The excited combinations are right: the gravity torque it predicts equals the true one.
     const VectorXd zeta = test::planar_zeta(model);
-    EXPECT_NEAR(qr.estimate()(1), zeta(1), 1e-9 * zeta.norm());  // m
+    std::printf("[measured] at rest: m off by %.3e, mcx c12 - mcy s12 off by %.3e, cond %.3e\n",
+                qr.estimate()(1) - zeta(1),
+                qr.estimate()(2) * std::cos(q(0) + q(1)) - qr.estimate()(3) * std::sin(q(0) + q(1)) -
+                    (zeta(2) * std::cos(q(0) + q(1)) - zeta(3) * std::sin(q(0) + q(1))),
+                qr.estimator().condition());
+    // Data at rest satisfy the filtered identity exactly (both sides are the same filter of constants), so
+    // only round-off remains: about eps |zeta| per update, summed over the 3000 updates.
+    const double round_off = 3000.0 * std::numeric_limits<double>::epsilon() * zeta.norm();
+    EXPECT_NEAR(qr.estimate()(1), zeta(1), round_off);  // m
     const double c12 = std::cos(q(0) + q(1)), s12 = std::sin(q(0) + q(1));
-    EXPECT_NEAR(qr.estimate()(2) * c12 - qr.estimate()(3) * s12, zeta(2) * c12 - zeta(3) * s12,
-                1e-9 * zeta.norm());
+    EXPECT_NEAR(qr.estimate()(2) * c12 - qr.estimate()(3) * s12, zeta(2) * c12 - zeta(3) * s12, round_off);
   }
   // (b) Horizontal arm (g = 0) with link 2 locked relative to link 1 (q2 held by computed torque): joint 1
   // sees only Izz + l1^2 m + 2 l1 mcx' and joint 2 Izz + l1 mcx' (inertial) and mcy' (centrifugal), where '
@@ -217,7 +240,7 @@ TEST(ArmEstimation, RankReflectsExcitation) {
       return VectorXd(rnea(m, data, q, qd, qdd));
     };
     const VectorXd q0 = (VectorXd(2) << 0.0, locked).finished();
-    const auto samples = test::simulate(model, lock, 6.0, kDt, q0, VectorXd::Zero(2));
+    const auto samples = test::simulate_bullet(model, lock, 6.0, kDt, q0, VectorXd::Zero(2), kSubsteps);
     double drift = 0.0;
     for (const Sample& s : samples) drift = std::max(drift, std::abs(s.q(1) - locked));
     SelfTuningEstimator qr(model, pipeline_options(), planar,
@@ -237,15 +260,34 @@ TEST(ArmEstimation, RankReflectsExcitation) {
   // (c) All 10 parameters of link 2 on the planar arm under exciting motion: only the planar four are seen.
   {
     const Model model = builtin_robot("thesis2link");
-    const auto samples = exciting_run(model, 6.0);
+    const VectorXd zeta = test::planar_zeta(model);
     const VectorXd start = VectorXd::Constant(10, 0.1);
+    auto excited = [](const VectorXd& p) { return (VectorXd(4) << p(9), p(0), p(1), p(2)).finished(); };
     SelfTuningEstimator qr(model, pipeline_options(), ParameterSelection::all(1),
                            std::make_unique<RecursiveQrEstimator>(start, RecursiveQrOptions{}));
-    for (const Sample& s : samples) qr.add_sample(s.q, s.qd, s.tau);
+    SelfTuningEstimator qr_fine(model, pipeline_options(), ParameterSelection::all(1),
+                                std::make_unique<RecursiveQrEstimator>(start, RecursiveQrOptions{}));
+    // The planar four [Izz, m, mcx, mcy] are the excited ones. Two checks: the least-squares perturbation
+    // bound of the data's identity error in their columns, |error| <= |E| / sigma_min(X); and, with an
+    // oracle that shares nothing with the regressor, first-order convergence to the zeta Bullet was given
+    // as its step is halved (as in PayloadChangeReconverges).
+    const FeedResult data = feed(qr, bullet_exciting_run(model, 6.0), zeta);
+    for (const Sample& s : test::simulate_bullet(model, test::exciting_torque, 6.0, kDt, VectorXd::Zero(2),
+                                                 VectorXd::Zero(2), 2 * kSubsteps))
+      qr_fine.add_sample(s.q, s.qd, s.tau);
+    const double bound = data.identity_error_norm / std::sqrt(data.lambda_min);
+    const double error = (excited(qr.estimate()) - zeta).norm();
+    const double fine_error = (excited(qr_fine.estimate()) - zeta).norm();
+    const double step_change = (excited(qr.estimate()) - excited(qr_fine.estimate())).norm();
+    std::printf(
+        "[measured] all 10 parameters, Bullet data: error of the excited four %.3e, bound %.3e; halved step: "
+        "error %.3e, change %.3e\n",
+        error, bound, fine_error, step_change);
     EXPECT_EQ(qr.estimator().rank(), 4);
+    EXPECT_EQ(qr_fine.estimator().rank(), 4);
+    EXPECT_LT(error, bound);
+    EXPECT_LT(fine_error, 2.0 * step_change);
     const VectorXd truth = inertial_parameters(model).segment(10, 10);
-    for (int c : {0, 1, 2, 9})
-      EXPECT_NEAR(qr.estimate()(c), truth(c), 1e-6 * truth.norm()) << "parameter " << c;
     for (int c : {3, 4, 5, 6, 7, 8})
       EXPECT_NEAR(qr.estimate()(c), 0.1, 1e-12) << "unexcited parameter " << c << " moved";
   }
@@ -362,53 +404,99 @@ TEST(ArmEstimation, PayloadChangeReconverges) {
   const Model light = builtin_robot("thesis2link");
   const Model heavy = thesis_two_link(0.7, 0.5, 10.0, 10.0);
   const double switch_time = 3.0;
-  auto plant_at = [&](double t) -> const Model& { return t < switch_time ? light : heavy; };
-  const auto samples =
-      test::simulate(light, test::exciting_torque, 15.0, kDt, VectorXd::Zero(2), VectorXd::Zero(2), plant_at);
+  const auto samples = bullet_exciting_run(light, 15.0, {switch_time, 1, 10.0});
   const VectorXd before = test::planar_zeta(light), after = test::planar_zeta(heavy);
   const double lambda = 0.999;
+  // What the data allow before the switch: the least-squares perturbation bound of their identity error,
+  // weighted as the estimators weigh the rows (lambda per update), |error| <= |E_w| / sigma_min(X_w), plus
+  // the prior's weight left at 3 s, delta lambda^3000 / lambda_min (relative). The floor (1) and the
+  // ceiling (1e7) of the first estimator stay inactive when the information's eigenvalues lie between them
+  // (asserted).
+  double bound_before = 0.0;
+  {
+    FilteredRegressor reference(light, pipeline_options().filter);
+    MatrixXd info = MatrixXd::Zero(4, 4);
+    double e2 = 0.0;
+    for (const Sample& s : samples) {
+      if (s.t >= switch_time) break;
+      reference.update(s.q, s.qd, s.tau);
+      const MatrixXd w = ParameterSelection::planar(1).select_columns(reference.regressor());
+      info = lambda * info + w.transpose() * w;
+      e2 = lambda * e2 + (reference.target() - w * before).squaredNorm();
+    }
+    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(info, Eigen::EigenvaluesOnly);
+    ASSERT_GT(eig.eigenvalues().minCoeff(), 1.0);
+    ASSERT_LT(eig.eigenvalues().maxCoeff(), 1e7);
+    bound_before = std::sqrt(e2 / eig.eigenvalues().minCoeff()) / before.norm() +
+                   1e-6 * std::pow(lambda, switch_time / kDt) / eig.eigenvalues().minCoeff();
+    std::printf(
+        "[measured] Bullet data before the switch: weighted lambda_min %.3e, max eigenvalue %.3e, "
+        "relative bound %.3e\n",
+        eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff(), bound_before);
+  }
   // Under stationary excitation the weight of the data before the change decays like lambda^k, and the
   // estimate's error like lambda^k |after - before|: within 1 % of |after| once lambda^k <= 0.01 |after| /
   // |after - before| = 0.02, i.e. after ln(0.02)/ln(lambda) = 3.9 s. The filters' own transient (1/sigma =
   // 0.1 s) and the non-stationary excitation are allowed for by a factor 2: 8 s.
   const double predicted = std::log(0.01 * after.norm() / (after - before).norm()) / std::log(lambda) * kDt;
-  for (int method = 0; method < 3; ++method) {
-    std::unique_ptr<ParameterEstimator> estimator;
-    const char* name = "";
+  // The same run with Bullet's step halved: the data's error is first order in the step, so the estimate at
+  // 3 s moves towards the true zeta by as much again as it is still off (Richardson: the fine run's error is
+  // about the coarse-minus-fine difference; at most twice it, allowing the second-order remainder). This
+  // oracle shares nothing with the regressor: an estimate converging to anything but the zeta Bullet was
+  // given fails it, whatever the identity error the regressor reports.
+  const auto finer = test::simulate_bullet(light, test::exciting_torque, 15.0, kDt, VectorXd::Zero(2),
+                                           VectorXd::Zero(2), 2 * kSubsteps, {switch_time, 1, 10.0});
+  auto make = [&](int method, const char*& name) -> std::unique_ptr<ParameterEstimator> {
     if (method == 0) {
       name = "RLS exponential, floor 1, ceiling 1e7";
-      estimator = std::make_unique<RecursiveLeastSquares>(
-          VectorXd::Zero(4), RecursiveLeastSquaresOptions{lambda, 1e-6, 1.0, 1e7});
-    } else if (method == 1) {
+      return std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4),
+                                                     RecursiveLeastSquaresOptions{lambda, 1e-6, 1.0, 1e7});
+    }
+    if (method == 1) {
       name = "RLS directional";
       RecursiveLeastSquaresOptions o{lambda, 1e-6};
       o.mode = Forgetting::Directional;
-      estimator = std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), o);
-    } else {
-      name = "QR";
-      estimator = std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{lambda});
+      return std::make_unique<RecursiveLeastSquares>(VectorXd::Zero(4), o);
     }
-    SelfTuningEstimator pipeline(light, pipeline_options(), ParameterSelection::planar(1),
-                                 std::move(estimator));
-    double error_before = 0.0, settled = -1.0;
-    for (const Sample& s : samples) {
-      pipeline.add_sample(s.q, s.qd, s.tau);
-      if (s.t < switch_time) {
-        error_before = (pipeline.estimate() - before).norm() / before.norm();
-        continue;
+    name = "QR";
+    return std::make_unique<RecursiveQrEstimator>(VectorXd::Zero(4), RecursiveQrOptions{lambda});
+  };
+  for (int method = 0; method < 3; ++method) {
+    const char* name = "";
+    VectorXd estimate_before[2];
+    double error_before = 0.0, settled = -1.0, final_error = 0.0, final_m2 = 0.0;
+    for (int run = 0; run < 2; ++run) {
+      SelfTuningEstimator pipeline(light, pipeline_options(), ParameterSelection::planar(1),
+                                   make(method, name));
+      for (const Sample& s : run == 0 ? samples : finer) {
+        pipeline.add_sample(s.q, s.qd, s.tau);
+        if (s.t < switch_time) {
+          estimate_before[run] = pipeline.estimate();
+          continue;
+        }
+        if (run == 1) continue;
+        const double e = (pipeline.estimate() - after).norm() / after.norm();
+        if (e > 0.01)
+          settled = -1.0;
+        else if (settled < 0.0)
+          settled = s.t;
       }
-      const double e = (pipeline.estimate() - after).norm() / after.norm();
-      if (e > 0.01)
-        settled = -1.0;
-      else if (settled < 0.0)
-        settled = s.t;
+      if (run == 0) {
+        error_before = (estimate_before[0] - before).norm() / before.norm();
+        final_error = (pipeline.estimate() - after).norm() / after.norm();
+        final_m2 = pipeline.estimate()(1);
+      }
     }
-    const double final_error = (pipeline.estimate() - after).norm() / after.norm();
+    const double fine_error = (estimate_before[1] - before).norm();
+    const double step_change = (estimate_before[0] - estimate_before[1]).norm();
     std::printf(
-        "[measured] payload 5 -> 10 kg, %s: error before switch %.3e, within 1 %% from %.3f s after the "
-        "switch (prediction %.2f s), final error %.3e, m2 %.4f\n",
-        name, error_before, settled - switch_time, predicted, final_error, pipeline.estimate()(1));
-    EXPECT_LT(error_before, 1e-3);
+        "[measured] payload 5 -> 10 kg, %s: error before switch %.3e (bound %.3e), within 1 %% from %.3f s "
+        "after the switch (prediction %.2f s), final error %.3e, m2 %.4f; halved step: error %.3e, change "
+        "%.3e\n",
+        name, error_before, bound_before, settled - switch_time, predicted, final_error, final_m2,
+        fine_error / before.norm(), step_change / before.norm());
+    EXPECT_LT(error_before, bound_before);
+    EXPECT_LT(fine_error, 2.0 * step_change);
     ASSERT_GT(settled, 0.0) << "never re-converged";
     EXPECT_LT(settled - switch_time, 2.0 * predicted);
   }
@@ -416,7 +504,7 @@ TEST(ArmEstimation, PayloadChangeReconverges) {
 
 TEST(SelfTuningEstimator, DecimationUsesEverySample) {
   const Model model = builtin_robot("thesis2link");
-  const auto samples = exciting_run(model, 3.0);
+  const auto samples = bullet_exciting_run(model, 3.0);
   auto make = [&](int decimation) {
     return SelfTuningEstimator(
         model, pipeline_options(decimation), ParameterSelection::planar(1),
