@@ -159,8 +159,8 @@ json run_full_node_set(const FullNodeSetOptions& o) {
       launch::parse_scenario(YAML::Load(scenario_text(o)), "<bench_loop --full>", o.dir);
   // No run id: the nodes use the default partition (viz_node finds their run by their NodeStatus).
   const launch::RunFiles files{fs::absolute(o.dir).string(), {}};
-  launch::write_node_files(scenario, files);
   const std::vector<int> run_cpus = launch::usable_cpus();
+  launch::write_node_files(scenario, files, run_cpus);
   const std::vector<launch::NodeSpec> specs =
       launch::node_set(scenario, files, o.bin_dir, o.domain, run_cpus);
   const auto plan = launch::realtime_placement(o.plan, o.rt_priority, run_cpus);  // as node_set placed them

@@ -185,6 +185,8 @@ int main(int argc, char** argv) {
       if (!app.count("--save-state")) o.save_state = r.save_state;
       if (!app.count("--load-state")) o.load_state = r.load_state;
       if (!app.count("--summary")) summary_path = r.summary;
+      if (!app.count("--rt-priority")) rt_priority = static_cast<int>(r.realtime_priority);
+      if (!app.count("--cpu")) rt_cpu = static_cast<int>(r.realtime_cpu);
     }
     if (file.restart > 0) {
       o.command_log = ntvarm::restart_output_path(o.command_log, file.restart);

@@ -137,17 +137,14 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     nodes.push_back(std::move(n));
   }
   nodes.push_back(configured("plant", NodeRole::plant, "plant_node", true));
-  if (s.scheduling) {
-    const std::map<NodeRole, Placement> plan = realtime_placement(
-        s.scheduling->placement, s.scheduling->priority, cpus.empty() ? usable_cpus() : cpus);
-    // The viewer is time-shared where the recorder is.
-    for (NodeSpec& n : nodes)
-      apply_placement(n, plan.at(n.role == NodeRole::viz ? NodeRole::recorder : n.role));
+  const std::map<NodeRole, Placement> plan = scenario_placement(s, cpus);
+  for (NodeSpec& n : nodes) {
+    if (const Placement* p = placement_of(plan, n.role)) n.start_cpus = p->start_cpus;
   }
   return nodes;
 }
 
-YAML::Node controller_file(const Scenario& s, const RunFiles& files) {
+YAML::Node controller_file(const Scenario& s, const RunFiles& files, const std::vector<int>& cpus) {
   // A restarted controller blends in from the torque the plant holds with, which it computes from the hold
   // mode: it gets the plant's, so the two cannot disagree (a disagreement is a torque jump at the take-over).
   YAML::Node controller = YAML::Clone(s.controller_yaml);
@@ -167,6 +164,8 @@ YAML::Node controller_file(const Scenario& s, const RunFiles& files) {
   run.save_state = files.path("controller_state.txt");
   run.load_state = s.initial_controller_state;
   run.summary = files.path("controller_summary.json");
+  if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::controller))
+    apply_placement(run, *p);
   for (const auto& kv : write_yaml(run)) controller[kv.first.as<std::string>()] = kv.second;
   return controller;
 }
@@ -184,7 +183,7 @@ YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
   return write_yaml(c);
 }
 
-YAML::Node plant_file(const Scenario& s, const RunFiles& files) {
+YAML::Node plant_file(const Scenario& s, const RunFiles& files, const std::vector<int>& cpus) {
   plant::PlantNodeConfig c;
   c.settings = s.plant;
   c.robot = s.robot;
@@ -210,6 +209,7 @@ YAML::Node plant_file(const Scenario& s, const RunFiles& files) {
   c.command_writers = {s.wire ? "wire" : "controller"};
   c.log = files.path("plant.csv");
   c.summary = files.path("plant_summary.json");
+  if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::plant)) apply_placement(c, *p);
   return plant::write_plant_config(c);
 }
 
@@ -223,7 +223,7 @@ YAML::Node recorder_file(const Scenario& s, const RunFiles& files) {
   return write_yaml(c);
 }
 
-YAML::Node wire_file(const Scenario& s, const RunFiles& files) {
+YAML::Node wire_file(const Scenario& s, const RunFiles& files, const std::vector<int>& cpus) {
   // The section's relays as given (wire_node reads their "steps" with this dt); the top level is the
   // launcher's where it decides (mode, dt, seed, prefix, outputs), the section's elsewhere.
   const YAML::Node section = s.wire ? s.wire->config : YAML::Node();
@@ -239,18 +239,20 @@ YAML::Node wire_file(const Scenario& s, const RunFiles& files) {
     if (s.estimator) w.far_readers.push_back("estimator");
     w.far_writers = {"controller"};
     w.plant = "plant";
+    if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::wire))
+      apply_placement(w, *p);
   });
   YAML::Node node = write_yaml(c);
   if (section && section["relays"]) node["relays"] = YAML::Clone(section["relays"]);
   return node;
 }
 
-void write_node_files(const Scenario& s, const RunFiles& files) {
-  write_file(controller_file(s, files), files.path("controller.yaml"));
-  write_file(plant_file(s, files), files.path("plant.yaml"));
+void write_node_files(const Scenario& s, const RunFiles& files, const std::vector<int>& cpus) {
+  write_file(controller_file(s, files, cpus), files.path("controller.yaml"));
+  write_file(plant_file(s, files, cpus), files.path("plant.yaml"));
   if (s.estimator) write_file(estimator_file(s, files), files.path("estimator.yaml"));
   if (s.recorder) write_file(recorder_file(s, files), files.path("recorder.yaml"));
-  if (s.wire) write_file(wire_file(s, files), files.path("wire.yaml"));
+  if (s.wire) write_file(wire_file(s, files, cpus), files.path("wire.yaml"));
 }
 
 }  // namespace ntvarm::launch

@@ -3,7 +3,6 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <initializer_list>
 #include <iterator>
 #include <stdexcept>
 
@@ -85,28 +84,30 @@ std::map<NodeRole, Placement> realtime_placement(const std::string& plan, int pr
   throw std::invalid_argument("unknown placement '" + plan + "' (known: " + placement_plan_list() + ")");
 }
 
-void apply_placement(NodeSpec& n, const Placement& p) {
-  const auto add = [&](std::initializer_list<std::string> a) { n.args.insert(n.args.end(), a); };
-  switch (n.role) {
-    case NodeRole::plant:
-      add({"--realtime-priority", std::to_string(p.priority), "--realtime-cpu", std::to_string(p.own_cpu)});
-      if (p.state_write_priority > 0) add({"--state-write-priority", std::to_string(p.state_write_priority)});
-      if (p.priority == 0) add({"--no-lock-memory"});  // locked memory is for a node that runs at SCHED_FIFO
-      break;
-    case NodeRole::controller:
-      if (p.priority > 0 || p.own_cpu >= 0)
-        add({"--rt-priority", std::to_string(p.priority), "--cpu", std::to_string(p.own_cpu)});
-      break;
-    case NodeRole::wire:
-      if (p.priority > 0) add({"--realtime-priority", std::to_string(p.priority)});
-      break;
-    case NodeRole::estimator:
-    case NodeRole::recorder:
-    case NodeRole::viz:
-      break;  // time-shared; placed by their start CPUs only
-  }
-  n.start_cpus = p.start_cpus;
+std::map<NodeRole, Placement> scenario_placement(const Scenario& s, const std::vector<int>& cpus) {
+  if (!s.scheduling) return {};
+  return realtime_placement(s.scheduling->placement, s.scheduling->priority,
+                            cpus.empty() ? usable_cpus() : cpus);
 }
+
+const Placement* placement_of(const std::map<NodeRole, Placement>& plan, NodeRole role) {
+  const auto it = plan.find(role == NodeRole::viz ? NodeRole::recorder : role);
+  return it == plan.end() ? nullptr : &it->second;
+}
+
+void apply_placement(plant::PlantNodeConfig& plant, const Placement& p) {
+  plant.realtime_priority = static_cast<std::uint64_t>(p.priority);
+  plant.realtime_cpu = p.own_cpu;
+  plant.state_write_priority = static_cast<std::uint64_t>(p.state_write_priority);
+  plant.lock_memory = p.priority > 0;  // locked memory is for a node that runs at SCHED_FIFO
+}
+
+void apply_placement(controller::ControllerRunConfig& controller, const Placement& p) {
+  controller.realtime_priority = static_cast<std::uint64_t>(p.priority);
+  controller.realtime_cpu = p.own_cpu;
+}
+
+void apply_placement(wire::WireConfig& wire, const Placement& p) { wire.realtime_priority = p.priority; }
 
 std::vector<int> usable_cpus() {
   cpu_set_t set;

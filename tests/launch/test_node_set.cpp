@@ -48,6 +48,14 @@ bool has_pair(const std::vector<std::string>& args, const std::string& flag, con
   return false;
 }
 
+bool has_scheduling_flag(const std::vector<std::string>& args) {
+  for (const char* flag : {"--rt-priority", "--cpu", "--realtime-priority", "--realtime-cpu",
+                           "--state-write-priority", "--lock-memory", "--no-lock-memory"}) {
+    if (std::find(args.begin(), args.end(), flag) != args.end()) return true;
+  }
+  return false;
+}
+
 TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
   const auto nodes = node_set(parse(""), kRun, "/b", 17);
   ASSERT_EQ(nodes.size(), 2u);
@@ -146,32 +154,43 @@ plant: {hold_mode: zero}
   fs::remove_all(files.dir);
 }
 
-// A realtime scenario's `scheduling` places the node set as bench_loop --full measured it; without it the
-// nodes keep their own defaults.
+// A realtime scenario's `scheduling` places the node set as bench_loop --full measured it: the priorities and
+// CPUs go into the nodes' files, the start CPUs into how they are started, nothing onto their command lines;
+// without it the nodes keep their own defaults.
 TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
   const std::string full = "estimator: {}\nrecorder: {}\nwire: {}\nmode: realtime\n";
-  const auto nodes =
-      node_set(parse(full + "scheduling: {priority: 50, placement: shared}\n"), kRun, "/b", 3, {0, 1});
+  const Scenario scheduled = parse(full + "scheduling: {priority: 50, placement: shared}\n");
+  const std::vector<int> cpus{0, 1};
+  const auto nodes = node_set(scheduled, kRun, "/b", 3, cpus);
   ASSERT_EQ(nodes.size(), 5u);
-  const NodeSpec &recorder = nodes[0], &wire = nodes[1], &estimator = nodes[2], &controller = nodes[3],
-                 &plant = nodes[4];
-  EXPECT_TRUE(has_pair(plant.args, "--realtime-priority", "52"));
-  EXPECT_TRUE(has_pair(plant.args, "--realtime-cpu", "1"));
-  EXPECT_TRUE(has_pair(plant.args, "--state-write-priority", "49"));
-  EXPECT_TRUE(has_pair(wire.args, "--realtime-priority", "51"));
+  const NodeSpec &recorder = nodes[0], &wire = nodes[1], &estimator = nodes[2];
   EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
-  EXPECT_TRUE(has_pair(controller.args, "--rt-priority", "50"));
-  EXPECT_TRUE(has_pair(controller.args, "--cpu", "1"));
   EXPECT_EQ(estimator.start_cpus, std::vector<int>{0});
   EXPECT_EQ(recorder.start_cpus, std::vector<int>{0});
+  for (const NodeSpec& n : nodes) EXPECT_FALSE(has_scheduling_flag(n.args)) << n.name;
+  const YAML::Node plant = plant_file(scheduled, kRun, cpus);
+  EXPECT_EQ(plant["realtime_priority"].as<int>(), 52);
+  EXPECT_EQ(plant["realtime_cpu"].as<int>(), 1);
+  EXPECT_EQ(plant["state_write_priority"].as<int>(), 49);
+  EXPECT_TRUE(plant["lock_memory"].as<bool>());
+  EXPECT_EQ(wire_file(scheduled, kRun, cpus)["realtime_priority"].as<int>(), 51);
+  const YAML::Node controller = controller_file(scheduled, kRun, cpus);
+  EXPECT_EQ(controller["realtime_priority"].as<int>(), 50);
+  EXPECT_EQ(controller["realtime_cpu"].as<int>(), 1);
 
-  for (const NodeSpec& n : node_set(parse(full), kRun, "/b", 3, {0, 1})) {
-    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--rt-priority"), 0) << n.name;
-    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--cpu"), 0) << n.name;
-    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--realtime-priority"), 0) << n.name;
-    EXPECT_EQ(std::count(n.args.begin(), n.args.end(), "--realtime-cpu"), 0) << n.name;
+  const Scenario unscheduled = parse(full);
+  for (const NodeSpec& n : node_set(unscheduled, kRun, "/b", 3, cpus)) {
+    EXPECT_FALSE(has_scheduling_flag(n.args)) << n.name;
     EXPECT_TRUE(n.start_cpus.empty()) << n.name;
   }
+  // The nodes' own defaults: the plant alone at SCHED_FIFO 70 (docs/realtime.md), the others time-shared.
+  const plant::PlantNodeConfig plant_defaults;
+  EXPECT_EQ(plant_file(unscheduled, kRun, cpus)["realtime_priority"].as<std::uint64_t>(),
+            plant_defaults.realtime_priority);
+  EXPECT_EQ(plant_file(unscheduled, kRun, cpus)["realtime_cpu"].as<int>(), -1);
+  EXPECT_EQ(wire_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
+  EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
+  EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_cpu"].as<int>(), -1);
 }
 
 }  // namespace

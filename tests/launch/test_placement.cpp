@@ -97,34 +97,31 @@ TEST(Placement, RefusesWhatCannotBePlaced) {
   }
 }
 
-TEST(Placement, NodesGetTheirOptions) {
+TEST(Placement, NodesGetTheirSettings) {
   const auto plan = realtime_placement("one_cpu", 70, {0, 1});
-  NodeSpec plant{"plant", R::plant, "/b/plant_node", {}, true, {}, {}};
+  plant::PlantNodeConfig plant;
   apply_placement(plant, plan.at(R::plant));
-  EXPECT_TRUE(has_pair(plant.args, "--realtime-priority", "72"));
-  EXPECT_TRUE(has_pair(plant.args, "--realtime-cpu", "1"));
-  EXPECT_TRUE(has_pair(plant.args, "--state-write-priority", "69"));
-  EXPECT_FALSE(has(plant.args, "--no-lock-memory"));
-  NodeSpec controller{"controller", R::controller, "/b/controller_node", {}, true, {}, {}};
+  EXPECT_EQ(plant.realtime_priority, 72u);
+  EXPECT_EQ(plant.realtime_cpu, 1);
+  EXPECT_EQ(plant.state_write_priority, 69u);
+  EXPECT_TRUE(plant.lock_memory);
+  controller::ControllerRunConfig controller;
   apply_placement(controller, plan.at(R::controller));
-  EXPECT_TRUE(has_pair(controller.args, "--rt-priority", "70"));
-  EXPECT_TRUE(has_pair(controller.args, "--cpu", "1"));
-  NodeSpec wire{"wire", R::wire, "/b/wire_node", {}, true, {}, {}};
+  EXPECT_EQ(controller.realtime_priority, 70u);
+  EXPECT_EQ(controller.realtime_cpu, 1);
+  wire::WireConfig wire;
   apply_placement(wire, plan.at(R::wire));
-  EXPECT_TRUE(has_pair(wire.args, "--realtime-priority", "71"));
-  EXPECT_EQ(wire.start_cpus, std::vector<int>{1});
-  for (R r : {R::estimator, R::recorder}) {
-    NodeSpec n{role_name(r), r, "/b/x", {}, true, {}, {}};
-    apply_placement(n, plan.at(r));
-    EXPECT_TRUE(n.args.empty()) << role_name(r);  // they have no such options
-    EXPECT_EQ(n.start_cpus, std::vector<int>{1}) << role_name(r);
-  }
+  EXPECT_EQ(wire.realtime_priority, 71);
   // Time-shared, the plant does not lock its memory (a locked heap is for a SCHED_FIFO node).
-  NodeSpec shared_plant{"plant", R::plant, "/b/plant_node", {}, true, {}, {}};
+  plant::PlantNodeConfig shared_plant;
   apply_placement(shared_plant, realtime_placement("none", 70, {0, 1}).at(R::plant));
-  EXPECT_TRUE(has_pair(shared_plant.args, "--realtime-priority", "0"));
-  EXPECT_TRUE(has(shared_plant.args, "--no-lock-memory"));
-  EXPECT_FALSE(has(shared_plant.args, "--state-write-priority"));
+  EXPECT_EQ(shared_plant.realtime_priority, 0u);
+  EXPECT_EQ(shared_plant.realtime_cpu, -1);
+  EXPECT_FALSE(shared_plant.lock_memory);
+  EXPECT_EQ(shared_plant.state_write_priority, 0u);
+  // The viewer is placed where the recorder is.
+  EXPECT_EQ(placement_of(plan, R::viz), placement_of(plan, R::recorder));
+  EXPECT_EQ(placement_of({}, R::plant), nullptr);
 }
 
 // What /proc/self/status says of a child's allowed CPUs.

@@ -62,6 +62,8 @@ struct ControllerRunConfig {
   std::string mode = "lockstep";
   double duration = 0.0;
   std::string log_commands, save_state, load_state, summary;
+  std::uint64_t realtime_priority = 0;
+  std::int64_t realtime_cpu = -1;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -78,6 +80,12 @@ struct ControllerRunConfig {
     a->Visit(NTVARM_FIELD(load_state)
                  .doc("start the active controller from this saved adaptive state (launcher)"));
     a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (launcher)"));
+    a->Visit(
+        NTVARM_FIELD(realtime_priority)
+            .doc("SCHED_FIFO priority of the node's threads, with memory locked; 0: time-shared (launcher)")
+            .max(99));
+    a->Visit(
+        NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any (launcher)").min(-1));
   }
 };
 

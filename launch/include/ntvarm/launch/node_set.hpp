@@ -40,21 +40,24 @@ inline constexpr const char* kWirePrefix = "wire/";
 
 /// The nodes in start order: recorder, viz, wire, estimator, controller, plant. `bin_dir` holds the
 /// executables. The nodes' files (<run>/<node>.yaml) are named, not written, here. With the scenario's
-/// `scheduling`, the nodes are placed on `cpus` (empty: the CPUs this process may use) by realtime_placement
-/// (placement.hpp).
+/// `scheduling`, the nodes start on the CPUs scenario_placement (placement.hpp) gives them on `cpus` (empty:
+/// the CPUs this process may use); their priorities and own CPUs are in their files.
 std::vector<NodeSpec> node_set(const Scenario& scenario, const RunFiles& files, const std::string& bin_dir,
                                std::uint32_t domain, const std::vector<int>& cpus = {});
 
-/// Every node's configuration file in the run folder: <run>/<node>.yaml.
-void write_node_files(const Scenario& scenario, const RunFiles& files);
+/// Every node's configuration file in the run folder: <run>/<node>.yaml. `cpus` as for node_set (give both
+/// the same).
+void write_node_files(const Scenario& scenario, const RunFiles& files, const std::vector<int>& cpus = {});
 
 /// The nodes' configuration files: the scenario's section, completed with what the launcher decides (robot,
-/// step, duration, mode, seeds, the run folder's output paths).
-YAML::Node controller_file(const Scenario& scenario, const RunFiles& files);
+/// step, duration, mode, seeds, the run folder's output paths, and with `scheduling` the priorities and CPUs
+/// of scenario_placement on `cpus`).
+YAML::Node controller_file(const Scenario& scenario, const RunFiles& files,
+                           const std::vector<int>& cpus = {});
 YAML::Node estimator_file(const Scenario& scenario, const RunFiles& files);
-YAML::Node plant_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node plant_file(const Scenario& scenario, const RunFiles& files, const std::vector<int>& cpus = {});
 YAML::Node recorder_file(const Scenario& scenario, const RunFiles& files);
-YAML::Node wire_file(const Scenario& scenario, const RunFiles& files);
+YAML::Node wire_file(const Scenario& scenario, const RunFiles& files, const std::vector<int>& cpus = {});
 
 const char* role_name(NodeRole role);
 

@@ -7,12 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/plant/plant_config.hpp"
+#include "ntvarm/wire/wire_config.hpp"
 
 namespace ntvarm::launch {
 
-// One node: its SCHED_FIFO priority (0: time-shared), the CPU it binds itself to with its own --cpu option
-// (-1: none), and the CPUs it starts on (it inherits them; empty: any).
+// One node: its SCHED_FIFO priority (0: time-shared), the CPU it binds itself to (its file's realtime_cpu;
+// -1: none), and the CPUs it starts on (it inherits them; empty: any).
 struct Placement {
   int priority = 0;
   int own_cpu = -1;
@@ -43,8 +46,19 @@ std::string placement_plan_list();
 /// from priority - 1 to priority + 2, stay in 1..98.
 bool is_loop_priority(int priority);
 
-/// Adds the options that put a node where `p` says (for the roles that have them) and sets its start CPUs.
-void apply_placement(NodeSpec& node, const Placement& p);
+/// The placements a scenario's `scheduling:` section asks for, on `cpus` (empty: the CPUs this process may
+/// use); empty without the section (every node keeps its own defaults). The launcher writes them into the
+/// nodes' files and starts each node on its start CPUs.
+std::map<NodeRole, Placement> scenario_placement(const Scenario& scenario, const std::vector<int>& cpus);
+
+/// The placement of `role` in `plan` (the viewer is time-shared where the recorder is); none when the plan
+/// is empty.
+const Placement* placement_of(const std::map<NodeRole, Placement>& plan, NodeRole role);
+
+/// What a placement sets in the configuration of the nodes that schedule themselves.
+void apply_placement(plant::PlantNodeConfig& plant, const Placement& p);
+void apply_placement(controller::ControllerRunConfig& controller, const Placement& p);
+void apply_placement(wire::WireConfig& wire, const Placement& p);
 
 /// The CPUs this process may run on, in increasing order.
 std::vector<int> usable_cpus();
