@@ -587,11 +587,8 @@ class NodeSetRun {
       j["rogue_commands"] = plant.value("rogue_commands", 0);
     }
     if (s_.estimator) j["final_estimate"] = final_estimate(files_.path("estimates.csv"));
-    // Whether something timing-dependent changed what the controller computed (realtime always; lockstep
-    // only when it went on without an estimate of an estimator that ended or failed).
-    const json controller = read_json_file(files_.path("controller_summary.json"));
     j["timing_dependent"] =
-        !s_.lockstep || (controller.is_object() && controller.value("timing_dependent", false));
+        run_timing_dependent(s_, plant, read_json_file(files_.path("controller_summary.json")));
     if (s_.wire) j["wire"] = read_json_file(files_.path("wire_summary.json"));
     if (s_.viz) j["viz"] = read_json_file(files_.path("viz_summary.json"));
     if (s_.recorder) {

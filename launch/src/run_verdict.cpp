@@ -95,4 +95,9 @@ std::string run_failure(const Scenario& s, const std::optional<TrackingMetrics>&
   return out;
 }
 
+bool run_timing_dependent(const Scenario& s, const json& plant, const json& controller) {
+  if (!s.lockstep || !plant.is_object() || count(plant, "missed_periods") > 0) return true;
+  return controller.is_object() && controller.value("timing_dependent", false);
+}
+
 }  // namespace ntvarm::launch

@@ -71,6 +71,25 @@ TEST(RunVerdict, EachWayOfGoingWrongIsNamed) {
             "the plant wrote no summary; no tracking metrics: plant.csv: empty plant log");
 }
 
+// Lockstep computes what its inputs determine unless a wait ended without its sample: the plant's lockstep
+// timeout (the step taken with the previous torque, or the hold) or the controller going on without an
+// estimate. Realtime always depends on the timing.
+TEST(RunVerdict, ALockstepRunIsTimingDependentWhenThePlantMissedAPeriod) {
+  const Scenario lockstep = scenario();
+  const json controller = {{"timing_dependent", false}};
+  json p = plant();
+  p["missed_periods"] = 0;
+  EXPECT_FALSE(run_timing_dependent(lockstep, p, controller));
+  p["missed_periods"] = 3;
+  EXPECT_TRUE(run_timing_dependent(lockstep, p, controller));
+  p["missed_periods"] = 0;
+  EXPECT_TRUE(run_timing_dependent(lockstep, p, {{"timing_dependent", true}}));
+  EXPECT_TRUE(run_timing_dependent(lockstep, nullptr, controller));  // no summary: nothing vouches for it
+  Scenario realtime = lockstep;
+  realtime.lockstep = false;
+  EXPECT_TRUE(run_timing_dependent(realtime, p, controller));
+}
+
 // The scenario parser refuses a reference that is not finite; a run folder's reference is still judged, for
 // what reaches the verdict by another way (an experiment's generated document, an old run).
 TEST(RunVerdict, ANonFiniteReferenceFails) {

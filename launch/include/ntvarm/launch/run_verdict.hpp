@@ -17,4 +17,10 @@ namespace ntvarm::launch {
 std::string run_failure(const Scenario& s, const std::optional<TrackingMetrics>& metrics,
                         const std::string& metrics_error, const nlohmann::json& plant);
 
+/// Whether something timing-dependent changed what the run computed: always in realtime; in lockstep when the
+/// plant stepped on without a step's command (a lockstep timeout: it applied the previous torque again, or
+/// its hold) or the controller went on without an awaited estimate. `plant` and `controller` are the nodes'
+/// summaries (null when they wrote none).
+bool run_timing_dependent(const Scenario& s, const nlohmann::json& plant, const nlohmann::json& controller);
+
 }  // namespace ntvarm::launch
