@@ -27,12 +27,24 @@ void add_bus_options(CLI::App& app, CommonNodeOptions& o) {
                "use Cyclone's default network configuration instead of loopback");
 }
 
+std::string check_run_id(const std::string& run_id) {
+  // NodeStatus carries string<48>; the partition name is a pattern where * ? [ ] \ are special.
+  constexpr std::size_t kLongest = 48;
+  if (run_id.size() > kLongest)
+    return "a run id has at most " + std::to_string(kLongest) + " characters, got " +
+           std::to_string(run_id.size());
+  if (run_id.find_first_of("*?[]\\") != std::string::npos)
+    return "a run id may not hold * ? [ ] or \\ (DDS partition wildcards), got '" + run_id + "'";
+  return "";
+}
+
 void add_identity_options(CLI::App& app, CommonNodeOptions& o) {
   CLI::Option* name = app.add_option("--name", o.name, o.name_help);
   if (!o.name.empty()) name->capture_default_str();
   app.add_option("--security", o.security_dir,
                  "DDS Security: use the identity --name from this folder (made by `ntv security init`)");
-  app.add_option("--run-id", o.run_id, "the launch this node belongs to (its loop traffic's DDS partition)");
+  app.add_option("--run-id", o.run_id, "the launch this node belongs to (its loop traffic's DDS partition)")
+      ->check(CLI::Validator(check_run_id, "RUN_ID"));
 }
 
 void add_remap_option(CLI::App& app, CommonNodeOptions& o) {

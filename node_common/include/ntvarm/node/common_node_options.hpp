@@ -38,8 +38,11 @@ struct CommonNodeOptions {
 
 /// --domain and --no-loopback.
 void add_bus_options(CLI::App& app, CommonNodeOptions& o);
-/// --name (with o.name_help), --security and --run-id.
+/// --name (with o.name_help), --security and --run-id (checked by check_run_id).
 void add_identity_options(CLI::App& app, CommonNodeOptions& o);
+/// Why `run_id` cannot name a run on the bus (empty: it can): longer than NodeStatus carries (48 characters,
+/// and the nodes compare it whole), or holding a character DDS reads as a partition wildcard.
+std::string check_run_id(const std::string& run_id);
 /// --remap FROM=TO (repeatable).
 void add_remap_option(CLI::App& app, CommonNodeOptions& o);
 /// --log-level.
