@@ -2,6 +2,7 @@
 // test playing the plant. Each test has its own domain id (test_domain_id() + an offset).
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -240,6 +241,36 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
   EXPECT_EQ(json_number(r.plant_summary, "state_write_priority"), 69) << r.plant_summary;
 }
 
+// The thesis arm of Appendix A (point masses m1 = 10, m2 = 5 kg at l1 = 0.7, l2 = 0.5 m, g = 9.8) in closed
+// form, for the Lyapunov function of the switching run; nothing here comes from the project's dynamics.
+struct AppendixA {
+  static constexpr double l1 = 0.7, m2 = 5.0, l2 = 0.5, g = 9.8;
+  // M(q) (A.1); it depends on q2 only.
+  static Eigen::Matrix2d inertia(double q2) {
+    const double c = std::cos(q2);
+    Eigen::Matrix2d m;
+    m << 15.0 * l1 * l1 + m2 * l2 * l2 + 2.0 * m2 * l1 * l2 * c, m2 * l2 * l2 + m2 * l1 * l2 * c,
+        m2 * l2 * l2 + m2 * l1 * l2 * c, m2 * l2 * l2;
+    return m;
+  }
+  // Slotine-Li's regressor Y(q, q', v_r, a_r) with Y p = M a_r + V v_r + G (the skew-consistent V), on the
+  // parameters a planar arm excites, per link [Izz, m, m cx, m cy] about its joint (x along the link; the
+  // norm |Y^T s| is the same in any link frame rotated about z).
+  static Eigen::Matrix<double, 2, 8> regressor(const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
+                                               const Eigen::Vector2d& v, const Eigen::Vector2d& a) {
+    const double c1 = std::cos(q(0)), s1 = std::sin(q(0)), c2 = std::cos(q(1)), s2 = std::sin(q(1)),
+                 c12 = std::cos(q(0) + q(1)), s12 = std::sin(q(0) + q(1));
+    const double coriolis = qd(1) * v(0) + (qd(0) + qd(1)) * v(1);  // row 1 of V v_r over -h
+    Eigen::Matrix<double, 2, 8> y;
+    y << a(0), 0.0, g * c1, -g * s1, a(0) + a(1), l1 * l1 * a(0) + g * l1 * c1,
+        l1 * c2 * (2.0 * a(0) + a(1)) - l1 * s2 * coriolis + g * c12,
+        -l1 * s2 * (2.0 * a(0) + a(1)) - l1 * c2 * coriolis - g * s12,  //
+        0.0, 0.0, 0.0, 0.0, a(0) + a(1), 0.0, l1 * c2 * a(0) + l1 * s2 * qd(0) * v(0) + g * c12,
+        -l1 * s2 * a(0) + l1 * c2 * qd(0) * v(0) - g * s12;
+    return y;
+  }
+};
+
 // pd_gravity -> the thesis's Chapter-6 law (its Section 6.5 setting, cold: A = 0) -> Slotine-Li in the
 // middle of 1 + sin(pi t), blended over 100 steps. Checked: the largest torque step within a switch window
 // [k_s, k_s + blend] is at most twice the largest step elsewhere (the laws on their own), and, stricter,
@@ -274,11 +305,51 @@ TEST(ControllerNodeDds, SwitchesAreBumplessInLockstep) {
   RecordProperty("torque_step_ratio_to_pd", std::to_string(f.at_switch / pd_alone));
   EXPECT_LE(f.at_switch, 2.0 * f.elsewhere);
   EXPECT_LE(f.at_switch, 2.0 * pd_alone);
-  // Tracking survived both switches: at t = 3 s q_d = 1 + sin(3 pi) = 1; Slotine-Li's error stays below
-  // 0.03 rad in the analytic model of this run.
-  const std::vector<double> q = json_array(r.plant_summary, "final_q");
-  ASSERT_EQ(q.size(), 2u) << r.plant_summary;
-  for (double qi : q) EXPECT_NEAR(qi, 1.0, 0.1);
+  // Tracking survived both switches, as Slotine-Li's Lyapunov function says it must. With K = 30, Lambda =
+  // 20, Gamma = I from the end of its blend (t0 = 2.1 s), L = 1/2 s^T M s + 1/2 |p~|^2 has L' = -K |s|^2 and
+  // L >= 0, so K int_t0^3 |s|^2 <= L(t0) (the dissipation, checked itself), and e' = -Lambda e + s then gives
+  // |e(3)| <= |e(t0)| e^(-0.9 Lambda) + sqrt(L(t0) / (2 Lambda K)) (Cauchy-Schwarz). L(t0) from the log and
+  // Appendix A: s from q and its difference quotient (Bullet's semi-implicit Euler makes it the velocity),
+  // p~ the law's sum dt Y^T s over the blend (its estimate starts at the plant's parameters, p~ = 0, and its
+  // first update after the seed has dt = 0).
+  const double lambda = 20.0, gain = 30.0, dt = 0.001, w = std::numbers::pi;
+  auto reference = [&](std::size_t k, int derivative) {
+    const double t = static_cast<double>(k) * dt;
+    return derivative == 0   ? 1.0 + std::sin(w * t)
+           : derivative == 1 ? w * std::cos(w * t)
+                             : -w * w * std::sin(w * t);
+  };
+  auto state = [&](std::size_t k, Eigen::Vector2d& e, Eigen::Vector2d& s, Eigen::Vector2d& q,
+                   Eigen::Vector2d& qd) {
+    q << r.commands[k].q[0], r.commands[k].q[1];
+    qd << (r.commands[k].q[0] - r.commands[k - 1].q[0]) / dt,
+        (r.commands[k].q[1] - r.commands[k - 1].q[1]) / dt;
+    e = q - Eigen::Vector2d::Constant(reference(k, 0));
+    s = qd - Eigen::Vector2d::Constant(reference(k, 1)) + lambda * e;
+  };
+  ASSERT_GT(r.commands.size(), 3000u);  // the answer to the state after the last step, at t = 3 s
+  Eigen::Matrix<double, 8, 1> p_error = Eigen::Matrix<double, 8, 1>::Zero();
+  Eigen::Vector2d e, s, q, qd;
+  for (std::size_t k = 2001; k <= 2000 + blend; ++k) {
+    state(k, e, s, q, qd);
+    const Eigen::Vector2d v = Eigen::Vector2d::Constant(reference(k, 1)) - lambda * e;
+    const Eigen::Vector2d a = Eigen::Vector2d::Constant(reference(k, 2)) -
+                              lambda * (qd - Eigen::Vector2d::Constant(reference(k, 1)));
+    p_error -= dt * AppendixA::regressor(q, qd, v, a).transpose() * s;
+  }
+  const double lyapunov = 0.5 * s.dot(AppendixA::inertia(q(1)) * s) + 0.5 * p_error.squaredNorm();
+  const double error_bound = e.norm() * std::exp(-0.9 * lambda) + std::sqrt(lyapunov / (2.0 * lambda * gain));
+  double dissipated = 0.0;
+  for (std::size_t k = 2001 + blend; k <= 3000; ++k) {
+    state(k, e, s, q, qd);
+    dissipated += gain * s.squaredNorm() * dt;
+  }
+  std::cout << "Slotine-Li from t0 = 2.1 s: L(t0) = " << lyapunov << " (|p~| " << p_error.norm()
+            << "), K int |s|^2 = " << dissipated << "; |e(3)| = " << e.norm() << " rad, bound " << error_bound
+            << " rad\n";
+  RecordProperty("final_error", std::to_string(e.norm()));
+  EXPECT_LE(dissipated, lyapunov);   // L' = -K |s|^2 and L >= 0
+  EXPECT_LT(e.norm(), error_bound);  // e' = -Lambda e + s with int |s|^2 <= L(t0) / K
 }
 
 TEST(ControllerNodeDds, UnblendedSwitchJumps) {
