@@ -137,6 +137,7 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
   };
   // Under callgrind a node runs some 50 times slower: the plant waits as long as it takes (lockstep).
   const auto ready_timeout = std::chrono::seconds(callgrind ? 300 : 30);
+  std::vector<std::string> started;
   for (launch::NodeSpec& spec : specs) {
     std::string program = spec.program;
     std::vector<std::string> args = spec.args;
@@ -153,18 +154,25 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
                                  "--callgrind-out-file=" + files.path("callgrind." + spec.name), program});
       program = o.valgrind;
     }
-    NodeProcesses::Node& node = procs.start(spec.name, program, args);
-    if (spec.role == launch::NodeRole::plant) break;
-    // The recorder says nothing on the status topic: its first output line is its readiness.
-    const bool by_status = spec.role != launch::NodeRole::recorder;
-    if (!procs.pump_until(
-            [&] {
-              watch.take();
-              return (by_status ? watch.ready(spec.name) : node.lines > 0) || node.exit.has_value();
-            },
-            ready_timeout) ||
-        node.exit)
-      fail("node '" + spec.name + "' was not ready");
+    if (spec.role == launch::NodeRole::plant) {
+      // As the launcher does: the plant once every other node is ready (a node's READY waits for the peers
+      // it needs, some of which start after it).
+      for (const std::string& name : started) {
+        NodeProcesses::Node& node = procs.node(name);
+        if (!procs.pump_until(
+                [&] {
+                  watch.take();
+                  return watch.ready(name) || node.exit.has_value();
+                },
+                ready_timeout) ||
+            node.exit)
+          fail("node '" + name + "' was not ready");
+      }
+      procs.start(spec.name, program, args);
+      break;
+    }
+    procs.start(spec.name, program, args);
+    started.push_back(spec.name);
   }
   NodeProcesses::Node& plant = procs.node("plant");
   if (!procs.pump_until(

@@ -3,6 +3,9 @@
 // period (the safe hold counts them).
 #include <spdlog/spdlog.h>
 
+#include <exception>
+#include <mutex>
+
 #include "ntvarm/plant/plant.hpp"
 
 namespace ntvarm::plant {
@@ -50,21 +53,139 @@ bool Plant::resend_first_state(const StopFlag& stop) {
   return got;
 }
 
+// A step's end: its command arrived (or it is a missed period), then the arm moves on.
+void Plant::finish_step(bool got) {
+  if (got) {
+    command_arrived();
+  } else {
+    missed_period();
+  }
+  advance();
+}
+
+// Step 0 (with its start-up resends) runs in this thread; from step 1 on, run_lockstep_steps.
 void Plant::run_lockstep(const StopFlag& stop) {
-  for (; step_ < steps_ && !stop.requested() && !stop_requested_;) {
+  if (step_ < steps_ && !stop.requested() && !stop_requested_) {
     if (paused_) wait_while_paused(stop);
     events_.apply_due(static_cast<double>(step_) * o_.dt, o_.dt, arm_);
     bool got = await_command(stop, publish_state());
     // A refused first command was answered: re-sending state 0 would only be refused again.
     if (!got && step_ == 0 && controllers_seen_ && !refused_current_) got = resend_first_state(stop);
-    if (got) {
-      command_arrived();
-    } else {
-      missed_period();
-    }
-    advance();
+    finish_step(got);
   }
+  run_lockstep_steps(stop);
   publish_state();  // the state after the last step, for the record
+}
+
+// The command answering the awaited step is taken in DDS's receive thread (the command reader's listener),
+// which finishes the step and starts the next one (its events, its state) itself: the loop's hop back to the
+// plant wakes no thread. This thread keeps what is not a command: the lockstep timeout (a missed period),
+// control requests and events, a pause, a state write that failed, a stop and the end of the run; the
+// receive thread hands the step back to it for those (receive_steps_ false, the waitset woken). Both hold
+// command_mutex_ while they touch the plant, so a step computes the same whichever thread runs it.
+void Plant::run_lockstep_steps(const StopFlag& stop) {
+  stop_ = &stop;
+  const struct CommandsInReceiveThread {
+    Plant& plant;
+    explicit CommandsInReceiveThread(Plant& p) : plant(p) {
+      plant.bus_.waitset.detach(PlantBus::kCommandToken);
+      plant.bus_.command_reader.set_data_listener([&p = plant] { p.lockstep_command_in_receive_thread(); });
+    }
+    // After `lock` below is released: a listener call in progress may be waiting for the mutex.
+    ~CommandsInReceiveThread() {
+      plant.bus_.command_reader.set_data_listener({});
+      plant.bus_.waitset.attach(plant.bus_.command_reader, PlantBus::kCommandToken);
+    }
+  } listener(*this);
+  std::unique_lock lock(command_mutex_);
+  const auto unlocked = [&lock](auto&& f) {
+    lock.unlock();
+    f();
+    lock.lock();
+  };
+  const auto ends = [&] { return step_ >= steps_ || stop.requested() || stop_requested_; };
+  for (;;) {
+    if (!receive_steps_) {
+      // This thread's turn: start the step (unless the receive thread started it and only its write failed).
+      if (!state_write_failed_) {
+        if (ends()) break;
+        while (paused_ && !ends()) {
+          unlocked([&] { bus_.pause_waitset.wait(std::chrono::milliseconds(50)); });
+          take_control();
+        }
+        if (ends()) break;
+        events_.apply_due(static_cast<double>(step_) * o_.dt, o_.dt, arm_);
+        prepare_state();
+      }
+      state_write_failed_ = false;
+      // A controller cannot answer a state it never got: a failed write is retried within the timeout.
+      const auto deadline = Clock::now() + to_ns(o_.lockstep_timeout);
+      bool written = write_state();
+      while (!written && Clock::now() < deadline && !stop.requested()) written = write_state();
+      if (!written) {
+        finish_step(false);
+        continue;
+      }
+      command_deadline_ = deadline;
+      receive_steps_ = true;
+      // Commands that came while this thread had the step: the listener left them to it.
+      take_current_command();
+      continue;
+    }
+    const auto until = command_deadline_;
+    unlocked([&] { bus_.waitset.wait(until - Clock::now()); });
+    take_control();
+    take_events();
+    if (!receive_steps_) continue;
+    // The receive thread still waits for the step's command (command_deadline_ moves with each step it
+    // starts): a stop, or the timeout of the awaited step, makes it a missed period here.
+    if (stop.requested() || Clock::now() >= command_deadline_) {
+      receive_steps_ = false;
+      finish_step(false);
+    }
+  }
+  receive_steps_ = false;
+  stop_ = nullptr;
+}
+
+void Plant::lockstep_command_in_receive_thread() {
+  // Nothing may leave a DDS callback.
+  try {
+    const std::lock_guard lock(command_mutex_);
+    if (!receive_steps_) return;  // the stepping thread has the step; it takes what waits when it is done
+    const std::uint64_t before = intake_.applied();
+    if (take_current_command()) receive_thread_commands_ += intake_.applied() - before;
+  } catch (const std::exception& e) {
+    spdlog::error("{}: taking a command: {}", o_.node_name, e.what());
+    receive_steps_ = false;
+    bus_.waitset.wake();
+  }
+}
+
+// Holding command_mutex_ while the receive thread has the step: takes the waiting commands; when one answers
+// the awaited step (or the selected source's answer was refused: a missed period at once), finishes the step
+// and starts the next one, unless the stepping thread must (then it is woken). Returns whether the step
+// was finished.
+bool Plant::take_current_command() {
+  const CommandIntake::Taken taken = take_commands(true);
+  if (!taken.accepted && !taken.refused_current) return false;
+  refused_current_ = !taken.accepted;
+  finish_step(taken.accepted);
+  if (step_ >= steps_ || stop_->requested() || stop_requested_ || paused_) {
+    receive_steps_ = false;
+    bus_.waitset.wake();
+    return true;
+  }
+  events_.apply_due(static_cast<double>(step_) * o_.dt, o_.dt, arm_);
+  prepare_state();
+  if (!write_state()) {
+    receive_steps_ = false;
+    state_write_failed_ = true;
+    bus_.waitset.wake();
+    return true;
+  }
+  command_deadline_ = Clock::now() + to_ns(o_.lockstep_timeout);
+  return true;
 }
 
 }  // namespace ntvarm::plant

@@ -60,6 +60,10 @@ class Plant {
   bool await_command(const StopFlag& stop, bool written);
   bool resend_first_state(const StopFlag& stop);
   void run_lockstep(const StopFlag& stop);
+  void finish_step(bool got);
+  void run_lockstep_steps(const StopFlag& stop);
+  void lockstep_command_in_receive_thread();
+  bool take_current_command();
 
   // realtime_loop.cpp
   void take_commands_in_receive_thread();
@@ -67,7 +71,7 @@ class Plant {
 
   const PlantOptions& o_;
   RealtimeGrant grant_;
-  // Realtime: what the receive thread (taking commands) and the stepping thread share. Declared before the
+  // What the receive thread (taking commands) and the stepping thread share. Declared before the
   // readers, so that it outlives a listener call in progress when they go.
   PriorityInheritanceMutex command_mutex_;
   EventSchedule events_;
@@ -101,6 +105,12 @@ class Plant {
   // the current step; commands it accepted in all; periods that ended before their own command was taken.
   bool received_ = false, answered_current_ = false;
   std::uint64_t receive_thread_commands_ = 0, answers_after_period_end_ = 0;
+  // Lockstep from step 1 on: the receive thread finishes the awaited step when its command comes (else the
+  // stepping thread has the step), by command_deadline_ (the lockstep timeout); the state of a step the
+  // receive thread started could not be written (the stepping thread retries); the run's stop flag.
+  bool receive_steps_ = false, state_write_failed_ = false;
+  Clock::time_point command_deadline_{};
+  const StopFlag* stop_ = nullptr;
 };
 
 }  // namespace ntvarm::plant

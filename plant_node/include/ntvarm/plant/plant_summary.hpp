@@ -33,7 +33,7 @@ struct PlantSummary {
   double state_lateness_p50_us = 0.0, state_lateness_p99_us = 0.0, state_lateness_max_us = 0.0;
   int fifo_priority = 0;                      // SCHED_FIFO priority the node ran at (0: time-shared)
   int state_write_priority = 0;               // ... and that it wrote the state at (realtime)
-  std::uint64_t receive_thread_commands = 0;  // realtime: commands accepted in DDS's receive thread
+  std::uint64_t receive_thread_commands = 0;  // commands accepted in DDS's receive thread
   // Realtime: periods whose own command had not been taken when they ended (it came later, or never). Only
   // such a command can be taken by the stepping thread instead of the receive thread.
   std::uint64_t answers_after_period_end = 0;
