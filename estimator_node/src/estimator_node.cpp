@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -120,8 +121,6 @@ class Node {
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
     if (o.source.empty() || o.source.size() > 31)
       throw std::invalid_argument("source '" + o.source + "' must have 1 to 31 characters");
-    waitset_.attach(state_reader_, 1);
-    waitset_.attach(command_reader_, 2);
     waitset_.attach(node_reader_, 3);
     if (!o.log_path.empty()) {
       log_.open(o.log_path);
@@ -139,15 +138,23 @@ class Node {
     publish_node(ntvarm_msg_NODE_READY, "waiting for states");
     spdlog::info("{}: {} estimator, {} parameters, an estimate every {} steps, commands of '{}'",
                  o_.node_name, o_.method, estimator_.selection().size(), o_.every, o_.source);
-    while (!stop.requested() && !finished_) {
-      waitset_.wait(std::chrono::milliseconds(50));
-      handle_node_status();
-      take_samples();
-      process_ready();
-      if (plant_finished_) {
+    {
+      // States and commands are taken, paired and estimated from in DDS's receive thread as they arrive (a
+      // loop step wakes no thread here); this thread watches for the plant's end.
+      const SamplesInReceiveThread listeners(*this);
+      std::unique_lock lock(mutex_);
+      while (!stop.requested() && !finished_) {
+        lock.unlock();
+        waitset_.wait(std::chrono::milliseconds(50));
+        lock.lock();
+        handle_node_status();
         take_samples();
         process_ready();
-        finished_ = true;
+        if (plant_finished_) {
+          take_samples();
+          process_ready();
+          finished_ = true;
+        }
       }
     }
     publish_node(ntvarm_msg_NODE_FINISHED, "finished");
@@ -157,6 +164,33 @@ class Node {
   }
 
  private:
+  // The state and command readers' listeners for the lifetime of the object; removed (which waits for a call
+  // in progress) before the node's mutex may be held again for good.
+  struct SamplesInReceiveThread {
+    Node& node;
+    explicit SamplesInReceiveThread(Node& n) : node(n) {
+      node.state_reader_.set_data_listener([&n = node] { n.samples_arrived(); });
+      node.command_reader_.set_data_listener([&n = node] { n.samples_arrived(); });
+    }
+    ~SamplesInReceiveThread() {
+      node.state_reader_.set_data_listener({});
+      node.command_reader_.set_data_listener({});
+    }
+  };
+
+  void samples_arrived() {
+    // Nothing may leave a DDS callback.
+    try {
+      const std::lock_guard lock(mutex_);
+      if (finished_) return;
+      take_samples();
+      process_ready();
+      if (finished_) waitset_.wake();
+    } catch (const std::exception& e) {
+      spdlog::error("{}: taking samples: {}", o_.node_name, e.what());
+    }
+  }
+
   void publish_node(msg::NodeState state, const std::string& detail) {
     node_status_.publish(state, last_step_.value_or(0), detail, failed_writes_);
   }
@@ -332,6 +366,8 @@ class Node {
   NodeStatusWriter node_status_;
   tp::WaitSet waitset_;
   std::ofstream log_;
+  // What the receive thread (taking states and commands) and the node's thread share: all that follows.
+  std::mutex mutex_;
 
   std::optional<std::uint64_t> last_step_;
   std::uint64_t next_stamp_ = 0, first_step_ = 0;
