@@ -183,7 +183,7 @@ the measured state and the reference; compute() is update() with dt taken from t
         auto c = core_controllers().make(type, model->model, param_map(kwargs));
         return PyController(std::move(model), std::move(c));
       },
-      py::arg("type"), py::arg("model"),
+      py::arg("type"), py::arg("model").none(false),
       R"(A controller of the core registry, e.g. controller("performance_adaptive", arm, k=[30, 30]).
 
 The keyword arguments are the type's declared parameters (see describe(type)), checked as in a scenario:

@@ -58,6 +58,12 @@ def test_unknown_type_names_the_known_ones(arm):
         ntvarm.controller("no_such_law", arm)
 
 
+def test_no_model_raises_type_error():
+    # A None model must be refused by the binding, not reach the registry as a null model.
+    with pytest.raises(TypeError):
+        ntvarm.controller("pd_gravity", None)
+
+
 def test_describe_lists_every_type_with_its_declared_parameters():
     types = [d["type"] for d in ntvarm.describe()]
     assert types == ntvarm.controller_types()
