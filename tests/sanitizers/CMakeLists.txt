@@ -2,7 +2,8 @@
 # and the MCAP reader's libFuzzer target, and a libFuzzer target over the scenario parser (YAML, every key's
 # checks, the controller configuration, scenario_checks). A small clang build of just these targets
 # (project/), configured and built with the main build; the scenario parser's sources are compiled there
-# with the sanitizers and coverage, the libraries under them are the main build's.
+# with the sanitizers and coverage (with ntvarm_launch's include folders and definitions), the libraries
+# under them are the main build's (ntvarm_launch's link closure).
 find_program(NTVARM_CLANGXX NAMES clang++ clang++-14)
 find_program(NTVARM_CLANG NAMES clang clang-14)
 if(NOT NTVARM_CLANGXX OR NOT NTVARM_CLANG)
@@ -11,11 +12,16 @@ if(NOT NTVARM_CLANGXX OR NOT NTVARM_CLANG)
   return()
 endif()
 
-set(NTVARM_SANITIZER_LIBS ntvarm_launch ntvarm_plant_config ntvarm_security ntvarm_wire ntvarm_io
-                          ntvarm_controller_node ntvarm_controller_host ntvarm_core ntvarm_transport ntvarm_msgs ntvarm_node_common)
+# The scenario parser's code is ntvarm_launch's: the sanitizer build links what linking ntvarm_launch links.
+include(${CMAKE_SOURCE_DIR}/cmake/link_closure.cmake)
+ntvarm_link_closure(ntvarm_launch NTVARM_SANITIZER_LIBS external_link_items)
 set(paths_content "set(NTVARM_INCLUDES \"$<TARGET_PROPERTY:ntvarm_launch,INCLUDE_DIRECTORIES>\")\n")
+string(APPEND paths_content "set(NTVARM_DEFINITIONS \"$<TARGET_PROPERTY:ntvarm_launch,COMPILE_DEFINITIONS>\")\n")
 foreach(lib ${NTVARM_SANITIZER_LIBS})
   string(APPEND paths_content "list(APPEND NTVARM_MAIN_LIBS \"$<TARGET_LINKER_FILE:${lib}>\")\n")
+endforeach()
+foreach(item ${external_link_items})
+  string(APPEND paths_content "list(APPEND NTVARM_EXTERNAL_LIBS \"${item}\")\n")
 endforeach()
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/sanitizers-paths.cmake CONTENT "${paths_content}")
 

@@ -1,5 +1,6 @@
 # The sanitizer build (see ../CMakeLists.txt): clang, -fsanitize=address,undefined; the fuzz targets also
-# with libFuzzer's coverage. NTVARM_PATHS (written by the main build) names its include folders and libraries.
+# with libFuzzer's coverage. NTVARM_PATHS (written by the main build) names the include folders, definitions
+# and libraries of the main build's ntvarm_launch.
 cmake_minimum_required(VERSION 3.20)
 project(ntvarm_sanitizers LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -9,16 +10,19 @@ set(SRC ${NTVARM_SOURCE_DIR})
 
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
-find_package(spdlog REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CycloneDDS REQUIRED)
-find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
-pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# The imported targets the main build's ntvarm_launch links by name (NTVARM_EXTERNAL_LIBS); one it starts to
+# link is reported here, at configure time, rather than as undefined symbols at the link.
+find_package(nlohmann_json REQUIRED)
+find_package(CycloneDDS REQUIRED)
+foreach(item ${NTVARM_EXTERNAL_LIBS})
+  if(item MATCHES "::" AND NOT TARGET ${item})
+    message(FATAL_ERROR "the main build's ntvarm_launch links ${item}: find its package in "
+                        "${CMAKE_CURRENT_LIST_FILE}")
+  endif()
+endforeach()
 
 set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_compile_options(-g -O1 -Wall -Wextra ${SANITIZE})
@@ -49,6 +53,6 @@ add_executable(scenario_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/../scenario_fuzz.cpp ${
 target_compile_options(scenario_fuzz PRIVATE -fsanitize=fuzzer)
 target_link_options(scenario_fuzz PRIVATE -fsanitize=fuzzer)
 target_include_directories(scenario_fuzz PRIVATE ${NTVARM_INCLUDES})
+target_compile_definitions(scenario_fuzz PRIVATE ${NTVARM_DEFINITIONS})
 target_link_libraries(scenario_fuzz PRIVATE -Wl,--start-group ${NTVARM_MAIN_LIBS} -Wl,--end-group
-                      Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json CycloneDDS::ddsc
-                      PkgConfig::URDFDOM OpenSSL::Crypto Threads::Threads)
+                      ${NTVARM_EXTERNAL_LIBS} Threads::Threads)

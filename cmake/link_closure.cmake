@@ -1,0 +1,65 @@
+# ntvarm_link_closure(TARGET OUT_PROJECT_LIBS OUT_EXTERNAL_ITEMS): what linking TARGET links, found by walking
+# LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES as CMake does, so that a build outside this project's targets
+# (the sanitizer build) can link the same libraries without a hand-kept list.
+#   OUT_PROJECT_LIBS    the project's own libraries (static or shared; not INTERFACE), dependants first
+#   OUT_EXTERNAL_ITEMS  what the closure links from outside: $<TARGET_LINKER_FILE:...> of imported libraries
+#                       with a file, plain items (paths, -l/-pthread flags, library names), and the names of
+#                       imported targets this directory does not see (imported targets are directory-scoped:
+#                       the build that takes the list defines them)
+# Items with a generator expression other than $<LINK_ONLY:...> are refused (they need a link context): the
+# function fails loudly rather than leave a library out.
+function(ntvarm_link_closure target out_project out_external)
+  set(seen "")
+  set(project_libs "")
+  set(external "")
+  set(pending ${target})
+  while(pending)
+    list(POP_FRONT pending item)
+    if(TARGET ${item})
+      get_target_property(aliased ${item} ALIASED_TARGET)
+      if(aliased)
+        set(item ${aliased})
+      endif()
+    endif()
+    if(item IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${item})
+    if(NOT TARGET ${item})
+      list(APPEND external ${item})
+      continue()
+    endif()
+    get_target_property(type ${item} TYPE)
+    get_target_property(imported ${item} IMPORTED)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      if(imported)
+        list(APPEND external "$<TARGET_LINKER_FILE:${item}>")
+      elseif(NOT item STREQUAL target OR NOT type STREQUAL "EXECUTABLE")
+        list(APPEND project_libs ${item})
+      endif()
+    endif()
+    set(deps "")
+    foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      if(property STREQUAL "LINK_LIBRARIES" AND (imported OR type STREQUAL "INTERFACE_LIBRARY"))
+        continue()  # not a property such a target has
+      endif()
+      get_target_property(values ${item} ${property})
+      if(values)
+        list(APPEND deps ${values})
+      endif()
+    endforeach()
+    foreach(dep ${deps})
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" dep "${dep}")
+      if(dep MATCHES "^::@")  # a directory marker CMake puts around out-of-directory link items
+        continue()
+      endif()
+      if(dep MATCHES "\\$<")
+        message(FATAL_ERROR "ntvarm_link_closure(${target}): ${item} links '${dep}', a generator expression "
+                            "this function does not evaluate")
+      endif()
+      list(APPEND pending ${dep})
+    endforeach()
+  endwhile()
+  set(${out_project} ${project_libs} PARENT_SCOPE)
+  set(${out_external} ${external} PARENT_SCOPE)
+endfunction()
