@@ -347,6 +347,56 @@ TEST(ControllerNodeDds, SwitchesAreBumplessInLockstep) {
   std::cout << "Slotine-Li from t0 = 2.1 s: L(t0) = " << lyapunov << " (|p~| " << p_error.norm()
             << "), K int |s|^2 = " << dissipated << "; |e(3)| = " << e.norm() << " rad, bound " << error_bound
             << " rad\n";
+  // The commands are the laws they are named after, recomputed here from the logged states (the thesis's
+  // equations, not the project's code): (6.11)-(6.13) from its seed at step 1000 (A = 0, alpha's clock
+  // starting there, sigma = |q'|, the law stepped with the previous sample's s, zeta, sigma, alpha), and
+  // Slotine-Li (4.16)-(4.17) with Appendix A's parameters and regressor from step 2000.
+  double adaptive_gap = 0.0, slotine_gap = 0.0;
+  {
+    Eigen::Matrix<double, 2, 7> a_matrix = Eigen::Matrix<double, 2, 7>::Zero();
+    Eigen::Matrix<double, 8, 1> p_hat;  // the plant's: [m l^2, m, m l, 0] per link (point masses)
+    p_hat << 10.0 * 0.49, 10.0, 10.0 * 0.7, 0.0, 5.0 * 0.25, 5.0, 5.0 * 0.5, 0.0;
+    Eigen::Matrix<double, 7, 1> zeta_prev = Eigen::Matrix<double, 7, 1>::Zero();
+    Eigen::Vector2d s_prev = Eigen::Vector2d::Zero();
+    double sigma_prev = 0.0, elapsed_prev = 0.0;
+    for (std::size_t k = 1000; k <= 3000; ++k) {
+      state(k, e, s, q, qd);
+      const Eigen::Vector2d ed = qd - Eigen::Vector2d::Constant(reference(k, 1));
+      const Eigen::Vector2d v = Eigen::Vector2d::Constant(reference(k, 1)) - lambda * e;
+      const Eigen::Vector2d a = Eigen::Vector2d::Constant(reference(k, 2)) - lambda * ed;
+      const Eigen::Vector2d tau(r.commands[k].tau[0], r.commands[k].tau[1]);
+      if (k < 2000) {
+        const double elapsed = static_cast<double>(k) * dt - 1.0;
+        if (k > 1000) {
+          Eigen::Matrix<double, 7, 1> inverse_alpha;
+          const double alpha_mv = 0.1 + 100.0 * std::exp(-elapsed_prev / 0.1);
+          inverse_alpha << 1.0 / alpha_mv, 1.0 / alpha_mv, Eigen::Vector4d::Constant(1.0 / alpha_mv),
+              1.0 / 0.0025;
+          a_matrix +=
+              dt * (-s_prev * zeta_prev.cwiseProduct(inverse_alpha).transpose() - sigma_prev * a_matrix);
+        }
+        Eigen::Matrix<double, 7, 1> zeta;
+        zeta << a, qd(0) * v, qd(1) * v, 1.0;
+        if (k >= 1000 + blend)
+          adaptive_gap = std::max(adaptive_gap, (tau - (-gain * s + a_matrix * zeta)).cwiseAbs().maxCoeff());
+        zeta_prev = zeta;
+        s_prev = s;
+        sigma_prev = qd.norm();
+        elapsed_prev = elapsed;
+      } else {
+        const Eigen::Matrix<double, 2, 8> y = AppendixA::regressor(q, qd, v, a);
+        if (k > 2000) p_hat -= dt * y.transpose() * s;
+        if (k >= 2000 + blend)
+          slotine_gap = std::max(slotine_gap, (tau - (-gain * s + y * p_hat)).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  std::cout << "largest difference from the recomputed laws: adaptive " << adaptive_gap << " N m, Slotine-Li "
+            << slotine_gap << " N m\n";
+  // Round-off only: the 17-digit logged q give q' to about |q| eps / dt = 1e-12 rad/s; through K, Lambda and
+  // the law's gains (1/alpha up to 400) summed over 1000 steps that stays below 1e-8 N m.
+  EXPECT_LT(adaptive_gap, 1e-8);
+  EXPECT_LT(slotine_gap, 1e-8);
   RecordProperty("final_error", std::to_string(e.norm()));
   EXPECT_LE(dissipated, lyapunov);   // L' = -K |s|^2 and L >= 0
   EXPECT_LT(e.norm(), error_bound);  // e' = -Lambda e + s with int |s|^2 <= L(t0) / K
