@@ -51,6 +51,13 @@ std::string run_failure(const Scenario& s, const std::optional<TrackingMetrics>&
       reasons.push_back("the run did not complete: the plant ran " + std::to_string(steps) + " of " +
                         std::to_string(expected) + " steps");
     }
+    // Lockstep waits for each step's command; a step that went on without it (the lockstep timeout passed,
+    // or the active source's answer was refused) computed something its inputs do not determine.
+    if (const std::uint64_t missed = count(plant, "missed_periods"); s.lockstep && missed > 0) {
+      reasons.push_back("lockstep: the plant stepped " + std::to_string(missed) + " time" +
+                        (missed == 1 ? "" : "s") +
+                        " without the step's command (lockstep_timeout or a refused command)");
+    }
     if (const std::uint64_t holds = count(plant, "hold_engagements"); holds > 0) {
       reasons.push_back("the plant's safe hold engaged " + std::to_string(holds) + " time" +
                         (holds == 1 ? "" : "s") + " (no valid command for hold_after periods)");

@@ -127,7 +127,12 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   ASSERT_EQ(l.exit, 1) << read_text(l.dir + "_in/launch.out");
   const json& s = l.summary;
   EXPECT_FALSE(s["success"].get<bool>()) << s.dump(1);
-  EXPECT_EQ(s["failure"], "the plant's safe hold engaged 1 time (no valid command for hold_after periods)");
+  const std::uint64_t missed = s["plant"]["missed_periods"].get<std::uint64_t>();
+  EXPECT_GE(missed, 1u);  // hold_after (1 here) periods before the hold
+  EXPECT_EQ(s["failure"],
+            "lockstep: the plant stepped " + std::to_string(missed) + " time" + (missed == 1 ? "" : "s") +
+                " without the step's command (lockstep_timeout or a refused command); "
+                "the plant's safe hold engaged 1 time (no valid command for hold_after periods)");
   ASSERT_EQ(s["faults"].size(), 1u);
   ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
   EXPECT_TRUE(s["restarts"][0]["restarted"].get<bool>());

@@ -57,6 +57,14 @@ TEST(RunVerdict, EachWayOfGoingWrongIsNamed) {
   held["hold_engagements"] = 2;
   EXPECT_EQ(run_failure(scenario(), metrics(), "", held),
             "the plant's safe hold engaged 2 times (no valid command for hold_after periods)");
+  json missed = plant();
+  missed["missed_periods"] = 3;
+  EXPECT_EQ(run_failure(scenario(), metrics(), "", missed),
+            "lockstep: the plant stepped 3 times without the step's command (lockstep_timeout or a refused "
+            "command)");
+  Scenario realtime = scenario();
+  realtime.lockstep = false;
+  EXPECT_EQ(run_failure(realtime, metrics(), "", missed), "");  // realtime: a missed period is the timing's
   json rejected = plant();
   rejected["rejected"]["out_of_limits"] = 3;
   rejected["rejected"]["not_finite"] = 1;
