@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "../../core/src/dynamics/joint_step.hpp"
 #include "../support/kdl_chain.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/filtered_regressor.hpp"
@@ -416,6 +417,101 @@ TEST(DynamicsFastPaths, FilteredRegressorMatchesTheFullMatrixFilter) {
       fresh.update(q, qd, qd);
       EXPECT_LT((filter.known_part() - fresh.known).cwiseAbs().maxCoeff(), kTol * fresh.known_scale);
     }
+  }
+}
+
+// Revolute-z joints whose fixed rotation is the identity or a quarter turn about x, exactly and as URDF
+// and DH tables round them (cos(pi/2) = 6.1e-17, a quaternion's 2.2e-16), take the signed-permutation path;
+// a turn 1e-9 away from a quarter turn, a random rotation and the other joint kinds take the general one.
+Model quarter_turn_chain(std::mt19937& rng) {
+  const double h = M_PI / 2;
+  Mat3 exact_plus = Mat3::Zero(), exact_minus = Mat3::Zero();
+  exact_plus(0, 0) = exact_minus(0, 0) = 1.0;
+  exact_plus(2, 1) = exact_minus(1, 2) = 1.0;
+  exact_plus(1, 2) = exact_minus(2, 1) = -1.0;
+  const std::vector<Mat3> rotations = {
+      Mat3::Identity(),
+      exact_plus,
+      Eigen::AngleAxisd(-h, Vec3::UnitX()).toRotationMatrix(),
+      Eigen::Quaterniond(Eigen::AngleAxisd(h, Vec3::UnitX())).toRotationMatrix(),
+      exact_minus,
+      Eigen::AngleAxisd(h + 1e-9, Vec3::UnitX()).toRotationMatrix(),
+      Eigen::AngleAxisd(h, Vec3::UnitX()).toRotationMatrix(),
+      random_rotation(rng),
+      Eigen::Quaterniond(Eigen::AngleAxisd(-h, Vec3::UnitX())).toRotationMatrix(),
+      exact_plus,
+  };
+  Model model = random_chain(rng, std::vector<Kind>(rotations.size(), Kind::RevoluteZ));
+  for (std::size_t i = 0; i < rotations.size(); ++i) model.links[i].placement.rotation = rotations[i];
+  model.links[6].axis = Vec3::UnitX();  // a quarter turn before a joint that is not about z: general
+  model.links[4].placement.translation.setZero();
+  validate(model, "quarter-turn chain");
+  return model;
+}
+
+TEST(DynamicsFastPaths, QuarterTurnPlacementsAgreeWithSpatialReferenceAndKdl) {
+  std::mt19937 rng(17);
+  const Model model = quarter_turn_chain(rng);
+  const auto n = static_cast<Eigen::Index>(model.dof());
+  Data data(model);
+  const KDL::Chain chain = testing::kdl_chain(model);
+  KDL::ChainIdSolver_RNE id(chain, testing::to_kdl(model.gravity));
+  const KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
+  const VectorXd zeta = inertial_parameters(model);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                   qdd = random_vector(rng, n, 5.0);
+    const Reference ref(model, q, qd, qdd);
+    const VectorXd tau = ref.rnea();
+    EXPECT_LT((rnea(model, data, q, qd, qdd) - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
+    KDL::JntArray tau_kdl(static_cast<unsigned>(n));
+    ASSERT_GE(
+        id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl), 0);
+    EXPECT_LT((data.tau - tau_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(tau_kdl.data));
+    const MatrixXd y = ref.regressor();
+    EXPECT_LT((regressor(model, data, q, qd, qdd) - y).cwiseAbs().maxCoeff(), kTol * scale_of(y));
+    EXPECT_LT((data.Y * zeta - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
+    const VectorXd zero = VectorXd::Zero(n);
+    const VectorXd g = Reference(model, q, zero, zero).rnea();
+    EXPECT_LT((gravity_torque(model, data, q) - g).cwiseAbs().maxCoeff(), kTol * scale_of(g));
+  }
+  // The fast path was taken where it should be (and only there).
+  using detail::FixedRotation;
+  const std::vector<FixedRotation> expected = {FixedRotation::Identity,          FixedRotation::QuarterTurnX,
+                                               FixedRotation::MinusQuarterTurnX, FixedRotation::QuarterTurnX,
+                                               FixedRotation::MinusQuarterTurnX, FixedRotation::General,
+                                               FixedRotation::General,           FixedRotation::General,
+                                               FixedRotation::MinusQuarterTurnX, FixedRotation::QuarterTurnX};
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_EQ(static_cast<int>(detail::rotation_of(data.link_class[i])), static_cast<int>(expected[i]))
+        << "link " << i;
+}
+
+TEST(DynamicsFastPaths, QuarterTurnPlacementsInATreeMatchTheMassMatrix) {
+  // The 6-D reference above is for chains. On a tree, M from CRBA (which forms every placement and never
+  // takes the signed-permutation path) gives an independent check: rnea(q, 0, e_i) - rnea(q, 0, 0) is
+  // column i of M, and Y theta = rnea.
+  std::mt19937 rng(18);
+  Model tree = quarter_turn_chain(rng);
+  tree.links[3].parent = 1;
+  tree.links[7].parent = 1;
+  tree.links[9].parent = 7;
+  validate(tree, "quarter-turn tree");
+  const auto n = static_cast<Eigen::Index>(tree.dof());
+  Data data(tree);
+  const VectorXd zeta = inertial_parameters(tree);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                   qdd = random_vector(rng, n, 5.0);
+    const MatrixXd m = inertia_matrix(tree, data, q);
+    const VectorXd zero = VectorXd::Zero(n);
+    const VectorXd bias = rnea(tree, data, q, zero, zero);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const VectorXd column = rnea(tree, data, q, zero, VectorXd::Unit(n, i)) - bias;
+      EXPECT_LT((column - m.col(i)).cwiseAbs().maxCoeff(), kTol * scale_of(m));
+    }
+    const VectorXd tau = rnea(tree, data, q, qd, qdd);
+    EXPECT_LT((regressor(tree, data, q, qd, qdd) * zeta - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
   }
 }
 

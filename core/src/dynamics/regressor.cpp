@@ -8,91 +8,116 @@ namespace ntvarm {
 namespace {
 
 using BodyRegressor = Eigen::Matrix<double, 6, 10>;
+using detail::FixedRotation;
 
-// Rows j < count of column block k of Y from the axes u_j in link k's frame and link k's motion (w, dw, a):
-//   u^T Yb_k = [u_v . a,  w x (w x u_v) - dw x u_v + a x u_w,  sym(u_w, dw) + sym(u_w x w, w)],
-// written to the ten columns y0..y9 (the column pointers are separate restrict parameters so that the
-// loop vectorizes without run-time alias checks).
-void regressor_block(const Vec3& w_, const Vec3& dw_, const Vec3& a_, Eigen::Index count,
-                     const double* __restrict uwx, const double* __restrict uwy, const double* __restrict uwz,
-                     const double* __restrict uvx, const double* __restrict uvy, const double* __restrict uvz,
-                     double* __restrict y0, double* __restrict y1, double* __restrict y2,
-                     double* __restrict y3, double* __restrict y4, double* __restrict y5,
-                     double* __restrict y6, double* __restrict y7, double* __restrict y8,
-                     double* __restrict y9) {
-  const double w0 = w_.x(), w1 = w_.y(), w2 = w_.z(), d0 = dw_.x(), d1 = dw_.y(), d2 = dw_.z(), a0 = a_.x(),
-               a1 = a_.y(), a2 = a_.z();
-  const double ww = w0 * w0 + w1 * w1 + w2 * w2;
+// Link k's motion in its frame: angular velocity w, angular acceleration dw, origin acceleration a (gravity
+// included), and |w|^2.
+struct LinkMotion {
+  double w0, w1, w2, d0, d1, d2, a0, a1, a2, ww;
+};
+
+LinkMotion link_motion(const Data& data, std::size_t k) {
+  const Vec3& w = data.angular_velocity[k];
+  const Vec3& dw = data.angular_acceleration[k];
+  const Vec3& a = data.origin_acceleration[k];
+  return {w.x(), w.y(), w.z(), dw.x(), dw.y(), dw.z(), a.x(), a.y(), a.z(), w.squaredNorm()};
+}
+
+struct Row {
+  double y[10];
+};
+
+// u^T Yb_k for one axis u = (u_w, u_v) in link k's frame, the row's ten entries:
+//   u^T Yb_k = [u_v . a,  w x (w x u_v) - dw x u_v + a x u_w,  sym(u_w, dw) + sym(u_w x w, w)].
+NTVARM_HOT_INLINE Row block_row(const LinkMotion& m, double wx, double wy, double wz, double vx, double vy,
+                                double vz) {
+  Row r;
+  r.y[0] = vx * m.a0 + vy * m.a1 + vz * m.a2;
+  // w x (w x u_v) = w (w . u_v) - u_v |w|^2
+  const double wv = m.w0 * vx + m.w1 * vy + m.w2 * vz;
+  r.y[1] = m.w0 * wv - vx * m.ww - (m.d1 * vz - m.d2 * vy) + (m.a1 * wz - m.a2 * wy);
+  r.y[2] = m.w1 * wv - vy * m.ww - (m.d2 * vx - m.d0 * vz) + (m.a2 * wx - m.a0 * wz);
+  r.y[3] = m.w2 * wv - vz * m.ww - (m.d0 * vy - m.d1 * vx) + (m.a0 * wy - m.a1 * wx);
+  // e = u_w x w
+  const double ex = wy * m.w2 - wz * m.w1;
+  const double ey = wz * m.w0 - wx * m.w2;
+  const double ez = wx * m.w1 - wy * m.w0;
+  r.y[4] = wx * m.d0 + ex * m.w0;
+  r.y[5] = wx * m.d1 + wy * m.d0 + ex * m.w1 + ey * m.w0;
+  r.y[6] = wy * m.d1 + ey * m.w1;
+  r.y[7] = wx * m.d2 + wz * m.d0 + ex * m.w2 + ez * m.w0;
+  r.y[8] = wy * m.d2 + wz * m.d1 + ey * m.w2 + ez * m.w1;
+  r.y[9] = wz * m.d2 + ez * m.w2;
+  return r;
+}
+
+// How block_rows first carries the axes from the parent's frame into link k's (u <- X^-1 u, as
+// axes_to_child), in place: not at all (None: they are in link k's frame already), through the formed
+// rotation r (General), or as the signed permutation and plane rotation of a FixedRotation.
+enum class Carry { None, General, Identity, QuarterTurnX, MinusQuarterTurnX };
+
+// Rows j < count of column block k of Y from the axes u_j and link k's motion m, written to the ten
+// columns y0..y9, after carrying each axis by (r or c, s; t) as C says. One pass over j: each axis is
+// loaded once and the loop's overhead paid once. The column pointers are separate restrict parameters so
+// that the loop vectorizes without run-time alias checks.
+template <Carry C>
+void block_rows(const Mat3& r, const Vec3& t, double c, double s, const LinkMotion& m, Eigen::Index count,
+                double* __restrict uwx, double* __restrict uwy, double* __restrict uwz,
+                double* __restrict uvx, double* __restrict uvy, double* __restrict uvz, double* __restrict y0,
+                double* __restrict y1, double* __restrict y2, double* __restrict y3, double* __restrict y4,
+                double* __restrict y5, double* __restrict y6, double* __restrict y7, double* __restrict y8,
+                double* __restrict y9) {
+  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2),
+               r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2), tx = t.x(), ty = t.y(), tz = t.z();
   for (Eigen::Index j = 0; j < count; ++j) {
-    const double wx = uwx[j], wy = uwy[j], wz = uwz[j];
-    const double vx = uvx[j], vy = uvy[j], vz = uvz[j];
-    y0[j] = vx * a0 + vy * a1 + vz * a2;
-    // w x (w x u_v) = w (w . u_v) - u_v |w|^2
-    const double wv = w0 * vx + w1 * vy + w2 * vz;
-    y1[j] = w0 * wv - vx * ww - (d1 * vz - d2 * vy) + (a1 * wz - a2 * wy);
-    y2[j] = w1 * wv - vy * ww - (d2 * vx - d0 * vz) + (a2 * wx - a0 * wz);
-    y3[j] = w2 * wv - vz * ww - (d0 * vy - d1 * vx) + (a0 * wy - a1 * wx);
-    // e = u_w x w
-    const double ex = wy * w2 - wz * w1;
-    const double ey = wz * w0 - wx * w2;
-    const double ez = wx * w1 - wy * w0;
-    y4[j] = wx * d0 + ex * w0;
-    y5[j] = wx * d1 + wy * d0 + ex * w1 + ey * w0;
-    y6[j] = wy * d1 + ey * w1;
-    y7[j] = wx * d2 + wz * d0 + ex * w2 + ez * w0;
-    y8[j] = wy * d2 + wz * d1 + ey * w2 + ez * w1;
-    y9[j] = wz * d2 + ez * w2;
+    double wx = uwx[j], wy = uwy[j], wz = uwz[j], vx = uvx[j], vy = uvy[j], vz = uvz[j];
+    if constexpr (C != Carry::None) {
+      const double px = wx, py = wy, pz = wz;
+      const double lx = vx - (ty * pz - tz * py);
+      const double ly = vy - (tz * px - tx * pz);
+      const double lz = vz - (tx * py - ty * px);
+      if constexpr (C == Carry::General) {
+        wx = r00 * px + r10 * py + r20 * pz;
+        wy = r01 * px + r11 * py + r21 * pz;
+        wz = r02 * px + r12 * py + r22 * pz;
+        vx = r00 * lx + r10 * ly + r20 * lz;
+        vy = r01 * lx + r11 * ly + r21 * lz;
+        vz = r02 * lx + r12 * ly + r22 * lz;
+      } else {
+        constexpr FixedRotation kF = C == Carry::Identity       ? FixedRotation::Identity
+                                     : C == Carry::QuarterTurnX ? FixedRotation::QuarterTurnX
+                                                                : FixedRotation::MinusQuarterTurnX;
+        detail::to_child<kF>(c, s, px, py, pz, wx, wy, wz);
+        detail::to_child<kF>(c, s, lx, ly, lz, vx, vy, vz);
+      }
+      uwx[j] = wx;
+      uwy[j] = wy;
+      uwz[j] = wz;
+      uvx[j] = vx;
+      uvy[j] = vy;
+      uvz[j] = vz;
+    }
+    const Row row = block_row(m, wx, wy, wz, vx, vy, vz);
+    y0[j] = row.y[0];
+    y1[j] = row.y[1];
+    y2[j] = row.y[2];
+    y3[j] = row.y[3];
+    y4[j] = row.y[4];
+    y5[j] = row.y[5];
+    y6[j] = row.y[6];
+    y7[j] = row.y[7];
+    y8[j] = row.y[8];
+    y9[j] = row.y[9];
   }
 }
 
-// The chain's step of regressor(): carries the axes u_j (j < count) from the parent's frame into link k's,
-// placed at (r, t), in place (u <- X^-1 u, as axes_to_child), and contracts each with link k's motion
-// (w, dw, a) into rows j of block k (as regressor_block), in one pass over j: each axis is loaded once and
-// the two loops' overheads are paid once.
-void carry_axes_and_block(const Mat3& r, const Vec3& t, const Vec3& w_, const Vec3& dw_, const Vec3& a_,
-                          Eigen::Index count, double* __restrict uwx, double* __restrict uwy,
-                          double* __restrict uwz, double* __restrict uvx, double* __restrict uvy,
-                          double* __restrict uvz, double* __restrict y0, double* __restrict y1,
-                          double* __restrict y2, double* __restrict y3, double* __restrict y4,
-                          double* __restrict y5, double* __restrict y6, double* __restrict y7,
-                          double* __restrict y8, double* __restrict y9) {
-  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1), r12 = r(1, 2),
-               r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2), tx = t.x(), ty = t.y(), tz = t.z();
-  const double w0 = w_.x(), w1 = w_.y(), w2 = w_.z(), d0 = dw_.x(), d1 = dw_.y(), d2 = dw_.z(), a0 = a_.x(),
-               a1 = a_.y(), a2 = a_.z();
-  const double ww = w0 * w0 + w1 * w1 + w2 * w2;
-  for (Eigen::Index j = 0; j < count; ++j) {
-    const double px = uwx[j], py = uwy[j], pz = uwz[j];
-    const double lx = uvx[j] - (ty * pz - tz * py);
-    const double ly = uvy[j] - (tz * px - tx * pz);
-    const double lz = uvz[j] - (tx * py - ty * px);
-    const double wx = r00 * px + r10 * py + r20 * pz;
-    const double wy = r01 * px + r11 * py + r21 * pz;
-    const double wz = r02 * px + r12 * py + r22 * pz;
-    const double vx = r00 * lx + r10 * ly + r20 * lz;
-    const double vy = r01 * lx + r11 * ly + r21 * lz;
-    const double vz = r02 * lx + r12 * ly + r22 * lz;
-    uwx[j] = wx;
-    uwy[j] = wy;
-    uwz[j] = wz;
-    uvx[j] = vx;
-    uvy[j] = vy;
-    uvz[j] = vz;
-    y0[j] = vx * a0 + vy * a1 + vz * a2;
-    const double wv = w0 * vx + w1 * vy + w2 * vz;
-    y1[j] = w0 * wv - vx * ww - (d1 * vz - d2 * vy) + (a1 * wz - a2 * wy);
-    y2[j] = w1 * wv - vy * ww - (d2 * vx - d0 * vz) + (a2 * wx - a0 * wz);
-    y3[j] = w2 * wv - vz * ww - (d0 * vy - d1 * vx) + (a0 * wy - a1 * wx);
-    const double ex = wy * w2 - wz * w1;
-    const double ey = wz * w0 - wx * w2;
-    const double ez = wx * w1 - wy * w0;
-    y4[j] = wx * d0 + ex * w0;
-    y5[j] = wx * d1 + wy * d0 + ex * w1 + ey * w0;
-    y6[j] = wy * d1 + ey * w1;
-    y7[j] = wx * d2 + wz * d0 + ex * w2 + ez * w0;
-    y8[j] = wy * d2 + wz * d1 + ey * w2 + ez * w1;
-    y9[j] = wz * d2 + ez * w2;
-  }
+// block_rows with the axes at u (arrays ld apart) and the block at y (columns `rows` apart).
+template <Carry C>
+void block_rows(const Mat3& r, const Vec3& t, double c, double s, const LinkMotion& m, Eigen::Index count,
+                double* u, Eigen::Index ld, double* y, Eigen::Index rows) {
+  block_rows<C>(r, t, c, s, m, count, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld, u + 5 * ld, y, y + rows,
+                y + 2 * rows, y + 3 * rows, y + 4 * rows, y + 5 * rows, y + 6 * rows, y + 7 * rows,
+                y + 8 * rows, y + 9 * rows);
 }
 
 // Row k of block k for a revolute joint about link k's own z axis: regressor_block's formulas with u = e_z
@@ -148,53 +173,64 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   // inwards. Yb_k, the body regressor of link k, maps its parameters (m, h = m c, I about the origin) to the
   // force about the origin,
   //   f = m a + dw x h + w x (w x h),   n = I dw + w x (I w) + h x a,
-  // which regressor_block contracts with u_j in closed form: no 6 x 10 matrix is formed. The axes of all
+  // which block_row contracts with u_j in closed form: no 6 x 10 matrix is formed. The axes of all
   // joints j <= k are kept as arrays over j, so each step is a vectorizable loop over j that writes
   // contiguous runs of Y's columns.
   // In a tree, only the joints that support link k (its ancestors) have non-zero rows in block k.
   const bool chain = model.is_chain();
   const Eigen::Index ld = data.axis_scratch.rows();
+  const Mat3 no_rotation = Mat3::Identity();
+  const Vec3 no_offset = Vec3::Zero();
   data.Y.setZero();  // rows j > k of block k stay zero; one fill is cheaper than many short ones
   for (std::size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
     double* const y = data.Y.data() + 10 * kk * rows;
     const Link& link = model.links[k];
+    const LinkMotion m = link_motion(data, k);
+    const FixedRotation rotation = detail::rotation_of(data.link_class[k]);
+    double* u = data.axis_scratch.data();
     if (chain) {
       // One pass over the ancestors' axes (carried in place), then the joint's own row.
-      double* const u = data.axis_scratch.data();
-      const Placement& x = data.parent_to_link[k];
-      carry_axes_and_block(x.rotation, x.translation, data.angular_velocity[k], data.angular_acceleration[k],
-                           data.origin_acceleration[k], kk, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld,
-                           u + 5 * ld, y, y + rows, y + 2 * rows, y + 3 * rows, y + 4 * rows, y + 5 * rows,
-                           y + 6 * rows, y + 7 * rows, y + 8 * rows, y + 9 * rows);
-      const bool revolute = link.joint_type == JointType::Revolute;
-      for (Eigen::Index c = 0; c < 3; ++c) {
-        u[c * ld + kk] = revolute ? link.axis(c) : 0.0;
-        u[(3 + c) * ld + kk] = revolute ? 0.0 : link.axis(c);
+      const Placement& x = data.parent_to_link[k];  // formed for General only
+      const Vec3& t = link.placement.translation;
+      const double c = data.joint_cos(kk), s = data.joint_sin(kk);
+      switch (rotation) {
+        case FixedRotation::General:
+          block_rows<Carry::General>(x.rotation, x.translation, c, s, m, kk, u, ld, y, rows);
+          break;
+        case FixedRotation::Identity:
+          block_rows<Carry::Identity>(no_rotation, t, c, s, m, kk, u, ld, y, rows);
+          break;
+        case FixedRotation::QuarterTurnX:
+          block_rows<Carry::QuarterTurnX>(no_rotation, t, c, s, m, kk, u, ld, y, rows);
+          break;
+        case FixedRotation::MinusQuarterTurnX:
+          block_rows<Carry::MinusQuarterTurnX>(no_rotation, t, c, s, m, kk, u, ld, y, rows);
+          break;
       }
-      if (detail::joint_kind(link) == detail::JointKind::RevoluteZ) {
-        own_z_axis_row(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
-                       y + kk, rows);
-      } else {
-        double* const o = u + kk;
-        double* const yo = y + kk;
-        regressor_block(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
-                        1, o, o + ld, o + 2 * ld, o + 3 * ld, o + 4 * ld, o + 5 * ld, yo, yo + rows,
-                        yo + 2 * rows, yo + 3 * rows, yo + 4 * rows, yo + 5 * rows, yo + 6 * rows,
-                        yo + 7 * rows, yo + 8 * rows, yo + 9 * rows);
+    } else {
+      // ancestor_axes carries through the formed placement, which link_accelerations leaves out for the
+      // FixedRotation kinds.
+      if (rotation != FixedRotation::General) {
+        detail::joint_placement(link, detail::JointKind::RevoluteZ, 0.0, data.joint_sin(kk),
+                                data.joint_cos(kk), data.parent_to_link[k]);
       }
-      continue;
+      u = detail::ancestor_axes(model, data, chain, k, 6);
     }
-    double* const u = detail::ancestor_axes(model, data, chain, k, 6);
     const bool revolute = link.joint_type == JointType::Revolute;
     for (Eigen::Index c = 0; c < 3; ++c) {
       u[c * ld + kk] = revolute ? link.axis(c) : 0.0;
       u[(3 + c) * ld + kk] = revolute ? 0.0 : link.axis(c);
     }
-    regressor_block(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
-                    kk + 1, u, u + ld, u + 2 * ld, u + 3 * ld, u + 4 * ld, u + 5 * ld, y, y + rows,
-                    y + 2 * rows, y + 3 * rows, y + 4 * rows, y + 5 * rows, y + 6 * rows, y + 7 * rows,
-                    y + 8 * rows, y + 9 * rows);
+    if (chain && detail::kind_of(data.link_class[k]) == detail::JointKind::RevoluteZ) {
+      own_z_axis_row(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
+                     y + kk, rows);
+    } else {
+      // A chain's own row alone; a tree's ancestors' rows with it.
+      const Eigen::Index first = chain ? kk : 0;
+      block_rows<Carry::None>(no_rotation, no_offset, 0.0, 0.0, m, kk + 1 - first, u + first, ld, y + first,
+                              rows);
+    }
   }
   return data.Y;
 }
