@@ -12,6 +12,7 @@
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/msg/idl_text.hpp"
+#include "ntvarm/recorder/saturating_time.hpp"
 #include "ntvarm/transport/cdr.hpp"
 #include "ntvarm/viz/bridge.hpp"
 #include "ntvarm/viz/bus_observer.hpp"
@@ -291,10 +292,14 @@ std::string run_viz_node(const VizOptions& o, const std::function<bool()>& stop_
   if (o.on_ready) o.on_ready(server->port());
 
   const auto started = Clock::now();
-  const auto deadline =
-      o.duration_s > 0.0
-          ? started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s))
-          : Clock::time_point::max();
+  // A duration the clock's nanoseconds cannot hold (past about 292 years) runs until stopped, as 0 does.
+  const std::uint64_t duration_ns = recorder::seconds_to_ns_saturated(o.duration_s);
+  const auto room = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::time_point::max() - started).count());
+  const auto deadline = duration_ns > 0 && duration_ns < room
+                            ? started + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::nanoseconds(static_cast<std::int64_t>(duration_ns)))
+                            : Clock::time_point::max();
   const auto running = [&] { return !stop_requested() && Clock::now() < deadline; };
 
   // The participant and, unless given, the run it watches: its partition decides which loop's traffic the
