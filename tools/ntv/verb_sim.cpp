@@ -2,9 +2,6 @@
 // Finds the plant of a robot by its NodeStatus, sends it the SimControl request (re-sent until answered; the
 // plant acts once per request id and answers every copy) and waits for the PlantStatus whose
 // last_request_id is the request's. Exit code 0: answered; 3: no plant or no answer.
-#include <time.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -14,6 +11,7 @@
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "peer_lookup.hpp"
+#include "request_client.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -32,55 +30,32 @@ struct SimOptions {
   std::string run_id;
 };
 
-std::uint64_t clock_request_id() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 int run_sim(const SimOptions& o) {
   static const std::map<std::string, msg::SimCommandKind> kinds = {
       {"pause", ntvarm_msg_SIM_PAUSE}, {"resume", ntvarm_msg_SIM_RESUME}, {"stop", ntvarm_msg_SIM_STOP}};
   const std::uint32_t domain =
       o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
-  const std::uint64_t id = o.request_id ? o.request_id : clock_request_id();
+  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
   const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
   const auto peer = find_peer(participant, {"plant", o.robot_id, {}, o.run_id}, timeout, "ntv sim");
   if (!peer) return 3;
-  tp::Topic<msg::SimControl> control_topic(participant);
-  tp::Topic<msg::PlantStatus> status_topic(participant);
-  tp::Writer<msg::SimControl> writer(participant, control_topic, tp::QosProfile::reliable());
-  tp::Reader<msg::PlantStatus> reader(participant, status_topic, tp::QosProfile::latched());
-  tp::WaitSet waitset(participant);
-  waitset.attach(reader, 1);
-
+  RequestClient<msg::SimControl, msg::PlantStatus> client(participant, tp::QosProfile::latched());
   tp::Sample<msg::SimControl> c;
   c->robot_id = o.robot_id;
   c->command = kinds.at(o.command);
   c->request_id = id;
-  // Volatile and re-sent until answered: a copy written before the plant's reader matched ours is lost to
-  // it; the plant acts on the first copy of an id and answers every copy.
-  constexpr auto kResendEvery = std::chrono::milliseconds(200);
-  auto next_send = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (std::chrono::steady_clock::now() >= next_send) {
-      writer.write(c);
-      next_send = std::chrono::steady_clock::now() + kResendEvery;
-    }
-    std::optional<msg::PlantStatus> answer;
-    reader.take_each([&](const msg::PlantStatus& st, const tp::SampleInfo&) {
-      if (st.robot_id == o.robot_id && st.last_request_id == id) answer = st;
-    });
-    if (answer) {
-      std::printf("answered: request %llu (%s) on robot %u (plant '%s'); step %llu, %s\n",
-                  static_cast<unsigned long long>(id), o.command.c_str(), o.robot_id, peer->name.c_str(),
-                  static_cast<unsigned long long>(answer->step), answer->paused ? "paused" : "running");
-      return 0;
-    }
-    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline, next_send) -
-                                                                      std::chrono::steady_clock::now()));
+  const std::optional<msg::PlantStatus> answer =
+      client.ask(c, deadline, [&](const msg::PlantStatus& st) -> std::optional<msg::PlantStatus> {
+        if (st.robot_id == o.robot_id && st.last_request_id == id) return st;
+        return std::nullopt;
+      });
+  if (answer) {
+    std::printf("answered: request %llu (%s) on robot %u (plant '%s'); step %llu, %s\n",
+                static_cast<unsigned long long>(id), o.command.c_str(), o.robot_id, peer->name.c_str(),
+                static_cast<unsigned long long>(answer->step), answer->paused ? "paused" : "running");
+    return 0;
   }
   std::fprintf(stderr, "ntv sim: no answer from plant '%s' to request %llu within %g s\n", peer->name.c_str(),
                static_cast<unsigned long long>(id), o.timeout);

@@ -3,17 +3,15 @@
 // request re-sent until answered; the node acts once per request id), and waits for the ControllerStatus
 // that resolves the request (its last_request_id). Exit code 0: accepted; 1: refused; 3: no node or no
 // answer.
-#include <time.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
-#include <thread>
 
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "peer_lookup.hpp"
+#include "request_client.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -34,12 +32,6 @@ struct SwitchOptions {
   std::string run_id;
 };
 
-std::uint64_t fresh_request_id() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 int run_switch(const SwitchOptions& o) {
   const std::uint32_t domain =
       o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
@@ -51,45 +43,29 @@ int run_switch(const SwitchOptions& o) {
   // request goes to).
   const auto peer = find_peer(participant, {"controller", o.robot_id, {}, o.run_id}, timeout, "ntv switch");
   if (!peer) return 3;
-  tp::Topic<msg::ControllerSelect> select_topic(participant);
-  tp::Topic<msg::ControllerStatus> status_topic(participant);
-  tp::Writer<msg::ControllerSelect> writer(participant, select_topic, tp::QosProfile::reliable());
-  tp::Reader<msg::ControllerStatus> reader(participant, status_topic, tp::QosProfile::latched());
-  tp::WaitSet waitset(participant);
-  waitset.attach(reader, 1);
-
+  RequestClient<msg::ControllerSelect, msg::ControllerStatus> client(participant, tp::QosProfile::latched());
   tp::Sample<msg::ControllerSelect> s;
   s->robot_id = o.robot_id;
   tp::assign_string(s->controller, o.controller, "controller");
   s->at_step = o.at_step;
   s->blend_steps = o.blend;
   s->request_id = id;
-  // Volatile and re-sent until answered: a copy written before the controller's reader matched ours is lost
-  // to it, and the controller acts on the first copy of an id and answers every copy.
-  constexpr auto kResendEvery = std::chrono::milliseconds(200);
-  auto next_send = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (std::chrono::steady_clock::now() >= next_send) {
-      writer.write(s);
-      next_send = std::chrono::steady_clock::now() + kResendEvery;
-    }
-    bool answered = false, accepted = false;
+  struct Answer {
+    bool accepted;
     std::string active, event;
-    reader.take_each([&](const msg::ControllerStatus& st, const tp::SampleInfo&) {
-      if (st.robot_id != o.robot_id || st.last_request_id != id) return;
-      answered = true;
-      accepted = st.last_request_accepted;
-      active = std::string(tp::to_string_view(st.active));
-      event = std::string(tp::to_string_view(st.last_event));
-    });
-    if (answered) {
-      std::printf("%s: request %llu for '%s' on robot %u (controller '%s'); active '%s'; %s\n",
-                  accepted ? "accepted" : "refused", static_cast<unsigned long long>(id),
-                  o.controller.c_str(), o.robot_id, peer->name.c_str(), active.c_str(), event.c_str());
-      return accepted ? 0 : 1;
-    }
-    waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline, next_send) -
-                                                                      std::chrono::steady_clock::now()));
+  };
+  const std::optional<Answer> answer =
+      client.ask(s, deadline, [&](const msg::ControllerStatus& st) -> std::optional<Answer> {
+        if (st.robot_id != o.robot_id || st.last_request_id != id) return std::nullopt;
+        return Answer{static_cast<bool>(st.last_request_accepted), std::string(tp::to_string_view(st.active)),
+                      std::string(tp::to_string_view(st.last_event))};
+      });
+  if (answer) {
+    std::printf("%s: request %llu for '%s' on robot %u (controller '%s'); active '%s'; %s\n",
+                answer->accepted ? "accepted" : "refused", static_cast<unsigned long long>(id),
+                o.controller.c_str(), o.robot_id, peer->name.c_str(), answer->active.c_str(),
+                answer->event.c_str());
+    return answer->accepted ? 0 : 1;
   }
   std::fprintf(stderr, "ntv switch: no answer from controller '%s' to request %llu within %g s\n",
                peer->name.c_str(), static_cast<unsigned long long>(id), o.timeout);

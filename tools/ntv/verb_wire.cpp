@@ -4,9 +4,6 @@
 // scheduled; 1: refused; 3: no wire node or no answer). RELAY is `state` (ntvarm/joint_state@state),
 // `command` (ntvarm/joint_command@command) or TOPIC@DIRECTION; the keys are wire_node's impairment settings
 // (`wire_node --help`). `show` prints the latest WireStatus of every relay (latched), as a table or JSON.
-#include <time.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -21,6 +18,7 @@
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 #include "peer_lookup.hpp"
+#include "request_client.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -44,12 +42,6 @@ struct WireOptions {
   bool json = false;
   std::string run_id;
 };
-
-std::uint64_t fresh_request_id() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 std::chrono::nanoseconds seconds_ns(double s) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
@@ -125,12 +117,8 @@ int run_set(WireOptions o) {
   const auto peer =
       find_peer(participant, {"wire", std::nullopt, o.node, o.run_id}, seconds_ns(o.timeout), "ntv wire");
   if (!peer) return 3;
-  tp::Topic<msg::WireControl> control_topic(participant);
-  tp::Topic<msg::WireStatus> status_topic(participant);
-  tp::Writer<msg::WireControl> writer(participant, control_topic, tp::QosProfile::reliable());
-  tp::Reader<msg::WireStatus> reader(participant, status_topic, tp::QosProfile::latched(64));
-  tp::WaitSet waitset(participant);
-  waitset.attach(reader, 1);
+  RequestClient<msg::WireControl, msg::WireStatus> client(participant, tp::QosProfile::latched(64),
+                                                          std::chrono::milliseconds(250));
   const auto deadline = Clock::now() + seconds_ns(o.timeout);
   tp::Sample<msg::WireControl> c;
   tp::assign_string(c->node, o.node, "node");
@@ -140,30 +128,20 @@ int run_set(WireOptions o) {
   c->reset = o.reset;
   tp::assign_string(c->settings, text, "settings");
   c->at_step = o.at_step;
-  // Re-sent until answered: a volatile request written before the wire node's reader matched ours is lost to
-  // it. The node applies a request id once and answers every copy with its first verdict.
-  constexpr auto kResendEvery = std::chrono::milliseconds(250);
-  auto next_send = Clock::now();
-  while (Clock::now() < deadline) {
-    if (Clock::now() >= next_send) {
-      writer.write(c);
-      next_send = Clock::now() + kResendEvery;
-    }
-    std::optional<int> result;
-    reader.take_each([&](const msg::WireStatus& s, const tp::SampleInfo&) {
-      if (s.last_request_id != id || result) return;
-      std::string_view change = tp::to_string_view(s.last_change);
-      if (change.starts_with("refused: ")) change.remove_prefix(9);
-      std::printf(
-          "%s: %s %s@%s: %.*s\n", s.last_request_accepted ? "accepted" : "refused",
-          std::string(tp::to_string_view(s.node)).c_str(), std::string(tp::to_string_view(s.topic)).c_str(),
-          wire::to_string(from_message(s.direction)).c_str(), static_cast<int>(change.size()), change.data());
-      result = s.last_request_accepted ? 0 : 1;
-    });
-    if (result) return *result;
-    waitset.wait(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline, next_send) - Clock::now()));
-  }
+  // The node applies a request id once and answers every copy with its first verdict.
+  const std::optional<int> result =
+      client.ask(c, deadline, [&](const msg::WireStatus& s) -> std::optional<int> {
+        if (s.last_request_id != id) return std::nullopt;
+        std::string_view change = tp::to_string_view(s.last_change);
+        if (change.starts_with("refused: ")) change.remove_prefix(9);
+        std::printf("%s: %s %s@%s: %.*s\n", s.last_request_accepted ? "accepted" : "refused",
+                    std::string(tp::to_string_view(s.node)).c_str(),
+                    std::string(tp::to_string_view(s.topic)).c_str(),
+                    wire::to_string(from_message(s.direction)).c_str(), static_cast<int>(change.size()),
+                    change.data());
+        return s.last_request_accepted ? 0 : 1;
+      });
+  if (result) return *result;
   std::fprintf(stderr, "ntv wire: no answer to request %llu within %g s\n",
                static_cast<unsigned long long>(id), o.timeout);
   return 3;
