@@ -17,6 +17,7 @@
 
 #include "bench_runs.hpp"
 #include "cpu_times.hpp"
+#include "full_loop_sections.hpp"
 #include "node_processes.hpp"
 #include "ntvarm/launch/child_process.hpp"
 #include "ntvarm/launch/delivery.hpp"
@@ -40,22 +41,8 @@ std::string scenario_text(std::uint64_t steps) {
          std::to_string(kDt) + "\nduration: " + std::to_string(static_cast<double>(steps) * kDt) +
          "\n"
          "mode: lockstep\n"
-         "seed: 1\n"
-         "controller:\n"
-         "  controllers:\n"
-         "    - {name: adaptive, type: performance_adaptive}\n"
-         "    - name: stct\n"
-         "      type: self_tuning_computed_torque\n"
-         "      params: {kv: 40, kp: 400, unknown_links: 1,\n"
-         "               initial_unknown_parameters: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n"
-         "    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}\n"
-         "  active: adaptive\n"
-         "  shadow: [stct, pd]\n"
-         "  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n"
-         "  estimate_latency_steps: 1\n"
-         "estimator: {every: 10}\n"
-         "recorder: {compression: zstd}\n"
-         "wire: {}\n";
+         "seed: 1\n" +
+         full_loop_sections() + "wire: {}\n";
 }
 
 double median(std::vector<double> v) {

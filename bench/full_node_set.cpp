@@ -16,6 +16,7 @@
 
 #include "bench_runs.hpp"
 #include "cpu_times.hpp"
+#include "full_loop_sections.hpp"
 #include "node_processes.hpp"
 #include "ntvarm/launch/delivery.hpp"
 #include "ntvarm/launch/json_file.hpp"
@@ -32,9 +33,8 @@ constexpr double kPeriodS = 0.001;  // 1 kHz
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-// The loop: the adaptive law of the main job active, with the self-tuning computed torque of Section 7.5
-// (fed by the estimator) and PD plus gravity in shadow; the estimator every 10 steps (100 Hz); the recorder
-// on every topic; the wire between the plant and the rest, unimpaired unless asked.
+// The loop of full_loop_sections() at 1 kHz (the estimator at 100 Hz), with the wire between the plant and
+// the rest, unimpaired unless asked.
 std::string scenario_text(const FullNodeSetOptions& o) {
   std::string wire = "wire: {}\n";
   if (!o.impair.empty()) {
@@ -57,22 +57,8 @@ std::string scenario_text(const FullNodeSetOptions& o) {
          "scheduling: {priority: " +
          std::to_string(o.rt_priority) + ", placement: " + o.plan +
          "}\n"
-         "seed: 1\n"
-         "controller:\n"
-         "  controllers:\n"
-         "    - {name: adaptive, type: performance_adaptive}\n"
-         "    - name: stct\n"
-         "      type: self_tuning_computed_torque\n"
-         "      params: {kv: 40, kp: 400, unknown_links: 1,\n"
-         "               initial_unknown_parameters: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n"
-         "    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}\n"
-         "  active: adaptive\n"
-         "  shadow: [stct, pd]\n"
-         "  trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n"
-         "  estimate_latency_steps: 1\n"
-         "estimator: {every: 10}\n"
-         "recorder: {compression: zstd}\n" +
-         (o.viz ? "viz: {port: 0}\n" : "") + wire;
+         "seed: 1\n" +
+         full_loop_sections() + (o.viz ? "viz: {port: 0}\n" : "") + wire;
 }
 
 struct Snapshot {
