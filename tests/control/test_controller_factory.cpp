@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "../support/thrown_message.hpp"
 #include "ntvarm/control/controller_factory.hpp"
 #include "ntvarm/control/self_tuning_computed_torque.hpp"
 #include "ntvarm/model/builtin_robots.hpp"
@@ -10,14 +11,7 @@
 namespace ntvarm {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::message_of;
 
 TEST(ControllerFactory, BuildsEveryListedTypeWithDefaults) {
   const Model arm = builtin_robot("thesis2link");

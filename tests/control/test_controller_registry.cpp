@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../support/thrown_message.hpp"
 #include "ntvarm/config/param_map.hpp"
 #include "ntvarm/control/controller_registry.hpp"
 #include "ntvarm/control/performance_adaptive.hpp"
@@ -14,14 +15,7 @@
 namespace ntvarm {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::message_of;
 
 TEST(ControllerRegistry, EveryCoreControllerIsRegisteredWithItsCapabilities) {
   const ControllerRegistry r = core_controllers();
