@@ -136,6 +136,18 @@ void own_z_axis_row(const Vec3& w, const Vec3& dw, const Vec3& a, double* y, Eig
   y[9 * rows] = dw.z();
 }
 
+// Rows first..rows-1 of the ten columns at y (`rows` apart) set to zero: the joints after link k do not
+// support it. Plain stores, which cost less than one fill of the whole matrix; GCC would turn each column's
+// short run into a memset call, which costs more than both, unless told not to.
+#if defined(__GNUC__) && !defined(__clang__)
+[[gnu::optimize("no-tree-loop-distribute-patterns")]]
+#endif
+void zero_rows_below(double* y, Eigen::Index rows, Eigen::Index first) {
+  for (Eigen::Index c = 0; c < 10; ++c) {
+    for (Eigen::Index j = first; j < rows; ++j) y[c * rows + j] = 0.0;
+  }
+}
+
 }  // namespace
 
 BodyRegressor body_regressor(const Vec6& m) {
@@ -181,11 +193,11 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   const Eigen::Index ld = data.axis_scratch.rows();
   const Mat3 no_rotation = Mat3::Identity();
   const Vec3 no_offset = Vec3::Zero();
-  data.Y.setZero();  // rows j > k of block k stay zero; one fill is cheaper than many short ones
   for (std::size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
     double* const y = data.Y.data() + 10 * kk * rows;
     const Link& link = model.links[k];
+    zero_rows_below(y, rows, kk + 1);
     const LinkMotion m = link_motion(data, k);
     const FixedRotation rotation = detail::rotation_of(data.link_class[k]);
     double* u = data.axis_scratch.data();
