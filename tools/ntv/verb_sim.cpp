@@ -8,10 +8,9 @@
 #include <optional>
 #include <string>
 
-#include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
-#include "peer_lookup.hpp"
 #include "request_client.hpp"
+#include "request_target.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -23,25 +22,18 @@ namespace tp = ntvarm::transport;
 struct SimOptions {
   std::string command;
   std::uint32_t robot_id = 0;
-  int domain = -1;
-  double timeout = 10.0;
-  std::uint64_t request_id = 0;
-  bool no_loopback = false;
-  std::string run_id;
+  RequestOptions request;
 };
 
 int run_sim(const SimOptions& o) {
   static const std::map<std::string, msg::SimCommandKind> kinds = {
       {"pause", ntvarm_msg_SIM_PAUSE}, {"resume", ntvarm_msg_SIM_RESUME}, {"stop", ntvarm_msg_SIM_STOP}};
-  const std::uint32_t domain =
-      o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
-  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
-  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
-  const auto peer = find_peer(participant, {"plant", o.robot_id, {}, o.run_id}, timeout, "ntv sim");
-  if (!peer) return 3;
-  RequestClient<msg::SimControl, msg::PlantStatus> client(participant, tp::QosProfile::latched());
+  const auto deadline = std::chrono::steady_clock::now() + o.request.timeout_ns();
+  std::optional<RequestTarget> target =
+      find_request_target(o.request, {"plant", o.robot_id, {}, o.request.run_id}, "ntv sim");
+  if (!target) return 3;
+  const std::uint64_t id = target->request_id;
+  RequestClient<msg::SimControl, msg::PlantStatus> client(target->participant, tp::QosProfile::latched());
   tp::Sample<msg::SimControl> c;
   c->robot_id = o.robot_id;
   c->command = kinds.at(o.command);
@@ -53,12 +45,12 @@ int run_sim(const SimOptions& o) {
       });
   if (answer) {
     std::printf("answered: request %llu (%s) on robot %u (plant '%s'); step %llu, %s\n",
-                static_cast<unsigned long long>(id), o.command.c_str(), o.robot_id, peer->name.c_str(),
+                static_cast<unsigned long long>(id), o.command.c_str(), o.robot_id, target->peer.name.c_str(),
                 static_cast<unsigned long long>(answer->step), answer->paused ? "paused" : "running");
     return 0;
   }
-  std::fprintf(stderr, "ntv sim: no answer from plant '%s' to request %llu within %g s\n", peer->name.c_str(),
-               static_cast<unsigned long long>(id), o.timeout);
+  std::fprintf(stderr, "ntv sim: no answer from plant '%s' to request %llu within %g s\n",
+               target->peer.name.c_str(), static_cast<unsigned long long>(id), o.request.timeout);
   return 3;
 }
 
@@ -71,12 +63,13 @@ Run add_sim_verb(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember({"pause", "resume", "stop"}));
   sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
-  sub->add_option("--domain", o->domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  sub->add_option("--timeout", o->timeout, "seconds to wait for the plant and for its answer")
+  sub->add_option("--domain", o->request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  sub->add_option("--timeout", o->request.timeout, "seconds to wait for the plant and for its answer")
       ->capture_default_str();
-  sub->add_option("--request-id", o->request_id, "request id (default: from the clock)");
-  sub->add_option("--run-id", o->run_id, "the run whose plant to ask (needed when several share the domain)");
-  sub->add_flag("--no-loopback", o->no_loopback, "use Cyclone's default network configuration");
+  sub->add_option("--request-id", o->request.request_id, "request id (default: from the clock)");
+  sub->add_option("--run-id", o->request.run_id,
+                  "the run whose plant to ask (needed when several share the domain)");
+  sub->add_flag("--no-loopback", o->request.no_loopback, "use Cyclone's default network configuration");
   return [o] { return run_sim(*o); };
 }
 

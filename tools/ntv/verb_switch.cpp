@@ -8,10 +8,9 @@
 #include <optional>
 #include <string>
 
-#include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
-#include "peer_lookup.hpp"
 #include "request_client.hpp"
+#include "request_target.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -23,27 +22,21 @@ namespace tp = ntvarm::transport;
 struct SwitchOptions {
   std::string controller;
   std::uint32_t robot_id = 0;
-  int domain = -1;
   std::uint64_t at_step = 0;
   std::uint32_t blend = 0;
-  double timeout = 10.0;
-  std::uint64_t request_id = 0;
-  bool no_loopback = false;
-  std::string run_id;
+  RequestOptions request;
 };
 
 int run_switch(const SwitchOptions& o) {
-  const std::uint32_t domain =
-      o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
-  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
-  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.timeout * 1e9));
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
+  const auto deadline = std::chrono::steady_clock::now() + o.request.timeout_ns();
   // The controller of this robot by its announced identity (which also names its run, whose partition the
   // request goes to).
-  const auto peer = find_peer(participant, {"controller", o.robot_id, {}, o.run_id}, timeout, "ntv switch");
-  if (!peer) return 3;
-  RequestClient<msg::ControllerSelect, msg::ControllerStatus> client(participant, tp::QosProfile::latched());
+  std::optional<RequestTarget> target =
+      find_request_target(o.request, {"controller", o.robot_id, {}, o.request.run_id}, "ntv switch");
+  if (!target) return 3;
+  const std::uint64_t id = target->request_id;
+  RequestClient<msg::ControllerSelect, msg::ControllerStatus> client(target->participant,
+                                                                     tp::QosProfile::latched());
   tp::Sample<msg::ControllerSelect> s;
   s->robot_id = o.robot_id;
   tp::assign_string(s->controller, o.controller, "controller");
@@ -63,12 +56,12 @@ int run_switch(const SwitchOptions& o) {
   if (answer) {
     std::printf("%s: request %llu for '%s' on robot %u (controller '%s'); active '%s'; %s\n",
                 answer->accepted ? "accepted" : "refused", static_cast<unsigned long long>(id),
-                o.controller.c_str(), o.robot_id, peer->name.c_str(), answer->active.c_str(),
+                o.controller.c_str(), o.robot_id, target->peer.name.c_str(), answer->active.c_str(),
                 answer->event.c_str());
     return answer->accepted ? 0 : 1;
   }
   std::fprintf(stderr, "ntv switch: no answer from controller '%s' to request %llu within %g s\n",
-               peer->name.c_str(), static_cast<unsigned long long>(id), o.timeout);
+               target->peer.name.c_str(), static_cast<unsigned long long>(id), o.request.timeout);
   return 3;
 }
 
@@ -80,17 +73,17 @@ Run add_switch_verb(CLI::App& app) {
       app.add_subcommand("switch", "switch the active controller of a robot (at a step boundary)");
   sub->add_option("name", o->controller, "name of the hosted controller to activate")->required();
   sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
-  sub->add_option("--domain", o->domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  sub->add_option("--domain", o->request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   sub->add_option("--at-step", o->at_step, "first step computed by the new controller (0: the next)")
       ->capture_default_str();
   sub->add_option("--blend", o->blend, "steps over which the torque blends into the new controller's")
       ->capture_default_str();
-  sub->add_option("--timeout", o->timeout, "seconds to wait for a node and for its answer")
+  sub->add_option("--timeout", o->request.timeout, "seconds to wait for a node and for its answer")
       ->capture_default_str();
-  sub->add_option("--request-id", o->request_id, "request id (default: from the clock)");
-  sub->add_option("--run-id", o->run_id,
+  sub->add_option("--request-id", o->request.request_id, "request id (default: from the clock)");
+  sub->add_option("--run-id", o->request.run_id,
                   "the run whose controller to ask (needed when several share the domain)");
-  sub->add_flag("--no-loopback", o->no_loopback, "use Cyclone's default network configuration");
+  sub->add_flag("--no-loopback", o->request.no_loopback, "use Cyclone's default network configuration");
   return [o] { return run_switch(*o); };
 }
 

@@ -13,12 +13,12 @@
 #include <tuple>
 #include <vector>
 
-#include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/wire_config.hpp"
 #include "peer_lookup.hpp"
 #include "request_client.hpp"
+#include "request_target.hpp"
 #include "verbs.hpp"
 
 namespace ntvarm::cli {
@@ -35,21 +35,9 @@ struct WireOptions {
   std::string direction;
   bool reset = false;
   std::uint64_t at_step = 0;
-  std::uint64_t request_id = 0;
-  double timeout = 10.0;
-  int domain = -1;
-  bool no_loopback = false;
   bool json = false;
-  std::string run_id;
+  RequestOptions request;  // show: its domain, run and timeout
 };
-
-std::chrono::nanoseconds seconds_ns(double s) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
-}
-
-std::uint32_t domain_of(const WireOptions& o) {
-  return o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : domain_from_environment(0);
-}
 
 wire::Direction from_message(msg::WireDirection d) {
   return d == ntvarm_msg_WIRE_STATE ? wire::Direction::state : wire::Direction::command;
@@ -110,16 +98,14 @@ int run_set(WireOptions o) {
   // Checked here too, so a typo is reported without a round trip (the node checks again against the relay).
   wire::ImpairmentSettings check;
   wire::apply_settings(check, text, 1e-3);
-  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
-  const std::uint32_t domain = domain_of(o);
-  tp::Participant participant = tp::node_participant(domain, !o.no_loopback);
   // The wire node by its announced identity (its run's partition is where the request goes).
-  const auto peer =
-      find_peer(participant, {"wire", std::nullopt, o.node, o.run_id}, seconds_ns(o.timeout), "ntv wire");
-  if (!peer) return 3;
-  RequestClient<msg::WireControl, msg::WireStatus> client(participant, tp::QosProfile::latched(64),
+  std::optional<RequestTarget> target =
+      find_request_target(o.request, {"wire", std::nullopt, o.node, o.request.run_id}, "ntv wire");
+  if (!target) return 3;
+  const std::uint64_t id = target->request_id;
+  RequestClient<msg::WireControl, msg::WireStatus> client(target->participant, tp::QosProfile::latched(64),
                                                           std::chrono::milliseconds(250));
-  const auto deadline = Clock::now() + seconds_ns(o.timeout);
+  const auto deadline = Clock::now() + o.request.timeout_ns();
   tp::Sample<msg::WireControl> c;
   tp::assign_string(c->node, o.node, "node");
   c->request_id = id;
@@ -143,21 +129,21 @@ int run_set(WireOptions o) {
       });
   if (result) return *result;
   std::fprintf(stderr, "ntv wire: no answer to request %llu within %g s\n",
-               static_cast<unsigned long long>(id), o.timeout);
+               static_cast<unsigned long long>(id), o.request.timeout);
   return 3;
 }
 
 int run_show(const WireOptions& o) {
-  tp::Participant participant = tp::node_participant(domain_of(o), !o.no_loopback);
-  if (!find_peer(participant, {"wire", std::nullopt, o.node, o.run_id}, seconds_ns(o.timeout), "ntv wire"))
-    return 3;
+  const RequestOptions& r = o.request;
+  tp::Participant participant = tp::node_participant(r.domain_id(), !r.no_loopback);
+  if (!find_peer(participant, {"wire", std::nullopt, o.node, r.run_id}, r.timeout_ns(), "ntv wire")) return 3;
   tp::Topic<msg::WireStatus> status_topic(participant);
   tp::Reader<msg::WireStatus> reader(participant, status_topic, tp::QosProfile::latched());
   tp::WaitSet waitset(participant);
   waitset.attach(reader, 1);
   // Latched: every relay's last status arrives once the wire node is discovered; collect for the timeout.
   std::map<std::tuple<std::string, std::string, int>, tp::Sample<msg::WireStatus>> latest;
-  const auto deadline = Clock::now() + seconds_ns(o.timeout);
+  const auto deadline = Clock::now() + r.timeout_ns();
   while (Clock::now() < deadline) {
     reader.take_each([&](const msg::WireStatus& s, const tp::SampleInfo&) {
       if (!s.relaying) return;
@@ -168,7 +154,7 @@ int run_show(const WireOptions& o) {
     waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
   }
   if (latest.empty()) {
-    std::fprintf(stderr, "ntv wire: no wire status on domain %u within %g s\n", domain_of(o), o.timeout);
+    std::fprintf(stderr, "ntv wire: no wire status on domain %u within %g s\n", r.domain_id(), r.timeout);
     return 3;
   }
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -230,9 +216,10 @@ int run_show(const WireOptions& o) {
 
 void add_common(CLI::App* sub, WireOptions& o) {
   sub->add_option("--node", o.node, "the wire node's name (default: every wire node)");
-  sub->add_option("--domain", o.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  sub->add_flag("--no-loopback", o.no_loopback, "use Cyclone's default network configuration");
-  sub->add_option("--run-id", o.run_id, "the run whose wire node to address (needed when several share it)");
+  sub->add_option("--domain", o.request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
+  sub->add_flag("--no-loopback", o.request.no_loopback, "use Cyclone's default network configuration");
+  sub->add_option("--run-id", o.request.run_id,
+                  "the run whose wire node to address (needed when several share it)");
 }
 
 }  // namespace
@@ -240,7 +227,7 @@ void add_common(CLI::App* sub, WireOptions& o) {
 Run add_wire_verb(CLI::App& app) {
   auto set = std::make_shared<WireOptions>();
   auto show = std::make_shared<WireOptions>();
-  show->timeout = 1.5;
+  show->request.timeout = 1.5;
   CLI::App* wire = app.add_subcommand("wire", "change or show the impairments of a running wire_node");
   wire->require_subcommand(1);
   CLI::App* s =
@@ -253,14 +240,14 @@ Run add_wire_verb(CLI::App& app) {
   s->add_flag("--reset", set->reset, "start from no impairment instead of the active settings");
   s->add_option("--at-step", set->at_step, "apply from the first input of this step on (0: at once)")
       ->capture_default_str();
-  s->add_option("--request-id", set->request_id, "request id (default: from the clock)");
-  s->add_option("--timeout", set->timeout, "seconds to wait for a wire node and its answer")
+  s->add_option("--request-id", set->request.request_id, "request id (default: from the clock)");
+  s->add_option("--timeout", set->request.timeout, "seconds to wait for a wire node and its answer")
       ->capture_default_str();
   add_common(s, *set);
   CLI::App* v = wire->add_subcommand("show", "print the latest status of every relay");
   v->add_option("--topic", show->topic, "only relays of this topic");
   v->add_flag("--json", show->json, "one JSON array");
-  v->add_option("--timeout", show->timeout, "seconds to collect statuses")->capture_default_str();
+  v->add_option("--timeout", show->request.timeout, "seconds to collect statuses")->capture_default_str();
   add_common(v, *show);
   return [=] { return s->parsed() ? run_set(*set) : run_show(*show); };
 }

@@ -1,0 +1,25 @@
+#include "request_target.hpp"
+
+#include "ntvarm/node/node_logging.hpp"
+#include "request_client.hpp"
+
+namespace ntvarm::cli {
+
+std::uint32_t RequestOptions::domain_id() const {
+  return domain >= 0 ? static_cast<std::uint32_t>(domain) : domain_from_environment(0);
+}
+
+std::chrono::nanoseconds RequestOptions::timeout_ns() const {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(timeout * 1e9));
+}
+
+std::optional<RequestTarget> find_request_target(const RequestOptions& o, const PeerQuery& query,
+                                                 const char* tool) {
+  const std::uint64_t id = o.request_id ? o.request_id : fresh_request_id();
+  transport::Participant participant = transport::node_participant(o.domain_id(), !o.no_loopback);
+  std::optional<node::Peer> peer = find_peer(participant, query, o.timeout_ns(), tool);
+  if (!peer) return std::nullopt;
+  return RequestTarget{std::move(participant), std::move(*peer), id};
+}
+
+}  // namespace ntvarm::cli
