@@ -26,7 +26,7 @@ enum class JointKind : unsigned char { RevoluteZ, Revolute, Prismatic };
 // The classifications below run per link and call, on the bits of the numbers: a few integer operations
 // instead of a floating-point compare and branch per entry. A -0.0 where +0.0 is tested for only sends the
 // link down the general path, which is exact for every link.
-inline std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+constexpr std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 inline JointKind joint_kind(const Link& link) {
   if (link.joint_type == JointType::Prismatic) return JointKind::Prismatic;
@@ -58,25 +58,30 @@ inline FixedRotation fixed_rotation(const Link& link, JointKind kind) {
   const auto near_one = [](double x) {  // x in [1 - snap, 1 + snap]
     return bits(x) - bits(1.0 - kRotationSnap) <= bits(1.0 + kRotationSnap) - bits(1.0 - kRotationSnap);
   };
+  const auto near_minus_one = [](double x) {  // x in [-1 - snap, -1 + snap]: larger bits further from 0
+    return bits(x) - bits(-1.0 + kRotationSnap) <= bits(-1.0 - kRotationSnap) - bits(-1.0 + kRotationSnap);
+  };
   const double c1 = p[4], s1 = p[5], minus_s2 = p[7], c2 = p[8];  // the block [[c1, -s2], [s1, c2]]
   if (small(c1) & small(c2)) {
-    if (near_one(s1) & near_one(-minus_s2)) return FixedRotation::QuarterTurnX;
-    if (near_one(-s1) & near_one(minus_s2)) return FixedRotation::MinusQuarterTurnX;
+    if (near_one(s1) & near_minus_one(minus_s2)) return FixedRotation::QuarterTurnX;
+    if (near_minus_one(s1) & near_one(minus_s2)) return FixedRotation::MinusQuarterTurnX;
     return FixedRotation::General;
   }
   return near_one(c1) & near_one(c2) & small(s1) & small(minus_s2) ? FixedRotation::Identity
                                                                    : FixedRotation::General;
 }
 
-/// A link's JointKind and FixedRotation in one byte, as the forward passes record them in data.link_class
-/// for the passes after them.
-inline std::uint8_t link_class(JointKind kind, FixedRotation rotation) {
-  return static_cast<std::uint8_t>(static_cast<unsigned>(kind) | (static_cast<unsigned>(rotation) << 2));
+/// A link's JointKind, FixedRotation and whether its placement's translation is zero, in one byte, as the
+/// forward passes record them in data.link_class for the passes after them.
+inline std::uint8_t link_class(JointKind kind, FixedRotation rotation, bool zero_translation) {
+  return static_cast<std::uint8_t>(static_cast<unsigned>(kind) | (static_cast<unsigned>(rotation) << 2) |
+                                   (zero_translation ? 16u : 0u));
 }
 inline JointKind kind_of(std::uint8_t link_class) { return static_cast<JointKind>(link_class & 3u); }
 inline FixedRotation rotation_of(std::uint8_t link_class) {
-  return static_cast<FixedRotation>(link_class >> 2);
+  return static_cast<FixedRotation>((link_class >> 2) & 3u);
 }
+inline bool zero_translation_of(std::uint8_t link_class) { return (link_class & 16u) != 0; }
 
 /// R^T v for R = P Rz(q) with P of kind F (not General), c = cos q, s = sin q: a vector of the parent's
 /// frame in the link's. P^T v is a signed permutation, Rz^T (x, y, z) = (c x + s y, c y - s x, z).
@@ -202,11 +207,12 @@ NTVARM_HOT_INLINE void add_force_to_parent(const Placement& x, const Vec6& f, Ve
 
 /// add_force_to_parent for a revolute-z joint whose fixed rotation is of kind F (not General).
 template <FixedRotation F>
-NTVARM_HOT_INLINE void add_force_to_parent(double c, double s, const Vec3& t, const Vec6& f, Vec6& parent) {
+NTVARM_HOT_INLINE void add_force_to_parent(double c, double s, const Vec3& t, bool zero_t, const Vec6& f,
+                                           Vec6& parent) {
   const Vec3 force = to_parent<F>(c, s, f.tail<3>());
   const Vec3 moment = to_parent<F>(c, s, f.head<3>());
   parent.tail<3>() += force;
-  if (zero_offset(t)) {
+  if (zero_t) {
     parent.head<3>() += moment;
   } else {
     parent.head<3>() += moment + t.cross(force);
@@ -220,18 +226,20 @@ NTVARM_HOT_INLINE void add_force_to_parent(const Model& model, const Data& data,
   const auto kk = static_cast<Eigen::Index>(k);
   const double c = data.joint_cos(kk), s = data.joint_sin(kk);
   const Vec3& t = model.links[k].placement.translation;
-  switch (rotation_of(data.link_class[k])) {
+  const std::uint8_t link = data.link_class[k];
+  const bool zero_t = zero_translation_of(link);
+  switch (rotation_of(link)) {
     case FixedRotation::General:
       add_force_to_parent(data.parent_to_link[k], f, parent);
       return;
     case FixedRotation::Identity:
-      add_force_to_parent<FixedRotation::Identity>(c, s, t, f, parent);
+      add_force_to_parent<FixedRotation::Identity>(c, s, t, zero_t, f, parent);
       return;
     case FixedRotation::QuarterTurnX:
-      add_force_to_parent<FixedRotation::QuarterTurnX>(c, s, t, f, parent);
+      add_force_to_parent<FixedRotation::QuarterTurnX>(c, s, t, zero_t, f, parent);
       return;
     case FixedRotation::MinusQuarterTurnX:
-      add_force_to_parent<FixedRotation::MinusQuarterTurnX>(c, s, t, f, parent);
+      add_force_to_parent<FixedRotation::MinusQuarterTurnX>(c, s, t, zero_t, f, parent);
       return;
   }
 }
@@ -239,10 +247,10 @@ NTVARM_HOT_INLINE void add_force_to_parent(const Model& model, const Data& data,
 /// One link's step of link_accelerations for a revolute-z joint whose fixed rotation is of kind F (not
 /// General): the parent's motion (w, dw, a) carried into the link frame and the joint's own terms added.
 template <bool kMoving, FixedRotation F>
-NTVARM_HOT_INLINE void z_joint_motion(const Vec3& t, bool has_parent, double c, double s, double v,
-                                      double acc, const Vec3& w, const Vec3& dw, const Vec3& a, Vec3& w_i,
-                                      Vec3& dw_i, Vec3& a_i) {
-  if (kMoving && has_parent && !zero_offset(t)) {
+NTVARM_HOT_INLINE void z_joint_motion(const Vec3& t, bool zero_t, bool has_parent, double c, double s,
+                                      double v, double acc, const Vec3& w, const Vec3& dw, const Vec3& a,
+                                      Vec3& w_i, Vec3& dw_i, Vec3& a_i) {
+  if (kMoving && has_parent && !zero_t) {
     a_i = to_child<F>(c, s, a + dw.cross(t) + w.cross(w.cross(t)));
   } else {
     a_i = to_child<F>(c, s, a);
@@ -321,7 +329,9 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
     const Link& link = model.links[i];
     const JointKind kind = joint_kind(link);
     const FixedRotation rotation = fixed_rotation(link, kind);
-    data.link_class[i] = link_class(kind, rotation);
+    const Vec3& t = link.placement.translation;
+    const bool zero_t = zero_offset(t);
+    data.link_class[i] = link_class(kind, rotation, zero_t);
     const int p = model.parent(i);
     const bool has_parent = p >= 0;
     // Motion of the parent, in the parent frame (the base is at rest, accelerating upwards against gravity).
@@ -331,7 +341,6 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
     const Vec3& a = has_parent ? data.origin_acceleration[parent] : base_acceleration;
     const double s = data.joint_sin(ii), c = data.joint_cos(ii);
     const double v = kMoving ? qd(ii) : 0.0, acc = kMoving ? qdd(ii) : 0.0;
-    const Vec3& t = link.placement.translation;
     Vec3 w_i, dw_i, a_i;
     switch (rotation) {
       case FixedRotation::General:
@@ -339,16 +348,16 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
                                       data.parent_to_link[i], w_i, dw_i, a_i);
         break;
       case FixedRotation::Identity:
-        z_joint_motion<kMoving, FixedRotation::Identity>(t, has_parent, c, s, v, acc, w, dw, a, w_i, dw_i,
-                                                         a_i);
+        z_joint_motion<kMoving, FixedRotation::Identity>(t, zero_t, has_parent, c, s, v, acc, w, dw, a, w_i,
+                                                         dw_i, a_i);
         break;
       case FixedRotation::QuarterTurnX:
-        z_joint_motion<kMoving, FixedRotation::QuarterTurnX>(t, has_parent, c, s, v, acc, w, dw, a, w_i, dw_i,
-                                                             a_i);
+        z_joint_motion<kMoving, FixedRotation::QuarterTurnX>(t, zero_t, has_parent, c, s, v, acc, w, dw, a,
+                                                             w_i, dw_i, a_i);
         break;
       case FixedRotation::MinusQuarterTurnX:
-        z_joint_motion<kMoving, FixedRotation::MinusQuarterTurnX>(t, has_parent, c, s, v, acc, w, dw, a, w_i,
-                                                                  dw_i, a_i);
+        z_joint_motion<kMoving, FixedRotation::MinusQuarterTurnX>(t, zero_t, has_parent, c, s, v, acc, w, dw,
+                                                                  a, w_i, dw_i, a_i);
         break;
     }
     if (kMoving) {
