@@ -25,6 +25,7 @@ add_library(ntvarm_plant STATIC
   src/state_write_priority.cpp
   src/plant.cpp
   src/lockstep_loop.cpp
+  src/step_pause.cpp
   src/realtime_loop.cpp
   src/plant_node.cpp)
 target_include_directories(ntvarm_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

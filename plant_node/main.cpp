@@ -58,6 +58,9 @@ p::PlantOptions plant_options(const p::PlantNodeConfig& c) {
   const auto n = static_cast<Eigen::Index>(o.model.dof());
   if ((o.q0.size() && o.q0.size() != n) || (o.qd0.size() && o.qd0.size() != n))
     throw std::invalid_argument("q0/qd0 need " + std::to_string(n) + " values");
+  o.pauses = c.pauses;
+  if (!o.pauses.empty() && o.mode != p::ClockMode::lockstep)
+    throw std::invalid_argument("pauses: lockstep only (a realtime run is paced by the wall clock)");
   o.log_path = c.log;
   o.summary_path = c.summary;
   return o;

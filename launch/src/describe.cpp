@@ -106,6 +106,7 @@ std::vector<FieldRow> node_rows(const std::string& name) {
     auto rows = describe(plant::PlantNodeConfig{});
     add_item_rows<plant::PayloadChange>(rows, "payload_changes");
     add_item_rows<plant::Disturbance>(rows, "disturbances");
+    add_item_rows<plant::StepPause>(rows, "pauses");
     return rows;
   }
   if (name == "recorder") return describe(recorder::RecordConfig{});

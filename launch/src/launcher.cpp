@@ -24,6 +24,7 @@
 #include "ntvarm/controller/node_config.hpp"
 #include "ntvarm/launch/child_process.hpp"
 #include "ntvarm/launch/delivery.hpp"
+#include "ntvarm/launch/fault_steps.hpp"
 #include "ntvarm/launch/json_file.hpp"
 #include "ntvarm/launch/node_set.hpp"
 #include "ntvarm/launch/process_memory.hpp"
@@ -31,6 +32,7 @@
 #include "ntvarm/launch/run_metrics.hpp"
 #include "ntvarm/launch/run_verdict.hpp"
 #include "ntvarm/node/restart_paths.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::launch {
@@ -128,6 +130,10 @@ struct RunningNode {
   bool stop_sent = false;
   std::string series;  // the name of its memory series: the node's, "controller#2" for a restart
   std::uint64_t restarts = 0;
+  // Killed by a fault with `down`: restarted at this step (lockstep) or simulated time (realtime), not at
+  // once.
+  std::optional<std::uint64_t> restart_at_step;
+  std::optional<double> restart_at_time;
 };
 
 // A restarted node starts again on the same configuration file with --restart N: it writes its files next to
@@ -158,6 +164,10 @@ class NodeSetRun {
         status_topic_(participant_),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         status_reader_(participant_, status_topic_, tp::QosProfile::latched()),
+        control_topic_(participant_),
+        control_writer_(participant_, control_topic_, tp::QosProfile::reliable()),
+        plant_writers_(participant_, {"plant"}),
+        pauses_(s.lockstep ? lockstep_pauses(s) : std::vector<plant::StepPause>{}),
         memory_(files_.path("memory.csv")) {}
 
   LaunchResult run() {
@@ -222,7 +232,7 @@ class NodeSetRun {
             RunningNode{spec,
                         std::make_unique<ChildProcess>(spec.program, spec.args, std::vector<std::string>{},
                                                        spec.start_cpus),
-                        std::ofstream(), std::nullopt, false, spec.name, 0});
+                        std::ofstream(), std::nullopt, false, spec.name, 0, std::nullopt, std::nullopt});
       } catch (const std::exception& e) {
         return "node '" + spec.name + "' could not start: " + e.what();
       }
@@ -266,7 +276,12 @@ class NodeSetRun {
     double last_line = 0.0;
     for (;;) {
       pump(std::chrono::milliseconds(50));
-      inject_faults();
+      if (s_.lockstep) {
+        if (std::string f = act_at_pause(); !f.empty()) return f;
+      } else {
+        inject_faults();
+        if (std::string f = restart_when_due(); !f.empty()) return f;
+      }
       if (std::string f = check_exits(); !f.empty()) return f;
       RunningNode& plant = running_.back();
       if (plant.exit) return "";  // check_exits reported a failed plant already
@@ -303,6 +318,13 @@ class NodeSetRun {
       }
       if (n.stop_sent) continue;
       const bool failed = !n.exit->success() || (!n.spec.stops_by_itself && !plant_done);
+      if (failed && !plant_done && supervised(n) && (n.restart_at_step || n.restart_at_time)) {
+        print("launch: node '" + n.spec.name + "' ended (" + n.exit->describe() +
+              "); down until its restart at " +
+              (n.restart_at_step ? "step " + std::to_string(*n.restart_at_step)
+                                 : "t = " + number(*n.restart_at_time)));
+        continue;
+      }
       if (failed && !plant_done && supervised(n)) {
         if (std::string f = restart(n); !f.empty()) return f;
         continue;
@@ -354,6 +376,9 @@ class NodeSetRun {
       return died + " and could not be restarted: " + e.what();
     }
     n.exit.reset();
+    n.restart_at_step.reset();
+    n.restart_at_time.reset();
+    ready_.erase(n.spec.name);  // ready again once the new incarnation says so
     n.series = n.spec.name + "#" + std::to_string(n.restarts + 1);
     n.log << "---- launch: restart " << n.restarts << " (pid " << n.process->pid() << ")" << std::endl;
     event["restarted"] = true;
@@ -363,24 +388,127 @@ class NodeSetRun {
     return "";
   }
 
-  // The scenario's faults: a signal to a node once the plant's simulated time reached `at`.
+  // Realtime: the scenario's faults, a signal to a node once the plant's simulated time reached `at` (the
+  // loop runs on meanwhile: where it lands depends on the machine; lockstep: act_at_pause).
   void inject_faults() {
-    while (next_fault_ < s_.faults.size() && sim_time_ >= s_.faults[next_fault_].at) {
-      const FaultSpec& f = s_.faults[next_fault_++];
-      json event = {{"node", f.node},
-                    {"signal", f.signal_name},
-                    {"at", f.at},
-                    {"sim_time", sim_time_},
-                    {"wall_s", std::chrono::duration<double>(Clock::now() - started_).count()}};
-      for (RunningNode& n : running_) {
-        if (n.spec.name != f.node || n.exit) continue;
-        print("launch: fault: SIG" + f.signal_name + " to node '" + f.node + "' (pid " +
-              std::to_string(n.process->pid()) + ") at t = " + number(sim_time_) + " s");
-        event["pid"] = n.process->pid();
-        n.process->send(f.signal);
+    while (next_fault_ < s_.faults.size() && sim_time_ >= s_.faults[next_fault_].at)
+      signal_fault(s_.faults[next_fault_++], std::nullopt);
+  }
+
+  // Signals the fault's node; returns it (null: not running). One killed with `down` is restarted later.
+  RunningNode* signal_fault(const FaultSpec& f, std::optional<std::uint64_t> step) {
+    json event = {{"node", f.node},
+                  {"signal", f.signal_name},
+                  {"at", f.at},
+                  {"sim_time", sim_time_},
+                  {"wall_s", std::chrono::duration<double>(Clock::now() - started_).count()}};
+    if (step) event["step"] = *step;
+    RunningNode* signalled = nullptr;
+    for (RunningNode& n : running_) {
+      if (n.spec.name != f.node || n.exit) continue;
+      print("launch: fault: SIG" + f.signal_name + " to node '" + f.node + "' (pid " +
+            std::to_string(n.process->pid()) + ") at t = " + number(sim_time_) + " s" +
+            (step ? " (step " + std::to_string(*step) + ")" : ""));
+      event["pid"] = n.process->pid();
+      if (f.down > 0.0 && supervised(n)) {
+        if (s_.lockstep) {
+          n.restart_at_step = restart_step(s_, f);
+        } else {
+          n.restart_at_time = f.at + f.down;
+        }
       }
-      faults_.push_back(event);
+      n.process->send(f.signal);
+      signalled = &n;
     }
+    faults_.push_back(event);
+    return signalled;
+  }
+
+  // Realtime: a node killed with `down` is restarted once the plant's time passed at + down.
+  std::string restart_when_due() {
+    for (RunningNode& n : running_) {
+      if (n.exit && n.restart_at_time && sim_time_ >= *n.restart_at_time) {
+        if (std::string f = restart(n); !f.empty()) return f;
+      }
+    }
+    return "";
+  }
+
+  // Lockstep: the plant stops before each of its configured pauses (lockstep_pauses) and says so. There the
+  // step's faults are signalled, each signalled node has ended (check_exits restarts, tolerates or fails it),
+  // the restarts due at this step are made and the restarted nodes are READY; then the plant resumes. Every
+  // wait is bounded and its timeout fails the run: the fault never lands at another step.
+  std::string act_at_pause() {
+    if (next_pause_ >= pauses_.size() || !plant_paused_ || plant_step_ != pauses_[next_pause_].step)
+      return "";
+    const std::uint64_t step = pauses_[next_pause_++].step;
+    sim_time_ = static_cast<double>(step) * s_.dt;
+    std::map<std::string, std::uint64_t> restarts_before;
+    for (const RunningNode& n : running_) restarts_before[n.spec.name] = n.restarts;
+    std::vector<std::pair<RunningNode*, int>> signalled;  // the node and the pid signalled
+    for (const FaultSpec& f : s_.faults) {
+      if (fault_step(f.at, s_.dt, s_.steps()) != step) continue;
+      if (RunningNode* n = signal_fault(f, step)) signalled.emplace_back(n, n->process->pid());
+    }
+    const auto wait = [&](double seconds, const std::function<bool()>& done, const std::string& what) {
+      const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+      for (;;) {
+        if (std::string f = check_exits(); !f.empty()) return f;
+        if (done()) return std::string();
+        if (stop_requested()) return std::string("stopped on request");
+        if (Clock::now() >= deadline)
+          return "at fault step " + std::to_string(step) + ": " + what + " after " + number(seconds) + " s";
+        pump(std::chrono::milliseconds(10));
+      }
+    };
+    for (const auto& [n, pid] : signalled) {
+      const std::string name = n->spec.name;
+      const int signalled_pid = pid;
+      RunningNode* node = n;
+      if (std::string f = wait(
+              o_.stop_timeout_s, [&] { return node->exit || node->process->pid() != signalled_pid; },
+              "node '" + name + "' had not ended");
+          !f.empty())
+        return f;
+    }
+    for (RunningNode& n : running_) {
+      if (n.exit && n.restart_at_step && *n.restart_at_step == step) {
+        if (std::string f = restart(n); !f.empty()) return f;
+      }
+    }
+    for (RunningNode& n : running_) {
+      if (n.restarts == restarts_before[n.spec.name]) continue;
+      const std::string name = n.spec.name;
+      if (std::string f = wait(
+              o_.ready_timeout_s, [&] { return ready_.count(name) != 0; },
+              "the restarted node '" + name + "' was not READY");
+          !f.empty())
+        return f;
+    }
+    return resume_plant(step);
+  }
+
+  // SIM_RESUME, re-sent until the plant's status answers it (the plant acts once per request id).
+  std::string resume_plant(std::uint64_t step) {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    const std::uint64_t id =
+        static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
+    tp::Sample<msg::SimControl> c;
+    c->robot_id = 0;
+    c->command = ntvarm_msg_SIM_RESUME;
+    c->request_id = id;
+    const auto deadline = Clock::now() + std::chrono::duration<double>(o_.ready_timeout_s);
+    while (plant_answered_ != id) {
+      if (std::string f = check_exits(); !f.empty()) return f;
+      if (running_.back().exit) return "";
+      if (Clock::now() >= deadline)
+        return "the plant did not resume after fault step " + std::to_string(step) + " within " +
+               number(o_.ready_timeout_s) + " s";
+      control_writer_.write(c);
+      pump(std::chrono::milliseconds(100));
+    }
+    return "";
   }
 
   void drain(RunningNode& n) {
@@ -438,8 +566,14 @@ class NodeSetRun {
       if (st.state == ntvarm_msg_NODE_FAILED)
         print("launch: node '" + name + "' reports failure: " + st.detail);
     });
-    status_reader_.take_each(
-        [&](const msg::PlantStatus& st, const tp::SampleInfo&) { sim_time_ = st.sim_time; });
+    // Only the plant's own status (by the node its writer's participant announces) moves the run on.
+    status_reader_.take_each([&](const msg::PlantStatus& st, const tp::SampleInfo& info) {
+      if (!info.valid_data || !plant_writers_.accepts(info.publication_handle)) return;
+      sim_time_ = st.sim_time;
+      plant_step_ = st.step;
+      plant_paused_ = st.paused;
+      plant_answered_ = st.last_request_id;
+    });
     sample_memory();
   }
 
@@ -627,6 +761,13 @@ class NodeSetRun {
   tp::Topic<msg::PlantStatus> status_topic_;
   tp::Reader<msg::NodeStatus> node_reader_;
   tp::Reader<msg::PlantStatus> status_reader_;
+  tp::Topic<msg::SimControl> control_topic_;
+  tp::Writer<msg::SimControl> control_writer_;
+  node::WriterFilter plant_writers_;
+  std::vector<plant::StepPause> pauses_;  // lockstep: where the plant stops for the faults
+  std::size_t next_pause_ = 0;
+  std::uint64_t plant_step_ = 0, plant_answered_ = 0;
+  bool plant_paused_ = false;
   std::vector<RunningNode> running_;
   std::map<std::string, std::size_t> lines_seen_;
   std::set<std::string> ready_;

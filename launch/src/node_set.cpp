@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ntvarm/launch/fault_steps.hpp"
 #include "ntvarm/launch/placement.hpp"
 #include "ntvarm/node/config_archives.hpp"
 #include "ntvarm/wire/wire_config.hpp"
@@ -207,6 +208,8 @@ YAML::Node plant_file(const Scenario& s, const RunFiles& files, const std::vecto
   }
   if (recorded(s, "ntvarm/joint_state")) c.state_readers.push_back("recorder");
   c.command_writers = {s.wire ? "wire" : "controller"};
+  // Lockstep: the plant pauses at every fault's step for the launcher to act there (fault_steps.hpp).
+  if (s.lockstep) c.pauses = lockstep_pauses(s);
   c.log = files.path("plant.csv");
   c.summary = files.path("plant_summary.json");
   if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::plant)) apply_placement(c, *p);

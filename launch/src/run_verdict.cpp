@@ -62,6 +62,10 @@ std::string run_failure(const Scenario& s, const std::optional<TrackingMetrics>&
       reasons.push_back("the plant's safe hold engaged " + std::to_string(holds) + " time" +
                         (holds == 1 ? "" : "s") + " (no valid command for hold_after periods)");
     }
+    if (const std::uint64_t n = count(plant, "rejoin_timeouts"); n > 0) {
+      reasons.push_back("a restarted node did not rejoin the lockstep loop at its fault step (" +
+                        std::to_string(n) + " time" + (n == 1 ? "" : "s") + ")");
+    }
     // bad_size, not_finite and out_of_limits are judged only for the selected source (the gate refuses any
     // other source first, as wrong_source); those are commands the loop itself produced and the arm refused.
     if (const auto it = plant.find("rejected"); it != plant.end() && it->is_object()) {

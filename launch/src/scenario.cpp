@@ -157,12 +157,20 @@ void parse_supervision(const YamlFields& f, const YAML::Node& root, Scenario& s)
     if (!list.IsSequence()) f.fail(list, "faults", "expected a list");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "faults[" + std::to_string(i) + "]";
-      f.only_keys(list[i], where, {"kill", "at", "signal"});
+      f.only_keys(list[i], where, {"kill", "at", "signal", "down"});
       FaultSpec fault;
       fault.node = node_name(f.required(list[i], where, "kill"), where + ".kill");
       fault.at = f.number(f.required(list[i], where, "at"), where + ".at");
       if (fault.at < 0.0 || fault.at >= s.duration)
         f.fail(list[i]["at"], where + ".at", "must be in [0, duration)");
+      if (list[i]["down"]) {
+        fault.down = f.number(list[i]["down"], where + ".down");
+        const auto& r = s.supervise.restart;
+        if (std::find(r.begin(), r.end(), fault.node) == r.end())
+          f.fail(list[i]["down"], where + ".down", "only for a node in supervise.restart");
+        if (!(fault.down >= 0.0 && fault.at + fault.down < s.duration))
+          f.fail(list[i]["down"], where + ".down", "must be >= 0 with at + down < duration");
+      }
       if (list[i]["signal"]) {
         fault.signal_name = f.text(list[i]["signal"], where + ".signal");
         if (fault.signal_name == "KILL") {

@@ -66,7 +66,10 @@ void Plant::finish_step(bool got) {
 // Step 0 (with its start-up resends) runs in this thread; from step 1 on, run_lockstep_steps.
 void Plant::run_lockstep(const StopFlag& stop) {
   if (step_ < steps_ && !stop.requested() && !stop_requested_) {
+    if (pause_due()) take_pause(stop);
     if (paused_) wait_while_paused(stop);
+  }
+  if (step_ < steps_ && !stop.requested() && !stop_requested_) {
     events_.apply_due(static_cast<double>(step_) * o_.dt, o_.dt, arm_);
     bool got = await_command(stop, publish_state());
     // A refused first command was answered: re-sending state 0 would only be refused again.
@@ -109,6 +112,9 @@ void Plant::run_lockstep_steps(const StopFlag& stop) {
       // This thread's turn: start the step (unless the receive thread started it and only its write failed).
       if (!state_write_failed_) {
         if (ends()) break;
+        // The receive thread does nothing while this thread has the step, so the pause needs no lock (a
+        // command or a listener call must not wait for it).
+        if (pause_due()) unlocked([&] { take_pause(stop); });
         while (paused_ && !ends()) {
           unlocked([&] { bus_.pause_waitset.wait(std::chrono::milliseconds(50)); });
           take_control();
@@ -171,7 +177,7 @@ bool Plant::take_current_command() {
   if (!taken.accepted && !taken.refused_current) return false;
   refused_current_ = !taken.accepted;
   finish_step(taken.accepted);
-  if (step_ >= steps_ || stop_->requested() || stop_requested_ || paused_) {
+  if (step_ >= steps_ || stop_->requested() || stop_requested_ || paused_ || pause_due()) {
     receive_steps_ = false;
     bus_.waitset.wake();
     return true;

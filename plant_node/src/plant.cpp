@@ -301,6 +301,8 @@ PlantSummary Plant::summary() const {
   s.start_resends = start_resends_;
   s.sim_requests = distinct_sim_requests_;
   s.repeated_sim_requests = sim_requests_.repeats();
+  s.step_pauses = step_pauses_;
+  s.rejoin_timeouts = rejoin_timeouts_;
   s.rogue_writers = intake_.rogues().rogue_writers();
   s.rogue_commands = intake_.rogues().rogue_commands();
   const sim::JointState st = arm_.state();

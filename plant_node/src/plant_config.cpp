@@ -43,6 +43,11 @@ PlantNodeConfig read_plant_config(const YAML::Node& map, const YamlFields& f, st
   PlantNodeConfig c;
   read_yaml(map, f, "", c, dof);
   read_lists(map, f, "", dof, c.settings);
+  if (map.IsMap()) c.pauses = read_yaml_list<StepPause>(map["pauses"], f, "pauses", dof);
+  for (std::size_t i = 1; i < c.pauses.size(); ++i) {
+    if (c.pauses[i].step <= c.pauses[i - 1].step)
+      f.fail(map["pauses"][i]["step"], "pauses[" + std::to_string(i) + "].step", "steps must increase");
+  }
   return c;
 }
 
@@ -51,6 +56,7 @@ YAML::Node write_plant_config(const PlantNodeConfig& c) {
   if (!c.settings.payload_changes.empty())
     node["payload_changes"] = write_yaml_list(c.settings.payload_changes);
   if (!c.settings.disturbances.empty()) node["disturbances"] = write_yaml_list(c.settings.disturbances);
+  if (!c.pauses.empty()) node["pauses"] = write_yaml_list(c.pauses);
   return node;
 }
 

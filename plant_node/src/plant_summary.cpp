@@ -52,6 +52,8 @@ std::string PlantSummary::to_json() const {
   j["start_resends"] = start_resends;
   j["sim_requests"] = sim_requests;
   j["repeated_sim_requests"] = repeated_sim_requests;
+  j["step_pauses"] = step_pauses;
+  j["rejoin_timeouts"] = rejoin_timeouts;
   if (diverged_at_step) {
     j["diverged_at_step"] = *diverged_at_step;
   } else {

@@ -1,6 +1,8 @@
 // Faults injected by the launcher (scenario `faults:`) into the node set, end to end with `ntv launch`:
 //  - the controller killed mid-run (lockstep): the plant holds within `hold_after` periods, the supervised
 //    controller is restarted, and it takes over from the plant's hold torque without a torque jump;
+//  - in lockstep the kill lands at exactly its step (the plant pauses there for the launcher), so the same
+//    run repeats bit for bit, also beside a busy machine;
 //  - the estimator killed (lockstep): control goes on with the last estimate, no step goes unanswered;
 //  - the plant killed: the controller notices and says so, the launcher reports the plant's failure.
 // (Killing the recorder and recovering its file: tests/recorder_dds, RecoverAfterKillNine.)
@@ -11,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -68,14 +71,16 @@ double largest_step(const PlantLog& log, std::size_t from, std::size_t to) {
 // The plant holds with zero torque, so the torque gap the restarted controller has to bridge is its whole
 // torque, gravity included, wherever the kill lands. (With the gravity hold the gap is only the PD's feedback
 // part, which passes through zero as the sine goes on: a kill that lands there leaves nothing to show.)
-// The kill comes from the launcher once it sees the plant's simulated time pass 1 s; a lockstep run of a few
-// seconds can finish in tens of milliseconds, before the launcher has seen a status sample, so the run is 40
-// s.
+// Lockstep: the plant pauses before step 500 (t = 1 s), the launcher kills the controller there; the plant
+// goes on without it for the fault's `down` of 2 steps (two missed periods, the hold engaged at the first),
+// pauses before step 502, the launcher restarts the controller and resumes the plant once it is READY.
+constexpr std::uint64_t kKillStep = 500, kRestartStep = 502;
+
 std::string controller_kill_scenario(int blend_steps) {
   return R"(name: controller_kill
 robot: thesis2link
 dt: 0.002
-duration: 40
+duration: 4
 mode: lockstep
 seed: 3
 plant: {hold_after: 1, hold_mode: zero}
@@ -87,7 +92,7 @@ controller:
          std::to_string(blend_steps) + R"(
 supervise: {restart: [controller], max_restarts: 1}
 faults:
-  - {kill: controller, at: 1.0}
+  - {kill: controller, at: 1.0, down: 0.004}
 )";
 }
 
@@ -140,20 +145,25 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   ASSERT_GT(h.released, h.engaged) << "the hold was never released: " << s["plant"].dump();
   // The plant counts periods without a valid command from the last one answered (lockstep: a period is a
   // lockstep timeout): engaged at the hold_after-th missed period (one more for the step in flight).
-  // hold_after is 1 here: a lockstep period without a command lasts the plant's lockstep timeout (0.2 s), and
-  // the restarted controller answers within about 0.3 s, so a longer hold_after would not hold at all.
-  // Lockstep, so that the take-over is judged on the laws alone: in realtime on this VM the machine's stalls
-  // (the plant holding again, commands applied a step late) put their own jumps into the same window.
+  // hold_after is 1 and the controller is down for 2 steps, each a lockstep timeout (0.2 s) without a
+  // command. Lockstep, so that the take-over is judged on the laws alone: in realtime on this VM the
+  // machine's stalls (the plant holding again, commands applied a step late) put their own jumps into the
+  // same window.
   EXPECT_LE(h.engaged - h.last_commanded, 2u);
   EXPECT_GE(h.engaged - h.last_commanded, 1u);
   EXPECT_GT(h.gap, 5.0) << "no torque gap to bridge: the test shows nothing";
+  // The kill landed at its step, the restart at its own: the last command answered state 499, the restarted
+  // controller answered state 502 at once.
+  EXPECT_EQ(h.last_commanded, kKillStep - 1);
+  EXPECT_EQ(h.released, kRestartStep);
   // No stall after the take-over: every lockstep timeout of the run lies between the last command of the
   // killed controller and the first of the restarted one (none before the kill, none after the release), and
-  // the 4 s run keeps at least real time (measured 0.5 s; a wait on the dead controller's reader until
-  // discovery dropped it is the 10 s lease).
+  // the 4 s run keeps at least real time (the wall time includes the pause for the restart, a new process;
+  // a wait on the dead controller's reader until discovery dropped it would add the 10 s lease).
   EXPECT_EQ(s["plant"]["missed_periods"].get<std::uint64_t>(), h.released - h.last_commanded - 1)
       << s["plant"]["hold_episodes"].dump();
   EXPECT_EQ(s["plant"]["failed_writes"], 0);
+  EXPECT_EQ(s["plant"]["rejoin_timeouts"], 0);
   EXPECT_LE(s["plant"]["wall_time_s"].get<double>(), 4.0);
   // Bumpless: over a blend of N steps the applied torque moves from the hold torque to the controller's in
   // steps of (tau_controller - tau_hold) / (N + 1), each law moving on by at most its own per-step change
@@ -178,6 +188,47 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   EXPECT_GT(hu.gap, 5.0);
   EXPECT_GT(hu.handover, 0.5 * hu.gap);
   EXPECT_GT(hu.handover, (hu.gap + (kBlend + 2) * hu.natural) / (kBlend + 1) + 2.0 * hu.natural);
+}
+
+// A lockstep fault lands at exactly its step, however fast the loop runs and however loaded the machine is:
+// the plant pauses before the step and the launcher acts there. Before, the launcher killed once it happened
+// to see the plant's time pass `at` in a status sample (a 4 s run could end before it saw one: no kill at
+// all), so where the kill landed, and the run, depended on timing. The same run twice, the second beside two
+// busy loops (both CPUs taken), gives the same plant.csv byte for byte.
+TEST(Faults, LockstepKillLandsAtItsStepAndRepeatsBitForBit) {
+  const Launched a = launch("kill_repeat_a", controller_kill_scenario(100), 66);
+  Launched b;
+  {
+    std::vector<std::unique_ptr<ChildProcess>> busy;
+    for (int i = 0; i < 2; ++i)
+      busy.push_back(std::make_unique<ChildProcess>(
+          "/bin/sh", std::vector<std::string>{"-c", "while :; do :; done"}, "/dev/null"));
+    b = launch("kill_repeat_b", controller_kill_scenario(100), 67);
+  }
+  for (const Launched* l : std::vector<const Launched*>{&a, &b}) {
+    ASSERT_EQ(l->exit, 1) << read_text(l->dir + "_in/launch.out");  // held: not a success
+    const json& s = l->summary;
+    ASSERT_EQ(s["faults"].size(), 1u) << s.dump(1);
+    EXPECT_EQ(s["faults"][0]["step"], kKillStep);
+    EXPECT_DOUBLE_EQ(s["faults"][0]["sim_time"].get<double>(), 1.0);
+    ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
+    const json& p = s["plant"];
+    EXPECT_EQ(p["steps"], 2000);
+    EXPECT_EQ(p["step_pauses"], 2);  // before the kill's step and before the restart's
+    EXPECT_EQ(p["rejoin_timeouts"], 0);
+    ASSERT_EQ(p["hold_episodes"].size(), 1u) << p["hold_episodes"].dump();
+    EXPECT_EQ(p["hold_episodes"][0]["last_commanded_step"], kKillStep - 1);
+    EXPECT_EQ(p["hold_episodes"][0]["released_step"], kRestartStep);
+    EXPECT_EQ(p["missed_periods"], kRestartStep - kKillStep);  // the steps without a controller
+  }
+  EXPECT_EQ(a.summary["plant"]["hold_episodes"], b.summary["plant"]["hold_episodes"]);
+  const std::string plant_a = read_text(a.dir + "/plant.csv"), plant_b = read_text(b.dir + "/plant.csv");
+  EXPECT_GT(plant_a.size(), 2000u * 10);
+  EXPECT_TRUE(plant_a == plant_b) << "plant.csv differs between two runs of the same lockstep fault scenario";
+  std::printf("[ faults   ] two runs (the second under load): plant wall %.2f s and %.2f s, plant.csv %s\n",
+              a.summary["plant"]["wall_time_s"].get<double>(),
+              b.summary["plant"]["wall_time_s"].get<double>(),
+              plant_a == plant_b ? "identical" : "DIFFERENT");
 }
 
 TEST(Faults, KilledEstimatorLeavesControlOnTheLastEstimate) {
@@ -217,12 +268,11 @@ faults:
   const json controller = json::parse(log.substr(log.rfind("\n{") + 1), nullptr, false);
   ASSERT_TRUE(controller.is_object()) << log;
   EXPECT_EQ(controller["estimate_timeouts"], 3);
-  // One estimate every 20 ms of simulated time until the kill, none after: the launcher signals once it sees
-  // the plant's time at 1.5 s, and the lockstep loop runs on a few hundred steps before the signal lands.
-  const double kill_time = s["faults"][0]["sim_time"].get<double>();
-  EXPECT_GE(controller["estimates"].get<double>(), kill_time / 0.02 - 5.0);
-  EXPECT_LE(controller["estimates"].get<double>(), kill_time / 0.02 + 30.0);
-  EXPECT_LT(controller["estimates"].get<int>(), 200);
+  // The kill lands at step 750 exactly (the plant paused there, state 750 not yet out): the estimator had
+  // published its estimates stamped 0, 10, ..., 740 (stamp s once it holds pair s; the controller waited
+  // for 740 before answering step 741), none after. So 75 estimates, in every run.
+  EXPECT_EQ(s["faults"][0]["step"], 750);
+  EXPECT_EQ(controller["estimates"], 75);
 }
 
 // Without the launcher (which stops the others at once), the controller notices by itself: the plant's state
@@ -256,7 +306,7 @@ TEST(Faults, KilledPlantIsNoticedAndReported) {
   const Launched l = launch("plant_kill", R"(name: plant_kill
 robot: thesis2link
 dt: 0.002
-duration: 30
+duration: 4
 mode: lockstep
 seed: 5
 controller:

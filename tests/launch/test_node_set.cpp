@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "ntvarm/launch/fault_steps.hpp"
 #include "ntvarm/launch/node_set.hpp"
+#include "ntvarm/node/yaml_fields.hpp"
+#include "ntvarm/plant/plant_config.hpp"
 
 namespace ntvarm::launch {
 namespace {
@@ -191,6 +194,64 @@ TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
   EXPECT_EQ(wire_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
   EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
   EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_cpu"].as<int>(), -1);
+}
+
+// Lockstep faults: the plant is told to pause at each fault's step (the first step k with k dt >= at) and at
+// each restart's (at + down), naming the node that rejoins there; a realtime plant is told none.
+TEST(NodeSet, LockstepFaultStepsArePlantPauses) {
+  EXPECT_EQ(fault_step(1.0, 0.002, 2000), 500u);
+  EXPECT_EQ(fault_step(0.0, 0.002, 2000), 0u);
+  EXPECT_EQ(fault_step(1.0001, 0.002, 2000), 501u);
+  EXPECT_EQ(fault_step(0.3, 0.1, 40), 3u);  // 0.3 / 0.1 is 2.9999999999999996
+  EXPECT_EQ(fault_step(3.9999999999, 0.002, 2000), 1999u);
+  const std::string faults =
+      "supervise: {restart: [controller], tolerate: [recorder]}\nrecorder: {}\nfaults:\n"
+      "  - {kill: controller, at: 0.5, down: 0.01}\n  - {kill: recorder, at: 0.25}\n"
+      "  - {kill: controller, at: 1.5}\n";
+  const YAML::Node file = plant_file(parse("mode: lockstep\n" + faults), kRun);
+  const plant::PlantNodeConfig c = plant::read_plant_config(file, YamlFields("plant.yaml"));
+  ASSERT_EQ(c.pauses.size(), 4u) << file;
+  EXPECT_EQ(c.pauses[0].step, 250u);
+  EXPECT_TRUE(c.pauses[0].rejoin.empty());  // the recorder is tolerated, not restarted
+  EXPECT_EQ(c.pauses[1].step, 500u);
+  EXPECT_TRUE(c.pauses[1].rejoin.empty());  // down 0.01 s: dead for 10 steps
+  EXPECT_EQ(c.pauses[2].step, 510u);
+  EXPECT_EQ(c.pauses[2].rejoin, std::vector<std::string>{"controller"});
+  EXPECT_EQ(c.pauses[3].step, 1500u);  // down 0: restarted within the same pause
+  EXPECT_EQ(c.pauses[3].rejoin, std::vector<std::string>{"controller"});
+  EXPECT_FALSE(plant_file(parse("mode: realtime\n" + faults), kRun)["pauses"]);
+}
+
+TEST(NodeSet, DownNeedsARestartedNodeWithinTheRun) {
+  const auto refusal = [](const std::string& extra) {
+    try {
+      (void)parse(extra);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("faults: [{kill: controller, at: 1.0, down: 0.1}]\n")
+                .find("faults[0].down: only for a node in supervise.restart"),
+            std::string::npos);
+  EXPECT_NE(refusal("supervise: {restart: [controller]}\nfaults: [{kill: controller, at: 1.0, down: 1.0}]\n")
+                .find("faults[0].down: must be >= 0 with at + down < duration"),
+            std::string::npos);
+  EXPECT_NE(refusal("supervise: {restart: [controller]}\nfaults: [{kill: controller, at: 1.0, down: -1}]\n")
+                .find("faults[0].down"),
+            std::string::npos);
+}
+
+// The plant's own file: pauses in increasing step order.
+TEST(NodeSet, PlantPausesMustIncrease) {
+  const YAML::Node file = YAML::Load("pauses: [{step: 5}, {step: 5}]\n");
+  try {
+    (void)plant::read_plant_config(file, YamlFields("plant.yaml"));
+    ADD_FAILURE() << "accepted";
+  } catch (const YamlError& e) {
+    EXPECT_NE(std::string(e.what()).find("pauses[1].step: steps must increase"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

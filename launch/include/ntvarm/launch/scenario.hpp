@@ -43,6 +43,10 @@
 //     tolerate: [estimator]        # nodes whose death the run goes on without (summary.json "lost")
 //   faults:                        # optional, for fault tests: signal a node at a simulated time
 //     - {kill: controller, at: 2.0, signal: KILL}   # signal KILL (default), TERM or INT
+//     - {kill: controller, at: 6.0, down: 0.01}     # restarted (supervise.restart) 0.01 s later (default 0)
+//
+// Lockstep: each fault lands at exactly its step, the plant paused there; realtime: once the launcher has
+// seen the plant's time pass `at` (docs/faults.md).
 //
 // security: DIR (DDS Security for every node, made by `ntv security init DIR`) and initial_controller_state:
 // FILE (an earlier run's controller_state.txt: "training", Section 5.3) are relative to the scenario file.
@@ -95,8 +99,9 @@ struct SuperviseSpec {
 
 struct FaultSpec {
   std::string node;
-  double at = 0.0;  // simulated time [s] (as the plant reports it, every status period)
-  int signal = 9;   // SIGKILL
+  double at = 0.0;    // simulated time [s]; lockstep: exactly at step fault_step(at) (fault_steps.hpp)
+  double down = 0.0;  // s of simulated time a supervised node stays dead before its restart
+  int signal = 9;     // SIGKILL
   std::string signal_name = "KILL";
 };
 

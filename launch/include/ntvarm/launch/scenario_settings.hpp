@@ -34,7 +34,7 @@ struct ScenarioSettings {
     config::External wire{"mapping (wire_node's configuration)", "none: no wire"};
     config::External viz{"mapping (viz_node's settings)", "none: no live view"};
     config::External supervise{"mapping {restart, max_restarts, tolerate}", "none"};
-    config::External faults{"list of {kill, at, signal}", "[]"};
+    config::External faults{"list of {kill, at, signal, down}", "[]"};
     a->Visit(NTVARM_FIELD(name).doc("run folder stem; empty: the file's stem (letters, digits, _ - .)"));
     a->Visit(NTVARM_FIELD(description).doc("free text, copied to the summary"));
     a->Visit(config::field("robot", &robot)

@@ -65,6 +65,11 @@ class Plant {
   void lockstep_command_in_receive_thread();
   bool take_current_command();
 
+  // step_pause.cpp
+  bool pause_due();  // a configured pause comes before step_ (not taken yet)
+  void take_pause(const StopFlag& stop);
+  void pause_before_step(const StepPause& pause, const StopFlag& stop);
+
   // realtime_loop.cpp
   void take_commands_in_receive_thread();
   void run_realtime(const StopFlag& stop);
@@ -93,6 +98,8 @@ class Plant {
   std::uint64_t steps_ = 0, step_ = 0;
   std::uint64_t failed_writes_ = 0;  // states and statuses a writer could not write
   std::uint64_t start_resends_ = 0;
+  std::uint64_t step_pauses_ = 0, rejoin_timeouts_ = 0;  // lockstep: configured pauses taken; rejoins missed
+  std::size_t next_pause_ = 0;                           // into o_.pauses
   double wall_time_s_ = 0.0;
   bool controllers_seen_ = false;  // the peers were there (and matched) before step 0
   bool refused_current_ = false;

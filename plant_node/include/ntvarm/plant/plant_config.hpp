@@ -25,6 +25,7 @@
 #include "ntvarm/config/field.hpp"
 #include "ntvarm/node/yaml_fields.hpp"
 #include "ntvarm/plant/plant_events.hpp"
+#include "ntvarm/plant/step_pause.hpp"
 
 namespace ntvarm::plant {
 
@@ -107,6 +108,7 @@ struct PlantNodeConfig {
   bool lock_memory = true;
   std::string log;
   std::string summary;
+  std::vector<StepPause> pauses;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -144,6 +146,10 @@ struct PlantNodeConfig {
     a->Visit(NTVARM_FIELD(lock_memory).doc("realtime: lock the node's memory (mlockall)"));
     a->Visit(NTVARM_FIELD(log).doc("CSV of every step (empty: none)"));
     a->Visit(NTVARM_FIELD(summary).doc("summary JSON (empty: printed only)"));
+    config::External steps{"list of {" + config::field_names_of(StepPause{}) + "}", "[]"};
+    a->Visit(
+        config::field("pauses", &steps)
+            .doc("lockstep: pauses before given steps (the launcher's fault steps; realtime refuses them)"));
   }
 };
 

@@ -12,6 +12,7 @@
 #include "ntvarm/plant/plant_events.hpp"
 #include "ntvarm/plant/plant_summary.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
+#include "ntvarm/plant/step_pause.hpp"
 #include "ntvarm/transport/participant.hpp"
 #include "ntvarm/transport/topic_remap.hpp"
 
@@ -64,8 +65,9 @@ struct PlantOptions {
   bool lock_memory = true;
   int realtime_cpu = -1;  // >= 0: bind the node's threads to this CPU (realtime mode)
   PlantEvents events;
-  std::string summary_path;  // write the run summary (JSON) here as well as to the log
-  std::string log_path;      // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
+  std::vector<StepPause> pauses;  // lockstep: in increasing step order (step_pause.hpp)
+  std::string summary_path;       // write the run summary (JSON) here as well as to the log
+  std::string log_path;           // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
 };
 
 /// Runs the plant until the duration is over or a SIM_STOP arrives. Throws on set-up errors (bad model, DDS);

@@ -42,6 +42,9 @@ struct PlantSummary {
   std::uint64_t start_resends = 0;  // lockstep: extra copies of state 0 before a controller answered it
   // SimControl requests acted on (distinct ids) and the repeated copies only answered.
   std::uint64_t sim_requests = 0, repeated_sim_requests = 0;
+  // Lockstep: the configured pauses taken (step_pause.hpp), and those after which a restarted node's
+  // endpoints did not match within the start timeout (the run went on without it: not a clean run).
+  std::uint64_t step_pauses = 0, rejoin_timeouts = 0;
   // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
   // that sent commands of a source other than the selected one; and the commands they sent that way.
   std::uint64_t rogue_writers = 0, rogue_commands = 0;
