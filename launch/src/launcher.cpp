@@ -168,6 +168,9 @@ class NodeSetRun {
         control_writer_(participant_, control_topic_, tp::QosProfile::reliable()),
         plant_writers_(participant_, {"plant"}),
         pauses_(s.lockstep ? lockstep_pauses(s) : std::vector<plant::StepPause>{}),
+        estimate_topic_(participant_),
+        estimate_reader_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
+        estimator_writers_(participant_, {"estimator"}),
         memory_(files_.path("memory.csv")) {}
 
   LaunchResult run() {
@@ -446,10 +449,6 @@ class NodeSetRun {
     std::map<std::string, std::uint64_t> restarts_before;
     for (const RunningNode& n : running_) restarts_before[n.spec.name] = n.restarts;
     std::vector<std::pair<RunningNode*, int>> signalled;  // the node and the pid signalled
-    for (const FaultSpec& f : s_.faults) {
-      if (fault_step(f.at, s_.dt, s_.steps()) != step) continue;
-      if (RunningNode* n = signal_fault(f, step)) signalled.emplace_back(n, n->process->pid());
-    }
     const auto wait = [&](double seconds, const std::function<bool()>& done, const std::string& what) {
       const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
       for (;;) {
@@ -461,6 +460,22 @@ class NodeSetRun {
         pump(std::chrono::milliseconds(10));
       }
     };
+    for (const FaultSpec& f : s_.faults) {
+      if (fault_step(f.at, s_.dt, s_.steps()) != step) continue;
+      // The estimator publishes the estimate stamped s once it holds the state and command of step s (every
+      // `every` steps): the one due for step - 1 may still be on its way, and whether it went out before the
+      // kill would be timing. So the kill waits for it.
+      if (f.node == "estimator" && s_.estimator && step > 0) {
+        const std::uint64_t every = std::max<std::uint64_t>(1, s_.estimator->settings.every);
+        const std::uint64_t due = (step - 1) / every * every;
+        if (std::string e = wait(
+                o_.ready_timeout_s, [&] { return last_estimate_ && *last_estimate_ >= due; },
+                "the estimator had not published its estimate stamped " + std::to_string(due));
+            !e.empty())
+          return e;
+      }
+      if (RunningNode* n = signal_fault(f, step)) signalled.emplace_back(n, n->process->pid());
+    }
     for (const auto& [n, pid] : signalled) {
       const std::string name = n->spec.name;
       const int signalled_pid = pid;
@@ -573,6 +588,10 @@ class NodeSetRun {
       plant_step_ = st.step;
       plant_paused_ = st.paused;
       plant_answered_ = st.last_request_id;
+    });
+    estimate_reader_.take_each([&](const msg::ParameterEstimate& e, const tp::SampleInfo& info) {
+      if (!info.valid_data || !estimator_writers_.accepts(info.publication_handle)) return;
+      last_estimate_ = std::max<std::uint64_t>(last_estimate_.value_or(0), e.step);
     });
     sample_memory();
   }
@@ -768,6 +787,10 @@ class NodeSetRun {
   std::size_t next_pause_ = 0;
   std::uint64_t plant_step_ = 0, plant_answered_ = 0;
   bool plant_paused_ = false;
+  tp::Topic<msg::ParameterEstimate> estimate_topic_;
+  tp::Reader<msg::ParameterEstimate> estimate_reader_;  // the newest stamp, for an estimator's kill
+  node::WriterFilter estimator_writers_;
+  std::optional<std::uint64_t> last_estimate_;
   std::vector<RunningNode> running_;
   std::map<std::string, std::size_t> lines_seen_;
   std::set<std::string> ready_;

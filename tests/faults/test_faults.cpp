@@ -247,7 +247,7 @@ controller:
 estimator: {every: 10}
 supervise: {tolerate: [estimator]}
 faults:
-  - {kill: estimator, at: 1.5}
+  - {kill: estimator, at: 1.502}
 )",
                             62);
   ASSERT_EQ(l.exit, 0) << read_text(l.dir + "_in/launch.out");
@@ -268,11 +268,12 @@ faults:
   const json controller = json::parse(log.substr(log.rfind("\n{") + 1), nullptr, false);
   ASSERT_TRUE(controller.is_object()) << log;
   EXPECT_EQ(controller["estimate_timeouts"], 3);
-  // The kill lands at step 750 exactly (the plant paused there, state 750 not yet out): the estimator had
-  // published its estimates stamped 0, 10, ..., 740 (stamp s once it holds pair s; the controller waited
-  // for 740 before answering step 741), none after. So 75 estimates, in every run.
-  EXPECT_EQ(s["faults"][0]["step"], 750);
-  EXPECT_EQ(controller["estimates"], 75);
+  // The kill lands at step 751 exactly (the plant paused there, state 751 not yet out), once the estimator
+  // published the estimate stamped 750 (stamp s once it holds the state and command of step s, which the
+  // plant had before it paused): estimates stamped 0, 10, ..., 750, none after. So 76, in every run; without
+  // the launcher's wait for stamp 750 the count would be 75 or 76 as the kill raced the estimate.
+  EXPECT_EQ(s["faults"][0]["step"], 751);
+  EXPECT_EQ(controller["estimates"], 76);
 }
 
 // Without the launcher (which stops the others at once), the controller notices by itself: the plant's state
