@@ -3,9 +3,8 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
-#include <cstring>
-
 #include "dds_qos.hpp"
+#include "matched_participants.hpp"
 #include "ntvarm/transport/error.hpp"
 #include "poll_until.hpp"
 
@@ -105,19 +104,9 @@ std::size_t ReaderBase::take_serialized(std::vector<SerializedSample>& out, std:
 }
 
 std::vector<std::array<std::uint8_t, 16>> ReaderBase::matched_writer_participants() const {
-  std::vector<dds_instance_handle_t> handles(64);
-  const dds_return_t n = dds_get_matched_publications(reader_->entity(), handles.data(), handles.size());
-  if (n < 0) check_return(n, "get_matched_publications on '" + topic_name_ + "'");
-  std::vector<std::array<std::uint8_t, 16>> out;
-  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(handles.size()); ++i) {
-    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader_->entity(), handles[i]);
-    if (e == nullptr) continue;  // unmatched in between
-    std::array<std::uint8_t, 16> guid{};
-    std::memcpy(guid.data(), e->participant_key.v, guid.size());
-    out.push_back(guid);
-    dds_builtintopic_free_endpoint(e);
-  }
-  return out;
+  return detail::matched_participants(reader_->entity(), dds_get_matched_publications,
+                                      dds_get_matched_publication_data, "get_matched_publications",
+                                      topic_name_);
 }
 
 std::int32_t ReaderBase::matched_writers() const {

@@ -2,9 +2,8 @@
 
 #include <dds/dds.h>
 
-#include <cstring>
-
 #include "dds_qos.hpp"
+#include "matched_participants.hpp"
 #include "ntvarm/transport/error.hpp"
 #include "poll_until.hpp"
 
@@ -55,19 +54,9 @@ bool WriterBase::wait_for_readers(std::int32_t count, std::chrono::nanoseconds t
 }
 
 std::vector<std::array<std::uint8_t, 16>> WriterBase::matched_reader_participants() const {
-  std::vector<dds_instance_handle_t> handles(64);
-  const dds_return_t n = dds_get_matched_subscriptions(writer_->entity(), handles.data(), handles.size());
-  if (n < 0) check_return(n, "get_matched_subscriptions on '" + topic_name_ + "'");
-  std::vector<std::array<std::uint8_t, 16>> out;
-  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(handles.size()); ++i) {
-    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer_->entity(), handles[i]);
-    if (e == nullptr) continue;  // unmatched in between
-    std::array<std::uint8_t, 16> guid{};
-    std::memcpy(guid.data(), e->participant_key.v, guid.size());
-    out.push_back(guid);
-    dds_builtintopic_free_endpoint(e);
-  }
-  return out;
+  return detail::matched_participants(writer_->entity(), dds_get_matched_subscriptions,
+                                      dds_get_matched_subscription_data, "get_matched_subscriptions",
+                                      topic_name_);
 }
 
 bool WriterBase::wait_for_acknowledgments(std::chrono::nanoseconds timeout) const {
