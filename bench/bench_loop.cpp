@@ -43,6 +43,7 @@
 #include <utility>
 
 #include "../tests/support/child_process.hpp"
+#include "../tests/support/matched_endpoints.hpp"
 #include "bench_runs.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -82,10 +83,24 @@ json damon_states() {
 json run_loop(const std::string& bin, unsigned domain, const std::string& mode, double duration,
               const std::string& dir, int rt_priority, int cpu, const std::string& tag) {
   const std::string summary = dir + "/plant_" + tag + ".json";
-  std::vector<std::string> plant_args{
-      "--domain", std::to_string(domain), "--mode", mode, "--duration", std::to_string(duration), "--summary",
-      summary,    "--log-level",          "warn"};
-  std::vector<std::string> peer_args{"--domain", std::to_string(domain),
+  // Each waits for the other by name, as the launcher's nodes do.
+  std::vector<std::string> plant_args{"--domain",
+                                      std::to_string(domain),
+                                      "--mode",
+                                      mode,
+                                      "--duration",
+                                      std::to_string(duration),
+                                      "--summary",
+                                      summary,
+                                      "--peers",
+                                      "pd_peer",
+                                      "--state-readers",
+                                      "pd_peer",
+                                      "--command-writers",
+                                      "pd_peer",
+                                      "--log-level",
+                                      "warn"};
+  std::vector<std::string> peer_args{"--domain", std::to_string(domain), "--command-readers", "plant",
                                      mode == "lockstep" ? "--trivial" : "--kp=0"};
   if (mode == "realtime") {
     plant_args.insert(plant_args.end(), {"--realtime-priority", std::to_string(rt_priority), "--realtime-cpu",
@@ -149,11 +164,13 @@ double ping(const std::string& bin, unsigned domain, std::uint64_t count, const 
     tp::Reader<ntvarm::msg::JointCommand> in(p, pong_topic, tp::QosProfile::keep_all());
     tp::WaitSet ws(p);
     ws.attach(in, 1);
-    if (!out.wait_for_readers(1, std::chrono::seconds(30)) ||
-        !in.wait_for_writers(1, std::chrono::seconds(30))) {
+    if (!ntvarm::testing::wait_for_matched_readers(out, 1, std::chrono::seconds(30)) ||
+        !ntvarm::testing::wait_for_matched_writers(in, 1, std::chrono::seconds(30))) {
       throw std::runtime_error("ping-pong peers did not discover each other");
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // as plant_node's start settle
+    // The pong process's writer matches this reader on its own side, which this side cannot see: a pause
+    // keeps the first answers from being lost (a transport bench of two private processes, not a node).
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     tp::Sample<ntvarm::msg::JointState> s;
     for (auto* seq : {&s->q, &s->qd, &s->q_true, &s->qd_true}) {
       tp::assign_joints(*seq, Eigen::VectorXd::Zero(kJoints), "state");

@@ -57,6 +57,7 @@
 #include "../tests/support/child_process.hpp"
 #include "ntvarm/mcap/reader.hpp"
 #include "ntvarm/mcap/writer.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -67,6 +68,16 @@ namespace mcap = ntvarm::mcap;
 using nlohmann::json;
 
 namespace {
+
+// The node names the subscriber processes announce, so the publisher and the player wait for them by name.
+constexpr const char* kNullSubscriber = "null_subscriber";
+constexpr const char* kReplaySubscriber = "replay_subscriber";
+
+tp::ParticipantSettings named(const std::string& node_name) {
+  tp::ParticipantSettings settings;
+  settings.node_name = node_name;
+  return settings;
+}
 
 std::uint64_t realtime_ns() {
   timespec ts{};
@@ -144,7 +155,7 @@ int null_subscriber(unsigned domain) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
-  tp::Participant p(domain, tp::loopback_config());
+  tp::Participant p(tp::Domain(domain, tp::loopback_config()), named(kNullSubscriber));
   tp::Topic<ntvarm::msg::JointState> topic(p);
   tp::Reader<ntvarm::msg::JointState> reader(p, topic, stream_qos());
   tp::WaitSet ws(p);
@@ -202,17 +213,22 @@ struct Published {
   double subscriber_cpu_at_start_s = 0;
 };
 
-// Waits for the subscriber, then writes as fast as the writer accepts for `seconds` or `messages`, then until
+// Waits until the writer matched the reader of the subscriber named `subscriber_name` (by the node name its
+// participant announces; the writer then keeps every sample for it, even before the reader matched the
+// writer on its side), then writes as fast as the writer accepts for `seconds` or `messages`, then until
 // every sample is acknowledged. Notes the CPU time the subscriber process used up to the first write.
 Published publish(const tp::Participant& p, int joints, double seconds, std::uint64_t messages,
-                  pid_t subscriber) {
+                  pid_t subscriber, const std::string& subscriber_name) {
   tp::Topic<ntvarm::msg::JointState> topic(p);
   tp::Writer<ntvarm::msg::JointState> writer(p, topic, stream_qos());
-  if (!writer.wait_for_readers(1, std::chrono::seconds(30))) {
-    throw std::runtime_error("no subscriber matched the publisher within 30 s");
+  ntvarm::node::WriterNames names(p);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!ntvarm::node::unreached_nodes(writer, names, {subscriber_name}).empty()) {
+    if (std::chrono::steady_clock::now() > give_up)
+      throw std::runtime_error("the reader of '" + subscriber_name +
+                               "' did not match the publisher within 30 s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  // Matching is symmetric but not simultaneous: give the subscriber time to match the writer too.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   tp::Sample<ntvarm::msg::JointState> s = make_state(joints);
   Published out;
   out.subscriber_cpu_at_start_s = cpu_seconds(subscriber);
@@ -261,7 +277,7 @@ json null_phase(const tp::Participant& p, const Settings& s, int round) {
   const std::string stem = s.dir + "/null_" + std::to_string(round);
   auto child = start(s.self, {"--role", "null-subscriber", "--domain", std::to_string(s.domain)},
                      stem + ".json", stem + ".log");
-  const Published pub = publish(p, s.joints, s.seconds, s.messages, child->pid());
+  const Published pub = publish(p, s.joints, s.seconds, s.messages, child->pid(), kNullSubscriber);
   const double cpu = cpu_seconds(child->pid()) - pub.subscriber_cpu_at_start_s;
   child->kill(SIGTERM);
   if (child->wait_for(std::chrono::seconds(60)) != 0)
@@ -278,7 +294,7 @@ json record_phase(const tp::Participant& p, const Settings& s, int round) {
                      {"record", "--domain", std::to_string(s.domain), "--output", stem + ".mcap", "--topics",
                       "ntvarm/joint_state"},
                      stem + ".out", stem + ".log");
-  const Published pub = publish(p, s.joints, s.seconds, s.messages, child->pid());
+  const Published pub = publish(p, s.joints, s.seconds, s.messages, child->pid(), "recorder");
   const double cpu = cpu_seconds(child->pid()) - pub.subscriber_cpu_at_start_s;
   child->kill(SIGINT);
   if (child->wait_for(std::chrono::seconds(120)) != 0) throw std::runtime_error("recorder failed: " + stem);
@@ -370,7 +386,7 @@ int replay_subscriber(unsigned domain, std::uint64_t expected, int priority, con
   if (priority > 0 && !enter_fifo(priority)) {
     throw std::runtime_error(std::string("SCHED_FIFO refused: ") + std::strerror(errno));
   }
-  tp::Participant p(domain, tp::loopback_config());
+  tp::Participant p(tp::Domain(domain, tp::loopback_config()), named(kReplaySubscriber));
   tp::Topic<ntvarm::msg::JointState> topic(p);
   tp::Reader<ntvarm::msg::JointState> reader(p, topic, stream_qos());
   tp::WaitSet ws(p);
@@ -424,8 +440,8 @@ json replay_phase(const Settings& s, const std::string& name, const std::string&
     return json{{"skipped", ntvarm::testing::read_file(stem + "_subscriber.log")}};
   }
   StallMonitor monitor(std::chrono::milliseconds(10));
-  std::vector<std::string> args{"play",   file, "--domain",       std::to_string(s.domain),
-                                "--rate", "1",  "--wait-readers", "20"};
+  std::vector<std::string> args{"play",   file, "--domain",   std::to_string(s.domain),
+                                "--rate", "1",  "--wait-for", kReplaySubscriber};
   args.insert(args.end(), player_args.begin(), player_args.end());
   auto player = start(s.bin + "/recorder", args, stem + "_play.out", stem + "_play.log");
   const int rc =

@@ -31,7 +31,7 @@ json run_robots(const RobotsOptions& o) {
     throw std::invalid_argument("--robots must be in 1.." + std::to_string((kMaxParticipants - 1) / 2));
   }
   fs::create_directories(o.dir);
-  const std::string dom = std::to_string(o.domain), n_robots = std::to_string(o.robots);
+  const std::string dom = std::to_string(o.domain);
   NodeStatusWatch watch(o.domain);
   NodeProcesses procs(o.dir);
   for (int r = 0; r < o.robots; ++r) {
@@ -44,11 +44,14 @@ json run_robots(const RobotsOptions& o) {
         {"--domain", dom, "--robot-id", std::to_string(r), "--name", "controller_" + std::to_string(r),
          "--config", config, "--mode", "lockstep", "--log-level", "warn"});
   }
+  std::string all_controllers;
+  for (int r = 0; r < o.robots; ++r)
+    all_controllers += (r ? ",controller_" : "controller_") + std::to_string(r);
   for (int r = 0; r < o.robots; ++r) {
-    // No --source: only the robot id keeps the other robots' commands out. Every plant waits for all the
-    // command writers, so the runs start together once discovery is complete. 16 busy processes on two
-    // CPUs (and the retransmission of a sample the loopback dropped) can hold a command back beyond the
-    // default 0.2 s lockstep timeout; a missed period would break the one-command-per-step check, so the
+    // No --source: only the robot id keeps the other robots' commands out. Every plant waits for every
+    // controller by name (READY, state reader, command writer), so the runs start together. 16 busy processes
+    // on two CPUs (and the retransmission of a sample the loopback dropped) can hold a command back beyond
+    // the default 0.2 s lockstep timeout; a missed period would break the one-command-per-step check, so the
     // timeout is 2 s.
     procs.start("plant_" + std::to_string(r), o.bin_dir + "/plant_node",
                 {"--domain",
@@ -65,8 +68,12 @@ json run_robots(const RobotsOptions& o) {
                  std::to_string(o.duration),
                  "--summary",
                  o.dir + "/plant_" + std::to_string(r) + ".json",
-                 "--expect-controllers",
-                 n_robots,
+                 "--peers",
+                 all_controllers,
+                 "--state-readers",
+                 all_controllers,
+                 "--command-writers",
+                 all_controllers,
                  "--lockstep-timeout",
                  "2",
                  "--log-level",

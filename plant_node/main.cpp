@@ -37,7 +37,6 @@ p::PlantOptions plant_options(const p::PlantNodeConfig& c) {
   o.hold_damping = s.hold_damping;
   o.lockstep_timeout = c.lockstep_timeout;
   o.start_timeout = c.start_timeout;
-  o.expect_controllers = static_cast<int>(c.expect_controllers);
   o.peers = c.peers;
   o.state_readers = c.state_readers;
   o.command_writers = c.command_writers;

@@ -127,8 +127,6 @@ int main(int argc, char** argv) {
   play->add_option("--spin-us", spin_us, "busy-wait this many µs before each message's time (precise timing)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  play->add_option("--wait-readers", po.wait_for_readers_s, "wait up to S seconds for subscribers first")
-      ->capture_default_str();
   play->add_flag("--lockstep", lockstep, "replay JointStates one at a time to a live controller");
   play->add_option("--output", lo.output, "--lockstep: commands received (.mcap or .csv)");
   play->add_option("--state-topic", lo.state_topic, "--lockstep: JointState topic")->capture_default_str();
@@ -160,8 +158,12 @@ int main(int argc, char** argv) {
   for (CLI::App* sub : {record, play}) ntvarm::add_identity_options(*sub, common);
   std::vector<std::string> wait_for;
   play->add_option("--wait-for", wait_for,
-                   "before the first message, wait for the readers of this node (repeatable; by the name its "
-                   "participant announces)");
+                   "before the first message, wait until every played channel's writer matched a reader of "
+                   "this node (repeatable; by the name its participant announces; NAME@REGEX: only on the "
+                   "channels whose topic matches REGEX)");
+  play->add_option("--wait-for-timeout", po.wait_for_timeout_s, "--wait-for: seconds to wait, then fail")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {

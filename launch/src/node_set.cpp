@@ -193,7 +193,6 @@ YAML::Node plant_file(const Scenario& s, const RunFiles& files, const std::vecto
   c.duration = s.duration;
   c.seed = s.seed;
   c.source = "controller";
-  c.expect_controllers = 1;
   // Step 0 waits for every loop peer's READY, then for this side's endpoints to match theirs (the
   // recorder's too when it records the states).
   c.peers = {"controller"};

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
@@ -76,16 +75,12 @@ PlantSummary Plant::run(const StopFlag& stop) {
 // matched theirs: the state writer their readers (a sample is kept for a reader only once the writer matched
 // it), the command reader their writers. Each peer checks its own side the same way before it says READY or
 // writes, so nothing needs a settle delay. On timeout the run starts anyway, in the safe hold, naming who
-// was missing.
+// was missing. The peers are always named (check_loop_peers): a count of matched endpoints, which any
+// observer satisfies, is never taken for them.
 void Plant::wait_for_peers(const StopFlag& stop) {
-  const auto timeout = to_ns(o_.start_timeout);
-  if (o_.peers.empty() && o_.state_readers.empty() && o_.command_writers.empty()) {
-    wait_for_any_controller(timeout);
-    return;
-  }
-  const auto until = Clock::now() + timeout;
+  const auto until = Clock::now() + to_ns(o_.start_timeout);
   const auto stopping = [&] { return stop.requested() || stop_requested_; };
-  if (!o_.peers.empty()) {
+  {
     node::PeerDirectory directory(bus_.participant);
     const std::string& run = o_.participant.run_id;
     auto next_note = Clock::now() + std::chrono::seconds(2);
@@ -117,23 +112,6 @@ void Plant::wait_for_peers(const StopFlag& stop) {
     return;
   }
   controllers_seen_ = true;
-}
-
-// A plant started by hand, its peers not named: some command writer, and as many state readers as command
-// writers (a count, which any observer satisfies; the launcher names the peers).
-void Plant::wait_for_any_controller(std::chrono::nanoseconds timeout) {
-  const int expected = std::max(1, o_.expect_controllers);
-  if (!bus_.command_reader.wait_for_writers(expected, timeout)) {
-    spdlog::warn("{}: fewer than {} command writers after {} s; starting anyway (safe hold)", o_.node_name,
-                 expected, o_.start_timeout);
-    return;
-  }
-  controllers_seen_ = true;
-  const auto until = Clock::now() + timeout;
-  while (bus_.state_writer.matched_readers() < bus_.command_reader.matched_writers() &&
-         Clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
 }
 
 // Returns whether the state went out (see write_state).

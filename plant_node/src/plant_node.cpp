@@ -17,7 +17,24 @@ ClockMode parse_clock_mode(const std::string& name) {
   throw std::invalid_argument("unknown plant mode '" + name + "' (lockstep, realtime)");
 }
 
+void check_loop_peers(const PlantOptions& o) {
+  std::string missing;
+  const auto need = [&](const std::vector<std::string>& names, const char* flag, const char* field) {
+    if (names.empty()) missing += (missing.empty() ? "" : ", ") + std::string(flag) + " (" + field + ")";
+  };
+  need(o.peers, "--peers", "peers");
+  need(o.state_readers, "--state-readers", "state_readers");
+  need(o.command_writers, "--command-writers", "command_writers");
+  if (missing.empty()) return;
+  throw std::invalid_argument(
+      o.node_name + ": name the loop's peers by node name: " + missing +
+      " not given (for example --peers controller --state-readers controller --command-writers controller, "
+      "as ntv launch names them in plant.yaml). Step 0 waits for those nodes by identity; a count of matched "
+      "endpoints would let an observer, a recorder say, stand for the controller");
+}
+
 PlantSummary run_plant(const PlantOptions& options) {
+  check_loop_peers(options);
   RealtimeGrant grant;
   if (options.mode == ClockMode::realtime) {
     // Before the participant exists, so DDS's receive threads inherit the scheduling class.

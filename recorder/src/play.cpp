@@ -134,6 +134,64 @@ struct Output {
   std::unique_ptr<tp::SerializedWriter> writer;
 };
 
+// One --wait-for NAME[@REGEX]: the node, and the played channels (topics matching REGEX as a whole; every
+// one without it) whose writers must have matched a reader of it.
+struct NamedReader {
+  std::string node, spec;
+  std::optional<std::regex> topics;
+};
+
+NamedReader parse_named_reader(const std::string& spec) {
+  NamedReader r;
+  r.spec = spec;
+  const auto at = spec.find('@');
+  r.node = spec.substr(0, at);
+  if (r.node.empty()) throw std::invalid_argument("--wait-for '" + spec + "': no node name");
+  if (at != std::string::npos) {
+    try {
+      r.topics.emplace(spec.substr(at + 1), std::regex::ECMAScript);
+    } catch (const std::regex_error& e) {
+      throw std::invalid_argument("--wait-for '" + spec + "': invalid regular expression (" + e.what() + ")");
+    }
+  }
+  return r;
+}
+
+// Before the first message, by identity: the writer of each played channel has matched a reader of every
+// named node (on the channels its @REGEX selects), never a count any other reader satisfies. A volatile
+// channel's writer sends nothing to a reader it has not matched yet, so each channel is checked on its own:
+// one channel matched says nothing of the next. Fails naming what is missing at the timeout.
+template <class Outputs>
+void wait_for_named_readers(const PlayOptions& o, const tp::Participant& participant, Outputs& outputs) {
+  std::vector<NamedReader> wanted;
+  for (const std::string& spec : o.wait_for) wanted.push_back(parse_named_reader(spec));
+  node::WriterNames names(participant);
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(o.wait_for_timeout_s));
+  for (;;) {
+    std::string missing;
+    for (const NamedReader& w : wanted) {
+      bool selected = false;
+      for (auto& [id, out] : outputs) {
+        const std::string& topic = out.writer->topic_name();
+        if (w.topics && !std::regex_match(topic, *w.topics)) continue;
+        selected = true;
+        if (node::unreached_nodes(*out.writer, names, {w.node}).empty()) continue;
+        missing += (missing.empty() ? "" : ", ") + ("'" + w.node + "' on '" + topic + "'");
+      }
+      if (!selected) {
+        throw std::invalid_argument("--wait-for '" + w.spec + "': no played channel is selected");
+      }
+    }
+    if (missing.empty()) return;
+    if (Clock::now() > until) {
+      throw std::runtime_error("play: no reader of " + missing + " after " +
+                               std::to_string(o.wait_for_timeout_s) + " s (--wait-for)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 }  // namespace
 
 PlaySummary play(const PlayOptions& o, RunControl& control) {
@@ -191,36 +249,7 @@ PlaySummary play(const PlayOptions& o, RunControl& control) {
     out.writer = std::make_unique<tp::SerializedWriter>(participant, *out.topic_entity, qos);
     outputs.emplace(id, std::move(out));
   }
-  if (!o.wait_for.empty()) {
-    // By identity: the named subscribers, not a count any other reader satisfies.
-    node::WriterNames names(participant);
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(o.wait_for_timeout_s));
-    for (;;) {
-      std::set<std::string> reached;
-      for (auto& [id, out] : outputs) {
-        for (const auto& guid : out.writer->matched_reader_participants())
-          reached.insert(names.participant_name(guid));
-      }
-      std::string missing;
-      for (const std::string& n : o.wait_for) {
-        if (reached.count(n) == 0) missing += (missing.empty() ? "" : ", ") + n;
-      }
-      if (missing.empty()) break;
-      if (Clock::now() > until) {
-        throw std::runtime_error("play: no reader of " + missing + " after " +
-                                 std::to_string(o.wait_for_timeout_s) + " s (--wait-for)");
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  } else if (o.wait_for_readers_s > 0.0) {
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(o.wait_for_readers_s));
-    for (auto& [id, out] : outputs) {
-      const auto left = std::max<Clock::duration>(Clock::duration::zero(), until - Clock::now());
-      out.writer->wait_for_readers(1, left);
-    }
-  }
+  if (!o.wait_for.empty() && !outputs.empty()) wait_for_named_readers(o, participant, outputs);
 
   Keyboard keyboard(control);
   if (o.start_paused) control.pause();

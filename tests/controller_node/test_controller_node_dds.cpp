@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/matched_endpoints.hpp"
 #include "../support/realtime_privilege.hpp"
 #include "child_process.hpp"
 #include "ntvarm/io/robots.hpp"
@@ -116,27 +117,12 @@ RunResult run_with_plant(int domain, const std::string& name, const std::string&
   node_args.insert(node_args.end(), extra_node_args.begin(), extra_node_args.end());
   ChildProcess node(node_args, domain, temp_path(name + ".node"));
   const std::string qd0 = std::to_string(std::numbers::pi);
-  std::vector<std::string> plant_args = {NTVARM_PLANT_NODE_BIN,
-                                         "--robot",
-                                         "thesis2link",
-                                         "--mode",
-                                         mode,
-                                         "--dt",
-                                         "0.001",
-                                         "--duration",
-                                         std::to_string(duration),
-                                         "--q0",
-                                         "1,1",
-                                         "--qd0",
-                                         qd0 + "," + qd0,
-                                         "--source",
-                                         "ctrl",
-                                         "--lockstep-timeout",
-                                         "5",
-                                         "--summary",
-                                         summary,
-                                         "--log-level",
-                                         "warn"};
+  std::vector<std::string> plant_args = {
+      NTVARM_PLANT_NODE_BIN, "--robot", "thesis2link", "--mode", mode, "--dt", "0.001", "--duration",
+      std::to_string(duration), "--q0", "1,1", "--qd0", qd0 + "," + qd0, "--source", "ctrl",
+      // The loop's peer by name, as the launcher names it.
+      "--peers", "ctrl", "--state-readers", "ctrl", "--command-writers", "ctrl", "--lockstep-timeout", "5",
+      "--summary", summary, "--log-level", "warn"};
   plant_args.insert(plant_args.end(), extra_plant_args.begin(), extra_plant_args.end());
   ChildProcess plant(plant_args, domain, temp_path(name + ".plant"));
   RunResult r;
@@ -469,7 +455,8 @@ class FakePlant {
   }
 
   bool wait_for_node() {
-    return command_reader_.wait_for_writers(1, seconds(30)) && state_writer_.wait_for_readers(1, seconds(30));
+    return ntvarm::testing::wait_for_matched_writers(command_reader_, 1, seconds(30)) &&
+           ntvarm::testing::wait_for_matched_readers(state_writer_, 1, seconds(30));
   }
 
   void publish_state(const tp::Writer<msg::JointState>& w, std::uint64_t k, Eigen::VectorXd q,

@@ -287,7 +287,9 @@ TEST(Faults, ControllerNoticesAKilledPlantAndSaysSo) {
                           {"-c", "exec bin/controller_node --domain " + d +
                                      " --controller pd_gravity --duration 600 --log-level info 2>&1"},
                           dir + "/controller.out");
-  ChildProcess plant("bin/plant_node", {"--domain", d, "--duration", "600", "--log-level", "warn"},
+  ChildProcess plant("bin/plant_node",
+                     {"--domain", d, "--duration", "600", "--peers", "controller", "--state-readers",
+                      "controller", "--command-writers", "controller", "--log-level", "warn"},
                      dir + "/plant.out");
   std::this_thread::sleep_for(std::chrono::seconds(3));
   ASSERT_TRUE(plant.running());

@@ -83,10 +83,14 @@ TEST(MultiRobot, EightArmsInOneDomainEachHoldItsOwnSetPoint) {
                                  "--config", config, "--mode", "lockstep", "--log-level", "warn"},
         dir + "/controller_" + id + ".out"));
   }
+  // No --source filter: the robot id is all that keeps the other arms' commands out. Every plant waits for
+  // every controller by name (its READY, its state reader, its command writer), so the arms run at the same
+  // time and no arm starts before its own controller is there.
+  std::string all_controllers;
+  for (int r = 0; r < kRobots; ++r)
+    all_controllers += (r ? ",controller_" : "controller_") + std::to_string(r);
   for (int r = 0; r < kRobots; ++r) {
     const std::string id = std::to_string(r);
-    // No --source filter: the robot id is all that keeps the other arms' commands out. Every plant waits for
-    // all the command writers, so the arms run at the same time.
     plants.push_back(std::make_unique<ChildProcess>("bin/plant_node",
                                                     std::vector<std::string>{"--domain",
                                                                              domain,
@@ -100,8 +104,12 @@ TEST(MultiRobot, EightArmsInOneDomainEachHoldItsOwnSetPoint) {
                                                                              "0.002",
                                                                              "--duration",
                                                                              "3",
-                                                                             "--expect-controllers",
-                                                                             std::to_string(kRobots),
+                                                                             "--peers",
+                                                                             all_controllers,
+                                                                             "--state-readers",
+                                                                             all_controllers,
+                                                                             "--command-writers",
+                                                                             all_controllers,
                                                                              "--lockstep-timeout",
                                                                              "2",
                                                                              "--summary",

@@ -56,6 +56,7 @@ ip netns exec "$B" env CYCLONEDDS_URI="file://$dir/b.xml" "$bin/controller_node"
 ctrl=$!
 ip netns exec "$A" env CYCLONEDDS_URI="file://$dir/a.xml" "$bin/plant_node" --no-loopback --domain 3 \
   --mode lockstep --dt 0.002 --duration 2 --source controller --summary "$dir/plant.json" --start-timeout 20 \
+  --peers controller --state-readers controller --command-writers controller \
   > "$dir/plant.out" 2>&1 || fail "the plant failed"
 wait "$ctrl" || fail "the controller failed"
 

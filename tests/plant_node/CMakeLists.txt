@@ -2,7 +2,7 @@
 find_package(nlohmann_json REQUIRED)
 
 ntvarm_add_test(test_plant_node plant SOURCES test_plant_node_dds.cpp
-                LIBS ntvarm_transport nlohmann_json::nlohmann_json TIMEOUT 300)
+                LIBS ntvarm_transport ntvarm_node_bus nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(test_plant_node plant_node ntvarm_pd_peer)
 
 ntvarm_add_test(test_plant_logic plant SOURCES test_plant_logic.cpp LIBS ntvarm_plant)

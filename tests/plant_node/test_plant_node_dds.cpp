@@ -5,9 +5,11 @@
 #include <cstring>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "../support/child_process.hpp"
 #include "../support/realtime_privilege.hpp"
+#include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm {
@@ -25,9 +27,12 @@ json run_plant_with_peer(const std::vector<std::string>& plant_args,
                          const std::vector<std::string>& peer_args, const std::string& name) {
   const std::string dir = testing::scratch_dir(name);
   const std::string domain = domain_arg();
-  std::vector<std::string> pa{"--domain", domain, "--summary", dir + "/summary.json", "--log-level", "warn"};
+  // Each waits for the other by name, as the launcher's nodes do.
+  std::vector<std::string> pa{"--domain",          domain,    "--summary",       dir + "/summary.json",
+                              "--peers",           "pd_peer", "--state-readers", "pd_peer",
+                              "--command-writers", "pd_peer", "--log-level",     "warn"};
   pa.insert(pa.end(), plant_args.begin(), plant_args.end());
-  std::vector<std::string> ca{"--domain", domain};
+  std::vector<std::string> ca{"--domain", domain, "--command-readers", "plant"};
   ca.insert(ca.end(), peer_args.begin(), peer_args.end());
   ChildProcess plant("bin/plant_node", pa, dir + "/plant.out");
   ChildProcess peer("bin/ntvarm_pd_peer", ca, dir + "/peer.out");
@@ -52,15 +57,14 @@ TEST(PlantNode, PdGravityHoldsSetPoint) {
   EXPECT_NEAR(s["final_qd"][0].get<double>(), 0.0, 1e-3);
 }
 
-// Hash of every joint state seen on the bus, bit for bit.
+// Hash of every joint state seen on the bus, bit for bit. Its participant announces the node name
+// "state_recorder", so a plant can name it among its state readers and wait for it by identity.
 class StateRecorder {
  public:
   explicit StateRecorder(std::uint32_t domain)
-      : participant_(domain, tp::loopback_config()),
+      : participant_(tp::Domain(domain, tp::loopback_config()), named("state_recorder")),
         topic_(participant_),
         reader_(participant_, topic_, tp::QosProfile::keep_all()) {}
-  // True once this reader has matched a state writer (the plant): from then on it gets every state.
-  bool wait_for_plant(std::chrono::seconds timeout) const { return reader_.wait_for_writers(1, timeout); }
   void drain() {
     reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo&) {
       // The plant writes state 0 again, unchanged, until a controller answers it (its start handshake); the
@@ -77,6 +81,11 @@ class StateRecorder {
   std::uint64_t count() const { return count_; }
 
  private:
+  static tp::ParticipantSettings named(const std::string& name) {
+    tp::ParticipantSettings settings;
+    settings.node_name = name;
+    return settings;
+  }
   static std::uint64_t bits(double v) {
     std::uint64_t b;
     std::memcpy(&b, &v, sizeof b);
@@ -99,12 +108,13 @@ std::pair<std::uint64_t, std::uint64_t> recorded_run(const std::string& name, co
        "--noise-q", "0.01", "--noise-qd", "0.01", "--seed", seed, "--summary", dir + "/summary.json",
        // Repeatability is the property here, not the timeout: on a loaded machine a process can stall
        // longer than the default 0.2 s.
-       "--lockstep-timeout", "5", "--log-level", "warn"},
+       "--lockstep-timeout", "5",
+       // Step 0 waits until the state writer matched the recorder's reader too, so state 0 reaches it.
+       "--peers", "pd_peer", "--state-readers", "pd_peer,state_recorder", "--command-writers", "pd_peer",
+       "--log-level", "warn"},
       dir + "/plant.out");
-  // The plant steps only once a controller is there; before that the recorder must have matched the plant's
-  // state writer on its own side, or it could miss state 0.
-  EXPECT_TRUE(recorder.wait_for_plant(std::chrono::seconds(30)));
-  ChildProcess peer("bin/ntvarm_pd_peer", {"--domain", std::to_string(domain), "--setpoint", "1,1"},
+  ChildProcess peer("bin/ntvarm_pd_peer",
+                    {"--domain", std::to_string(domain), "--setpoint", "1,1", "--command-readers", "plant"},
                     dir + "/peer.out");
   const auto end = std::chrono::steady_clock::now() + kRunTimeout;
   while (plant.running() && std::chrono::steady_clock::now() < end) {
@@ -261,6 +271,76 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
   // Gravity compensation + damping kept the arm near where it was; the second controller brought it back.
   EXPECT_NEAR(s["final_q"][0].get<double>(), 0.4, 1e-2);
   EXPECT_NEAR(s["final_q"][1].get<double>(), 0.3, 1e-2);
+}
+
+TEST(PlantNode, RefusesToStartWithoutItsLoopPeersNamed) {
+  const std::string dir = testing::scratch_dir("no_peers");
+  const std::string domain = domain_arg();
+  // Through a shell, for its log (stderr) in the output file.
+  ChildProcess none("/bin/sh", {"-c", "exec bin/plant_node --domain " + domain + " --duration 1 2>&1"},
+                    dir + "/none.out");
+  ASSERT_EQ(none.wait_for(std::chrono::seconds(30)), 2) << "a plant without peers must be refused";
+  const std::string out = testing::read_file(dir + "/none.out");
+  for (const char* named :
+       {"--peers (peers)", "--state-readers (state_readers)", "--command-writers (command_writers)"})
+    EXPECT_NE(out.find(named), std::string::npos) << named << ": " << out;
+  // Only the missing ones are named.
+  ChildProcess some("/bin/sh",
+                    {"-c", "exec bin/plant_node --domain " + domain + " --duration 1 --peers ctrl 2>&1"},
+                    dir + "/some.out");
+  ASSERT_EQ(some.wait_for(std::chrono::seconds(30)), 2);
+  const std::string partly = testing::read_file(dir + "/some.out");
+  EXPECT_EQ(partly.find("--peers (peers)"), std::string::npos) << partly;
+  EXPECT_NE(partly.find("--state-readers (state_readers)"), std::string::npos) << partly;
+}
+
+// An observer on the bus as a recorder (or a tool) is: announced and READY, reading the states and holding a
+// command writer. It matches the plant's state writer and command reader, but it is not the peer the plant
+// named: no state goes out until the named controller is there, and then the run is the controller's.
+TEST(PlantNode, NamedPeersAreWaitedForWhileOnlyAnObserverMatched) {
+  const std::string dir = testing::scratch_dir("observer_only");
+  const std::uint32_t domain = tp::test_domain_id();
+  tp::ParticipantSettings as_recorder;
+  as_recorder.node_name = "recorder";
+  tp::Participant observer(tp::Domain(domain, tp::loopback_config()), as_recorder);
+  tp::Topic<msg::JointState> state_topic(observer);
+  tp::Topic<msg::JointCommand> command_topic(observer);
+  tp::Topic<msg::NodeStatus> node_topic(observer);
+  tp::Reader<msg::JointState> states(observer, state_topic, tp::QosProfile::keep_all());
+  tp::Writer<msg::JointCommand> commands(observer, command_topic, tp::QosProfile::keep_all());
+  NodeStatusWriter status(observer, node_topic, "recorder", "recorder");
+  std::uint64_t failures = 0;
+  status.publish(ntvarm_msg_NODE_READY, 0, "recording", failures);
+
+  ChildProcess plant("bin/plant_node",
+                     {"--domain", std::to_string(domain), "--duration", "0.5", "--q0", "0.5,0.5", "--peers",
+                      "pd_peer,recorder", "--state-readers", "pd_peer,recorder", "--command-writers",
+                      "pd_peer", "--summary", dir + "/summary.json", "--log-level", "warn"},
+                     dir + "/plant.out");
+  // The observer's endpoints match the plant's within well under a second on loopback (discovery is tens of
+  // milliseconds here); 3 s of silence is not a slow start.
+  const auto quiet_until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  std::size_t seen = 0;
+  while (std::chrono::steady_clock::now() < quiet_until) {
+    seen += states.take_each([](const msg::JointState&, const tp::SampleInfo&) {});
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_GT(states.matched_writers(), 0) << "the observer matched the plant's state writer";
+  EXPECT_GT(commands.matched_readers(), 0) << "the plant's command reader matched the observer's writer";
+  EXPECT_EQ(seen, 0u) << "the plant started on an observer's match";
+  ASSERT_TRUE(plant.running());
+
+  ChildProcess peer(
+      "bin/ntvarm_pd_peer",
+      {"--domain", std::to_string(domain), "--setpoint", "0.5,0.5", "--command-readers", "plant"},
+      dir + "/peer.out");
+  ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
+  peer.kill(SIGTERM);
+  peer.wait_for(std::chrono::seconds(5));
+  const json s = json::parse(testing::read_file(dir + "/summary.json"));
+  EXPECT_EQ(s["steps"], 500);
+  EXPECT_EQ(s["commands_applied"], 500) << "every step answered by the named controller";
+  EXPECT_EQ(s["hold_engagements"], 0);
 }
 
 }  // namespace

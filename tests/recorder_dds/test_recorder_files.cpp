@@ -72,11 +72,12 @@ TEST(RecorderFiles, PlayedFileIsRecordedAgainByteForByteWithItsQos) {
                                "lz4", "--no-default-topics", "--topics", "ntvarm/(joint_state|node_status)"},
                               dir);
   ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));
-  // The player waits for readers; the recorder creates them once it discovers the player's writers.
+  // The player waits for the recorder's readers (by its name) on the two channels it records; the recorder
+  // creates them once it discovers the player's writers. The commands are played too, for its filter.
   std::string out;
-  const int rc = testing::run_recorder(
-      {"play", dir + "/in.mcap", "--domain", domain, "--rate", "0", "--wait-readers", "5"}, dir, "play",
-      &out);
+  const int rc = testing::run_recorder({"play", dir + "/in.mcap", "--domain", domain, "--rate", "0",
+                                        "--wait-for", "recorder@ntvarm/(joint_state|node_status)"},
+                                       dir, "play", &out);
   EXPECT_EQ(rc, 0) << out << testing::read_file(dir + "/play.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   recorder->kill(SIGTERM);
@@ -115,11 +116,10 @@ TEST(RecorderFiles, PlayAtRecordedRateTakesTheRecordedTime) {
   const std::string domain = std::to_string(tp::test_domain_id());
   for (const double rate : {1.0, 2.0}) {
     std::string out;
-    ASSERT_EQ(
-        testing::run_recorder({"play", dir + "/in.mcap", "--domain", domain, "--rate", std::to_string(rate),
-                               "--wait-readers", "0", "--topics", "ntvarm/joint_state"},
-                              dir, "rate", &out),
-        0)
+    ASSERT_EQ(testing::run_recorder({"play", dir + "/in.mcap", "--domain", domain, "--rate",
+                                     std::to_string(rate), "--topics", "ntvarm/joint_state"},
+                                    dir, "rate", &out),
+              0)
         << out;
     std::smatch wall_match;
     ASSERT_TRUE(std::regex_search(out, wall_match, std::regex("\"wall_time_s\":\\s*([-0-9.eE+]+)"))) << out;

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <regex>
 
+#include "../support/matched_endpoints.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "recorder_harness.hpp"
 #include "synthetic_recording.hpp"
@@ -47,7 +48,9 @@ class Subscriber {
     }
     return true;
   }
-  bool wait_for_writer(std::chrono::seconds timeout) { return reader_.wait_for_writers(1, timeout); }
+  bool wait_for_writer(std::chrono::seconds timeout) {
+    return ntvarm::testing::wait_for_matched_writers(reader_, 1, timeout);
+  }
 
   std::vector<std::uint64_t> received;  // the step field of each sample, in arrival order
 
@@ -56,14 +59,22 @@ class Subscriber {
   tp::Reader<T> reader_;
 };
 
+// The subscribers' participant announces the node name "subscriber": the player waits for its readers by
+// that name (--wait-for) on every channel it plays.
+tp::ParticipantSettings subscriber_settings() {
+  tp::ParticipantSettings settings;
+  settings.node_name = "subscriber";
+  return settings;
+}
+
 struct PlayTest : ::testing::Test {
   PlayTest()
       : domain(tp::test_domain_id()),
-        participant(domain, tp::loopback_config()),
+        participant(tp::Domain(domain, tp::loopback_config()), subscriber_settings()),
         dir(testing::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name())) {}
   std::vector<std::string> play_args(std::vector<std::string> extra) const {
-    std::vector<std::string> args{
-        "play", dir + "/in.mcap", "--domain", std::to_string(domain), "--wait-readers", "10"};
+    std::vector<std::string> args{"play",       dir + "/in.mcap", "--domain", std::to_string(domain),
+                                  "--wait-for", "subscriber"};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -231,6 +242,46 @@ TEST_F(PlayTest, RealtimePriorityAndSpinPlayEverySampleInOrder) {
   ASSERT_EQ(rc, 0) << log;
   ASSERT_TRUE(states.wait_for(200, std::chrono::seconds(5))) << out;
   for (std::size_t i = 0; i < states.received.size(); ++i) ASSERT_EQ(states.received[i], i);
+}
+
+// --wait-for waits by name on each played channel: a subscriber that reads the states only does not let
+// the commands go out to nobody (a wait satisfied by one channel's match would), and a named node that is not
+// there fails the player, naming what is missing, instead of a count any reader satisfies.
+TEST_F(PlayTest, WaitForNeedsTheNamedReaderOnEveryPlayedChannel) {
+  testing::write_file(dir + "/in.mcap");  // 200 states, 3 node statuses, 5 commands
+  Subscriber<msg::JointState> states(participant, "ntvarm/joint_state");
+  const std::vector<std::string> both = {
+      "--rate", "0", "--topics", "ntvarm/joint_(state|command)", "--wait-for-timeout", "2"};
+  std::vector<std::string> args = play_args(both);
+  EXPECT_EQ(testing::run_recorder(args, dir, "play_states_only"), 2);
+  const std::string log = testing::read_file(dir + "/play_states_only.log");
+  EXPECT_NE(log.find("no reader of 'subscriber' on 'ntvarm/joint_command'"), std::string::npos) << log;
+  EXPECT_EQ(log.find("on 'ntvarm/joint_state'"), std::string::npos) << "the states' reader matched: " << log;
+  EXPECT_EQ(states.poll(), 0u) << "nothing is played before every named reader matched";
+
+  // Restricted to the channels it reads (NAME@REGEX), it plays everything, the states all received.
+  args.insert(args.end(), {"--wait-for", "nobody@ntvarm/none"});
+  EXPECT_EQ(testing::run_recorder(args, dir, "play_no_channel"), 2);
+  EXPECT_NE(testing::read_file(dir + "/play_no_channel.log").find("no played channel is selected"),
+            std::string::npos);
+  std::string out;
+  std::vector<std::string> restricted{"play",       dir + "/in.mcap",
+                                      "--domain",   std::to_string(domain),
+                                      "--wait-for", "subscriber@ntvarm/joint_state"};
+  restricted.insert(restricted.end(), both.begin(), both.end());
+  ASSERT_EQ(testing::run_recorder(restricted, dir, "play", &out), 0) << testing::read_file(dir + "/play.log");
+  EXPECT_TRUE(states.wait_for(200, std::chrono::seconds(5))) << states.received.size();
+  for (std::size_t i = 0; i < states.received.size(); ++i) ASSERT_EQ(states.received[i], i);
+  EXPECT_EQ(json_count(out, "published"), 205u) << out;
+
+  // A node that is not there: the player fails at the timeout, naming it.
+  std::vector<std::string> absent{"play",       dir + "/in.mcap", "--domain", std::to_string(domain),
+                                  "--wait-for", "nobody"};
+  absent.insert(absent.end(), both.begin(), both.end());
+  EXPECT_EQ(testing::run_recorder(absent, dir, "play_absent"), 2);
+  EXPECT_NE(testing::read_file(dir + "/play_absent.log").find("no reader of 'nobody' on 'ntvarm/joint_"),
+            std::string::npos)
+      << testing::read_file(dir + "/play_absent.log");
 }
 
 }  // namespace

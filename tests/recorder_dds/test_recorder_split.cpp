@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ntvarm/mcap/reader.hpp"
+#include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "recorder_harness.hpp"
 
@@ -31,8 +32,14 @@ TEST(RecorderSplit, SplitDurationStartsANewFileEveryDurationOfLogTime) {
   constexpr std::uint64_t kCount = 420;
   const tp::Topic<msg::JointState> topic(participant);
   const tp::Writer<msg::JointState> writer(participant, topic, tp::QosProfile::keep_all());
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(20)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the recorder discovers the writer too
+  // By name: once this writer matched the recorder's reader it keeps every sample for it (even one written
+  // before the reader matched the writer on its side).
+  node::WriterNames names(participant);
+  const auto give_up = Clock::now() + std::chrono::seconds(20);
+  while (!node::unreached_nodes(writer, names, {"recorder"}).empty()) {
+    ASSERT_LT(Clock::now(), give_up) << "the recorder's reader did not match";
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   tp::Sample<msg::JointState> s;
   tp::assign_joints(s->q, Eigen::Vector2d(0.1, 0.2), "q");
   auto next = Clock::now();

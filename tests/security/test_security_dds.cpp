@@ -59,25 +59,15 @@ RunResult run(const std::string& name, const std::string& security_dir, const st
   }
   std::vector<std::string> security;
   if (!security_dir.empty()) security = {"--security", security_dir};
-  std::vector<std::string> pa = {"--domain",
-                                 domain,
-                                 "--name",
-                                 "plant",
-                                 "--source",
-                                 "controller",
-                                 "--duration",
-                                 "3",
-                                 "--q0",
-                                 "0.2,-0.3",
-                                 "--lockstep-timeout",
-                                 "5",
-                                 "--summary",
-                                 dir + "/plant.json",
-                                 "--log-level",
+  std::vector<std::string> pa = {"--domain", domain, "--name", "plant", "--source", "controller",
+                                 // The loop's peer by name (a rogue's endpoints never stand for it).
+                                 "--peers", "controller", "--state-readers", "controller",
+                                 "--command-writers", "controller", "--duration", "3", "--q0", "0.2,-0.3",
+                                 "--lockstep-timeout", "5", "--summary", dir + "/plant.json", "--log-level",
                                  "warn"};
   pa.insert(pa.end(), security.begin(), security.end());
-  std::vector<std::string> ca = {"--domain", domain, "--source", "controller", "--setpoint",
-                                 "0.7,0.4",  "--kp", "400",      "--kd",       "80"};
+  std::vector<std::string> ca = {"--domain", domain, "--source", "controller", "--setpoint",        "0.7,0.4",
+                                 "--kp",     "400",  "--kd",     "80",         "--command-readers", "plant"};
   ca.insert(ca.end(), security.begin(), security.end());
   ChildProcess plant("bin/plant_node", pa, dir + "/plant.out");
   ChildProcess controller("bin/ntvarm_pd_peer", ca, dir + "/controller.out");

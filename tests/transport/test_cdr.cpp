@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -17,7 +18,7 @@ TEST(Cdr, TakeSerializedMatchesSerializeAndDecodes) {
   Reader<msg::JointState> reader(participant, topic);
   WaitSet waitset(participant);
   waitset.attach(reader, 0);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(2)));
 
   Sample<msg::JointState> state;
   testing::fill(*state, 3);

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -16,13 +17,13 @@ TEST(Discovery, MatchedCountsFollowReaders) {
   Topic<msg::PlantStatus> topic(participant, testing::unique_topic("matched"));
   Writer<msg::PlantStatus> writer(participant, topic);
   EXPECT_EQ(writer.matched_readers(), 0);
-  EXPECT_FALSE(writer.wait_for_readers(1, milliseconds(50)));
+  EXPECT_FALSE(ntvarm::testing::wait_for_matched_readers(writer, 1, milliseconds(50)));
   {
     Reader<msg::PlantStatus> a(participant, topic);
     Reader<msg::PlantStatus> b(participant, topic);
-    EXPECT_TRUE(writer.wait_for_readers(2, std::chrono::seconds(2)));
+    EXPECT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 2, std::chrono::seconds(2)));
     EXPECT_EQ(writer.matched_readers(), 2);
-    EXPECT_TRUE(a.wait_for_writers(1, std::chrono::seconds(2)));
+    EXPECT_TRUE(ntvarm::testing::wait_for_matched_writers(a, 1, std::chrono::seconds(2)));
     EXPECT_EQ(a.matched_writers(), 1);
   }
   // Deleting the readers unmatches them.
@@ -37,9 +38,9 @@ TEST(Discovery, PartitionsSeparateTraffic) {
   Reader<msg::JointState> same(participant, topic,
                                QosProfile::reliable().in_partitions({"robot1", "robot0"}));
   Reader<msg::JointState> default_partition(participant, topic);
-  EXPECT_TRUE(same.wait_for_writers(1, std::chrono::seconds(2)));
+  EXPECT_TRUE(ntvarm::testing::wait_for_matched_writers(same, 1, std::chrono::seconds(2)));
   // Matching happens together for all local readers; allow extra time before concluding "never".
-  EXPECT_FALSE(other.wait_for_writers(1, milliseconds(200)));
+  EXPECT_FALSE(ntvarm::testing::wait_for_matched_writers(other, 1, milliseconds(200)));
   EXPECT_EQ(default_partition.matched_writers(), 0);
   EXPECT_EQ(writer.matched_readers(), 1);
 
@@ -58,8 +59,8 @@ TEST(Discovery, IncompatibleReliabilityDoesNotMatch) {
   Writer<msg::JointCommand> writer(participant, topic, QosProfile::best_effort());
   Reader<msg::JointCommand> strict(participant, topic, QosProfile::reliable());
   Reader<msg::JointCommand> lenient(participant, topic, QosProfile::best_effort());
-  EXPECT_TRUE(lenient.wait_for_writers(1, std::chrono::seconds(2)));
-  EXPECT_FALSE(strict.wait_for_writers(1, milliseconds(200)));
+  EXPECT_TRUE(ntvarm::testing::wait_for_matched_writers(lenient, 1, std::chrono::seconds(2)));
+  EXPECT_FALSE(ntvarm::testing::wait_for_matched_writers(strict, 1, milliseconds(200)));
 }
 
 TEST(Discovery, LatchedSampleReachesALateReader) {
@@ -82,7 +83,7 @@ TEST(Discovery, LatchedSampleReachesALateReader) {
   EXPECT_TRUE(late.take().empty());
 
   Reader<msg::ControllerStatus> volatile_reader(participant, topic, QosProfile::reliable());
-  EXPECT_TRUE(volatile_reader.wait_for_writers(1, std::chrono::seconds(2)));
+  EXPECT_TRUE(ntvarm::testing::wait_for_matched_writers(volatile_reader, 1, std::chrono::seconds(2)));
   EXPECT_TRUE(volatile_reader.take().empty());
 }
 

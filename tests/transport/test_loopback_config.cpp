@@ -9,6 +9,7 @@
 
 #include <cerrno>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -58,7 +59,7 @@ TEST(LoopbackConfig, TwelveParticipantsFitOnOneDomain) {
   Writer<msg::NodeStatus> writer(participants.front(), topic);
   Topic<msg::NodeStatus> last_topic(participants.back(), testing::unique_topic("twelve"));
   Reader<msg::NodeStatus> reader(participants.back(), last_topic);
-  EXPECT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(3)));
+  EXPECT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(3)));
 }
 
 TEST(LoopbackConfig, DomainErrorsAreReported) {

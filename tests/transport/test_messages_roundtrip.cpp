@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -34,7 +35,7 @@ TYPED_TEST(MessageRoundTrip, EveryMemberArrivesUnchanged) {
   Reader<T> reader(participant, topic, QosProfile::keep_all());
   WaitSet waitset(participant);
   waitset.attach(reader, 0);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(2)));
 
   // Three instances (different keys), so keep-last semantics cannot drop any.
   std::vector<std::string> sent;
@@ -68,7 +69,7 @@ TEST(MessageRoundTrip, JointStateValuesAreBitExact) {
   Reader<msg::JointState> reader(participant, topic);
   WaitSet waitset(participant);
   waitset.attach(reader, 7);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(2)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(2)));
 
   Sample<msg::JointState> state;
   fill(*state, 4);

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/matched_endpoints.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::transport::testing {
@@ -33,7 +34,9 @@ struct SelfLoop {
         waitset(participant) {
     waitset.attach(reader, 0);
   }
-  bool matched() const { return writer.wait_for_readers(1, std::chrono::seconds(2)); }
+  bool matched() const {
+    return ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(2));
+  }
 
   Participant participant;
   Topic<T> topic;

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -43,7 +44,7 @@ TEST(TopicRemap, RemappedWriterReachesReaderOfTheTargetName) {
   Writer<msg::JointState> writer(remapped, writer_topic);
   Reader<msg::JointState> reader(plain, reader_topic);
   Reader<msg::JointState> unmapped(plain, unmapped_topic);
-  ASSERT_TRUE(reader.wait_for_writers(1, std::chrono::seconds(2)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_writers(reader, 1, std::chrono::seconds(2)));
   Sample<msg::JointState> s;
   testing::fill(*s, 3);
   writer.write(s);

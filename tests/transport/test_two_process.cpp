@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -61,8 +62,9 @@ TEST(TwoProcess, LockstepRoundTrip) {
   const pid_t pid = start_echo_peer(domain, state_topic, command_topic, count);
   ASSERT_GE(pid, 0);
 
-  const bool discovered = state_writer.wait_for_readers(1, std::chrono::seconds(4)) &&
-                          command_reader.wait_for_writers(1, std::chrono::seconds(4));
+  const bool discovered =
+      ntvarm::testing::wait_for_matched_readers(state_writer, 1, std::chrono::seconds(4)) &&
+      ntvarm::testing::wait_for_matched_writers(command_reader, 1, std::chrono::seconds(4));
   if (!discovered) {
     reap(pid, milliseconds(0));
     FAIL() << "the peer process was not discovered within 4 s";
@@ -114,7 +116,7 @@ TEST(TwoProcess, ObserverStartedFirstIsDiscoveredAtOnce) {
   const pid_t pid = start_echo_peer(domain, state_topic, command_topic, "1");
   ASSERT_GE(pid, 0);
   const auto start = std::chrono::steady_clock::now();
-  const bool discovered = writer.wait_for_readers(1, std::chrono::seconds(3));
+  const bool discovered = ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(3));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reap(pid, milliseconds(0));
   EXPECT_TRUE(discovered) << "the peer started after the observer was not discovered within 3 s";
@@ -133,7 +135,7 @@ TEST(TwoProcess, TryWriteCountsWhatAStoppedReaderHoldsUp) {
   Writer<msg::JointState> writer(participant, states, QosProfile::keep_all());
   const pid_t pid = start_echo_peer(domain, state_topic, command_topic, "1000000");
   ASSERT_GE(pid, 0);
-  if (!writer.wait_for_readers(1, std::chrono::seconds(4))) {
+  if (!ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(4))) {
     reap(pid, milliseconds(0));
     FAIL() << "the peer process was not discovered within 4 s";
   }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <thread>
 
+#include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -43,7 +44,7 @@ TEST(WaitSet, ReportsTheReaderWithData) {
   waitset.attach(command_reader, 2);
   EXPECT_THROW(waitset.attach(state_reader, 2), std::invalid_argument);
   EXPECT_THROW(waitset.attach(state_reader, -4), std::invalid_argument);
-  ASSERT_TRUE(command_writer.wait_for_readers(1, std::chrono::seconds(2)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(command_writer, 1, std::chrono::seconds(2)));
 
   Sample<msg::JointCommand> c;
   testing::fill(*c, 1);
@@ -90,7 +91,7 @@ TEST(DataListener, TakesAsSamplesArriveAndStopsWhenRemoved) {
       step_sum += s.step;
     });
   });
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(3)));
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(3)));
   Sample<msg::JointState> state;
   for (std::uint64_t k = 1; k <= 10; ++k) {
     state->step = k;

@@ -6,7 +6,6 @@
 #include "dds_qos.hpp"
 #include "matched_participants.hpp"
 #include "ntvarm/transport/error.hpp"
-#include "poll_until.hpp"
 
 namespace ntvarm::transport {
 
@@ -114,10 +113,6 @@ std::int32_t ReaderBase::matched_writers() const {
   check_return(dds_get_subscription_matched_status(reader_->entity(), &status),
                "get_subscription_matched_status on '" + topic_name_ + "'");
   return static_cast<std::int32_t>(status.current_count);
-}
-
-bool ReaderBase::wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const {
-  return detail::poll_until([&] { return matched_writers() >= count; }, timeout);
 }
 
 }  // namespace ntvarm::transport

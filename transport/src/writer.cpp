@@ -5,7 +5,6 @@
 #include "dds_qos.hpp"
 #include "matched_participants.hpp"
 #include "ntvarm/transport/error.hpp"
-#include "poll_until.hpp"
 
 namespace ntvarm::transport {
 
@@ -47,10 +46,6 @@ std::int32_t WriterBase::matched_readers() const {
   check_return(dds_get_publication_matched_status(writer_->entity(), &status),
                "get_publication_matched_status on '" + topic_name_ + "'");
   return static_cast<std::int32_t>(status.current_count);
-}
-
-bool WriterBase::wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const {
-  return detail::poll_until([&] { return matched_readers() >= count; }, timeout);
 }
 
 std::vector<std::array<std::uint8_t, 16>> WriterBase::matched_reader_participants() const {

@@ -41,7 +41,6 @@ class Plant {
 
   // plant.cpp
   void wait_for_peers(const StopFlag& stop);
-  void wait_for_any_controller(std::chrono::nanoseconds timeout);
   bool publish_state();  // prepare_state and write_state
   void prepare_state();
   bool write_state();

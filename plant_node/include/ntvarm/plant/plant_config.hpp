@@ -97,7 +97,6 @@ struct PlantNodeConfig {
   std::uint64_t seed = 1;
   std::string source;
   std::vector<std::string> command_relays{"wire"};
-  std::uint64_t expect_controllers = 1;
   double lockstep_timeout = 0.2;
   double start_timeout = 30.0;
   std::vector<std::string> peers, state_readers, command_writers;
@@ -124,15 +123,16 @@ struct PlantNodeConfig {
     a->Visit(NTVARM_FIELD(seed).doc("measurement noise seed"));
     a->Visit(NTVARM_FIELD(source).doc("accept commands only from this source (empty: any)"));
     a->Visit(NTVARM_FIELD(command_relays).doc("node names that may relay the selected source's commands"));
-    a->Visit(NTVARM_FIELD(expect_controllers)
-                 .doc("with no peers named: command writers (of any node) to wait for before step 0"));
     a->Visit(NTVARM_FIELD(lockstep_timeout).doc("wall time to wait for one command").unit("s").positive());
     a->Visit(NTVARM_FIELD(start_timeout).doc("wall time to wait for the peers").unit("s").non_negative());
-    a->Visit(NTVARM_FIELD(peers).doc("before step 0, wait for these nodes' NodeStatus READY (by name)"));
+    a->Visit(
+        NTVARM_FIELD(peers).doc("required: before step 0, wait for these nodes' NodeStatus READY (by name)"));
     a->Visit(NTVARM_FIELD(state_readers)
-                 .doc("before step 0, wait until the state writer matched these nodes' readers (by name)"));
+                 .doc("required: before step 0, wait until the state writer matched these nodes' readers (by "
+                      "name)"));
     a->Visit(NTVARM_FIELD(command_writers)
-                 .doc("before step 0, wait until the command reader matched these nodes' writers (by name)"));
+                 .doc("required: before step 0, wait until the command reader matched these nodes' writers "
+                      "(by name)"));
     a->Visit(NTVARM_FIELD(status_every).doc("steps between status samples").unit("steps").min(1));
     a->Visit(
         NTVARM_FIELD(realtime_priority)

@@ -49,10 +49,9 @@ struct PlantOptions {
   double start_timeout = 30.0;    // s to wait for the peers before step 0
   // Before step 0, by identity (node names): the peers whose NodeStatus must say READY in this run, the
   // nodes whose state readers the state writer must have matched, and those whose command writers the
-  // command reader must have matched (both checked on this side: see PeerMatches). With none named (a
-  // plant started by hand), it waits for expect_controllers command writers of any node.
+  // command reader must have matched (both checked on this side: see PeerMatches). All three are required
+  // (check_loop_peers): there is no count-based start.
   std::vector<std::string> peers, state_readers, command_writers;
-  int expect_controllers = 1;
   int status_every = 100;  // steps between PlantStatus samples
   // Realtime mode only: SCHED_FIFO priority for the node's threads (0: stay time-shared) and mlockall; each
   // is skipped quietly when the OS refuses it, and the summary says what was granted.
@@ -70,8 +69,12 @@ struct PlantOptions {
   std::string log_path;           // CSV of every step: step, t, q, qd (measured), q_true, qd_true, tau, hold
 };
 
-/// Runs the plant until the duration is over or a SIM_STOP arrives. Throws on set-up errors (bad model, DDS);
-/// nothing that arrives on the wire makes it throw.
+/// Throws std::invalid_argument, naming the flags and config fields, unless the loop's peers are named
+/// (peers, state_readers, command_writers): the plant waits for those nodes by identity before step 0.
+void check_loop_peers(const PlantOptions& options);
+
+/// Runs the plant until the duration is over or a SIM_STOP arrives. Throws on set-up errors (bad model, DDS,
+/// peers not named); nothing that arrives on the wire makes it throw.
 PlantSummary run_plant(const PlantOptions& options);
 
 }  // namespace ntvarm::plant

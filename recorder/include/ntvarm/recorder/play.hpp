@@ -34,10 +34,9 @@ struct PlayOptions {
   double start_offset_s = 0;  // skip the first S seconds of log time
   std::string topics_regex;   // empty: every topic
   bool start_paused = false;
-  double wait_for_readers_s =
-      1.0;  // before the first message: wait up to this for each writer to get a reader
-  // Before the first message: wait (up to wait_for_timeout_s, then fail) until a reader of each of these
-  // nodes (by the name its participant announces) is matched by the player's writers.
+  // Before the first message: wait (up to wait_for_timeout_s, then fail) until the writer of every played
+  // channel matched a reader of each of these nodes (by the name its participant announces); "NAME@REGEX":
+  // only on the channels whose topic REGEX matches. Empty: the first message goes out at once.
   std::vector<std::string> wait_for;
   double wait_for_timeout_s = 30.0;
   // 1..99: run the player (and the DDS threads it starts) under SCHED_FIFO at this priority; 0: normal.

@@ -31,10 +31,9 @@ class ReaderBase {
   ReaderBase(ReaderBase&&) noexcept = default;
   ReaderBase& operator=(ReaderBase&&) noexcept = default;
 
-  // Writers currently matched (discovered, compatible QoS and partition).
+  // Writers currently matched (discovered, compatible QoS and partition). A count (see
+  // WriterBase::matched_readers): to wait for a peer, wait for its writer by name.
   std::int32_t matched_writers() const;
-  // Polls until at least `count` writers are matched; false on timeout.
-  bool wait_for_writers(std::int32_t count, std::chrono::nanoseconds timeout) const;
   // The participant GUIDs of the matched writers, so a node can tell whose writers it has matched (the
   // counterpart of WriterBase::matched_reader_participants).
   std::vector<std::array<std::uint8_t, 16>> matched_writer_participants() const;

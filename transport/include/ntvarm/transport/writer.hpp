@@ -24,10 +24,9 @@ class WriterBase {
   WriterBase(WriterBase&&) noexcept = default;
   WriterBase& operator=(WriterBase&&) noexcept = default;
 
-  // Readers currently matched (discovered, compatible QoS and partition).
+  // Readers currently matched (discovered, compatible QoS and partition). A count, which any observer
+  // raises: to wait for a peer, wait for its reader by name (matched_reader_participants, node::PeerMatches).
   std::int32_t matched_readers() const;
-  // Polls until at least `count` readers are matched; false on timeout.
-  bool wait_for_readers(std::int32_t count, std::chrono::nanoseconds timeout) const;
   // The participants (GUIDs, as ParticipantMonitor reports them) of the readers matched now, so a writer can
   // wait for the reader of a named peer rather than for a count any observer satisfies.
   std::vector<std::array<std::uint8_t, 16>> matched_reader_participants() const;
