@@ -442,6 +442,10 @@ class NodeSetRun {
   // the restarts due at this step are made and the restarted nodes are READY; then the plant resumes. Every
   // wait is bounded and its timeout fails the run: the fault never lands at another step.
   std::string act_at_pause() {
+    if (next_pause_ < pauses_.size() && plant_step_ > pauses_[next_pause_].step) {
+      return "the plant went on past fault step " + std::to_string(pauses_[next_pause_].step) +
+             " before the launcher acted there (resumed by another SimControl request?)";
+    }
     if (next_pause_ >= pauses_.size() || !plant_paused_ || plant_step_ != pauses_[next_pause_].step)
       return "";
     const std::uint64_t step = pauses_[next_pause_++].step;
