@@ -1,11 +1,10 @@
 // Where the nodes of a realtime run go: the priority ladder along the state's path, the CPU plans, the
-// options each node is given, and a child started on the CPUs asked for.
+// settings each node's file is given, and a child started on the CPUs asked for.
 
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <stdexcept>
@@ -19,17 +18,6 @@ namespace ntvarm::launch {
 namespace {
 
 using R = NodeRole;
-
-bool has_pair(const std::vector<std::string>& args, const std::string& flag, const std::string& value) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == flag && args[i + 1] == value) return true;
-  }
-  return false;
-}
-
-bool has(const std::vector<std::string>& args, const std::string& flag) {
-  return std::find(args.begin(), args.end(), flag) != args.end();
-}
 
 // plant > wire > controller > the plant's state writes; the observers time-shared.
 TEST(Placement, LadderFollowsTheStatesPath) {
