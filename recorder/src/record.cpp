@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ctime>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
@@ -50,11 +51,12 @@ std::span<const std::uint8_t> as_bytes(const std::vector<std::byte>& v) {
 // One file, or a series of files when splitting.
 class Sink {
  public:
-  explicit Sink(const RecordOptions& o) {
+  Sink(const RecordOptions& o, std::function<void(const mcap::ChunkWritten&)> on_chunk_written) {
     mcap::WriterOptions w;
     w.compression = o.compression;
     w.max_chunk_duration = o.max_chunk_duration;
     w.sync = mcap::SyncPolicy::kOnClose;
+    w.on_chunk_written = std::move(on_chunk_written);
     if (o.split_bytes > 0 || o.split_duration_s > 0.0) {
       std::string stem = o.output;
       if (stem.size() > 5 && stem.ends_with(".mcap")) stem.resize(stem.size() - 5);
@@ -140,7 +142,7 @@ class Recorder {
         participant_(tp::node_participant(o.domain_id, o.loopback, {}, tp::as_observer(o.participant))),
         monitor_(participant_),
         waitset_(participant_),
-        sink_(o),
+        sink_(o, [this](const mcap::ChunkWritten& w) { log(describe_chunk(w)); }),
         node_topic_(participant_),
         node_status_(participant_, node_topic_,
                      o.participant.node_name.empty() ? "recorder" : o.participant.node_name, "recorder") {
@@ -228,8 +230,18 @@ class Recorder {
     std::uint64_t receive_ns;
   };
 
+  // Also called from the writer's flush thread (a chunk written).
   void log(const std::string& line) const {
-    if (o_.log) o_.log(line);
+    if (!o_.log) return;
+    const std::lock_guard lock(log_mutex_);
+    o_.log(line);
+  }
+
+  // What a kill -9 from now on cannot take away: tests and operators compare a recovered file with it.
+  static std::string describe_chunk(const mcap::ChunkWritten& w) {
+    std::string s = "wrote chunk " + std::to_string(w.chunks) + " of " + w.path + ":";
+    for (const auto& [topic, n] : w.messages_per_topic) s += " " + topic + "=" + std::to_string(n);
+    return s + " (log time up to " + std::to_string(w.message_end_time) + " ns)";
   }
 
   bool wanted(const std::string& topic) const { return !filter_ || std::regex_match(topic, *filter_); }
@@ -359,6 +371,7 @@ class Recorder {
   tp::Participant participant_;
   tp::PublicationMonitor monitor_;
   tp::WaitSet waitset_;
+  mutable std::mutex log_mutex_;  // before sink_: the writer's thread logs until sink_ is gone
   Sink sink_;
   tp::Topic<msg::NodeStatus> node_topic_;
   NodeStatusWriter node_status_;

@@ -204,33 +204,49 @@ TEST(RecorderDds, ExportAndInfoShowWhatWasPublished) {
   EXPECT_NE(out.find("zstd"), std::string::npos) << out;
 }
 
-TEST(RecorderDds, RecoverAfterKillNineKeepsEverythingOlderThanOneSecond) {
+// The last "wrote chunk" line of a recorder's log: messages per topic the file held when it was written (the
+// line follows the chunk's write(2)); empty if no chunk was written.
+std::map<std::string, std::uint64_t> last_chunk_written(const std::string& log) {
+  std::map<std::string, std::uint64_t> counts;
+  std::stringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with("recorder: wrote chunk ") || !line.ends_with(" ns)")) continue;  // whole lines only
+    counts.clear();
+    std::stringstream words(line);
+    for (std::string word; words >> word;) {
+      const std::size_t eq = word.find('=');
+      if (eq != std::string::npos) counts[word.substr(0, eq)] = std::stoull(word.substr(eq + 1));
+    }
+  }
+  return counts;
+}
+
+// What a kill -9 keeps is what the recorder handed to the kernel: the chunks it logged as written. A bound in
+// wall time ("everything received more than 1 s before the kill") is not the recorder's to keep: a chunk
+// closes 1 s after it opened only once the writer's thread gets the CPU, and the recorder takes samples from
+// DDS when it is scheduled, not when this process's reader sees them.
+TEST(RecorderDds, RecoverAfterKillNineKeepsEveryChunkTheRecorderReportedWritten) {
   const std::string dir = testing::scratch_dir("kill9");
   const std::string domain = std::to_string(tp::test_domain_id());
-  tp::Participant participant(static_cast<std::uint32_t>(std::stoi(domain)), tp::loopback_config());
-  // The clock of the run, seen on the commands: command k follows state k, so both are older than its
-  // arrival.
-  tp::Topic<msg::JointCommand> command_topic(participant);
-  tp::Reader<msg::JointCommand> commands(participant, command_topic, tp::QosProfile::keep_all());
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> seen;  // (step, receive time)
-  auto drain = [&] {
-    const std::uint64_t now = realtime_ns();
-    for (auto& r : commands.take(100000)) seen.emplace_back(r.data->step, now);
-  };
-
   const std::string recording = dir + "/killed.mcap";
+  const std::string log = dir + "/recorder.log";
   auto recorder = testing::start_recorder({"record", "--domain", domain, "--output", recording}, dir);
-  ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));
+  ASSERT_TRUE(testing::wait_for_log(log, "recording domain", std::chrono::seconds(20)));
   testing::IdentifiedLockstep h =
       testing::start_identified_lockstep(dir, domain, {"--duration", "600"}, {"--setpoint", "0.5,0.5"});
   ChildProcess& plant = *h.plant;
   ChildProcess& peer = *h.peer;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2500);
-  while (std::chrono::steady_clock::now() < until) {
-    drain();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Killed with a chunk open: once a written chunk holds enough of the run, the loop runs on and the next
+  // one fills.
+  const auto states_written = [&] {
+    const auto w = last_chunk_written(testing::read_file(log));
+    return w.count("ntvarm/joint_state") ? w.at("ntvarm/joint_state") : 0;
+  };
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (states_written() <= 100 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  drain();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const std::uint64_t kill_time = realtime_ns();
   recorder->kill(SIGKILL);
   recorder->wait_for(std::chrono::seconds(5));
@@ -238,29 +254,33 @@ TEST(RecorderDds, RecoverAfterKillNineKeepsEverythingOlderThanOneSecond) {
   peer.kill(SIGTERM);
   plant.wait_for(std::chrono::seconds(10));
 
-  // Closed chunks are in the file (max chunk duration 1 s): what was received before kill - 1 s is
-  // recoverable.
-  std::uint64_t must_have = 0;  // steps [0, must_have) were received more than 1 s before the kill
-  for (const auto& [step, t] : seen) {
-    if (t + 1000000000ull < kill_time) must_have = std::max(must_have, step + 1);
-  }
-  ASSERT_GT(must_have, 100u) << "the run made too little progress to test anything; see " << dir;
+  // Read after the kill: every line the recorder wrote before it died is in the log.
+  const std::map<std::string, std::uint64_t> written = last_chunk_written(testing::read_file(log));
+  const std::uint64_t must_states =
+      written.count("ntvarm/joint_state") ? written.at("ntvarm/joint_state") : 0;
+  const std::uint64_t must_commands =
+      written.count("ntvarm/joint_command") ? written.at("ntvarm/joint_command") : 0;
+  ASSERT_GT(must_states, 100u) << "the run made too little progress to test anything; see " << dir;
+  ASSERT_GT(must_commands, 100u) << "see " << dir;
   const std::string recovered = dir + "/recovered.mcap";
   std::string out;
   ASSERT_EQ(testing::run_recorder({"recover", recording, recovered}, dir, "recover", &out), 0) << out;
   const auto got = testing::read_topic(recovered, "ntvarm/joint_state");
-  ASSERT_GE(got.size(), must_have) << out;
+  ASSERT_GE(got.size(), must_states) << out;
   for (std::size_t k = 0; k < got.size(); ++k) {
     ASSERT_EQ(tp::deserialize<msg::JointState>(got[k].cdr)->step, k) << "gap in the recovered states";
   }
   const auto got_commands = testing::read_topic(recovered, "ntvarm/joint_command");
-  ASSERT_GE(got_commands.size(), must_have);
+  ASSERT_GE(got_commands.size(), must_commands);
   for (std::size_t k = 0; k < got_commands.size(); ++k) {
     ASSERT_EQ(tp::deserialize<msg::JointCommand>(got_commands[k].cdr)->step, k)
         << "gap in the recovered commands";
   }
-  std::printf("kill -9 after %zu commands seen; %llu older than 1 s; %zu recovered\n", seen.size(),
-              static_cast<unsigned long long>(must_have), got.size());
+  const std::uint64_t newest = got.empty() ? 0 : got.back().header.log_time;
+  std::printf(
+      "kill -9: %llu states in the chunks logged as written, %zu recovered, the newest logged %.3f s "
+      "before the kill\n",
+      static_cast<unsigned long long>(must_states), got.size(), (kill_time - newest) * 1e-9);
   mcap::Reader r = mcap::Reader::open(recovered);
   EXPECT_TRUE(r.indexed());
   EXPECT_TRUE(r.issues().empty());

@@ -44,6 +44,7 @@ struct Writer::Impl {
   std::vector<MetadataIndex> metadata_indexes;
   std::vector<AttachmentIndex> attachment_indexes;
   Statistics stats;
+  std::map<std::uint16_t, std::uint64_t> written_per_channel;  // messages in the chunks written so far
 
   // The open chunk.
   Bytes chunk;
@@ -122,9 +123,18 @@ struct Writer::Impl {
     write_all(out);
     chunk_indexes.push_back(std::move(ci));
     ++stats.chunk_count;
+    for (const auto& [channel, entries] : chunk_index_entries) written_per_channel[channel] += entries.size();
     chunk.clear();
     chunk_index_entries.clear();
     if (options.sync == SyncPolicy::kEveryChunk) sync();
+    if (options.on_chunk_written) report_chunk_written();
+  }
+
+  void report_chunk_written() const {
+    ChunkWritten w{path, stats.chunk_count, chunk_indexes.back().message_end_time, {}};
+    for (const auto& [channel, n] : written_per_channel)
+      w.messages_per_topic[channels.at(channel).topic] += n;
+    options.on_chunk_written(w);
   }
 
   void run_flusher() {

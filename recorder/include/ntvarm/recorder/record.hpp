@@ -14,7 +14,11 @@
 // MCAP layout: one schema per type (name = DDS type name, encoding omgidl, data = the whole ntvarm.idl), one
 // channel per topic (message encoding cdr, metadata = the writer's QoS, see channel_qos.hpp), log time =
 // receive time (CLOCK_REALTIME ns), publish time = the writer's source timestamp, sequence = per-channel
-// count from 0. Chunks are closed at least every max_chunk_duration, so a kill -9 loses at most that much.
+// count from 0. A chunk is closed once it has been open max_chunk_duration of wall time (the writer's thread
+// closes it as soon as it gets the CPU after that) and handed to the kernel in one write(2); each one written
+// is logged ("wrote chunk N of FILE: topic=count ..."). A kill -9 keeps every chunk logged as written and
+// loses the open one and whatever DDS delivered that the recorder had not yet taken: about the last
+// max_chunk_duration (+ batch) on an idle machine, more when the recorder is starved of CPU.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -47,7 +51,8 @@ struct RecordOptions {
   // sample, and their receive times (log times) are later by up to this much.
   std::chrono::milliseconds batch{0};
   bool start_paused = false;
-  std::function<void(const std::string&)> log;  // progress and warnings (may be empty)
+  // Progress and warnings (may be empty); called from the writer's flush thread too, never concurrently.
+  std::function<void(const std::string&)> log;
 };
 
 struct RecordSummary {

@@ -10,6 +10,8 @@
 // never hides the definition of a channel used by later chunks.
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -18,6 +20,14 @@
 #include "ntvarm/mcap/records.hpp"
 
 namespace ntvarm::mcap {
+
+// What the file holds once a chunk's write(2) has returned: a kill -9 after that keeps at least this much.
+struct ChunkWritten {
+  std::string path;
+  std::uint64_t chunks = 0;                                 // chunks written so far, this one included
+  Timestamp message_end_time = 0;                           // the newest log time in this chunk
+  std::map<std::string, std::uint64_t> messages_per_topic;  // in every chunk written so far
+};
 
 enum class SyncPolicy {
   kNone,        // never fdatasync (the kernel still has every closed chunk: safe against kill -9)
@@ -34,6 +44,9 @@ struct WriterOptions {
   std::chrono::milliseconds max_chunk_duration{1000};  // wall clock; 0 disables the deadline
   bool background_flush = true;  // a thread closes a chunk at its deadline without waiting for write()
   SyncPolicy sync = SyncPolicy::kOnClose;
+  // Called after each chunk's write(2) returned (and its fdatasync, with kEveryChunk), from whichever thread
+  // closed it (the background one included), with the writer's lock held: it must not call the writer.
+  std::function<void(const ChunkWritten&)> on_chunk_written;
 };
 
 // Not copyable; all member functions are safe to call from several threads (one internal mutex).
