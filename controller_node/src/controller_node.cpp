@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,7 @@
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/node/writer_names.hpp"
+#include "ntvarm/transport/data_listener.hpp"
 #include "ntvarm/transport/transport.hpp"
 
 namespace ntvarm::controller {
@@ -128,7 +130,7 @@ class Node {
       }
       if (running_ && !answering_in_receive_thread_) answer_in_receive_thread(stop);
     }
-    state_reader_.set_data_listener({});  // waits for a call in progress
+    state_listener_.reset();  // waits for a call in progress
     publish_status(last_step_.value_or(0));
     if (!plant_lost_.empty()) {
       publish_node(ntvarm_msg_NODE_FAILED, plant_lost_);
@@ -349,7 +351,7 @@ class Node {
   void answer_in_receive_thread(const StopFlag& stop) {
     waitset_.detach(1);
     answering_in_receive_thread_ = true;
-    state_reader_.set_data_listener([this, &stop] {
+    state_listener_ = tp::DataListener(state_reader_, [this, &stop] {
       // Nothing may leave a DDS callback; a failed write is counted where it happens.
       try {
         std::unique_lock lock(mutex_, std::defer_lock);
@@ -824,6 +826,9 @@ class Node {
   node::RequestLedger<Verdict> requests_;
   std::uint64_t requests_seen_ = 0;
   std::map<std::string, std::uint64_t> dropped_;
+  // Last, so that it goes first: a run that failed leaves the states' listener installed, and DDS's receive
+  // thread must not call it once the members it uses are destroyed.
+  tp::DataListener state_listener_;
 };
 
 }  // namespace

@@ -657,5 +657,55 @@ TEST(ControllerNodeDds, LockstepWaitsForTheEstimate) {
   EXPECT_NE(node.err().find("no estimate stamped 20 for step 21"), std::string::npos) << node.err();
 }
 
+// A lockstep run that fails by the estimate wait limit while the plant goes on sending states: the node ends
+// with its failure exit code, not a signal. The states keep arriving while the node is torn down, and each
+// one makes DDS's receive thread call the state listener; the jumps are dropped and counted, which touches
+// the node's members. A listener left installed past the members it uses reads and writes freed memory,
+// which rarely crashes by itself: under valgrind (when installed) any such access makes the exit code 99.
+TEST(ControllerNodeDds, FailedLockstepRunEndsCleanlyWhileStatesKeepComing) {
+  const bool memcheck = std::filesystem::exists("/usr/bin/valgrind");
+  for (int run = 0; run < (memcheck ? 1 : 3); ++run) {
+    const int domain = domain_for(7);
+    std::vector<std::string> args = {NTVARM_CONTROLLER_NODE_BIN,
+                                     "--name",
+                                     "ctrl",
+                                     "--controller",
+                                     "stc=self_tuning_computed_torque",
+                                     "--trajectory",
+                                     "hold",
+                                     "--estimate-every",
+                                     "10",
+                                     "--estimate-latency",
+                                     "1",
+                                     "--estimate-timeout",
+                                     "0.2",
+                                     "--estimate-wait-limit",
+                                     "1",
+                                     "--log-level",
+                                     "warn"};
+    if (memcheck)
+      args.insert(args.begin(),
+                  {"/usr/bin/valgrind", "-q", "--error-exitcode=99", "--undef-value-errors=no"});
+    ChildProcess node(args, domain, temp_path("failing.node"));
+    FakePlant plant(domain);
+    ASSERT_TRUE(plant.wait_for_node()) << node.err();
+    const Eigen::Vector2d q(0.3, 0.2);
+    for (std::uint64_t k = 0; k <= 10; ++k)
+      ASSERT_TRUE(plant.exchange_within(k, q, seconds(20))) << k << "\n" << node.err();
+    // Step 11 waits for the estimate of step 10, which never comes. Meanwhile and after, states far beyond
+    // the step gap (dropped as jumps) arrive every 0.2 ms until the node has exited.
+    plant.exchange_within(11, q, milliseconds(0));
+    std::optional<int> rc;
+    const auto until = std::chrono::steady_clock::now() + seconds(60);
+    for (std::uint64_t k = 1u << 30; !rc && std::chrono::steady_clock::now() < until; ++k) {
+      plant.exchange_within(k, q, milliseconds(0));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      rc = node.wait_for(milliseconds(0));
+    }
+    ASSERT_EQ(rc, std::optional<int>(2)) << "run " << run << "\n" << node.err();
+    EXPECT_NE(node.err().find("no estimate stamped 10 for step 11"), std::string::npos) << node.err();
+  }
+}
+
 }  // namespace
 }  // namespace ntvarm::test

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "../support/matched_endpoints.hpp"
+#include "ntvarm/transport/data_listener.hpp"
 #include "test_support.hpp"
 
 namespace ntvarm::transport {
@@ -114,6 +115,67 @@ TEST(DataListener, TakesAsSamplesArriveAndStopsWhenRemoved) {
       milliseconds(2000));
   EXPECT_EQ(rest.size(), 5u);
   EXPECT_EQ(taken, 10u);
+}
+
+// The guard nodes declare after the members their callback uses: going out of scope, it removes the callback
+// and waits for a call in progress, so those members are still there for the whole call (destroyed in
+// reverse order of declaration, they go only after it).
+TEST(DataListener, GuardWaitsForTheCallInProgressBeforeTheMembersDeclaredBeforeItGo) {
+  testing::SelfLoop<msg::JointState> loop("data_listener_guard");
+  auto& [participant, topic, writer, reader, waitset] = loop;
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(3)));
+  std::atomic<bool> entered{false}, member_alive{true}, used_after_destruction{false};
+  std::atomic<int> calls{0};
+  {
+    struct Member {
+      std::atomic<bool>& alive;
+      ~Member() { alive = false; }
+    } member{member_alive};
+    const DataListener listener(reader, [&] {
+      ++calls;
+      entered = true;
+      std::this_thread::sleep_for(milliseconds(200));  // the scope ends meanwhile
+      if (!member_alive) used_after_destruction = true;
+      reader.take();
+    });
+    Sample<msg::JointState> state;
+    writer.write(state);
+    ASSERT_TRUE(testing::eventually([&] { return entered.load(); }, milliseconds(2000)));
+  }
+  EXPECT_FALSE(used_after_destruction);
+  EXPECT_FALSE(member_alive);
+  // Removed: a later sample calls nothing.
+  const int before = calls;
+  Sample<msg::JointState> state;
+  writer.write(state);
+  EXPECT_TRUE(testing::eventually([&] { return !reader.take().empty(); }, milliseconds(2000)));
+  EXPECT_EQ(calls, before);
+}
+
+TEST(DataListener, ResetAndMoveRemoveOnce) {
+  testing::SelfLoop<msg::JointState> loop("data_listener_move");
+  auto& [participant, topic, writer, reader, waitset] = loop;
+  ASSERT_TRUE(ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(3)));
+  std::atomic<int> calls{0};
+  DataListener outer;
+  EXPECT_FALSE(outer.active());
+  {
+    DataListener inner(reader, [&] {
+      ++calls;
+      reader.take();
+    });
+    outer = std::move(inner);
+  }  // the moved-from guard removes nothing
+  EXPECT_TRUE(outer.active());
+  Sample<msg::JointState> state;
+  writer.write(state);
+  EXPECT_TRUE(testing::eventually([&] { return calls > 0; }, milliseconds(2000)));
+  outer.reset();
+  EXPECT_FALSE(outer.active());
+  const int before = calls;
+  writer.write(state);
+  EXPECT_TRUE(testing::eventually([&] { return !reader.take().empty(); }, milliseconds(2000)));
+  EXPECT_EQ(calls, before);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <span>
 
 #include "ntvarm/node/wall_clock.hpp"
+#include "ntvarm/transport/data_listener.hpp"
 #include "ntvarm/transport/serialized_reader.hpp"
 #include "ntvarm/transport/serialized_writer.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -95,7 +96,7 @@ class LoopRelay final : public Relay {
   const tp::ReaderBase& input() const override { return reader_; }
   const tp::WriterBase* output() const override { return writer_ ? &*writer_ : nullptr; }
   void set_input_listener(std::function<void()> callback) override {
-    reader_.set_data_listener(std::move(callback));
+    input_listener_ = callback ? tp::DataListener(reader_, std::move(callback)) : tp::DataListener();
   }
 
   bool far_side_ready(int expect) const override {
@@ -251,6 +252,7 @@ class LoopRelay final : public Relay {
   tp::Reader<T> reader_;
   std::optional<tp::Writer<T>> writer_;
   std::map<std::uint32_t, Channel> channels_;
+  tp::DataListener input_listener_;  // last: it goes before what the callback's take() uses
 };
 
 // Any other ntvarm type: samples go on as CDR bytes, unimpaired.
@@ -269,7 +271,7 @@ class PassThroughRelay final : public Relay {
   const tp::ReaderBase& input() const override { return reader_; }
   const tp::WriterBase* output() const override { return writer_ ? &*writer_ : nullptr; }
   void set_input_listener(std::function<void()> callback) override {
-    reader_.set_data_listener(std::move(callback));
+    input_listener_ = callback ? tp::DataListener(reader_, std::move(callback)) : tp::DataListener();
   }
   bool far_side_ready(int expect) const override {
     return spec_.direction == Direction::state ? writer_->matched_readers() >= expect
@@ -309,6 +311,7 @@ class PassThroughRelay final : public Relay {
   tp::UntypedTopic input_topic_handle_, output_topic_handle_;
   tp::SerializedReader reader_;
   std::optional<tp::SerializedWriter> writer_;
+  tp::DataListener input_listener_;  // last: it goes before what the callback's take() uses
 };
 
 }  // namespace
