@@ -811,7 +811,8 @@ class Node {
   std::uint32_t published_switch_count_ = 0;
   bool published_fallback_ = false;
   std::size_t published_events_ = 0;
-  bool running_ = false, plant_finished_ = false, finished_ = false;
+  bool running_ = false, plant_finished_ = false;
+  std::atomic<bool> finished_{false};  // also read by run()'s loop condition, outside mutex_
   std::set<std::string> plant_names_, estimator_names_,
       finished_estimators_;  // nodes of those roles seen on node_status
   std::string plant_lost_;   // why the run ends failed (the plant is gone), empty while it is there
