@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <vector>
 
 #include "../support/matched_endpoints.hpp"
 #include "test_support.hpp"
@@ -91,6 +92,34 @@ TEST(Discovery, InvalidQosIsRejected) {
   Participant participant = testing::make_participant();
   Topic<msg::JointState> topic(participant, testing::unique_topic("bad_qos"));
   EXPECT_THROW(Writer<msg::JointState>(participant, topic, QosProfile::reliable(0)), std::invalid_argument);
+}
+
+// dds_get_matched_* report the total, which may exceed the buffer first given (64 handles): every matched
+// endpoint is listed, each as its participant (here all the same one).
+TEST(Discovery, MatchedParticipantListsHoldMoreThanSixtyFourEndpoints) {
+  constexpr std::size_t kCount = 70;
+  Participant participant = testing::make_participant();
+  Topic<msg::PlantStatus> topic(participant, testing::unique_topic("matched_many"));
+  Writer<msg::PlantStatus> writer(participant, topic);
+  Reader<msg::PlantStatus> reader(participant, topic);
+  std::vector<Reader<msg::PlantStatus>> readers;
+  std::vector<Writer<msg::PlantStatus>> writers;
+  readers.reserve(kCount);
+  writers.reserve(kCount);
+  for (std::size_t i = 0; i < kCount; ++i) {
+    readers.emplace_back(participant, topic);
+    writers.emplace_back(participant, topic);
+  }
+  // Counted by the matched status, which has no buffer.
+  ASSERT_TRUE(testing::eventually(
+      [&] { return writer.matched_readers() == static_cast<std::int32_t>(kCount + 1); }, milliseconds(5000)));
+  ASSERT_TRUE(testing::eventually(
+      [&] { return reader.matched_writers() == static_cast<std::int32_t>(kCount + 1); }, milliseconds(5000)));
+  const auto readers_seen = writer.matched_reader_participants();
+  const auto writers_seen = reader.matched_writer_participants();
+  EXPECT_EQ(readers_seen.size(), kCount + 1);
+  EXPECT_EQ(writers_seen.size(), kCount + 1);
+  for (const auto& p : readers_seen) EXPECT_EQ(p, readers_seen.front());
 }
 
 }  // namespace

@@ -21,12 +21,21 @@ template <class Matched, class Data>
 std::vector<std::array<std::uint8_t, 16>> matched_participants(dds_entity_t entity, Matched matched,
                                                                Data data, const char* operation,
                                                                const std::string& topic_name) {
+  // The listing returns the total count, which may exceed the room given: then it is asked again with room
+  // for all (more may match in between).
   std::vector<dds_instance_handle_t> handles(64);
-  const dds_return_t n = matched(entity, handles.data(), handles.size());
-  if (n < 0) check_return(n, std::string(operation) + " on '" + topic_name + "'");
+  for (;;) {
+    const dds_return_t n = matched(entity, handles.data(), handles.size());
+    if (n < 0) check_return(n, std::string(operation) + " on '" + topic_name + "'");
+    if (static_cast<std::size_t>(n) <= handles.size()) {
+      handles.resize(static_cast<std::size_t>(n));
+      break;
+    }
+    handles.resize(static_cast<std::size_t>(n) + 16);
+  }
   std::vector<std::array<std::uint8_t, 16>> out;
-  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(handles.size()); ++i) {
-    dds_builtintopic_endpoint_t* e = data(entity, handles[static_cast<std::size_t>(i)]);
+  for (const dds_instance_handle_t handle : handles) {
+    dds_builtintopic_endpoint_t* e = data(entity, handle);
     if (e == nullptr) continue;  // unmatched in between
     std::array<std::uint8_t, 16> guid{};
     std::memcpy(guid.data(), e->participant_key.v, guid.size());
