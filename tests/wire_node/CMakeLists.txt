@@ -3,6 +3,8 @@
 ntvarm_add_test(test_wire_models wire
                 SOURCES test_impairment_models.cpp test_lockstep_link.cpp test_wire_config.cpp
                 LIBS ntvarm_wire)
+# The relay's schedule of run-time changes, without DDS.
+ntvarm_add_test(test_relay_schedule wire SOURCES test_relay_schedule.cpp LIBS ntvarm_wire_node)
 
 # The node over DDS (processes: wire_node, plant_node, controller_node, recorder, ntv); reads the recordings
 # with the MCAP reader.

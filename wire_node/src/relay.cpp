@@ -47,14 +47,16 @@ void Relay::note_lateness(std::uint64_t step, double late_us) {
   }
 }
 
+// Scheduled changes are kept in step order (equal steps in request order), whatever order they came in, and
+// each is a change of the settings in force at its step: a change for an earlier step than one already
+// queued comes first, and the later one then applies on top of it.
 void Relay::request_change(const ChangeRequest& request) {
-  Scheduled change{request, {}};
+  const auto later =
+      std::upper_bound(scheduled_.begin(), scheduled_.end(), request.at_step,
+                       [](std::uint64_t at, const Scheduled& s) { return at < s.request.at_step; });
+  ImpairmentSettings settings;
   try {
-    change.settings = request.reset        ? ImpairmentSettings{}
-                      : scheduled_.empty() ? active_
-                                           : scheduled_.back().settings;
-    apply_settings(change.settings, request.settings, config_.dt);
-    check_applicable(change.settings, spec_.message_type().kind, spec_.topic);
+    settings = settings_after(request, request.at_step == 0 ? scheduled_.begin() : later);
   } catch (const std::exception& e) {
     last_request_id_ = request.request_id;
     last_request_accepted_ = false;
@@ -63,34 +65,56 @@ void Relay::request_change(const ChangeRequest& request) {
     return;
   }
   if (request.at_step == 0) {
-    apply(change);
+    apply(request, settings);
     return;
   }
-  scheduled_.push_back(std::move(change));
+  scheduled_.insert(later, Scheduled{request});
   last_request_id_ = request.request_id;
   last_request_accepted_ = true;
-  last_change_ =
-      "scheduled for step " + std::to_string(request.at_step) + ": " + scheduled_.back().settings.to_text();
+  last_change_ = "scheduled for step " + std::to_string(request.at_step) + ": " + settings.to_text();
   notify();
+}
+
+// The settings `request` makes out of those in force just before it: the active ones with every scheduled
+// change before `position` applied. Throws what apply_settings and check_applicable throw.
+ImpairmentSettings Relay::settings_after(const ChangeRequest& request,
+                                         std::vector<Scheduled>::const_iterator position) const {
+  ImpairmentSettings in_force = active_;
+  for (auto it = scheduled_.cbegin(); it != position; ++it) in_force = changed(in_force, it->request);
+  return changed(in_force, request);
+}
+
+ImpairmentSettings Relay::changed(const ImpairmentSettings& in_force, const ChangeRequest& request) const {
+  ImpairmentSettings settings = request.reset ? ImpairmentSettings{} : in_force;
+  apply_settings(settings, request.settings, config_.dt);
+  check_applicable(settings, spec_.message_type().kind, spec_.topic);
+  return settings;
 }
 
 void Relay::apply_due_changes(std::uint64_t step) {
   while (!scheduled_.empty() && scheduled_.front().request.at_step <= step) {
-    const Scheduled change = std::move(scheduled_.front());
+    const ChangeRequest request = std::move(scheduled_.front().request);
     scheduled_.erase(scheduled_.begin());
-    apply(change);
+    try {
+      apply(request, changed(active_, request));
+    } catch (const std::exception& e) {
+      // Checked when requested against the same settings, so not expected; said rather than dropped.
+      last_request_id_ = request.request_id;
+      last_request_accepted_ = false;
+      last_change_ = "refused at step " + std::to_string(request.at_step) + ": " + e.what();
+      notify();
+    }
   }
 }
 
-void Relay::apply(const Scheduled& change) {
-  reconfigure(change.settings);
-  active_ = change.settings;
+void Relay::apply(const ChangeRequest& request, const ImpairmentSettings& settings) {
+  reconfigure(settings);
+  active_ = settings;
   ++change_count_;
-  last_request_id_ = change.request.request_id;
+  last_request_id_ = request.request_id;
   last_request_accepted_ = true;
   last_change_ =
-      (change.request.at_step ? "from step " + std::to_string(change.request.at_step) + ": " : "") +
-      active_.to_text();
+      (request.at_step ? "from step " + std::to_string(request.at_step) + ": " : "") + active_.to_text();
   notify();
 }
 

@@ -8,7 +8,8 @@
 // nodes behind it.
 //
 // Run-time changes (request_change) take effect before the first input of step >= at_step (at once for
-// at_step 0), so a change scheduled for a step keeps a lockstep run deterministic.
+// at_step 0), so a change scheduled for a step keeps a lockstep run deterministic. Scheduled changes apply in
+// step order whatever order they were requested in, each to the settings in force at its step.
 #pragma once
 
 #include <cstdint>
@@ -130,12 +131,14 @@ class Relay {
  private:
   struct Scheduled {
     ChangeRequest request;
-    ImpairmentSettings settings;
   };
-  void apply(const Scheduled& change);
+  ImpairmentSettings settings_after(const ChangeRequest& request,
+                                    std::vector<Scheduled>::const_iterator position) const;
+  ImpairmentSettings changed(const ImpairmentSettings& in_force, const ChangeRequest& request) const;
+  void apply(const ChangeRequest& request, const ImpairmentSettings& settings);
 
   ImpairmentSettings active_;
-  std::vector<Scheduled> scheduled_;  // in request order
+  std::vector<Scheduled> scheduled_;  // by at_step, equal steps in request order
   std::uint32_t change_count_ = 0;
   std::uint64_t last_request_id_ = 0;
   bool last_request_accepted_ = false;
