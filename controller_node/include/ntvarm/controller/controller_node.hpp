@@ -9,8 +9,8 @@
 // before computing step k the node waits for the newest stamp k_e with k_e + L <= k, so a run does not
 // depend on how fast the estimator is: it says so every estimate_timeout and fails the run after
 // estimate_wait_limit. Only an estimator that announced its end or failure (NodeStatus) is not waited for;
-// the commands are then flagged stale and the summary says the run was timing-dependent. Realtime: it waits
-// estimate_timeout at most, and a run that went on without an estimate says so the same way.
+// the commands are then flagged stale and the summary says the run was timing-dependent. Realtime: it never
+// waits; each step uses the newest estimate that has arrived, and the summary marks the run timing-dependent.
 // Requests (ControllerSelect) are idempotent by request id: the first copy is acted on, every repeat is
 // answered with the first verdict. Scheduled switches of the configuration (at_step, or at: a simulated
 // time) go through the same path with ids of their own, at exactly their step.
