@@ -27,6 +27,7 @@
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
 #include "ntvarm/node/request_ledger.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/wall_clock.hpp"
 #include "ntvarm/node/writer_names.hpp"
@@ -48,9 +49,7 @@ constexpr std::string_view kShadowTopic = "ntvarm/shadow_command";
 // ids of ntv switch, so the two never meet.
 constexpr std::uint64_t kScheduledRequestIds = 0xF000000000000000ULL;
 
-std::chrono::nanoseconds to_ns(double seconds) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
-}
+std::chrono::nanoseconds to_ns(double seconds) { return node::seconds_to_ns(seconds); }
 
 // Strings going into bounded message fields are cut to fit instead of failing the write.
 std::string fit(const std::string& s, std::size_t bound) {

@@ -6,15 +6,14 @@
 #include <exception>
 #include <mutex>
 
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "ntvarm/plant/plant.hpp"
 
 namespace ntvarm::plant {
 
 namespace {
 
-std::chrono::nanoseconds to_ns(double seconds) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
-}
+std::chrono::nanoseconds to_ns(double seconds) { return node::seconds_to_ns(seconds); }
 
 }  // namespace
 

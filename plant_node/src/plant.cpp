@@ -8,6 +8,7 @@
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 
 namespace ntvarm::plant {
 
@@ -18,9 +19,7 @@ namespace {
 // Samples taken per call of a control or event reader; a full batch is followed by another take.
 constexpr std::size_t kTakeBatch = 8;
 
-std::chrono::nanoseconds to_ns(double seconds) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
-}
+std::chrono::nanoseconds to_ns(double seconds) { return node::seconds_to_ns(seconds); }
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include "ntvarm/mcap/rotating_writer.hpp"
 #include "ntvarm/mcap/writer.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
 #include "ntvarm/recorder/saturating_time.hpp"
@@ -173,8 +174,7 @@ class Recorder {
 
   RecordSummary run() {
     const auto started = Clock::now();
-    const auto deadline = o_.duration_s > 0.0 ? started + std::chrono::duration_cast<Clock::duration>(
-                                                              std::chrono::duration<double>(o_.duration_s))
+    const auto deadline = o_.duration_s > 0.0 ? started + node::seconds_to_ns(o_.duration_s)  // saturated
                                               : Clock::time_point::max();
     log("recording domain " + std::to_string(o_.domain_id) + " to " + o_.output);
     // Its readers of the known topics exist now (others follow their writers' discovery): others can wait

@@ -106,5 +106,21 @@ TEST(RecorderSplit, SplitDurationStartsANewFileEveryDurationOfLogTime) {
     ASSERT_EQ(seen[k], 1) << "state " << k << " in " << seen[k] << " files";
 }
 
+// --duration past what the clock's nanoseconds hold (1e10 s is 1e19 ns, beyond 2^63) records until stopped;
+// converted unchecked, the deadline lay in the past and the recorder returned at once.
+TEST(RecorderDuration, AHugeDurationRecordsUntilStopped) {
+  const std::uint32_t domain = tp::test_domain_id();
+  const std::string dir = testing::scratch_dir("huge_duration");
+  auto recorder = testing::start_recorder(
+      {"record", "--domain", std::to_string(domain), "--output", dir + "/long.mcap", "--duration", "1e10"},
+      dir);
+  ASSERT_TRUE(testing::wait_for_log(dir + "/recorder.log", "recording domain", std::chrono::seconds(20)));
+  EXPECT_TRUE(recorder->running()) << testing::read_file(dir + "/recorder.log");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_TRUE(recorder->running()) << testing::read_file(dir + "/recorder.log");
+  recorder->kill(SIGINT);
+  EXPECT_EQ(recorder->wait_for(std::chrono::seconds(30)), 0) << testing::read_file(dir + "/recorder.log");
+}
+
 }  // namespace
 }  // namespace ntvarm

@@ -1,6 +1,7 @@
 #include "request_target.hpp"
 
 #include "ntvarm/node/node_logging.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "request_client.hpp"
 
 namespace ntvarm::cli {
@@ -10,7 +11,7 @@ std::uint32_t RequestOptions::domain_id() const {
 }
 
 std::chrono::nanoseconds RequestOptions::timeout_ns() const {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(timeout * 1e9));
+  return node::seconds_to_ns(timeout);
 }
 
 std::optional<RequestTarget> find_request_target(const RequestOptions& o, const PeerQuery& query,

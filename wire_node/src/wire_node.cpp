@@ -15,6 +15,7 @@
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/request_ledger.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
 #include "ntvarm/node/wall_clock.hpp"
@@ -31,9 +32,7 @@ std::int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
 }
 
-std::chrono::nanoseconds seconds_ns(double s) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
-}
+std::chrono::nanoseconds seconds_ns(double s) { return node::seconds_to_ns(s); }
 
 std::string fit(const std::string& s, std::size_t bound) {
   return s.size() <= bound ? s : s.substr(0, bound);
