@@ -22,6 +22,7 @@
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
+#include "ntvarm/node/saturating_seconds.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/transport/transport.hpp"
@@ -138,11 +139,16 @@ class Node {
     publish_node(ntvarm_msg_NODE_READY, "waiting for states");
     spdlog::info("{}: {} estimator, {} parameters, an estimate every {} steps, commands of '{}'",
                  o_.node_name, o_.method, estimator_.selection().size(), o_.every, o_.source);
+    // Here, before the listeners: publishing an estimate (in DDS's receive thread, holding mutex_) must never
+    // wait. What arrives meanwhile stays in the readers and is taken below.
+    wait_for_estimate_readers(stop);
     {
       // States and commands are taken, paired and estimated from in DDS's receive thread as they arrive (a
       // loop step wakes no thread here); this thread watches for the plant's end.
       const SamplesInReceiveThread listeners(*this);
       std::unique_lock lock(mutex_);
+      take_samples();  // those that came before the listeners
+      process_ready();
       while (!stop.requested() && !finished_) {
         lock.unlock();
         waitset_.wait(std::chrono::milliseconds(50));
@@ -282,14 +288,14 @@ class Node {
     matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
   }
 
-  void wait_for_estimate_readers() {
-    if (readers_reached_ || o_.estimate_readers.empty()) return;
-    readers_reached_ = true;
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::nanoseconds(static_cast<std::int64_t>(o_.start_timeout * 1e9));
+  // The estimate readers of nodes that may start after this one's READY (the state writers among them): a
+  // first estimate written before they matched would be lost.
+  void wait_for_estimate_readers(const StopFlag& stop) {
+    if (o_.estimate_readers.empty()) return;
+    const auto deadline = std::chrono::steady_clock::now() + node::seconds_to_ns(o_.start_timeout);
     for (;;) {
       const auto missing = node::unreached_nodes(estimate_writer_, status_names_, o_.estimate_readers);
-      if (missing.empty()) return;
+      if (missing.empty() || stop.requested()) return;
       if (std::chrono::steady_clock::now() > deadline) {
         spdlog::warn("{}: no estimate reader of '{}' after {} s; publishing anyway", o_.node_name,
                      missing.front(), o_.start_timeout);
@@ -300,7 +306,6 @@ class Node {
   }
 
   void publish_estimate(std::uint64_t stamp) {
-    wait_for_estimate_readers();
     estimator_.flush();
     next_stamp_ = stamp + o_.every;
     const ParameterEstimator& e = estimator_.estimator();
@@ -375,7 +380,7 @@ class Node {
   node::WriterNames status_names_;
   std::map<std::string, std::uint64_t> dropped_;
   std::uint64_t other_source_ = 0, estimates_ = 0, valid_estimates_ = 0, rejected_ = 0, failed_writes_ = 0;
-  bool running_ = false, plant_finished_ = false, finished_ = false, readers_reached_ = false;
+  bool running_ = false, plant_finished_ = false, finished_ = false;
 };
 
 }  // namespace
