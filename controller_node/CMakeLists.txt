@@ -1,5 +1,6 @@
 # ntvarm_controller_host: the DDS-free part (ControllerHost, the node's controller types), testable in-process.
-add_library(ntvarm_controller_host STATIC src/controller_host.cpp src/node_controllers.cpp src/unhosted_python.cpp)
+add_library(ntvarm_controller_host STATIC src/controller_host.cpp src/node_controllers.cpp src/unhosted_python.cpp
+                                         src/adaptive_state_file.cpp)
 target_include_directories(ntvarm_controller_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntvarm_controller_host PUBLIC ntvarm_core)
 

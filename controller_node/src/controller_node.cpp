@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "ntvarm/controller/adaptive_state_file.hpp"
 #include "ntvarm/controller/command_log.hpp"
 #include "ntvarm/controller/controller_host.hpp"
 #include "ntvarm/controller/node_controllers.hpp"
@@ -98,7 +99,8 @@ class Node {
     waitset_.attach(node_reader_, 4);
     estimate_waitset_.attach(estimate_reader_, 3);
     if (!o.command_log.empty()) log_ = std::make_unique<CommandLog>(o.command_log, o.model.dof());
-    if (!o.load_state.empty()) host_.restore_adaptive_state(o.config.host.active, read_state(o.load_state));
+    if (!o.load_state.empty())
+      host_.restore_adaptive_state(o.config.host.active, read_adaptive_state(o.load_state));
   }
 
   NodeSummary run(const StopFlag& stop) {
@@ -694,29 +696,6 @@ class Node {
       tp::assign_joints(sc->tau, shadow.tau, "tau");
       if (publish(shadow_writer_, sc)) ++shadow_commands_;
     }
-  }
-
-  static Eigen::VectorXd read_state(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument("cannot read the adaptive state file " + path);
-    std::vector<double> values;
-    std::string line;
-    for (int row = 1; std::getline(in, line); ++row) {
-      if (line.empty()) continue;
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(line, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || !std::isfinite(v)) {
-        throw std::invalid_argument(path + ":" + std::to_string(row) + ": not a finite number: '" + line +
-                                    "'");
-      }
-      values.push_back(v);
-    }
-    return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   }
 
   // Written to a temporary file and renamed, so a node killed while saving leaves the previous save whole.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ntvarm/controller/adaptive_state_file.hpp"
 #include "ntvarm/controller/node_controllers.hpp"
 #include "ntvarm/msg/messages.hpp"
 
@@ -135,33 +136,11 @@ void check_saved_state(const Scenario& s, const YAML::Node& root, const YamlFiel
     f.fail(node, "initial_controller_state", path + " is not a regular file");
   if (std::filesystem::file_size(path, ec) > (16u << 20))
     f.fail(node, "initial_controller_state", path + " is larger than 16 MiB: not a saved adaptive state");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) f.fail(node, "initial_controller_state", "cannot read " + path);
-  std::vector<double> values;
-  std::string line;
-  for (int row = 1; std::getline(in, line); ++row) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const bool text = std::all_of(line.begin(), line.end(), [](char c) {
-      return std::isdigit(static_cast<unsigned char>(c)) || std::strchr("+-.eE ", c) != nullptr;
-    });
-    std::size_t used = 0;
-    double v = 0.0;
-    if (text) {
-      try {
-        v = std::stod(line, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-    }
-    if (!text || used == 0 || line.find_first_not_of(' ', used) != std::string::npos || !std::isfinite(v)) {
-      f.fail(
-          node, "initial_controller_state",
-          path + ":" + std::to_string(row) +
-              ": not a saved adaptive state (one finite number a line, the controller_state.txt of a run)");
-    }
-    values.push_back(v);
-    if (values.size() > 100000) f.fail(node, "initial_controller_state", path + ": too many values");
+  Eigen::VectorXd values;
+  try {
+    values = controller::read_adaptive_state(path);
+  } catch (const std::invalid_argument& e) {
+    f.fail(node, "initial_controller_state", e.what());
   }
   const auto& specs = s.controller.host.controllers;
   const auto active = std::find_if(specs.begin(), specs.end(), [&](const controller::ControllerSpec& c) {
@@ -175,8 +154,7 @@ void check_saved_state(const Scenario& s, const YAML::Node& root, const YamlFiel
       f.fail(node, "initial_controller_state",
              "the active controller '" + active->name + "' (" + active->type + ") has no adaptive state");
     }
-    law->restore_adaptive_state(
-        Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+    law->restore_adaptive_state(values);
   } catch (const YamlError&) {
     throw;
   } catch (const std::exception& e) {
