@@ -5,6 +5,7 @@
 #include <exception>
 #include <string>
 
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
@@ -28,10 +29,12 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "node name announced in discovery")->capture_default_str();
   app.add_option("--security", security_dir, "DDS Security folder (ntv security init)");
   std::string run_id;
-  const CLI::Option* run_id_option = app.add_option(
-      "--run-id", run_id,
-      "the run whose loop to watch (its DDS partition, printed by ntv launch; '': nodes started "
-      "without one); default: the run whose nodes are on the domain");
+  const CLI::Option* run_id_option =
+      app.add_option(
+             "--run-id", run_id,
+             "the run whose loop to watch (its DDS partition, printed by ntv launch; '': nodes started "
+             "without one); default: the run whose nodes are on the domain")
+          ->check(CLI::Validator(ntvarm::check_run_id, "RUN_ID"));
   app.add_option("--port", o.port, "TCP port of the server (0: any free one)")->capture_default_str();
   app.add_option("--bind", o.bind_address, "address to listen on")->capture_default_str();
   app.add_option("--topics", o.topics_regex, "only topics matching this regex (default: every topic)");

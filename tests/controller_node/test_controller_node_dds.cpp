@@ -707,5 +707,24 @@ TEST(ControllerNodeDds, FailedLockstepRunEndsCleanlyWhileStatesKeepComing) {
   }
 }
 
+// The request verbs take --run-id through the nodes' own check (node::check_run_id): a run id no node can
+// have (a DDS partition wildcard) is refused on the command line, before any search for the node.
+TEST(NtvRequestVerbs, RefuseARunIdNoNodeCanHave) {
+  const int domain = domain_for(8);
+  const std::vector<std::vector<std::string>> verbs = {
+      {"sim", "pause"}, {"switch", "pd"}, {"wire", "set", "state", "delay=1ms"}, {"wire", "show"}};
+  for (const auto& verb : verbs) {
+    std::vector<std::string> args = {NTVARM_NTV_BIN};
+    args.insert(args.end(), verb.begin(), verb.end());
+    args.insert(args.end(), {"--run-id", "run*", "--domain", std::to_string(domain)});
+    args.insert(args.end(), {"--timeout", "20"});
+    ChildProcess ntv(args, domain, temp_path("runid"));
+    const std::optional<int> rc = ntv.wait_for(seconds(10));  // refused at once, not after the search
+    ASSERT_TRUE(rc) << verb[0];
+    EXPECT_NE(*rc, 0) << verb[0];
+    EXPECT_NE(ntv.err().find("DDS partition wildcards"), std::string::npos) << verb[0] << ": " << ntv.err();
+  }
+}
+
 }  // namespace
 }  // namespace ntvarm::test

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "request_client.hpp"
 #include "request_target.hpp"
@@ -68,7 +69,8 @@ Run add_sim_verb(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--request-id", o->request.request_id, "request id (default: from the clock)");
   sub->add_option("--run-id", o->request.run_id,
-                  "the run whose plant to ask (needed when several share the domain)");
+                  "the run whose plant to ask (needed when several share the domain)")
+      ->check(CLI::Validator(check_run_id, "RUN_ID"));
   sub->add_flag("--no-loopback", o->request.no_loopback, "use Cyclone's default network configuration");
   return [o] { return run_sim(*o); };
 }

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "ntvarm/node/common_node_options.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "ntvarm/wire/impairment_settings.hpp"
 #include "ntvarm/wire/wire_config.hpp"
@@ -219,7 +220,8 @@ void add_common(CLI::App* sub, WireOptions& o) {
   sub->add_option("--domain", o.request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   sub->add_flag("--no-loopback", o.request.no_loopback, "use Cyclone's default network configuration");
   sub->add_option("--run-id", o.request.run_id,
-                  "the run whose wire node to address (needed when several share it)");
+                  "the run whose wire node to address (needed when several share it)")
+      ->check(CLI::Validator(check_run_id, "RUN_ID"));
 }
 
 }  // namespace
