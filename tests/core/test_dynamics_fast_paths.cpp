@@ -421,8 +421,9 @@ TEST(DynamicsFastPaths, FilteredRegressorMatchesTheFullMatrixFilter) {
 }
 
 // Revolute-z joints whose fixed rotation is the identity or a quarter turn about x, exactly and as URDF
-// and DH tables round them (cos(pi/2) = 6.1e-17, a quaternion's 2.2e-16), take the signed-permutation path;
-// a turn 1e-9 away from a quarter turn, a random rotation and the other joint kinds take the general one.
+// and DH tables round them (cos(pi/2) = 6.1e-17, a quaternion's 2.2e-16), take the signed-permutation path in
+// the regressor's axis carry; a turn 1e-9 away from a quarter turn, a random rotation and the other joint
+// kinds take the general one.
 Model quarter_turn_chain(std::mt19937& rng) {
   const double h = M_PI / 2;
   Mat3 exact_plus = Mat3::Zero(), exact_minus = Mat3::Zero();
@@ -483,7 +484,8 @@ TEST(DynamicsFastPaths, QuarterTurnPlacementsAgreeWithSpatialReferenceAndKdl) {
                                                FixedRotation::General,           FixedRotation::General,
                                                FixedRotation::MinusQuarterTurnX, FixedRotation::QuarterTurnX};
   for (std::size_t i = 0; i < expected.size(); ++i)
-    EXPECT_EQ(static_cast<int>(detail::rotation_of(data.link_class[i])), static_cast<int>(expected[i]))
+    EXPECT_EQ(static_cast<int>(detail::fixed_rotation(model.links[i], detail::joint_kind(model.links[i]))),
+              static_cast<int>(expected[i]))
         << "link " << i;
 }
 

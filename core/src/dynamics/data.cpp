@@ -21,7 +21,6 @@ Data::Data(const Model& model) {
   subtree_ends(model, subtree_end);
   joint_sin = Eigen::VectorXd::Zero(ni);
   joint_cos = Eigen::VectorXd::Ones(ni);
-  link_class.assign(n, 0);
   axis_scratch = Eigen::MatrixXd::Zero(ni, 12);
   tree_axes = Eigen::MatrixXd::Zero(ni, 12 * ni);
   tau = Eigen::VectorXd::Zero(ni);

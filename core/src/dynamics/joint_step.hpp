@@ -5,7 +5,6 @@
 #pragma once
 
 #include <bit>
-#include <cmath>
 #include <cstdint>
 
 #include "ntvarm/dynamics/data.hpp"
@@ -21,24 +20,22 @@
 
 namespace ntvarm::detail {
 
-enum class JointKind : unsigned char { RevoluteZ, Revolute, Prismatic };
-
-// The classifications below run per link and call, on the bits of the numbers: a few integer operations
-// instead of a floating-point compare and branch per entry. A -0.0 where +0.0 is tested for only sends the
-// link down the general path, which is exact for every link.
-constexpr std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+enum class JointKind { RevoluteZ, Revolute, Prismatic };
 
 inline JointKind joint_kind(const Link& link) {
   if (link.joint_type == JointType::Prismatic) return JointKind::Prismatic;
   const Vec3& a = link.axis;
-  return (bits(a.x()) | bits(a.y()) | (bits(a.z()) ^ bits(1.0))) == 0 ? JointKind::RevoluteZ
-                                                                      : JointKind::Revolute;
+  return a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0 ? JointKind::RevoluteZ : JointKind::Revolute;
 }
+
+// fixed_rotation runs per link and call in the regressor, on the bits of the numbers: a few integer
+// operations instead of a floating-point compare and branch per entry.
+constexpr std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 /// The fixed rotation P of a revolute-z joint's placement when it is the identity or a quarter turn about x
 /// (DH twists of +-90 degrees, URDF rpy = (+-pi/2, 0, 0): every joint of the PUMA and the Panda). The link's
 /// rotation R = P Rz(q) then applies as a signed permutation and a plane rotation (6 operations instead of
-/// 15, and no 3 x 3 product to form R). General covers every other joint and placement.
+/// 15): the regressor carries its ancestors' axes so. General covers every other joint and placement.
 enum class FixedRotation : unsigned char { General, Identity, QuarterTurnX, MinusQuarterTurnX };
 
 /// In the y-z block, entries within this of 0 or +-1 count as exactly that: cos(pi/2) rounds to 6.1e-17 and
@@ -71,18 +68,6 @@ inline FixedRotation fixed_rotation(const Link& link, JointKind kind) {
                                                                    : FixedRotation::General;
 }
 
-/// A link's JointKind, FixedRotation and whether its placement's translation is zero, in one byte, as the
-/// forward passes record them in data.link_class for the passes after them.
-inline std::uint8_t link_class(JointKind kind, FixedRotation rotation, bool zero_translation) {
-  return static_cast<std::uint8_t>(static_cast<unsigned>(kind) | (static_cast<unsigned>(rotation) << 2) |
-                                   (zero_translation ? 16u : 0u));
-}
-inline JointKind kind_of(std::uint8_t link_class) { return static_cast<JointKind>(link_class & 3u); }
-inline FixedRotation rotation_of(std::uint8_t link_class) {
-  return static_cast<FixedRotation>((link_class >> 2) & 3u);
-}
-inline bool zero_translation_of(std::uint8_t link_class) { return (link_class & 16u) != 0; }
-
 /// R^T v for R = P Rz(q) with P of kind F (not General), c = cos q, s = sin q: a vector of the parent's
 /// frame in the link's. P^T v is a signed permutation, Rz^T (x, y, z) = (c x + s y, c y - s x, z).
 template <FixedRotation F>
@@ -100,27 +85,6 @@ NTVARM_HOT_INLINE void to_child(double c, double s, double x, double y, double z
     ox = c * x - s * z;
     oy = -(c * z + s * x);
     oz = y;
-  }
-}
-
-template <FixedRotation F>
-NTVARM_HOT_INLINE Vec3 to_child(double c, double s, const Vec3& v) {
-  Vec3 o;
-  to_child<F>(c, s, v.x(), v.y(), v.z(), o.x(), o.y(), o.z());
-  return o;
-}
-
-/// R f for R = P Rz(q) with P of kind F (not General): a vector of the link's frame in the parent's.
-/// Rz f = (c f0 - s f1, s f0 + c f1, f2), then P.
-template <FixedRotation F>
-NTVARM_HOT_INLINE Vec3 to_parent(double c, double s, const Vec3& f) {
-  const double g0 = c * f.x() - s * f.y(), g1 = s * f.x() + c * f.y();
-  if constexpr (F == FixedRotation::Identity) {
-    return {g0, g1, f.z()};
-  } else if constexpr (F == FixedRotation::QuarterTurnX) {  // P g = (g0, -g2, g1)
-    return {g0, -f.z(), g1};
-  } else {  // P g = (g0, g2, -g1)
-    return {g0, f.z(), -g1};
   }
 }
 
@@ -178,8 +142,9 @@ inline Vec6 joint_motion_subspace(const Link& link) {
 
 /// True when the placement's translation is exactly zero (coincident joint frames, e.g. a spherical wrist):
 /// the recursions then skip lever-arm terms that are exactly zero anyway.
-inline bool zero_offset(const Vec3& t) { return ((bits(t.x()) | bits(t.y()) | bits(t.z())) << 1) == 0; }
-inline bool zero_offset(const Placement& x) { return zero_offset(x.translation); }
+inline bool zero_offset(const Placement& x) {
+  return x.translation.x() == 0.0 && x.translation.y() == 0.0 && x.translation.z() == 0.0;
+}
 
 /// S^T f for a spatial force f = [moment; force] in the link frame.
 NTVARM_HOT_INLINE double project_force(const Link& link, JointKind kind, const Vec6& f) {
@@ -205,119 +170,13 @@ NTVARM_HOT_INLINE void add_force_to_parent(const Placement& x, const Vec6& f, Ve
   }
 }
 
-/// add_force_to_parent for a revolute-z joint whose fixed rotation is of kind F (not General).
-template <FixedRotation F>
-NTVARM_HOT_INLINE void add_force_to_parent(double c, double s, const Vec3& t, bool zero_t, const Vec6& f,
-                                           Vec6& parent) {
-  const Vec3 force = to_parent<F>(c, s, f.tail<3>());
-  const Vec3 moment = to_parent<F>(c, s, f.head<3>());
-  parent.tail<3>() += force;
-  if (zero_t) {
-    parent.head<3>() += moment;
-  } else {
-    parent.head<3>() += moment + t.cross(force);
-  }
-}
-
-/// add_force_to_parent for link k in the FixedRotation kind the forward pass recorded in
-/// data.link_class[k] (the placement is formed in data.parent_to_link[k] only for General).
-NTVARM_HOT_INLINE void add_force_to_parent(const Model& model, const Data& data, std::size_t k, const Vec6& f,
-                                           Vec6& parent) {
-  const auto kk = static_cast<Eigen::Index>(k);
-  const double c = data.joint_cos(kk), s = data.joint_sin(kk);
-  const Vec3& t = model.links[k].placement.translation;
-  const std::uint8_t link = data.link_class[k];
-  const bool zero_t = zero_translation_of(link);
-  switch (rotation_of(link)) {
-    case FixedRotation::General:
-      add_force_to_parent(data.parent_to_link[k], f, parent);
-      return;
-    case FixedRotation::Identity:
-      add_force_to_parent<FixedRotation::Identity>(c, s, t, zero_t, f, parent);
-      return;
-    case FixedRotation::QuarterTurnX:
-      add_force_to_parent<FixedRotation::QuarterTurnX>(c, s, t, zero_t, f, parent);
-      return;
-    case FixedRotation::MinusQuarterTurnX:
-      add_force_to_parent<FixedRotation::MinusQuarterTurnX>(c, s, t, zero_t, f, parent);
-      return;
-  }
-}
-
-/// One link's step of link_accelerations for a revolute-z joint whose fixed rotation is of kind F (not
-/// General): the parent's motion (w, dw, a) carried into the link frame and the joint's own terms added.
-template <bool kMoving, FixedRotation F>
-NTVARM_HOT_INLINE void z_joint_motion(const Vec3& t, bool zero_t, bool has_parent, double c, double s,
-                                      double v, double acc, const Vec3& w, const Vec3& dw, const Vec3& a,
-                                      Vec3& w_i, Vec3& dw_i, Vec3& a_i) {
-  if (kMoving && has_parent && !zero_t) {
-    a_i = to_child<F>(c, s, a + dw.cross(t) + w.cross(w.cross(t)));
-  } else {
-    a_i = to_child<F>(c, s, a);
-  }
-  if (!kMoving) return;
-  if (has_parent) {
-    w_i = to_child<F>(c, s, w);
-    dw_i = to_child<F>(c, s, dw);
-  } else {
-    w_i.setZero();
-    dw_i.setZero();
-  }
-  dw_i.x() += w_i.y() * v;  // dw += w x e_z v + e_z acc, w += e_z v
-  dw_i.y() -= w_i.x() * v;
-  dw_i.z() += acc;
-  w_i.z() += v;
-}
-
-/// The same step for any other joint, through the placement formed into x.
-template <bool kMoving>
-NTVARM_HOT_INLINE void general_joint_motion(const Link& link, JointKind kind, bool has_parent, double q,
-                                            double s, double c, double v, double acc, const Vec3& w,
-                                            const Vec3& dw, const Vec3& a, Placement& x, Vec3& w_i,
-                                            Vec3& dw_i, Vec3& a_i) {
-  joint_placement(link, kind, q, s, c, x);
-  const Mat3& r = x.rotation;
-  // Origin acceleration carried from the parent: a + dw x t + w x (w x t), parent frame.
-  if (kMoving && has_parent && !zero_offset(x)) {
-    const Vec3& t = x.translation;
-    a_i.noalias() = r.transpose() * (a + dw.cross(t) + w.cross(w.cross(t)));
-  } else {
-    a_i.noalias() = r.transpose() * a;
-  }
-  if (!kMoving) return;
-  if (has_parent) {
-    w_i.noalias() = r.transpose() * w;
-    dw_i.noalias() = r.transpose() * dw;
-  } else {
-    w_i.setZero();
-    dw_i.setZero();
-  }
-  switch (kind) {
-    case JointKind::RevoluteZ:  // dw += w x e_z v + e_z acc, w += e_z v
-      dw_i.x() += w_i.y() * v;
-      dw_i.y() -= w_i.x() * v;
-      dw_i.z() += acc;
-      w_i.z() += v;
-      break;
-    case JointKind::Revolute:
-      dw_i += v * w_i.cross(link.axis) + acc * link.axis;
-      w_i += v * link.axis;
-      break;
-    case JointKind::Prismatic:  // Coriolis 2 w x (axis v) and the joint's own acceleration
-      a_i += (2.0 * v) * w_i.cross(link.axis) + acc * link.axis;
-      break;
-  }
-}
-
 /// The forward pass of Newton-Euler in the link frames with 3-vectors (Luh, Walker and Paul's form of
-/// 3.6-3.9): per link, the angular velocity w, angular acceleration dw and the acceleration of the
-/// link-frame origin, with gravity as an upward acceleration of the base (3.2.2). Each link takes its
-/// parent's motion (links are in depth-first order, so the parent is already done). Records each link's
-/// JointKind and FixedRotation in data.link_class and forms data.parent_to_link only for the General ones
-/// (the others apply their rotation from data.joint_sin/cos: to_child, to_parent). Spatial quantities follow
-/// from these (the spatial acceleration is [dw; a - w x v]), and the body forces computed from them are those
-/// of the 6-D recursion up to round-off, with fewer operations. kMoving = false is the static case qd = qdd =
-/// 0. Needs data.joint_sin/cos (joint_sin_cos).
+/// 3.6-3.9): fills data.parent_to_link and, per link, the angular velocity w, angular acceleration dw and the
+/// acceleration of the link-frame origin, with gravity as an upward acceleration of the base (3.2.2). Each
+/// link takes its parent's motion (links are in depth-first order, so the parent is already done).
+/// Spatial quantities follow from these (the spatial acceleration is [dw; a - w x v]), and the body forces
+/// computed from them are those of the 6-D recursion up to round-off, with fewer operations.
+/// kMoving = false is the static case qd = qdd = 0. Needs data.joint_sin/cos (joint_sin_cos).
 template <bool kMoving, class Q>
 NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const Q& q, const Q& qd,
                                           const Q& qdd) {
@@ -328,39 +187,48 @@ NTVARM_HOT_INLINE void link_accelerations(const Model& model, Data& data, const 
     const auto ii = static_cast<Eigen::Index>(i);
     const Link& link = model.links[i];
     const JointKind kind = joint_kind(link);
-    const FixedRotation rotation = fixed_rotation(link, kind);
-    const Vec3& t = link.placement.translation;
-    const bool zero_t = zero_offset(t);
-    data.link_class[i] = link_class(kind, rotation, zero_t);
     const int p = model.parent(i);
-    const bool has_parent = p >= 0;
     // Motion of the parent, in the parent frame (the base is at rest, accelerating upwards against gravity).
     const auto parent = static_cast<std::size_t>(p);
-    const Vec3& w = has_parent && kMoving ? data.angular_velocity[parent] : zero;
-    const Vec3& dw = has_parent && kMoving ? data.angular_acceleration[parent] : zero;
-    const Vec3& a = has_parent ? data.origin_acceleration[parent] : base_acceleration;
-    const double s = data.joint_sin(ii), c = data.joint_cos(ii);
-    const double v = kMoving ? qd(ii) : 0.0, acc = kMoving ? qdd(ii) : 0.0;
-    Vec3 w_i, dw_i, a_i;
-    switch (rotation) {
-      case FixedRotation::General:
-        general_joint_motion<kMoving>(link, kind, has_parent, q(ii), s, c, v, acc, w, dw, a,
-                                      data.parent_to_link[i], w_i, dw_i, a_i);
-        break;
-      case FixedRotation::Identity:
-        z_joint_motion<kMoving, FixedRotation::Identity>(t, zero_t, has_parent, c, s, v, acc, w, dw, a, w_i,
-                                                         dw_i, a_i);
-        break;
-      case FixedRotation::QuarterTurnX:
-        z_joint_motion<kMoving, FixedRotation::QuarterTurnX>(t, zero_t, has_parent, c, s, v, acc, w, dw, a,
-                                                             w_i, dw_i, a_i);
-        break;
-      case FixedRotation::MinusQuarterTurnX:
-        z_joint_motion<kMoving, FixedRotation::MinusQuarterTurnX>(t, zero_t, has_parent, c, s, v, acc, w, dw,
-                                                                  a, w_i, dw_i, a_i);
-        break;
+    const Vec3& w = p >= 0 && kMoving ? data.angular_velocity[parent] : zero;
+    const Vec3& dw = p >= 0 && kMoving ? data.angular_acceleration[parent] : zero;
+    const Vec3& a = p >= 0 ? data.origin_acceleration[parent] : base_acceleration;
+    Placement& x = data.parent_to_link[i];
+    joint_placement(link, kind, q(ii), data.joint_sin(ii), data.joint_cos(ii), x);
+    const Mat3& r = x.rotation;
+    // Origin acceleration carried from the parent: a + dw x t + w x (w x t), parent frame.
+    Vec3 a_i;
+    if (kMoving && p >= 0 && !zero_offset(x)) {
+      const Vec3& t = x.translation;
+      a_i.noalias() = r.transpose() * (a + dw.cross(t) + w.cross(w.cross(t)));
+    } else {
+      a_i.noalias() = r.transpose() * a;
     }
     if (kMoving) {
+      Vec3 w_i, dw_i;
+      if (p >= 0) {
+        w_i.noalias() = r.transpose() * w;
+        dw_i.noalias() = r.transpose() * dw;
+      } else {
+        w_i.setZero();
+        dw_i.setZero();
+      }
+      const double v = qd(ii), acc = qdd(ii);
+      switch (kind) {
+        case JointKind::RevoluteZ:  // dw += w x e_z v + e_z acc, w += e_z v
+          dw_i.x() += w_i.y() * v;
+          dw_i.y() -= w_i.x() * v;
+          dw_i.z() += acc;
+          w_i.z() += v;
+          break;
+        case JointKind::Revolute:
+          dw_i += v * w_i.cross(link.axis) + acc * link.axis;
+          w_i += v * link.axis;
+          break;
+        case JointKind::Prismatic:  // Coriolis 2 w x (axis v) and the joint's own acceleration
+          a_i += (2.0 * v) * w_i.cross(link.axis) + acc * link.axis;
+          break;
+      }
       data.angular_velocity[i] = w_i;
       data.angular_acceleration[i] = dw_i;
     }

@@ -199,11 +199,12 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
     const Link& link = model.links[k];
     zero_rows_below(y, rows, kk + 1);
     const LinkMotion m = link_motion(data, k);
-    const FixedRotation rotation = detail::rotation_of(data.link_class[k]);
+    const detail::JointKind kind = detail::joint_kind(link);
+    const FixedRotation rotation = detail::fixed_rotation(link, kind);
     double* u = data.axis_scratch.data();
     if (chain) {
       // One pass over the ancestors' axes (carried in place), then the joint's own row.
-      const Placement& x = data.parent_to_link[k];  // formed for General only
+      const Placement& x = data.parent_to_link[k];
       const Vec3& t = link.placement.translation;
       const double c = data.joint_cos(kk), s = data.joint_sin(kk);
       switch (rotation) {
@@ -221,12 +222,6 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
           break;
       }
     } else {
-      // ancestor_axes carries through the formed placement, which link_accelerations leaves out for the
-      // FixedRotation kinds.
-      if (rotation != FixedRotation::General) {
-        detail::joint_placement(link, detail::JointKind::RevoluteZ, 0.0, data.joint_sin(kk),
-                                data.joint_cos(kk), data.parent_to_link[k]);
-      }
       u = detail::ancestor_axes(model, data, chain, k, 6);
     }
     const bool revolute = link.joint_type == JointType::Revolute;
@@ -234,7 +229,7 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
       u[c * ld + kk] = revolute ? link.axis(c) : 0.0;
       u[(3 + c) * ld + kk] = revolute ? 0.0 : link.axis(c);
     }
-    if (chain && detail::kind_of(data.link_class[k]) == detail::JointKind::RevoluteZ) {
+    if (chain && kind == detail::JointKind::RevoluteZ) {
       own_z_axis_row(data.angular_velocity[k], data.angular_acceleration[k], data.origin_acceleration[k],
                      y + kk, rows);
     } else {

@@ -44,10 +44,11 @@ void newton_euler(const Model& model, Data& data, const VectorRef& q, const Vect
   for (std::size_t k = n; k-- > 0;) {
     const Link& link = model.links[k];
     data.tau(static_cast<Eigen::Index>(k)) =
-        detail::project_force(link, detail::kind_of(data.link_class[k]), data.force[k]);
+        detail::project_force(link, detail::joint_kind(link), data.force[k]);
     const int p = model.parent(k);
     if (p >= 0) {
-      detail::add_force_to_parent(model, data, k, data.force[k], data.force[static_cast<std::size_t>(p)]);
+      detail::add_force_to_parent(data.parent_to_link[k], data.force[k],
+                                  data.force[static_cast<std::size_t>(p)]);
     }
   }
 }

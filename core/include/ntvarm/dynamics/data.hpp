@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <cstdint>
 #include <vector>
 
 #include "ntvarm/model/model.hpp"
@@ -53,7 +52,6 @@ struct Data {
   std::vector<int> subtree_end;          // subtree_ends() of the model (CRBA, dM, regressors)
   Eigen::MatrixXd tree_axes;             // n x 12n: per link, its ancestors' axes in its frame (regressors)
   Eigen::VectorXd joint_sin, joint_cos;  // sin q_i, cos q_i of the last call
-  std::vector<std::uint8_t> link_class;  // per link, its joint and fixed-rotation kinds (forward passes)
   Eigen::MatrixXd axis_scratch;  // n x 12: joint axes (regressors) or forces (CRBA) as arrays over links
   std::vector<Vec6> reference_velocity;
   Eigen::LLT<Eigen::MatrixXd> llt;
