@@ -53,7 +53,7 @@ std::uint64_t missed_between(const json& plant, std::uint64_t from, std::uint64_
 constexpr std::uint64_t kMaxMissed = 20;  // the issue's bound; Franka stops after 20 late periods in a row
 constexpr double kWallSlackS = 1.0;       // start-up and the final period; a stall costs >= 6 s
 constexpr int kLoopPriority = 70;         // the plant runs at it + 2
-constexpr int kLockstepFifo = 60;         // every node of a lockstep run (chrt), below a realtime loop's
+constexpr int kLockstepFifo = 60;         // the launcher (chrt) and what it starts, below a realtime loop
 
 // 1 kHz, the observer killed at 1 s: 5000 samples to the dead reader, enough for a keep-all writer's
 // unacknowledged bytes to pass Cyclone's high-water mark and block. Checked: with never_blocking made
@@ -158,7 +158,11 @@ TEST(DeadObservers, KilledEstimatorCostsTheLockstepLoopNoStall) {
 
 // The controller is a loop peer: killed, the plant holds after hold_after periods (detected within
 // hold_after * dt = 10 ms), the launcher restarts it, it takes over from the hold, and the loop runs on at
-// its period. A held run is not a success.
+// its period. A held run is not a success. The launcher, and so the restarted controller until it raises
+// itself to the loop's priority, run at SCHED_FIFO kLockstepFifo (below the loop): time-shared, the restart
+// waited for the CPU behind every other process (beside a second test's realtime loop on this loaded VM,
+// 373 ms from spawn to the new controller's first log line, 140-240 periods from hold to take-over), which
+// is the machine's scheduler, not the restart; at FIFO the same pairing plus a busy loop gave 52-54.
 TEST(DeadObservers, KilledControllerHoldsAndTheRestartDoesNotStallTheRealtimeLoop) {
   const std::string text =
       "name: rt_controller\nrobot: thesis2link\ndt: 0.002\nduration: 6\nmode: realtime\n"
@@ -169,7 +173,8 @@ TEST(DeadObservers, KilledControllerHoldsAndTheRestartDoesNotStallTheRealtimeLoo
       std::to_string(kLoopPriority) +
       "}\nsupervise: {restart: [controller]}\n"
       "faults:\n  - {kill: controller, at: 2.0}\n";
-  const Launched l = launch("rt_controller", text, 73);
+  if (!ntvarm::testing::fifo_allowed(kLockstepFifo)) GTEST_SKIP() << "SCHED_FIFO refused here (chrt -f)";
+  const Launched l = launch("rt_controller", text, 73, {}, kLockstepFifo);
   ASSERT_TRUE(l.summary.is_object()) << read_text(l.dir + "_in/launch.out");
   const json& s = l.summary;
   const json& p = s["plant"];
@@ -195,8 +200,9 @@ TEST(DeadObservers, KilledControllerHoldsAndTheRestartDoesNotStallTheRealtimeLoo
       static_cast<unsigned long long>(before), static_cast<unsigned long long>(after));
   EXPECT_EQ(engaged - last, 5u);  // detected at hold_after periods without a command
   ASSERT_GT(released, engaged) << "the restarted controller never took over";
-  // The restart is a new process that discovers the plant and answers: 73-94 periods measured (146-188 ms).
-  // 0.5 s bounds it; the lease stall of issue 19 was 10 s.
+  // The restart is a new process that discovers the plant and answers: 52-54 periods measured at FIFO
+  // (104-108 ms) beside a second realtime loop and a busy loop. 0.5 s bounds it; the lease stall of issue 19
+  // was 10 s.
   EXPECT_LE(released - engaged, 250u);
   EXPECT_EQ(p["steps"], 3000);
   EXPECT_EQ(p["failed_writes"], 0);
