@@ -80,7 +80,7 @@ class Node {
         command_writer_(participant_, command_topic_, tp::QosProfile::never_blocking()),
         shadow_writer_(participant_, shadow_topic_, tp::QosProfile::never_blocking()),
         select_reader_(participant_, select_topic_, tp::QosProfile::keep_all()),
-        status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
+        status_writer_(participant_, status_topic_, tp::QosProfile::status_log()),
         estimate_reader_(participant_, estimate_topic_, tp::QosProfile::keep_all()),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         node_status_(participant_, node_topic_, o.node_name, "controller", o.robot_id),

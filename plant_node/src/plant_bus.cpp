@@ -14,7 +14,7 @@ PlantBus::PlantBus(const PlantOptions& o)
       node_topic(participant),
       state_writer(participant, state_topic, tp::QosProfile::never_blocking()),
       command_reader(participant, command_topic, tp::QosProfile::keep_all()),
-      status_writer(participant, status_topic, tp::QosProfile::latched()),
+      status_writer(participant, status_topic, tp::QosProfile::status_log()),
       event_reader(participant, event_topic, tp::QosProfile::keep_all()),
       control_reader(participant, control_topic, tp::QosProfile::keep_all()),
       node_status(participant, node_topic, o.node_name, "plant", o.robot_id),

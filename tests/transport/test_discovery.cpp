@@ -88,6 +88,29 @@ TEST(Discovery, LatchedSampleReachesALateReader) {
   EXPECT_TRUE(volatile_reader.take().empty());
 }
 
+// A node's status log (QosProfile::status_log): a reader that matches after several statuses were written,
+// as a recorder (keep-all, transient-local) can while the node announces itself, gets every one of them in
+// order; with latched() it would get the last alone (above).
+TEST(Discovery, StatusLogReachesALateRecorderWhole) {
+  Participant participant = testing::make_participant();
+  Topic<msg::ControllerStatus> topic(participant, testing::unique_topic("status_log"));
+  Writer<msg::ControllerStatus> writer(participant, topic, QosProfile::status_log());
+  Sample<msg::ControllerStatus> status;
+  testing::fill(*status, 1);
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    status->switch_count = k;
+    writer.write(status);
+  }
+  QosProfile recorder = QosProfile::keep_all();
+  recorder.durability = Durability::transient_local;
+  Reader<msg::ControllerStatus> late(participant, topic, recorder);
+  WaitSet waitset(participant);
+  waitset.attach(late, 0);
+  const auto got = testing::take_valid(late, waitset, 5, std::chrono::seconds(2));
+  ASSERT_EQ(got.size(), 5u);
+  for (std::uint32_t k = 0; k < 5; ++k) EXPECT_EQ(got[k].data->switch_count, k + 1);
+}
+
 TEST(Discovery, InvalidQosIsRejected) {
   Participant participant = testing::make_participant();
   Topic<msg::JointState> topic(participant, testing::unique_topic("bad_qos"));

@@ -39,6 +39,10 @@ struct QosProfile {
   static QosProfile never_blocking(std::int32_t depth = 64);
   // Reliable, transient-local, last `depth` samples per instance delivered to late joiners: status/config.
   static QosProfile latched(std::int32_t depth = 1);
+  // Latched with a history: a node's status log (the controller's verdicts and events, the plant's status).
+  // A reader that matches late, as a recorder may while the node announces itself, still gets the statuses
+  // written before it matched (the last `depth`), so a run's recording holds them from the first.
+  static QosProfile status_log(std::int32_t depth = 64) { return latched(depth); }
 
   QosProfile in_partitions(std::vector<std::string> names) const;
   QosProfile across_runs() const;
