@@ -158,13 +158,13 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   EXPECT_EQ(h.released, kRestartStep);
   // No stall after the take-over: every lockstep timeout of the run lies between the last command of the
   // killed controller and the first of the restarted one (none before the kill, none after the release), and
-  // the 4 s run keeps at least real time (the wall time includes the pause for the restart, a new process;
-  // a wait on the dead controller's reader until discovery dropped it would add the 10 s lease).
+  // the run never waited for discovery to drop the dead controller: that wait alone is the 10 s lease, and
+  // the whole run takes about 0.5 s here (5.3 s beside a loaded build), the restart of a new process included.
   EXPECT_EQ(s["plant"]["missed_periods"].get<std::uint64_t>(), h.released - h.last_commanded - 1)
       << s["plant"]["hold_episodes"].dump();
   EXPECT_EQ(s["plant"]["failed_writes"], 0);
   EXPECT_EQ(s["plant"]["rejoin_timeouts"], 0);
-  EXPECT_LE(s["plant"]["wall_time_s"].get<double>(), 4.0);
+  EXPECT_LT(s["plant"]["wall_time_s"].get<double>(), 10.0);
   // Bumpless: over a blend of N steps the applied torque moves from the hold torque to the controller's in
   // steps of (tau_controller - tau_hold) / (N + 1), each law moving on by at most its own per-step change
   // meanwhile. |tau_controller - tau_hold| at the release is at most the gap measured across the blend plus
