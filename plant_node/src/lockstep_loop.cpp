@@ -87,18 +87,7 @@ void Plant::run_lockstep(const StopFlag& stop) {
 // command_mutex_ while they touch the plant, so a step computes the same whichever thread runs it.
 void Plant::run_lockstep_steps(const StopFlag& stop) {
   stop_ = &stop;
-  const struct CommandsInReceiveThread {
-    Plant& plant;
-    explicit CommandsInReceiveThread(Plant& p) : plant(p) {
-      plant.bus_.waitset.detach(PlantBus::kCommandToken);
-      plant.bus_.command_reader.set_data_listener([&p = plant] { p.lockstep_command_in_receive_thread(); });
-    }
-    // After `lock` below is released: a listener call in progress may be waiting for the mutex.
-    ~CommandsInReceiveThread() {
-      plant.bus_.command_reader.set_data_listener({});
-      plant.bus_.waitset.attach(plant.bus_.command_reader, PlantBus::kCommandToken);
-    }
-  } listener(*this);
+  const CommandsInReceiveThread listener(bus_, [this] { lockstep_command_in_receive_thread(); });
   std::unique_lock lock(command_mutex_);
   const auto unlocked = [&lock](auto&& f) {
     lock.unlock();

@@ -1,5 +1,7 @@
 #include "ntvarm/plant/plant_bus.hpp"
 
+#include <utility>
+
 namespace ntvarm::plant {
 
 namespace tp = ntvarm::transport;
@@ -24,6 +26,16 @@ PlantBus::PlantBus(const PlantOptions& o)
   waitset.attach(control_reader, kControlToken);
   waitset.attach(event_reader, kEventToken);
   pause_waitset.attach(control_reader, kControlToken);
+}
+
+CommandsInReceiveThread::CommandsInReceiveThread(PlantBus& bus, std::function<void()> on_data) : bus_(bus) {
+  bus_.waitset.detach(PlantBus::kCommandToken);
+  bus_.command_reader.set_data_listener(std::move(on_data));
+}
+
+CommandsInReceiveThread::~CommandsInReceiveThread() {
+  bus_.command_reader.set_data_listener({});
+  bus_.waitset.attach(bus_.command_reader, PlantBus::kCommandToken);
 }
 
 }  // namespace ntvarm::plant

@@ -48,18 +48,7 @@ void Plant::take_commands_in_receive_thread() {
 
 void Plant::run_realtime(const StopFlag& stop) {
   write_priority_.bind_to_calling_thread();
-  const struct CommandsInReceiveThread {
-    Plant& plant;
-    explicit CommandsInReceiveThread(Plant& p) : plant(p) {
-      plant.bus_.waitset.detach(PlantBus::kCommandToken);
-      plant.bus_.command_reader.set_data_listener([&p = plant] { p.take_commands_in_receive_thread(); });
-    }
-    // After `lock` below is released: a listener call in progress may be waiting for the mutex.
-    ~CommandsInReceiveThread() {
-      plant.bus_.command_reader.set_data_listener({});
-      plant.bus_.waitset.attach(plant.bus_.command_reader, PlantBus::kCommandToken);
-    }
-  } listener(*this);
+  const CommandsInReceiveThread listener(bus_, [this] { take_commands_in_receive_thread(); });
   std::unique_lock lock(command_mutex_);
   const auto unlocked = [&lock](auto&& f) {
     lock.unlock();

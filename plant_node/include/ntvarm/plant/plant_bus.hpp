@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "ntvarm/node/node_status_writer.hpp"
@@ -37,6 +38,20 @@ struct PlantBus {
   transport::WaitSet waitset;
   // While paused only control requests matter; a pending command must not make the pause spin.
   transport::WaitSet pause_waitset;
+};
+
+// While alive, the commands are taken in DDS's receive thread: the command reader calls `on_data` instead of
+// waking the waitset. Declare it before the lock its callback takes: it is removed after that lock is
+// released, and removing it waits for a call in progress.
+class CommandsInReceiveThread {
+ public:
+  CommandsInReceiveThread(PlantBus& bus, std::function<void()> on_data);
+  ~CommandsInReceiveThread();
+  CommandsInReceiveThread(const CommandsInReceiveThread&) = delete;
+  CommandsInReceiveThread& operator=(const CommandsInReceiveThread&) = delete;
+
+ private:
+  PlantBus& bus_;
 };
 
 }  // namespace ntvarm::plant
