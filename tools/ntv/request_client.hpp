@@ -1,6 +1,9 @@
 // An idempotent request to a node, re-sent until the node answers it: the request topic is volatile, so a
 // copy written before the node's reader matched ours is lost to it; the node acts on the first copy of a
-// request id and answers every copy (in a latched status sample that names the id it answers).
+// request id and answers every copy (in a status sample that names the id it answers). Read the answers
+// with a volatile reader where the node keeps a history of statuses for late readers
+// (QosProfile::status_log): a kept status that answered an earlier copy of the same id is not this copy's
+// answer.
 #pragma once
 
 #include <algorithm>

@@ -34,7 +34,9 @@ int run_sim(const SimOptions& o) {
       find_request_target(o.request, {"plant", o.robot_id, {}, o.request.run_id}, "ntv sim");
   if (!target) return 3;
   const std::uint64_t id = target->request_id;
-  RequestClient<msg::SimControl, msg::PlantStatus> client(target->participant, tp::QosProfile::latched());
+  // Volatile: only statuses written after our reader matched, so a repeated request id gets the node's
+  // answer to this copy, not a kept status that answered an earlier one.
+  RequestClient<msg::SimControl, msg::PlantStatus> client(target->participant, tp::QosProfile::keep_all());
   tp::Sample<msg::SimControl> c;
   c->robot_id = o.robot_id;
   c->command = kinds.at(o.command);

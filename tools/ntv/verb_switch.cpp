@@ -36,8 +36,9 @@ int run_switch(const SwitchOptions& o) {
       find_request_target(o.request, {"controller", o.robot_id, {}, o.request.run_id}, "ntv switch");
   if (!target) return 3;
   const std::uint64_t id = target->request_id;
+  // Volatile: only statuses written after our reader matched (the node answers every copy it gets).
   RequestClient<msg::ControllerSelect, msg::ControllerStatus> client(target->participant,
-                                                                     tp::QosProfile::latched());
+                                                                     tp::QosProfile::keep_all());
   tp::Sample<msg::ControllerSelect> s;
   s->robot_id = o.robot_id;
   tp::assign_string(s->controller, o.controller, "controller");
