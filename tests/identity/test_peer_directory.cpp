@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "ntvarm/node/node_status_writer.hpp"
+#include "../support/announced_node.hpp"
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/transport/transport.hpp"
 
@@ -16,23 +16,7 @@ namespace {
 namespace tp = transport;
 using namespace std::chrono_literals;
 
-// A node that announces itself: its own participant (named as the node, in its run) and latched status.
-struct AnnouncedNode {
-  AnnouncedNode(const tp::Domain& domain, const std::string& name, const std::string& run_id,
-                msg::NodeState state) {
-    tp::ParticipantSettings s;
-    s.node_name = name;
-    s.run_id = run_id;
-    participant = std::make_unique<tp::Participant>(domain, s);
-    topic = std::make_unique<tp::Topic<msg::NodeStatus>>(*participant);
-    writer = std::make_unique<NodeStatusWriter>(*participant, *topic, name, "controller");
-    std::uint64_t failures = 0;
-    writer->publish(state, 0, "", failures);
-  }
-  std::unique_ptr<tp::Participant> participant;
-  std::unique_ptr<tp::Topic<msg::NodeStatus>> topic;
-  std::unique_ptr<NodeStatusWriter> writer;
-};
+using testing::AnnouncedNode;
 
 class PeerDirectoryRuns : public ::testing::Test {
  protected:
@@ -43,11 +27,12 @@ class PeerDirectoryRuns : public ::testing::Test {
 
 TEST_F(PeerDirectoryRuns, TwoRunsWithTheSameNodeNamesDoNotCross) {
   PeerDirectory directory(viewer);
-  AnnouncedNode first(domain, "controller", "ra", ntvarm_msg_NODE_READY);
+  AnnouncedNode first(domain, "controller", "ra", ntvarm_msg_NODE_READY, "controller");
   ASSERT_TRUE(directory.wait([&] { return directory.not_ready({"controller"}, "ra").empty(); }, 10s));
   // The second run's node of that name, still starting, arrives after the first's READY: keyed by name
   // only it replaced the first, and the first run's plant would wait for a node that is there.
-  auto second = std::make_unique<AnnouncedNode>(domain, "controller", "rb", ntvarm_msg_NODE_STARTING);
+  auto second =
+      std::make_unique<AnnouncedNode>(domain, "controller", "rb", ntvarm_msg_NODE_STARTING, "controller");
   ASSERT_TRUE(directory.wait([&] { return directory.find("controller", "rb").has_value(); }, 10s));
   directory.wait([] { return false; }, 200ms);  // whatever else was on its way
 

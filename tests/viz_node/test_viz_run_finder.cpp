@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "ntvarm/node/node_status_writer.hpp"
+#include "../support/announced_node.hpp"
 #include "ntvarm/transport/transport.hpp"
 #include "ntvarm/viz/run_finder.hpp"
 
@@ -15,23 +15,7 @@ namespace {
 namespace tp = transport;
 using namespace std::chrono_literals;
 
-// A node that announces itself: its own participant (named as the node, in its run) and latched status.
-struct AnnouncedNode {
-  AnnouncedNode(const tp::Domain& domain, const std::string& name, const std::string& run_id,
-                msg::NodeState state) {
-    tp::ParticipantSettings s;
-    s.node_name = name;
-    s.run_id = run_id;
-    participant = std::make_unique<tp::Participant>(domain, s);
-    topic = std::make_unique<tp::Topic<msg::NodeStatus>>(*participant);
-    writer = std::make_unique<NodeStatusWriter>(*participant, *topic, name, "plant");
-    std::uint64_t failures = 0;
-    writer->publish(state, 0, "", failures);
-  }
-  std::unique_ptr<tp::Participant> participant;
-  std::unique_ptr<tp::Topic<msg::NodeStatus>> topic;
-  std::unique_ptr<NodeStatusWriter> writer;
-};
+using testing::AnnouncedNode;
 
 class RunFinderTest : public ::testing::Test {
  protected:
@@ -50,8 +34,9 @@ class RunFinderTest : public ::testing::Test {
 };
 
 TEST_F(RunFinderTest, TakesTheRunOfTheReadyNodesOnlyAfterTheSettleTime) {
-  AnnouncedNode plant(domain, "plant", "r1", ntvarm_msg_NODE_READY);
-  AnnouncedNode done(domain, "old_plant", "r0", ntvarm_msg_NODE_FINISHED);  // a finished run does not count
+  AnnouncedNode plant(domain, "plant", "r1", ntvarm_msg_NODE_READY, "plant");
+  AnnouncedNode done(domain, "old_plant", "r0", ntvarm_msg_NODE_FINISHED,
+                     "plant");  // a finished run does not count
   RunFinder finder(viewer, 300ms);
   const auto frozen = now;
   for (int i = 0; i < 40; ++i) EXPECT_FALSE(finder.poll(50ms, frozen));  // the clock never passes settle
@@ -63,7 +48,7 @@ TEST_F(RunFinderTest, TakesTheRunOfTheReadyNodesOnlyAfterTheSettleTime) {
 }
 
 TEST_F(RunFinderTest, NodesWithoutARunIdAreTheDefaultPartitionsRun) {
-  AnnouncedNode plant(domain, "plant", "", ntvarm_msg_NODE_RUNNING);
+  AnnouncedNode plant(domain, "plant", "", ntvarm_msg_NODE_RUNNING, "plant");
   RunFinder finder(viewer, 100ms);
   const auto found = find(finder, 100);
   ASSERT_TRUE(found);
@@ -71,8 +56,8 @@ TEST_F(RunFinderTest, NodesWithoutARunIdAreTheDefaultPartitionsRun) {
 }
 
 TEST_F(RunFinderTest, NodesOfTwoRunsAreAmbiguousAndNamed) {
-  AnnouncedNode a(domain, "plant_a", "ra", ntvarm_msg_NODE_READY);
-  AnnouncedNode b(domain, "plant_b", "rb", ntvarm_msg_NODE_READY);
+  AnnouncedNode a(domain, "plant_a", "ra", ntvarm_msg_NODE_READY, "plant");
+  AnnouncedNode b(domain, "plant_b", "rb", ntvarm_msg_NODE_READY, "plant");
   RunFinder finder(viewer, 10s);  // far longer than the polls below: only seeing both runs ends them
   try {
     for (int i = 0; i < 100; ++i) {
@@ -90,8 +75,8 @@ TEST_F(RunFinderTest, NodesOfTwoRunsAreAmbiguousAndNamed) {
 
 // Two launches of one scenario: the same node names, told apart by their run ids.
 TEST_F(RunFinderTest, TwoRunsWithTheSameNodeNamesAreAmbiguous) {
-  AnnouncedNode a(domain, "plant", "ra", ntvarm_msg_NODE_RUNNING);
-  AnnouncedNode b(domain, "plant", "rb", ntvarm_msg_NODE_RUNNING);
+  AnnouncedNode a(domain, "plant", "ra", ntvarm_msg_NODE_RUNNING, "plant");
+  AnnouncedNode b(domain, "plant", "rb", ntvarm_msg_NODE_RUNNING, "plant");
   RunFinder finder(viewer, 10s);
   try {
     for (int i = 0; i < 100; ++i) {
