@@ -11,6 +11,10 @@
 #include "ntvarm/transport/participant.hpp"
 #include "peer_lookup.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace ntvarm::cli {
 
 struct RequestOptions {
@@ -29,6 +33,10 @@ struct RequestTarget {
   node::Peer peer;
   std::uint64_t request_id = 0;
 };
+
+/// Adds --domain, --timeout, --request-id, --run-id and --no-loopback to a request verb; `node` names what it
+/// asks ("plant", "controller") in the help texts.
+void add_request_options(CLI::App& verb, RequestOptions& o, const std::string& node);
 
 /// Joins the domain and waits up to the timeout for the node `query` names; empty, after saying why on
 /// stderr, when there is none or it is ambiguous.

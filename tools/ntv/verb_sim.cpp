@@ -66,14 +66,7 @@ Run add_sim_verb(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember({"pause", "resume", "stop"}));
   sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
-  sub->add_option("--domain", o->request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
-  sub->add_option("--timeout", o->request.timeout, "seconds to wait for the plant and for its answer")
-      ->capture_default_str();
-  sub->add_option("--request-id", o->request.request_id, "request id (default: from the clock)");
-  sub->add_option("--run-id", o->request.run_id,
-                  "the run whose plant to ask (needed when several share the domain)")
-      ->check(CLI::Validator(check_run_id, "RUN_ID"));
-  sub->add_flag("--no-loopback", o->request.no_loopback, "use Cyclone's default network configuration");
+  add_request_options(*sub, o->request, "plant");
   return [o] { return run_sim(*o); };
 }
 

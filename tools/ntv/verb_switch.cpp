@@ -75,18 +75,11 @@ Run add_switch_verb(CLI::App& app) {
       app.add_subcommand("switch", "switch the active controller of a robot (at a step boundary)");
   sub->add_option("name", o->controller, "name of the hosted controller to activate")->required();
   sub->add_option("--robot-id", o->robot_id, "robot id")->capture_default_str();
-  sub->add_option("--domain", o->request.domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   sub->add_option("--at-step", o->at_step, "first step computed by the new controller (0: the next)")
       ->capture_default_str();
   sub->add_option("--blend", o->blend, "steps over which the torque blends into the new controller's")
       ->capture_default_str();
-  sub->add_option("--timeout", o->request.timeout, "seconds to wait for a node and for its answer")
-      ->capture_default_str();
-  sub->add_option("--request-id", o->request.request_id, "request id (default: from the clock)");
-  sub->add_option("--run-id", o->request.run_id,
-                  "the run whose controller to ask (needed when several share the domain)")
-      ->check(CLI::Validator(check_run_id, "RUN_ID"));
-  sub->add_flag("--no-loopback", o->request.no_loopback, "use Cyclone's default network configuration");
+  add_request_options(*sub, o->request, "controller");
   return [o] { return run_switch(*o); };
 }
 
