@@ -62,6 +62,7 @@ PlantSummary Plant::run(const StopFlag& stop) {
   } else {
     run_realtime(stop);
   }
+  log_.write_staged();
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - started).count();
   intake_.rogues().watch(true);
   publish_status();
@@ -127,7 +128,10 @@ void Plant::prepare_state() {
 // The plant must outlive any peer: a write a lagging or dead reader blocks is counted, and the run goes on
 // (see publish_or_count).
 bool Plant::write_state() {
-  return publish_or_count(bus_.state_writer, state_.sample(), o_.node_name, failed_writes_);
+  const bool written = publish_or_count(bus_.state_writer, state_.sample(), o_.node_name, failed_writes_);
+  // The last step's log line, after the state that starts the next hop of the loop.
+  log_.write_staged();
+  return written;
 }
 
 void Plant::publish_status() {
@@ -232,7 +236,7 @@ void Plant::advance() {
   events_.applied_torque(t, tau_, disturbance_, applied_tau_);
   if (log_.enabled()) {
     arm_.read_state(truth_);
-    log_.write(step_, t, state_.q(), state_.qd(), truth_.q, truth_.qd, applied_tau_,
+    log_.stage(step_, t, state_.q(), state_.qd(), truth_.q, truth_.qd, applied_tau_,
                hold_supervisor_.active());
   }
   arm_.step(applied_tau_);

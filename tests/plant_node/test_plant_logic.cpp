@@ -1,10 +1,14 @@
-// The plant node's pure pieces: command gate, measurement noise, events, safe hold.
+// The plant node's pure pieces: command gate, measurement noise, events, safe hold, the CSV log.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "ntvarm/dynamics/algorithms.hpp"
@@ -13,6 +17,7 @@
 #include "ntvarm/plant/measurement_noise.hpp"
 #include "ntvarm/plant/plant_config.hpp"
 #include "ntvarm/plant/plant_events.hpp"
+#include "ntvarm/plant/plant_log.hpp"
 #include "ntvarm/plant/safe_hold.hpp"
 
 namespace ntvarm::plant {
@@ -138,6 +143,57 @@ TEST(SafeHold, CompensatesGravityAndDamps) {
   SafeHold zero(model, HoldMode::zero_torque, 0.0);
   EXPECT_EQ(zero.torque(q, qd), VectorXd::Zero(2));
   EXPECT_THROW(parse_hold_mode("float"), std::invalid_argument);
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Staged lines (formatted after the next state went out) are the lines written at once, in order, the last
+// one included when the log goes; the text is printf's "%.12g" of every value.
+TEST(PlantLog, StagedLinesAreTheLinesWrittenAtOnce) {
+  const auto dir = std::filesystem::temp_directory_path() / ("plant_log_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string direct = (dir / "direct.csv").string(), staged = (dir / "staged.csv").string();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 3.0);
+  std::vector<std::vector<VectorXd>> rows;
+  for (int i = 0; i < 5; ++i) {
+    std::vector<VectorXd> v;
+    for (int j = 0; j < 5; ++j) v.push_back((VectorXd(2) << g(rng), g(rng) * 1e-7).finished());
+    rows.push_back(v);
+  }
+  {
+    PlantLog a(direct, 2), b(staged, 2);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      const double t = static_cast<double>(i) * 1e-3;
+      a.write(i, t, r[0], r[1], r[2], r[3], r[4], i == 2);
+      b.stage(i, t, r[0], r[1], r[2], r[3], r[4], i == 2);
+      if (i % 2 == 0) b.write_staged();  // else the next stage writes it first
+    }
+  }
+  const std::string text = file_text(direct);
+  EXPECT_EQ(file_text(staged), text);
+  std::string expected = "step,t,q1,q2,qd1,qd2,q_true1,q_true2,qd_true1,qd_true2,tau1,tau2,hold\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    char cell[64];
+    expected += std::to_string(i);
+    std::snprintf(cell, sizeof cell, ",%.12g", static_cast<double>(i) * 1e-3);
+    expected += cell;
+    for (const VectorXd& v : rows[i]) {
+      for (Eigen::Index j = 0; j < v.size(); ++j) {
+        std::snprintf(cell, sizeof cell, ",%.12g", v(j));
+        expected += cell;
+      }
+    }
+    expected += i == 2 ? ",1\n" : ",0\n";
+  }
+  EXPECT_EQ(text, expected);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
 
 #include "ntvarm/wire/lockstep_link.hpp"
 #include "ntvarm/wire/release_queue.hpp"
@@ -128,6 +132,76 @@ TEST(LockstepLink, JumpsInTheInputStepsDeliverTheLastArrival) {
   const auto d = link.step(5, 5, arrives(0.002));  // at 5: 0 and 1 have arrived; 1 arrived last
   EXPECT_EQ(*d.content, 1);
   EXPECT_EQ(d.superseded, 1u);
+}
+
+// The link's rule written out by brute force: at input step k every delivered input not yet taken whose
+// arrival step a_j = j + round(delay_j / dt) is <= k arrives; the newest by (a_j, j) is delivered, the others
+// are superseded; none arriving: the last delivered one again (stale), or the first input (initial).
+struct OracleInput {
+  std::uint64_t step = 0, arrival = 0;
+  int value = 0, copies = 1;
+  bool delivered = false, taken = false;
+};
+
+TEST(LockstepLink, MixedFatesMatchTheRuleComputedByBruteForce) {
+  const double dt = 1e-3;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    LockstepLink<int> link(dt);
+    std::vector<OracleInput> inputs;
+    std::optional<std::size_t> last;
+    std::optional<std::uint64_t> newest;
+    std::uint64_t k = 0;
+    for (int n = 0; n < 3000; ++n) {
+      k += u(rng) < 0.9 ? 1 : 3;  // occasional jumps in the input steps
+      // Mostly on time (the transparent wire), with runs of delays, losses and duplicates between.
+      const double r = u(rng);
+      InputFate fate = r < 0.6    ? arrives(0.0)
+                       : r < 0.75 ? arrives(dt * std::floor(1 + 4 * u(rng)))
+                       : r < 0.9  ? lost()
+                                  : arrives(0.0, 2);
+      OracleInput in{k, k + link.delay_steps(fate.delay), n, fate.copies, fate.delivered(), false};
+      inputs.push_back(in);
+      const auto d = link.step(k, n, fate);
+
+      std::optional<std::size_t> arrived;
+      std::size_t count = 0;
+      for (std::size_t j = 0; j < inputs.size(); ++j) {
+        OracleInput& c = inputs[j];
+        if (!c.delivered || c.taken || c.arrival > k) continue;
+        c.taken = true;
+        ++count;
+        if (!arrived || std::make_pair(c.arrival, c.step) >
+                            std::make_pair(inputs[*arrived].arrival, inputs[*arrived].step))
+          arrived = j;
+      }
+      std::size_t content = 0;
+      bool stale = false, initial = false, reordered = false;
+      int copies = 1;
+      if (arrived) {
+        content = *arrived;
+        copies = inputs[content].copies;
+        reordered = newest && inputs[content].step < *newest;
+        newest = newest ? std::max(*newest, inputs[content].step) : inputs[content].step;
+        last = content;
+      } else if (last) {
+        content = *last;
+        stale = true;
+      } else {
+        initial = true;
+      }
+      const std::string at = "seed " + std::to_string(seed) + " step " + std::to_string(k);
+      ASSERT_EQ(*d.content, inputs[content].value) << at;
+      EXPECT_EQ(d.content_step, inputs[content].step) << at;
+      EXPECT_EQ(d.stale, stale) << at;
+      EXPECT_EQ(d.initial, initial) << at;
+      EXPECT_EQ(d.delayed, inputs[content].step < k) << at;
+      EXPECT_EQ(d.reordered, reordered) << at;
+      EXPECT_EQ(d.copies, copies) << at;
+      EXPECT_EQ(d.superseded, arrived ? count - 1 : 0u) << at;
+    }
+  }
 }
 
 TEST(ReleaseQueue, ReleasesInDueOrderTiesInArrivalOrder) {

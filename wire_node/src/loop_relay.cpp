@@ -217,17 +217,22 @@ class LoopRelay final : public Relay {
     if (fate.lost) ++counters_.dropped;
     if (config_.mode == Mode::lockstep) {
       const auto d = c.link.step(in.step, std::move(content), fate);
-      tp::Sample<T> out(*d.content);
-      LoopMessage<T>::restamp(out.get(), in);
-      if (d.stale) out->flags |= LoopMessage<T>::stale;
-      if (d.initial) out->flags |= LoopMessage<T>::initial;
-      if (d.delayed) out->flags |= LoopMessage<T>::delayed;
       counters_.delayed += d.delayed ? 1 : 0;
       counters_.reordered += d.reordered ? 1 : 0;
       counters_.held += (d.stale || d.initial) ? 1 : 0;
       counters_.superseded += d.superseded;
       counters_.duplicated += static_cast<std::uint64_t>(d.copies - 1);
-      for (int i = 0; i < d.copies; ++i) write(out);
+      if (d.content_step == in.step && !d.stale && !d.initial && !d.delayed) {
+        // This step's own input, delivered on time: already stamped for it and flagged as it came.
+        for (int i = 0; i < d.copies; ++i) write(*d.content);
+      } else {
+        tp::Sample<T> out(*d.content);
+        LoopMessage<T>::restamp(out.get(), in);
+        if (d.stale) out->flags |= LoopMessage<T>::stale;
+        if (d.initial) out->flags |= LoopMessage<T>::initial;
+        if (d.delayed) out->flags |= LoopMessage<T>::delayed;
+        for (int i = 0; i < d.copies; ++i) write(out);
+      }
     } else if (fate.delivered()) {
       if (fate.delay > 0.0) content->flags |= LoopMessage<T>::delayed;
       const std::int64_t delay_ns = static_cast<std::int64_t>(fate.delay * 1e9), age = age_ns(info);

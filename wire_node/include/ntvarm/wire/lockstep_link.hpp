@@ -58,11 +58,25 @@ class LockstepLink {
     }
     last_input_ = k;
     if (!initial_) initial_.emplace(k, payload);
+    Delivery d;
+    if (fate.delivered() && pending_.empty() && delay_steps(fate.delay) == 0) {
+      // Arrives at once and nothing else is on its way: the general path below would deliver it alone.
+      d.copies = fate.copies;
+      if (last_) {
+        last_->first = k;
+        last_->second = std::move(payload);
+      } else {
+        last_.emplace(k, std::move(payload));
+      }
+      newest_delivered_ = k;  // later than every earlier input
+      d.content = &last_->second;
+      d.content_step = k;
+      return d;
+    }
     if (fate.delivered())
       pending_.emplace(std::make_pair(k + delay_steps(fate.delay), k),
                        Entry{std::move(payload), fate.copies});
 
-    Delivery d;
     // Every pending sample with a_j <= k arrives now (earlier ones were taken at their own step).
     auto end = pending_.upper_bound(std::make_pair(k, UINT64_MAX));
     if (end != pending_.begin()) {
