@@ -12,11 +12,11 @@
 #include "ntvarm/controller/python_controller.hpp"
 #include "ntvarm/io/robots.hpp"
 #include "ntvarm/node/common_node_options.hpp"
+#include "ntvarm/node/config_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/restart_paths.hpp"
 #include "ntvarm/node/summary_file.hpp"
-#include "ntvarm/node/writer_names.hpp"
 
 namespace {
 
@@ -86,125 +86,75 @@ void apply_param_flag(const std::string& text, NodeConfig& config) {
 
 int main(int argc, char** argv) {
   CLI::App app{"controller_node: hosts the controllers of one robot on the DDS bus"};
-  std::string robot = "thesis2link", mode = "lockstep", active;
-  std::vector<std::string> controllers, params, shadow;
+  std::vector<std::string> controllers, params;
   std::string trajectory;
-  std::map<std::string, double> profile_values;
   double frequency = 1.0, amplitude = 1.0, offset = 0.0;
   bool offset_given = false;
-  int blend = -1;
-  long long latency = -1, every = -1;
   ntvarm::controller::NodeOptions o;
   ntvarm::CommonNodeOptions common;
   common.name = o.node_name;
   common.name_help = "node name, also the commands' source";
-  ntvarm::add_robot_options(app, robot, o.robot_id);
   ntvarm::add_common_node_options(app, common);
   ntvarm::ConfigFileOptions file;
   ntvarm::add_config_file_options(app, file, "controller");
+  // Every declared field of the file is also a flag (ntvarm/controller/node_config.hpp); the hosted
+  // controllers and the trajectory, typed lists in the file, have the shorthands below.
+  const ntvarm::ConfigOptions flags(app, NodeConfig{});
   app.add_option("--controller", controllers, "TYPE or NAME=TYPE (repeatable; added to the configuration)");
   app.add_option("--param", params, "NAME.KEY=v1,v2,.. parameter of a configured controller (repeatable)");
-  app.add_option("--active", active, "controller active at the start (default: the first)");
-  app.add_option("--shadow", shadow, "controllers run in shadow (repeatable)");
-  app.add_option("--blend", blend, "default blend steps of a switch");
   app.add_option("--trajectory", trajectory, "cosine, sine, step, minimum_jerk or hold, for every joint");
   app.add_option("--frequency", frequency, "trajectory frequency (cosine, sine)");
   app.add_option("--amplitude", amplitude, "trajectory amplitude (cosine, sine)");
   app.add_option("--offset", offset, "trajectory offset (cosine, sine)")->each([&](const std::string&) {
     offset_given = true;
   });
-  app.add_option("--estimate-latency", latency, "L: an estimate stamped k_e is used from step k_e + L on");
-  app.add_option("--estimate-every", every, "the estimator's period in steps (0: do not wait for estimates)");
-  app.add_option("--estimate-timeout", o.estimate_timeout, "wall time to wait for one estimate [s]")
-      ->capture_default_str();
-  app.add_option("--mode", mode, "lockstep (wait for estimates) or realtime")->capture_default_str();
-  app.add_option("--duration", o.duration, "stop after the state at this simulated time [s] (0: no limit)")
-      ->capture_default_str();
-  app.add_option("--status-every", o.status_every, "steps between periodic status samples")
-      ->capture_default_str();
   app.add_flag("--enable-test-controllers", o.allow_test_controllers, "allow the test-only type nan_after");
-  app.add_option("--load-state", o.load_state, "start the active controller from this saved adaptive state");
-  app.add_option("--save-state", o.save_state, "save the active controller's adaptive state here at the end");
-  std::string summary_path;
-  app.add_option("--summary", summary_path, "write the summary JSON (also printed at the end) here");
-  app.add_option("--log-commands", o.command_log,
-                 "write a CSV of (step, sim_time, controller, flags, tau) here");
-  std::string state_writers, estimate_writers, command_readers;
-  app.add_option("--state-writers", state_writers,
-                 "take states only from these nodes (NAME,NAME; default: any)");
-  app.add_option("--estimate-writers", estimate_writers,
-                 "take estimates only from these nodes (default: any)");
-  app.add_option(
-      "--command-readers", command_readers,
-      "before the first command, wait for the command readers of these nodes (default: the reader of the "
-      "node whose state it answers)");
-  app.add_option("--max-step-gap", o.max_step_gap, "drop a state or estimate whose step jumps further")
-      ->capture_default_str();
-  app.add_option("--estimate-wait-limit", o.estimate_wait_limit,
-                 "lockstep: fail the run when an awaited estimate has not come after this long [s]")
-      ->capture_default_str();
-  app.add_option(
-         "--estimate-give-up-after", o.estimate_give_up_after,
-         "lockstep: go on without a late estimate, and stop waiting after this many in a row (0: never; "
-         "the run is then timing-dependent)")
-      ->capture_default_str();
-  int rt_priority = 0, rt_cpu = -1;
-  app.add_option("--rt-priority", rt_priority,
-                 "SCHED_FIFO priority of the node's threads, with memory locked (0: time-shared)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 99));
-  app.add_option("--cpu", rt_cpu, "bind the node's threads to this CPU (-1: any)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
     o.node_name = common.name;
     ntvarm::setup_node_logging(o.node_name, common.log_level);
-    o.domain_id = common.domain_id(app);
-    o.loopback = common.loopback();
-    o.topic_remap = common.topic_remap();
-    o.participant = common.participant();
-    o.state_writers = ntvarm::node::split_names(state_writers);
-    o.estimate_writers = ntvarm::node::split_names(estimate_writers);
-    o.command_readers = ntvarm::node::split_names(command_readers);
-    if (mode != "lockstep" && mode != "realtime")
-      throw std::invalid_argument("--mode must be lockstep or realtime");
-    o.lockstep = mode == "lockstep";
-    o.model = ntvarm::load_robot(robot);
-    NodeConfig& c = o.config;
-    if (!file.path.empty()) {
-      c = ntvarm::controller::load_node_config(file.path);
-      // What the launcher filled in; an option given on the command line as well wins.
-      const ntvarm::controller::ControllerRunConfig& r = c.run;
-      if (!app.count("--robot") && !r.robot.empty() && r.robot != robot) {
-        robot = r.robot;
-        o.model = ntvarm::load_robot(robot);
+    // The file, then what the command line gives over it, read as one mapping by the file's own reader.
+    YAML::Node root = file.path.empty() ? YAML::Node(YAML::NodeType::Map) : ntvarm::load_yaml_file(file.path);
+    for (const auto& kv : flags.given()) root[kv.first.as<std::string>()] = kv.second;
+    if (!controllers.empty() || (file.path.empty() && !root["controllers"])) {
+      YAML::Node list = root["controllers"] ? root["controllers"] : YAML::Node(YAML::NodeType::Sequence);
+      if (controllers.empty()) controllers = {"pd_gravity"};
+      for (const auto& text : controllers) {
+        const ControllerSpec spec = parse_controller_flag(text);
+        YAML::Node entry;
+        entry["name"] = spec.name;
+        entry["type"] = spec.type;
+        list.push_back(entry);
       }
-      if (!app.count("--mode")) o.lockstep = r.mode == "lockstep";
-      if (!app.count("--duration")) o.duration = r.duration;
-      if (!app.count("--log-commands")) o.command_log = r.log_commands;
-      if (!app.count("--save-state")) o.save_state = r.save_state;
-      if (!app.count("--load-state")) o.load_state = r.load_state;
-      if (!app.count("--summary")) summary_path = r.summary;
-      if (!app.count("--rt-priority")) rt_priority = static_cast<int>(r.realtime_priority);
-      if (!app.count("--cpu")) rt_cpu = static_cast<int>(r.realtime_cpu);
+      root["controllers"] = list;
     }
+    NodeConfig& c = o.config;
+    c = ntvarm::controller::parse_node_config(root, file.path.empty() ? "command line" : file.path, "");
+    const ntvarm::controller::ControllerRunConfig& r = c.run;
+    o.model = ntvarm::load_robot(r.robot);
+    o.robot_id = r.robot_id;
+    o.lockstep = r.mode == "lockstep";
+    o.duration = r.duration;
+    o.command_log = r.log_commands;
+    o.save_state = r.save_state;
+    o.load_state = r.load_state;
+    std::string summary_path = r.summary;
+    o.status_every = static_cast<int>(c.status_every);
+    o.state_writers = r.state_writers;
+    o.estimate_writers = r.estimate_writers;
+    o.command_readers = r.command_readers;
+    o.max_step_gap = c.max_step_gap;
+    o.estimate_timeout = c.estimate_timeout;
+    o.estimate_wait_limit = c.estimate_wait_limit;
+    o.estimate_give_up_after = r.estimate_give_up_after;
     if (file.restart > 0) {
       o.command_log = ntvarm::restart_output_path(o.command_log, file.restart);
       summary_path = ntvarm::restart_output_path(summary_path, file.restart);
       if (!o.save_state.empty() && std::filesystem::exists(o.save_state)) o.load_state = o.save_state;
     }
-    if (file.path.empty() && controllers.empty()) controllers = {"pd_gravity"};
-    for (const auto& text : controllers) c.host.controllers.push_back(parse_controller_flag(text));
     for (const auto& text : params) apply_param_flag(text, c);
-    if (!active.empty()) {
-      c.host.active = active;
-    } else if (c.host.active.empty()) {
-      c.host.active = c.host.controllers.front().name;
-    }
-    for (const auto& name : shadow) c.host.shadow.push_back(name);
-    if (blend >= 0) c.host.blend_steps = static_cast<std::uint32_t>(blend);
-    if (latency >= 0) c.host.estimate_latency_steps = static_cast<std::uint64_t>(latency);
-    if (every >= 0) c.estimate_every = static_cast<std::uint64_t>(every);
+    if (c.host.active.empty()) c.host.active = c.host.controllers.front().name;
     if (!trajectory.empty()) {
       std::map<std::string, double> values;
       if (trajectory == "cosine" || trajectory == "sine") {
@@ -216,15 +166,21 @@ int main(int argc, char** argv) {
       }
       c.trajectory = {ntvarm::controller::make_profile(trajectory, values)};
     }
+    const std::string robot = r.robot;
     o.python_laws = [robot](const ntvarm::Model& model, const ntvarm::controller::PythonControllerParams& p) {
       return ntvarm::controller::make_python_controller(model, p, robot);
     };
+    const int rt_priority = static_cast<int>(r.realtime_priority), rt_cpu = static_cast<int>(r.realtime_cpu);
     ntvarm::RealtimeGrant grant;
     if (rt_priority > 0 || rt_cpu >= 0) {
       // Before the node makes its participant, so the DDS threads inherit the class and the CPU.
       grant = ntvarm::enter_realtime(rt_priority, rt_priority > 0, rt_cpu);
       if (!grant.refused.empty()) spdlog::warn("{}: running without {}", o.node_name, grant.refused);
     }
+    o.domain_id = common.domain_id(app);
+    o.loopback = common.loopback();
+    o.topic_remap = common.topic_remap();
+    o.participant = common.participant();
     ntvarm::controller::NodeSummary summary = ntvarm::controller::run_controller_node(o);
     summary.fifo_priority = grant.fifo_priority;
     summary.cpu = grant.cpu;

@@ -43,30 +43,6 @@ bool recorded(const Scenario& s, const std::string& topic) {
          (s.recorder->topics.empty() || std::regex_match(topic, std::regex(s.recorder->topics)));
 }
 
-// Who each node takes its loop samples from and waits for, by node name: the plant's states and the
-// controller's commands reach the nodes behind a wire through the wire.
-void add_peer_args(const Scenario& s, NodeRole role, std::vector<std::string>& args) {
-  const std::string state_source = s.wire ? "wire" : "plant";
-  if (role == NodeRole::controller) {
-    std::string readers = s.wire ? "wire" : "plant";
-    if (s.estimator) readers += ",estimator";
-    if (recorded(s, s.wire ? std::string(kWirePrefix) + "ntvarm/joint_command" : "ntvarm/joint_command"))
-      readers += ",recorder";
-    args.insert(args.end(), {"--state-writers", state_source, "--command-readers", readers});
-    if (s.estimator) args.insert(args.end(), {"--estimate-writers", "estimator"});
-    // A scenario that goes on without a dead estimator (supervise.tolerate) lets the controller go on with
-    // its last estimate after three awaited estimates did not come; the run then says it is timing-dependent.
-    const auto& tolerated = s.supervise.tolerate;
-    if (s.estimator && std::find(tolerated.begin(), tolerated.end(), "estimator") != tolerated.end()) {
-      args.insert(args.end(), {"--estimate-give-up-after", "3"});
-    }
-  }
-  if (role == NodeRole::estimator) {
-    args.insert(args.end(), {"--state-writers", state_source, "--command-writers", "controller",
-                             "--estimate-readers", "controller"});
-  }
-}
-
 }  // namespace
 
 const char* role_name(NodeRole role) {
@@ -127,13 +103,11 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   if (s.wire) nodes.push_back(configured("wire", NodeRole::wire, "wire_node", true));  // ends with the plant
   if (s.estimator) {
     NodeSpec n = configured("estimator", NodeRole::estimator, "estimator_node", true);
-    add_peer_args(s, NodeRole::estimator, n.args);
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));
   }
   {
     NodeSpec n = configured("controller", NodeRole::controller, "controller_node", true);
-    add_peer_args(s, NodeRole::controller, n.args);
     add_wire_remaps(s, n.args);
     nodes.push_back(std::move(n));
   }
@@ -165,6 +139,19 @@ YAML::Node controller_file(const Scenario& s, const RunFiles& files, const std::
   run.save_state = files.path("controller_state.txt");
   run.load_state = s.initial_controller_state;
   run.summary = files.path("controller_summary.json");
+  // Who it takes its loop samples from and waits for, by node name: the plant's states reach it through
+  // the wire when there is one, and its first command waits for the readers that must not miss it.
+  run.state_writers = {s.wire ? "wire" : "plant"};
+  run.command_readers = {s.wire ? "wire" : "plant"};
+  if (s.estimator) run.command_readers.push_back("estimator");
+  if (recorded(s, s.wire ? std::string(kWirePrefix) + "ntvarm/joint_command" : "ntvarm/joint_command"))
+    run.command_readers.push_back("recorder");
+  if (s.estimator) run.estimate_writers = {"estimator"};
+  // A scenario that goes on without a dead estimator (supervise.tolerate) lets the controller go on with
+  // its last estimate after three awaited estimates did not come; the run then says it is timing-dependent.
+  const auto& tolerated = s.supervise.tolerate;
+  if (s.estimator && std::find(tolerated.begin(), tolerated.end(), "estimator") != tolerated.end())
+    run.estimate_give_up_after = 3;
   if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::controller))
     apply_placement(run, *p);
   for (const auto& kv : write_yaml(run)) controller[kv.first.as<std::string>()] = kv.second;
@@ -181,6 +168,11 @@ YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
   c.duration = s.duration;
   c.log = files.path("estimates.csv");
   c.summary = files.path("estimator_summary.json");
+  // Its loop peers by name: states from the plant (or the wire in front of it), commands from the
+  // controller, and the controller's estimate reader matched before the first estimate.
+  c.state_writers = {s.wire ? "wire" : "plant"};
+  c.command_writers = {"controller"};
+  c.estimate_readers = {"controller"};
   return write_yaml(c);
 }
 

@@ -200,7 +200,7 @@ TEST(ControllerNodeDds, RealtimeAnswersEachStateOnceFromTheReceiveThread) {
                                      "  - {name: pd, type: pd_gravity}\n"
                                      "active: pd\n"
                                      "trajectory: {type: sine, frequency: 0.5, amplitude: 1, offset: 1}\n",
-                                     2.0, {"--rt-priority", "70"}, "realtime",
+                                     2.0, {"--realtime-priority", "70"}, "realtime",
                                      {"--realtime-priority", "72", "--state-write-priority", "69"});
   EXPECT_EQ(r.plant_exit, 0) << r.plant_stderr;
   EXPECT_EQ(r.node_exit, 0) << r.node_stderr;
@@ -627,8 +627,8 @@ TEST(ControllerNodeDds, LockstepWaitsForTheEstimate) {
   const int domain = domain_for(5);
   ChildProcess node(
       {NTVARM_CONTROLLER_NODE_BIN, "--name", "ctrl", "--controller", "stc=self_tuning_computed_torque",
-       "--trajectory", "hold", "--estimate-every", "10", "--estimate-latency", "1", "--estimate-timeout",
-       "0.5", "--estimate-wait-limit", "3", "--log-level", "warn"},
+       "--trajectory", "hold", "--estimate-every", "10", "--estimate-latency-steps", "1",
+       "--estimate-timeout", "0.5", "--estimate-wait-limit", "3", "--log-level", "warn"},
       domain, temp_path("estimate.node"));
   FakePlant plant(domain);
   ASSERT_TRUE(plant.wait_for_node()) << node.err();
@@ -675,7 +675,7 @@ TEST(ControllerNodeDds, FailedLockstepRunEndsCleanlyWhileStatesKeepComing) {
                                      "hold",
                                      "--estimate-every",
                                      "10",
-                                     "--estimate-latency",
+                                     "--estimate-latency-steps",
                                      "1",
                                      "--estimate-timeout",
                                      "0.2",

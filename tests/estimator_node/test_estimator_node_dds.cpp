@@ -102,7 +102,7 @@ Result run(const Scenario& sc, int domain) {
                                         "stct.initial_unknown_parameters=0,0,0,0,0,0,0,0,0,0",
                                         "--estimate-every",
                                         sc.estimator ? "10" : "0",
-                                        "--estimate-latency",
+                                        "--estimate-latency-steps",
                                         "1",
                                         "--estimate-timeout",
                                         std::to_string(sc.estimate_timeout),

@@ -119,6 +119,28 @@ TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   EXPECT_EQ(controller_file(full, kRun)["estimate_every"].as<int>(), 5);
   for (const auto* n : {&nodes[0], &nodes[1], &nodes[4]})
     EXPECT_TRUE(only_common_flags(n->args)) << n->name << ": " << testing::PrintToString(n->args);
+  // Behind the wire, the estimator and the controller differ from the others by their remaps only: whom
+  // they take loop samples from and wait for is in their files, by name.
+  for (const auto* n : {&nodes[2], &nodes[3]}) {
+    std::vector<std::string> args = n->args;
+    for (auto it = args.begin(); it != args.end();) it = *it == "--remap" ? args.erase(it, it + 2) : it + 1;
+    EXPECT_TRUE(only_common_flags(args)) << n->name << ": " << testing::PrintToString(n->args);
+  }
+  const auto names = [](const YAML::Node& list) { return list.as<std::vector<std::string>>(); };
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(names(estimator["state_writers"]), Names{"wire"});
+  EXPECT_EQ(names(estimator["command_writers"]), Names{"controller"});
+  EXPECT_EQ(names(estimator["estimate_readers"]), Names{"controller"});
+  const YAML::Node controller = controller_file(full, kRun);
+  EXPECT_EQ(names(controller["state_writers"]), Names{"wire"});
+  EXPECT_EQ(names(controller["estimate_writers"]), Names{"estimator"});
+  EXPECT_EQ(names(controller["command_readers"]), (Names{"wire", "estimator", "recorder"}));
+  EXPECT_EQ(controller["estimate_give_up_after"].as<int>(), 0);
+  const YAML::Node tolerant =
+      controller_file(parse("estimator: {every: 5}\nsupervise: {tolerate: [estimator]}\n"), kRun);
+  EXPECT_EQ(tolerant["estimate_give_up_after"].as<int>(), 3);
+  EXPECT_EQ(names(tolerant["state_writers"]), Names{"plant"});
+  EXPECT_EQ(names(tolerant["command_readers"]), (Names{"plant", "estimator"}));
   const YAML::Node plant = plant_file(parse("plant: {noise: {type: uniform, q: 0.01}}\n"), kRun);
   EXPECT_EQ(plant["noise"]["type"].as<std::string>(), "uniform");
   EXPECT_EQ(plant["noise"]["q"].as<double>(), 0.01);

@@ -58,34 +58,46 @@ struct TakeoverConfig {
 /// What the launcher fills in when it writes the node's file (a scenario's `controller:` section does not
 /// give these; the node's command-line options of the same meaning override them).
 struct ControllerRunConfig {
-  std::string robot;  // empty: the command line's --robot
+  std::string robot = "thesis2link";
+  std::uint32_t robot_id = 0;
   std::string mode = "lockstep";
   double duration = 0.0;
   std::string log_commands, save_state, load_state, summary;
+  std::vector<std::string> state_writers, estimate_writers, command_readers;
+  std::uint64_t estimate_give_up_after = 0;
   std::uint64_t realtime_priority = 0;
   std::int64_t realtime_cpu = -1;
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path (launcher)"));
+    a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path"));
+    a->Visit(NTVARM_FIELD(robot_id).doc("robot id (the DDS key of its samples)"));
     a->Visit(NTVARM_FIELD(mode)
-                 .doc("lockstep (wait for estimates) or realtime (launcher)")
+                 .doc("lockstep (wait for estimates) or realtime")
                  .choices({"lockstep", "realtime"}));
     a->Visit(NTVARM_FIELD(duration)
-                 .doc("stop after the state at this simulated time; 0: no limit (launcher)")
+                 .doc("stop after the state at this simulated time; 0: no limit")
                  .unit("s")
                  .non_negative());
-    a->Visit(NTVARM_FIELD(log_commands).doc("CSV of (step, sim_time, controller, flags, tau) (launcher)"));
-    a->Visit(NTVARM_FIELD(save_state).doc("save the active controller's adaptive state here (launcher)"));
-    a->Visit(NTVARM_FIELD(load_state)
-                 .doc("start the active controller from this saved adaptive state (launcher)"));
-    a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (launcher)"));
+    a->Visit(NTVARM_FIELD(log_commands).doc("CSV of (step, sim_time, controller, flags, tau) (empty: none)"));
+    a->Visit(NTVARM_FIELD(save_state).doc("save the active controller's adaptive state here at the end"));
+    a->Visit(NTVARM_FIELD(load_state).doc("start the active controller from this saved adaptive state"));
+    a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (empty: printed only)"));
+    a->Visit(NTVARM_FIELD(state_writers).doc("take states only from these nodes (by name; empty: any)"));
     a->Visit(
-        NTVARM_FIELD(realtime_priority)
-            .doc("SCHED_FIFO priority of the node's threads, with memory locked; 0: time-shared (launcher)")
-            .max(99));
+        NTVARM_FIELD(estimate_writers).doc("take estimates only from these nodes (by name; empty: any)"));
     a->Visit(
-        NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any (launcher)").min(-1));
+        NTVARM_FIELD(command_readers)
+            .doc("before the first command, wait for the command readers of these nodes (by name; empty: "
+                 "the reader of the node whose state it answers)"));
+    a->Visit(
+        NTVARM_FIELD(estimate_give_up_after)
+            .doc("lockstep: go on without a late estimate, and stop waiting after this many in a row (0: "
+                 "never; the run is then timing-dependent)"));
+    a->Visit(NTVARM_FIELD(realtime_priority)
+                 .doc("SCHED_FIFO priority of the node's threads, with memory locked; 0: time-shared")
+                 .max(99));
+    a->Visit(NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any").min(-1));
   }
 };
 
@@ -97,6 +109,10 @@ struct NodeConfig {
   std::vector<ScheduledSwitch> switches;  // in at_step order
   TakeoverConfig takeover;
   std::uint64_t save_state_every = 0;
+  std::uint64_t status_every = 100;
+  std::uint64_t max_step_gap = 100000;
+  double estimate_timeout = 0.1;
+  double estimate_wait_limit = 60.0;
   ControllerRunConfig run;
 
   /// The declaration of the file; `controllers`, `hold`, `trajectory` and `switches` (typed lists and
@@ -141,6 +157,20 @@ struct NodeConfig {
     a->Visit(config::field("save_state_every", &save_state_every)
                  .doc("steps between saves of the adaptive state (0: only at the end)")
                  .unit("steps"));
+    a->Visit(NTVARM_FIELD(status_every).doc("steps between periodic status samples").unit("steps").min(1));
+    a->Visit(NTVARM_FIELD(max_step_gap)
+                 .doc("drop a state or estimate whose step lies further beyond the last state's")
+                 .unit("steps")
+                 .min(1));
+    a->Visit(NTVARM_FIELD(estimate_timeout)
+                 .doc("wall time to wait for one awaited estimate before saying so (and, with "
+                      "estimate_give_up_after, going on without it)")
+                 .unit("s")
+                 .positive());
+    a->Visit(NTVARM_FIELD(estimate_wait_limit)
+                 .doc("lockstep: fail the run when an awaited estimate has not come after this long")
+                 .unit("s")
+                 .positive());
     run.Serialize(a);
   }
 };

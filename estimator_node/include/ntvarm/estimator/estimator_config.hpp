@@ -55,11 +55,14 @@ struct EstimatorSettings {
 struct EstimatorNodeConfig {
   EstimatorSettings settings;
   std::string robot = "thesis2link";
+  std::uint32_t robot_id = 0;
   std::string name = "estimator";
   std::string source = "controller";
   double dt = 1e-3;
   double duration = 0.0;
   bool best_effort = false;
+  std::vector<std::string> state_writers, command_writers, estimate_readers;
+  std::uint64_t max_step_gap = 100000;
   std::string log;
   std::string summary;
 
@@ -67,6 +70,7 @@ struct EstimatorNodeConfig {
   void Serialize(Archive* a) {
     settings.Serialize(a);
     a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path"));
+    a->Visit(NTVARM_FIELD(robot_id).doc("robot id (the DDS key of its samples)"));
     a->Visit(NTVARM_FIELD(name).doc("node name, also the estimates' estimator field (1..31 characters)"));
     a->Visit(NTVARM_FIELD(source).doc("the command source whose torques the plant applies"));
     a->Visit(NTVARM_FIELD(dt).doc("plant step").unit("s").positive());
@@ -76,6 +80,14 @@ struct EstimatorNodeConfig {
                  .non_negative());
     a->Visit(NTVARM_FIELD(best_effort)
                  .doc("read states and commands best-effort (a killed estimator cannot stall the plant)"));
+    a->Visit(NTVARM_FIELD(state_writers).doc("take states only from these nodes (by name; empty: any)"));
+    a->Visit(NTVARM_FIELD(command_writers).doc("take commands only from these nodes (by name; empty: any)"));
+    a->Visit(NTVARM_FIELD(estimate_readers)
+                 .doc("before the first estimate, wait for the estimate readers of these nodes (by name)"));
+    a->Visit(NTVARM_FIELD(max_step_gap)
+                 .doc("drop a state or command whose step lies further beyond the last pair's")
+                 .unit("steps")
+                 .min(1));
     a->Visit(NTVARM_FIELD(log).doc("CSV of every published estimate (empty: none)"));
     a->Visit(NTVARM_FIELD(summary).doc("summary JSON (empty: printed only)"));
   }
