@@ -219,6 +219,10 @@ class Recorder {
     QosClass qos_class;
     std::unique_ptr<tp::SerializedReader> reader;
     std::size_t take_batch = kMinTakeBatch;
+    // Its topic's entry and recorded count (std::map nodes: they stay put), so that a sample costs no
+    // lookup by name.
+    TopicEntry* entry = nullptr;
+    std::uint64_t* messages = nullptr;
   };
   struct Publication {
     std::optional<std::size_t> reader;  // the reader that records it; nullopt: not recorded
@@ -256,7 +260,8 @@ class Recorder {
       t.topic = std::make_unique<tp::UntypedTopic>(participant_, *type->descriptor, topic);
     }
     const tp::QosProfile q = reader_qos(c);
-    readers_.push_back({topic, c, std::make_unique<tp::SerializedReader>(participant_, *t.topic, q)});
+    readers_.push_back({topic, c, std::make_unique<tp::SerializedReader>(participant_, *t.topic, q),
+                        kMinTakeBatch, &t, nullptr});
     const std::size_t index = readers_.size() - 1;
     waitset_.attach(*readers_.back().reader, static_cast<std::int64_t>(index));
     log("subscribed '" + topic + "' [" + std::string(type->name) + "] " + describe(q));
@@ -348,7 +353,7 @@ class Recorder {
 
   void write(std::size_t index, std::uint64_t writer, const tp::SerializedSample& s,
              std::uint64_t receive_ns) {
-    TopicEntry& t = topics_.at(readers_[index].topic);
+    TopicEntry& t = *readers_[index].entry;
     if (!t.channel) {
       const std::string type_name(t.type->name);
       auto schema = schemas_.find(type_name);
@@ -363,7 +368,9 @@ class Recorder {
     const auto publish_ns = static_cast<std::uint64_t>(std::max<std::int64_t>(s.info.source_timestamp_ns, 0));
     sink_.write(*t.channel, t.next_sequence++, receive_ns, publish_ns, as_bytes(s.cdr));
     ++summary_.messages;
-    ++summary_.messages_per_topic[readers_[index].topic];
+    ReaderEntry& r = readers_[index];
+    if (r.messages == nullptr) r.messages = &summary_.messages_per_topic[r.topic];  // listed once recorded
+    ++*r.messages;
   }
 
   const RecordOptions& o_;
