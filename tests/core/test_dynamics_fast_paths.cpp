@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../../core/src/dynamics/joint_step.hpp"
+#include "../../core/src/dynamics/x_turn_chain.hpp"
 #include "../support/kdl_chain.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/filtered_regressor.hpp"
@@ -517,28 +518,112 @@ TEST(DynamicsFastPaths, QuarterTurnPlacementsInATreeMatchTheMassMatrix) {
   }
 }
 
+// Chains of revolute-z joints placed by turns about the parent's x axis (DH twists) take the scalar
+// x-turn recursion in rnea, gravity_torque and the regressor: random twists, exact and rounded quarter turns,
+// the identity and the half turn, with zero and non-zero offsets.
+// Rx(angle) with an exact x row and column, as a DH table or a URDF reader builds it (Eigen's AngleAxis
+// rounds its diagonal entry c + (1 - c) and so need not give exactly 1).
+Mat3 x_turn(double angle) {
+  Mat3 r = Mat3::Identity();
+  r(1, 1) = r(2, 2) = std::cos(angle);
+  r(2, 1) = std::sin(angle);
+  r(1, 2) = -std::sin(angle);
+  return r;
+}
+
+Model x_turn_chain_model(std::mt19937& rng, std::size_t links) {
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const double h = M_PI / 2;
+  Mat3 exact_plus = Mat3::Zero();
+  exact_plus(0, 0) = exact_plus(2, 1) = 1.0;
+  exact_plus(1, 2) = -1.0;
+  const std::vector<Mat3> fixed = {
+      exact_plus, Mat3::Identity(),
+      Eigen::Quaterniond(Eigen::AngleAxisd(-h, Vec3::UnitX())).toRotationMatrix(), x_turn(M_PI), x_turn(h)};
+  Model model = random_chain(rng, std::vector<Kind>(links, Kind::RevoluteZ));
+  for (std::size_t i = 0; i < links; ++i)
+    model.links[i].placement.rotation = i % 2 == 0 ? fixed[(i / 2) % fixed.size()] : x_turn(angle(rng));
+  validate(model, "x-turn chain");
+  return model;
+}
+
+TEST(DynamicsFastPaths, XTurnChainsAgreeWithSpatialReferenceAndKdl) {
+  std::mt19937 rng(19);
+  for (std::size_t links : {1, 2, 7, 11}) {
+    const Model model = x_turn_chain_model(rng, links);
+    ASSERT_TRUE(detail::x_turn_chain(model));
+    const auto n = static_cast<Eigen::Index>(model.dof());
+    Data data(model);
+    const KDL::Chain chain = testing::kdl_chain(model);
+    KDL::ChainIdSolver_RNE id(chain, testing::to_kdl(model.gravity));
+    const KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    const VectorXd zeta = inertial_parameters(model);
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                     qdd = random_vector(rng, n, 5.0);
+      const Reference ref(model, q, qd, qdd);
+      const VectorXd tau = ref.rnea();
+      EXPECT_LT((rnea(model, data, q, qd, qdd) - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
+      KDL::JntArray tau_kdl(static_cast<unsigned>(n));
+      ASSERT_GE(
+          id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl),
+          0);
+      EXPECT_LT((data.tau - tau_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(tau_kdl.data));
+      const MatrixXd y = ref.regressor();
+      EXPECT_LT((regressor(model, data, q, qd, qdd) - y).cwiseAbs().maxCoeff(), kTol * scale_of(y));
+      EXPECT_LT((data.Y * zeta - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
+      const VectorXd zero = VectorXd::Zero(n);
+      const VectorXd g = Reference(model, q, zero, zero).rnea();
+      EXPECT_LT((gravity_torque(model, data, q) - g).cwiseAbs().maxCoeff(), kTol * scale_of(g));
+    }
+  }
+}
+
+TEST(DynamicsFastPaths, XTurnChainIsOnlyTakenWhereItApplies) {
+  std::mt19937 rng(20);
+  const Model model = x_turn_chain_model(rng, 5);
+  EXPECT_TRUE(detail::x_turn_chain(model));
+  Model negative_zero = model;  // -0 is zero
+  negative_zero.links[2].placement.rotation(1, 0) = -0.0;
+  negative_zero.links[3].axis.x() = -0.0;
+  EXPECT_TRUE(detail::x_turn_chain(negative_zero));
+  std::vector<Model> others(6, model);
+  others[0].links[2].placement.rotation =
+      Eigen::AngleAxisd(1e-9, Vec3::UnitY()) * others[0].links[2].placement.rotation;
+  others[1].links[4].axis = Vec3::UnitX();
+  others[2].links[0].axis = Vec3(1e-12, 0.0, 1.0).normalized();
+  others[3].links[3].joint_type = JointType::Prismatic;
+  others[4].links[3].parent = 1;  // a tree
+  others[5].links[1].axis = -Vec3::UnitZ();
+  for (std::size_t i = 0; i < others.size(); ++i) {
+    validate(others[i], "variant");
+    EXPECT_FALSE(detail::x_turn_chain(others[i])) << "variant " << i;
+  }
+}
+
 TEST(DynamicsFastPaths, ResultsDoNotDependOnWhatDataHeldBefore) {
   // Data is scratch: a call must overwrite everything it returns, including the structurally zero blocks of
   // the regressors and the lower triangle of M.
   std::mt19937 rng(15);
-  const Model model = test_chains().back();
-  const auto n = static_cast<Eigen::Index>(model.dof());
-  const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
-                 qdd = random_vector(rng, n, 5.0);
-  Data clean(model), dirty(model);
-  dirty.Y.setConstant(7.0);
-  dirty.Y_momentum.setConstant(7.0);
-  dirty.Y_remainder.setConstant(7.0);
-  dirty.M.setConstant(7.0);
-  dirty.axis_scratch.setConstant(7.0);
-  for (auto& f : dirty.force) f.setConstant(7.0);
-  EXPECT_EQ(regressor(model, dirty, q, qd, qdd), regressor(model, clean, q, qd, qdd));
-  EXPECT_EQ(inertia_matrix(model, dirty, q), inertia_matrix(model, clean, q));
-  EXPECT_EQ(rnea(model, dirty, q, qd, qdd), rnea(model, clean, q, qd, qdd));
-  momentum_regressors(model, dirty, q, qd);
-  momentum_regressors(model, clean, q, qd);
-  EXPECT_EQ(dirty.Y_momentum, clean.Y_momentum);
-  EXPECT_EQ(dirty.Y_remainder, clean.Y_remainder);
+  for (const Model& model : {test_chains().back(), x_turn_chain_model(rng, 7)}) {
+    const auto n = static_cast<Eigen::Index>(model.dof());
+    const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
+                   qdd = random_vector(rng, n, 5.0);
+    Data clean(model), dirty(model);
+    dirty.Y.setConstant(7.0);
+    dirty.Y_momentum.setConstant(7.0);
+    dirty.Y_remainder.setConstant(7.0);
+    dirty.M.setConstant(7.0);
+    dirty.axis_scratch.setConstant(7.0);
+    for (auto& f : dirty.force) f.setConstant(7.0);
+    EXPECT_EQ(regressor(model, dirty, q, qd, qdd), regressor(model, clean, q, qd, qdd));
+    EXPECT_EQ(inertia_matrix(model, dirty, q), inertia_matrix(model, clean, q));
+    EXPECT_EQ(rnea(model, dirty, q, qd, qdd), rnea(model, clean, q, qd, qdd));
+    momentum_regressors(model, dirty, q, qd);
+    momentum_regressors(model, clean, q, qd);
+    EXPECT_EQ(dirty.Y_momentum, clean.Y_momentum);
+    EXPECT_EQ(dirty.Y_remainder, clean.Y_remainder);
+  }
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ Data::Data(const Model& model) {
   joint_sin = Eigen::VectorXd::Zero(ni);
   joint_cos = Eigen::VectorXd::Ones(ni);
   axis_scratch = Eigen::MatrixXd::Zero(ni, 12);
+  row_coefficients = Eigen::MatrixXd::Zero(80, ni);
   tree_axes = Eigen::MatrixXd::Zero(ni, 12 * ni);
   tau = Eigen::VectorXd::Zero(ni);
   M = Eigen::MatrixXd::Zero(ni, ni);

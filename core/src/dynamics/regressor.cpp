@@ -1,7 +1,10 @@
+#include <cstring>
+
 #include "ancestor_axes.hpp"
 #include "joint_step.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "size_check.hpp"
+#include "x_turn_chain.hpp"
 
 namespace ntvarm {
 
@@ -148,6 +151,185 @@ void zero_rows_below(double* y, Eigen::Index rows, Eigen::Index first) {
   }
 }
 
+// The regressor of an x_turn_chain (after x_turn_link_accelerations). Row j of block k is u^T Yb_k for
+// joint j's axis u = (u_w, u_v) carried into link k's frame, and u^T Yb_k is linear in u with coefficients
+// that depend on link k's motion only:
+//   y0 = a . u_v,  (y1, y2, y3) = A u_v + a x u_w,  A = w w^T - |w|^2 I - [dw]x,  (y4 .. y9) = B u_w,
+// block_row's closed form regrouped (36 multiplications instead of 48). They are formed once per link, with
+// the link's joint geometry beside them. Each axis is then carried outwards through the chain in registers,
+// two axes (joints j and j + 1, adjacent rows of Y) at a time in the two lanes of a vector, so that each step
+// writes both rows of a column with one store and the two carries share one chain of dependent operations.
+#if defined(__GNUC__)
+using Pair = double __attribute__((vector_size(16), may_alias));
+#else
+struct Pair {
+  double v[2];
+  double& operator[](int i) { return v[i]; }
+  double operator[](int i) const { return v[i]; }
+  friend Pair operator+(Pair a, Pair b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1]}}; }
+  friend Pair operator-(Pair a, Pair b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1]}}; }
+  friend Pair operator*(Pair a, Pair b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1]}}; }
+  friend Pair operator-(Pair a) { return {{-a.v[0], -a.v[1]}}; }
+};
+#endif
+
+// Per link, in Pairs (each number in both lanes).
+namespace row_layout {
+constexpr int kA = 0;        // A, row-major
+constexpr int kB = 9;        // B, row-major (6 x 3)
+constexpr int kAcc = 27;     // a
+constexpr int kOffset = 30;  // the placement translation t
+constexpr int kTurn = 33;    // placement rotation entries P(1,1), P(2,1), P(1,2), P(2,2)
+constexpr int kCos = 37, kSin = 38;
+constexpr int kSize = 40;
+}  // namespace row_layout
+
+Pair both(double x) { return Pair{x, x}; }
+
+void x_turn_row_coefficients(const Model& model, Data& data) {
+  using namespace row_layout;
+  const std::size_t n = model.dof();
+  Pair* const all = reinterpret_cast<Pair*>(data.row_coefficients.data());
+  for (std::size_t k = 0; k < n; ++k) {
+    Pair* const e = all + kSize * k;
+    const Vec3& w = data.angular_velocity[k];
+    const Vec3& d = data.angular_acceleration[k];
+    const Vec3& a = data.origin_acceleration[k];
+    const double w0 = w.x(), w1 = w.y(), w2 = w.z(), d0 = d.x(), d1 = d.y(), d2 = d.z();
+    const double p00 = w0 * w0, p11 = w1 * w1, p22 = w2 * w2, p01 = w0 * w1, p02 = w0 * w2, p12 = w1 * w2;
+    // A
+    e[0] = both(-(p11 + p22)), e[1] = both(p01 + d2), e[2] = both(p02 - d1);
+    e[3] = both(p01 - d2), e[4] = both(-(p00 + p22)), e[5] = both(p12 + d0);
+    e[6] = both(p02 + d1), e[7] = both(p12 - d0), e[8] = both(-(p00 + p11));
+    // B
+    Pair* const b = e + kB;
+    b[0] = both(d0), b[1] = both(p02), b[2] = both(-p01);
+    b[3] = both(d1 - p02), b[4] = both(d0 + p12), b[5] = both(p00 - p11);
+    b[6] = both(-p12), b[7] = both(d1), b[8] = both(p01);
+    b[9] = both(d2 + p01), b[10] = both(p22 - p00), b[11] = both(d0 - p12);
+    b[12] = both(p11 - p22), b[13] = both(d2 - p01), b[14] = both(d1 + p02);
+    b[15] = both(p12), b[16] = both(-p02), b[17] = both(d2);
+    e[kAcc] = both(a.x()), e[kAcc + 1] = both(a.y()), e[kAcc + 2] = both(a.z());
+    const Link& link = model.links[k];
+    const Vec3& t = link.placement.translation;
+    e[kOffset] = both(t.x()), e[kOffset + 1] = both(t.y()), e[kOffset + 2] = both(t.z());
+    const double* r = link.placement.rotation.data();
+    e[kTurn] = both(r[4]), e[kTurn + 1] = both(r[5]), e[kTurn + 2] = both(r[7]), e[kTurn + 3] = both(r[8]);
+    e[kCos] = both(data.joint_cos(static_cast<Eigen::Index>(k)));
+    e[kSin] = both(data.joint_sin(static_cast<Eigen::Index>(k)));
+  }
+}
+
+// Two axes u = (p, q, r; x, y, z), one per lane.
+struct AxisPair {
+  Pair p, q, r, x, y, z;
+};
+
+// Lane 1 set to e_z (a joint's own axis in its own frame), lane 0 kept: with bit masks, so that the lanes
+// stay in registers.
+NTVARM_HOT_INLINE void first_lane_only(AxisPair& u) {
+#if defined(__GNUC__)
+  using Bits = long long __attribute__((vector_size(16)));
+  const Bits low = {-1, 0};
+  const auto keep = [&](Pair v) { return (Pair)((Bits)v & low); };
+  u.p = keep(u.p), u.q = keep(u.q), u.x = keep(u.x), u.y = keep(u.y), u.z = keep(u.z);
+  u.r = (Pair)((Bits)u.r & low) + Pair{0.0, 1.0};
+#else
+  u.p[1] = 0.0, u.q[1] = 0.0, u.r[1] = 1.0, u.x[1] = 0.0, u.y[1] = 0.0, u.z[1] = 0.0;
+#endif
+}
+
+// u <- X^-1 u through link k (coefficients e): the lever v - t x w, then both parts rotated by R^T.
+NTVARM_HOT_INLINE void carry(const Pair* e, AxisPair& u) {
+  using namespace row_layout;
+  const Pair tx = e[kOffset], ty = e[kOffset + 1], tz = e[kOffset + 2];
+  const Pair lx = u.x - (ty * u.r - tz * u.q), ly = u.y - (tz * u.p - tx * u.r),
+             lz = u.z - (tx * u.q - ty * u.p);
+  const Pair p11 = e[kTurn], p21 = e[kTurn + 1], p12 = e[kTurn + 2], p22 = e[kTurn + 3], c = e[kCos],
+             s = e[kSin];
+  // R^T = Rz^T P^T (x_turn_to_child).
+  const Pair wy = p11 * u.q + p21 * u.r, wz = p12 * u.q + p22 * u.r;
+  const Pair vy = p11 * ly + p21 * lz, vz = p12 * ly + p22 * lz;
+  const Pair wx = u.p, vx = lx;
+  u.p = c * wx + s * wy;
+  u.q = c * wy - s * wx;
+  u.r = wz;
+  u.x = c * vx + s * vy;
+  u.y = c * vy - s * vx;
+  u.z = vz;
+}
+
+// The ten entries of u^T Yb_k for both lanes, handed to store(column, value).
+template <class Store>
+NTVARM_HOT_INLINE void rows_of(const Pair* e, const AxisPair& u, Store store) {
+  using namespace row_layout;
+  const Pair* am = e + kA;
+  const Pair* b = e + kB;
+  const Pair a0 = e[kAcc], a1 = e[kAcc + 1], a2 = e[kAcc + 2];
+  store(0, a0 * u.x + a1 * u.y + a2 * u.z);
+  store(1, (am[0] * u.x + am[1] * u.y + am[2] * u.z) + (a1 * u.r - a2 * u.q));
+  store(2, (am[3] * u.x + am[4] * u.y + am[5] * u.z) + (a2 * u.p - a0 * u.r));
+  store(3, (am[6] * u.x + am[7] * u.y + am[8] * u.z) + (a0 * u.q - a1 * u.p));
+  for (int c = 0; c < 6; ++c) store(4 + c, b[3 * c] * u.p + b[3 * c + 1] * u.q + b[3 * c + 2] * u.r);
+}
+
+void x_turn_regressor(const Model& model, Data& data) {
+  using namespace row_layout;
+  x_turn_row_coefficients(model, data);
+  const std::size_t n = model.dof();
+  const Eigen::Index rows = data.Y.rows();
+  const Pair* const coefficients = reinterpret_cast<const Pair*>(data.row_coefficients.data());
+  const Pair zero = both(0.0);
+  // The joint's own row in block j: u = e_z, u_v = 0.
+  const auto own_row = [&](const Pair* e, int c) {
+    switch (c) {
+      case 0:
+      case 3:
+        return 0.0;
+      case 1:
+        return e[kAcc + 1][0];
+      case 2:
+        return -e[kAcc][0];
+      default:
+        return e[kB + 3 * (c - 4) + 2][0];
+    }
+  };
+  std::size_t j = 0;
+  for (; j + 1 < n; j += 2) {
+    // Rows j and j + 1, column by column: zeros in the blocks k < j (joints j and j + 1 do not support
+    // link k), then block j (joint j's own row; zero for joint j + 1), then the carried axes.
+    double* out = data.Y.data() + static_cast<Eigen::Index>(j);
+    const auto store = [&](Pair v) {
+      std::memcpy(out, &v, sizeof v);
+      out += rows;
+    };
+    for (std::size_t k = 0; k < j; ++k) {
+      for (int c = 0; c < 10; ++c) store(zero);
+    }
+    const Pair* e = coefficients + kSize * j;
+    for (int c = 0; c < 10; ++c) store(Pair{own_row(e, c), 0.0});
+    // Lane 0: joint j's axis; lane 1: joint j + 1's, which starts in link j + 1.
+    AxisPair u{zero, zero, both(1.0), zero, zero, zero};
+    e = coefficients + kSize * (j + 1);
+    carry(e, u);
+    first_lane_only(u);
+    rows_of(e, u, [&](int, Pair v) { store(v); });
+    for (std::size_t k = j + 2; k < n; ++k) {
+      e = coefficients + kSize * k;
+      carry(e, u);
+      rows_of(e, u, [&](int, Pair v) { store(v); });
+    }
+  }
+  if (j < n) {  // n odd: the last joint alone, with no links after it
+    double* out = data.Y.data() + static_cast<Eigen::Index>(j);
+    for (std::size_t k = 0; k < j; ++k) {
+      for (int c = 0; c < 10; ++c, out += rows) *out = 0.0;
+    }
+    const Pair* e = coefficients + kSize * j;
+    for (int c = 0; c < 10; ++c, out += rows) *out = own_row(e, c);
+  }
+}
+
 }  // namespace
 
 BodyRegressor body_regressor(const Vec6& m) {
@@ -177,6 +359,11 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
   detail::joint_sin_cos(model, data, q);
+  if (detail::x_turn_chain(model)) {
+    detail::x_turn_link_accelerations<true>(model, data, qd.data(), qdd.data());
+    x_turn_regressor(model, data);
+    return data.Y;
+  }
   detail::link_accelerations<true>(model, data, q, qd, qdd);
   const std::size_t n = model.dof();
   const Eigen::Index rows = data.Y.rows();
@@ -200,9 +387,9 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
     zero_rows_below(y, rows, kk + 1);
     const LinkMotion m = link_motion(data, k);
     const detail::JointKind kind = detail::joint_kind(link);
-    const FixedRotation rotation = detail::fixed_rotation(link, kind);
     double* u = data.axis_scratch.data();
     if (chain) {
+      const FixedRotation rotation = detail::fixed_rotation(link, kind);
       // One pass over the ancestors' axes (carried in place), then the joint's own row.
       const Placement& x = data.parent_to_link[k];
       const Vec3& t = link.placement.translation;

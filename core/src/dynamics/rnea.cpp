@@ -1,6 +1,7 @@
 #include "joint_step.hpp"
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "size_check.hpp"
+#include "x_turn_chain.hpp"
 
 namespace ntvarm {
 
@@ -20,6 +21,11 @@ void newton_euler(const Model& model, Data& data, const VectorRef& q, const Vect
                   const VectorRef& qdd) {
   const std::size_t n = model.dof();
   detail::joint_sin_cos(model, data, q);
+  if (detail::x_turn_chain(model)) {
+    detail::x_turn_link_accelerations<kMoving>(model, data, qd.data(), qdd.data());
+    detail::x_turn_forces<kMoving>(model, data);
+    return;
+  }
   detail::link_accelerations<kMoving>(model, data, q, qd, qdd);
   // Force and moment about the link origin that keep each link on its motion (3.10-3.12):
   //   F = m (a + dw x c + w x (w x c)),  N = Ic dw + w x (Ic w) + c x F.
