@@ -10,6 +10,11 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # the robot description's XML (urdfdom's own)
 
+# The declared configuration alone (viz_config.hpp), for the launcher and `ntv describe`.
+add_library(ntvarm_viz_config INTERFACE)
+target_include_directories(ntvarm_viz_config INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntvarm_viz_config INTERFACE ntvarm_core)
+
 add_library(ntvarm_viz_ws STATIC src/ws_server.cpp)
 set_target_properties(ntvarm_viz_ws PROPERTIES CXX_STANDARD 17)
 target_include_directories(ntvarm_viz_ws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

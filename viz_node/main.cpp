@@ -1,14 +1,17 @@
 // viz_node: watch and steer a running domain from Foxglove or a browser. See ntvarm/viz/viz_node.hpp and
-// docs/live-view.md.
+// docs/live-view.md; its configuration: ntvarm/viz/viz_config.hpp (`--config FILE`, or the flags generated
+// from it).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "ntvarm/node/common_node_options.hpp"
+#include "ntvarm/node/config_options.hpp"
 #include "ntvarm/node/node_logging.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
+#include "ntvarm/viz/viz_config.hpp"
 #include "ntvarm/viz/viz_node.hpp"
 
 #ifndef NTVARM_VIZ_WEB_DIR
@@ -19,11 +22,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "viz_node: serves a running domain over the Foxglove WebSocket protocol (ws://HOST:PORT, subprotocol "
       "foxglove.websocket.v1) and the built-in live page (http://HOST:PORT/)"};
-  ntvarm::viz::VizOptions o;
-  o.web_dir = NTVARM_VIZ_WEB_DIR;
   int domain = -1;
   bool no_loopback = false;
-  std::string name = "viz", security_dir, summary_path;
+  std::string name = "viz", security_dir;
   app.add_option("--domain", domain, "DDS domain id (default: NTVARM_DOMAIN_ID or 0)");
   app.add_flag("--no-loopback", no_loopback, "use Cyclone's default network configuration");
   app.add_option("--name", name, "node name announced in discovery")->capture_default_str();
@@ -35,33 +36,30 @@ int main(int argc, char** argv) {
              "the run whose loop to watch (its DDS partition, printed by ntv launch; '': nodes started "
              "without one); default: the run whose nodes are on the domain")
           ->check(CLI::Validator(ntvarm::check_run_id, "RUN_ID"));
-  app.add_option("--port", o.port, "TCP port of the server (0: any free one)")->capture_default_str();
-  app.add_option("--bind", o.bind_address, "address to listen on")->capture_default_str();
-  app.add_option("--topics", o.topics_regex, "only topics matching this regex (default: every topic)");
-  app.add_option("--robot", o.robot, "robot (built-in name or URDF path) for the frames and the 3D model")
-      ->capture_default_str();
-  app.add_option("--controllers", o.controllers, "hosted controllers, comma-separated (the page's buttons)")
-      ->delimiter(',');
-  app.add_option("--controller-config", o.controller_config,
-                 "controller.yaml of the run: q_d from its trajectory (ghost arm, tracking error)");
-  app.add_option("--state-topic", o.state_topic, "JointState topic the frames follow")->capture_default_str();
-  app.add_option("--reference-topic", o.reference_topic, "Reference topic of the ghost arm")
-      ->capture_default_str();
-  app.add_option("--tf-rate", o.tf_rate_hz,
-                 "derived messages (frames, tracking error) per second and channel, at most")
-      ->capture_default_str()
-      ->check(CLI::Range(0.1, 1000.0));
-  app.add_option("--client-queue-bytes", o.max_queued_bytes,
-                 "per client: queued bytes past which data is dropped")
-      ->capture_default_str();
-  app.add_option("--max-message-bytes", o.max_message_bytes, "largest client message accepted")
-      ->capture_default_str();
-  app.add_option("--web-dir", o.web_dir, "folder of the live page's files")->capture_default_str();
-  app.add_option("--duration", o.duration_s, "wall seconds to run (0: until SIGINT/SIGTERM)")
-      ->capture_default_str();
-  app.add_option("--summary", summary_path, "write the summary JSON here too");
+  ntvarm::viz::VizNodeConfig c;
+  c.web_dir = NTVARM_VIZ_WEB_DIR;
+  ntvarm::ConfigFileOptions file;
+  ntvarm::add_config_file_options(app, file, "viz");
+  const ntvarm::ConfigOptions flags(app, c);
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!file.path.empty())
+      ntvarm::read_yaml(ntvarm::load_yaml_file(file.path), ntvarm::YamlFields(file.path), "", c);
+    flags.apply(c);
+    ntvarm::viz::VizOptions o;
+    o.port = static_cast<std::uint16_t>(c.settings.port);
+    o.bind_address = c.settings.bind;
+    o.tf_rate_hz = c.settings.tf_rate;
+    o.robot = c.robot;
+    o.controllers = c.controllers;
+    o.controller_config = c.controller_config;
+    o.topics_regex = c.topics;
+    o.state_topic = c.state_topic;
+    o.reference_topic = c.reference_topic;
+    o.max_queued_bytes = static_cast<std::size_t>(c.client_queue_bytes);
+    o.max_message_bytes = static_cast<std::size_t>(c.max_message_bytes);
+    o.web_dir = c.web_dir.empty() ? NTVARM_VIZ_WEB_DIR : c.web_dir;
+    o.duration_s = c.duration;
     o.domain_id = domain >= 0 ? static_cast<std::uint32_t>(domain) : ntvarm::domain_from_environment(0);
     o.loopback = !no_loopback;
     o.participant = ntvarm::transport::node_settings(name, security_dir);
@@ -76,7 +74,7 @@ int main(int argc, char** argv) {
     ntvarm::StopFlag& stop = ntvarm::StopFlag::process();
     const std::string summary = ntvarm::viz::run_viz_node(o, [&stop] { return stop.requested(); });
     std::printf("%s\n", summary.c_str());
-    if (!summary_path.empty()) ntvarm::write_summary_file(summary_path, summary);
+    if (!c.summary.empty()) ntvarm::write_summary_file(c.summary, summary);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "viz_node: %s\n", e.what());

@@ -15,13 +15,6 @@
 namespace ntvarm::launch {
 namespace {
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 void write_file(const YAML::Node& node, const std::string& path) {
   std::ofstream out(path);
   out << node << "\n";
@@ -88,18 +81,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
     return n;
   };
   if (s.recorder) nodes.push_back(configured("recorder", NodeRole::recorder, "recorder", false, {"record"}));
-  if (s.viz) {
-    NodeSpec n{"viz", NodeRole::viz, bin_dir + "/viz_node", {}, false, {}, {}};
-    common(n.args);
-    std::string controllers;
-    for (const auto& c : s.controller.host.controllers)
-      controllers += (controllers.empty() ? "" : ",") + c.name;
-    n.args.insert(n.args.end(), {"--name", "viz", "--port", std::to_string(s.viz->port), "--bind",
-                                 s.viz->bind, "--robot", s.robot, "--controllers", controllers, "--tf-rate",
-                                 number(s.viz->tf_rate), "--controller-config", files.path("controller.yaml"),
-                                 "--summary", files.path("viz_summary.json")});
-    nodes.push_back(std::move(n));
-  }
+  if (s.viz) nodes.push_back(configured("viz", NodeRole::viz, "viz_node", false));
   if (s.wire) nodes.push_back(configured("wire", NodeRole::wire, "wire_node", true));  // ends with the plant
   if (s.estimator) {
     NodeSpec n = configured("estimator", NodeRole::estimator, "estimator_node", true);
@@ -176,6 +158,16 @@ YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
   return write_yaml(c);
 }
 
+YAML::Node viz_file(const Scenario& s, const RunFiles& files) {
+  viz::VizNodeConfig c;
+  if (s.viz) c.settings = *s.viz;
+  c.robot = s.robot;
+  for (const auto& spec : s.controller.host.controllers) c.controllers.push_back(spec.name);
+  c.controller_config = files.path("controller.yaml");
+  c.summary = files.path("viz_summary.json");
+  return write_yaml(c);
+}
+
 YAML::Node plant_file(const Scenario& s, const RunFiles& files, const std::vector<int>& cpus) {
   plant::PlantNodeConfig c;
   c.settings = s.plant;
@@ -247,6 +239,7 @@ void write_node_files(const Scenario& s, const RunFiles& files, const std::vecto
   if (s.estimator) write_file(estimator_file(s, files), files.path("estimator.yaml"));
   if (s.recorder) write_file(recorder_file(s, files), files.path("recorder.yaml"));
   if (s.wire) write_file(wire_file(s, files, cpus), files.path("wire.yaml"));
+  if (s.viz) write_file(viz_file(s, files), files.path("viz.yaml"));
 }
 
 }  // namespace ntvarm::launch

@@ -92,19 +92,7 @@ recorder::RecorderSettings parse_recorder(const YamlFields& f, const YAML::Node&
 
 VizSpec parse_viz(const YamlFields& f, const YAML::Node& node) {
   VizSpec v;
-  if (node.IsNull()) return v;
-  f.only_keys(node, "viz", {"port", "bind", "tf_rate"});
-  if (node["port"]) {
-    const std::uint64_t port = f.count(node["port"], "viz.port");
-    if (port > 65535) f.fail(node["port"], "viz.port", "must be a TCP port (0..65535)");
-    v.port = static_cast<int>(port);
-  }
-  if (node["bind"]) v.bind = f.text(node["bind"], "viz.bind");
-  if (node["tf_rate"]) {
-    v.tf_rate = f.number(node["tf_rate"], "viz.tf_rate");
-    if (!(v.tf_rate >= 0.1 && v.tf_rate <= 1000.0))
-      f.fail(node["tf_rate"], "viz.tf_rate", "must be in [0.1, 1000]");
-  }
+  if (!node.IsNull()) read_yaml(node, f, "viz", v);
   return v;
 }
 

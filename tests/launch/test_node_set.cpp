@@ -96,6 +96,26 @@ TEST(NodeSet, MinimalScenarioIsControllerThenPlant) {
   EXPECT_EQ(read.host.controllers.size(), parse("").controller.host.controllers.size());
 }
 
+// The live view is told everything in its file: the section's port, bind and rate, the robot, the hosted
+// controllers (its buttons) and the run's controller.yaml (its ghost arm).
+TEST(NodeSet, VizGetsItsFile) {
+  const Scenario s = parse("viz: {port: 0, tf_rate: 20}\n");
+  const auto nodes = node_set(s, kRun, "/b", 3);
+  const auto viz =
+      std::find_if(nodes.begin(), nodes.end(), [](const NodeSpec& n) { return n.role == NodeRole::viz; });
+  ASSERT_NE(viz, nodes.end());
+  EXPECT_TRUE(only_common_flags(viz->args)) << testing::PrintToString(viz->args);
+  EXPECT_EQ(viz->config_file, "/r/viz.yaml");
+  const YAML::Node file = viz_file(s, kRun);
+  EXPECT_EQ(file["port"].as<int>(), 0);
+  EXPECT_EQ(file["bind"].as<std::string>(), "127.0.0.1");
+  EXPECT_EQ(file["tf_rate"].as<double>(), 20.0);
+  EXPECT_EQ(file["robot"].as<std::string>(), "thesis2link");
+  EXPECT_EQ(file["controllers"].as<std::vector<std::string>>(), std::vector<std::string>{"pd_gravity"});
+  EXPECT_EQ(file["controller_config"].as<std::string>(), "/r/controller.yaml");
+  EXPECT_EQ(file["summary"].as<std::string>(), "/r/viz_summary.json");
+}
+
 TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   const auto nodes = node_set(parse("estimator: {every: 5, method: qr}\nrecorder: {}\nwire: {}\nplant: "
                                     "{noise: {type: uniform, q: 0.01}}\n"),

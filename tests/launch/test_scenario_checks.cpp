@@ -57,6 +57,26 @@ TEST(ScenarioChecks, DtLongerThanTheDurationOrTheArm) {
             0u);
 }
 
+// The viz: section is read by viz_node's declaration (viz_config.hpp): its ranges and its keys, at the line.
+TEST(ScenarioChecks, VizSectionByItsDeclaration) {
+  EXPECT_NE(
+      refusal(scenario("0.002", "2", "{type: sine}", "viz: {port: 70000}\n")).find("s.yaml:9: viz.port"),
+      std::string::npos)
+      << refusal(scenario("0.002", "2", "{type: sine}", "viz: {port: 70000}\n"));
+  EXPECT_NE(refusal(scenario("0.002", "2", "{type: sine}", "viz: {tf_rate: 0}\n")).find("viz.tf_rate"),
+            std::string::npos);
+  EXPECT_NE(refusal(scenario("0.002", "2", "{type: sine}", "viz: {prot: 1}\n")).find("viz.prot"),
+            std::string::npos);
+  const Scenario s = parse_scenario(
+      parse_yaml(scenario("0.002", "2", "{type: sine}", "viz: {port: 0, bind: 0.0.0.0, tf_rate: 20}\n"),
+                 "s.yaml"),
+      "s.yaml", ".");
+  ASSERT_TRUE(s.viz);
+  EXPECT_EQ(s.viz->port, 0u);
+  EXPECT_EQ(s.viz->bind, "0.0.0.0");
+  EXPECT_EQ(s.viz->tf_rate, 20.0);
+}
+
 TEST(ScenarioChecks, DuplicateKeysAnywhere) {
   EXPECT_EQ(refusal(scenario() + "dt: 0.001\n"),
             "s.yaml:9: dt: duplicate key (first at line 3; YAML keeps only one of them)");

@@ -70,34 +70,40 @@ struct ControllerRunConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path"));
-    a->Visit(NTVARM_FIELD(robot_id).doc("robot id (the DDS key of its samples)"));
+    a->Visit(NTVARM_FIELD(robot).doc("built-in robot name or URDF path (launcher)"));
+    a->Visit(NTVARM_FIELD(robot_id).doc("robot id (the DDS key of its samples) (launcher)"));
     a->Visit(NTVARM_FIELD(mode)
-                 .doc("lockstep (wait for estimates) or realtime")
+                 .doc("lockstep (wait for estimates) or realtime (launcher)")
                  .choices({"lockstep", "realtime"}));
     a->Visit(NTVARM_FIELD(duration)
-                 .doc("stop after the state at this simulated time; 0: no limit")
+                 .doc("stop after the state at this simulated time; 0: no limit (launcher)")
                  .unit("s")
                  .non_negative());
-    a->Visit(NTVARM_FIELD(log_commands).doc("CSV of (step, sim_time, controller, flags, tau) (empty: none)"));
-    a->Visit(NTVARM_FIELD(save_state).doc("save the active controller's adaptive state here at the end"));
-    a->Visit(NTVARM_FIELD(load_state).doc("start the active controller from this saved adaptive state"));
-    a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (empty: printed only)"));
-    a->Visit(NTVARM_FIELD(state_writers).doc("take states only from these nodes (by name; empty: any)"));
-    a->Visit(
-        NTVARM_FIELD(estimate_writers).doc("take estimates only from these nodes (by name; empty: any)"));
+    a->Visit(NTVARM_FIELD(log_commands)
+                 .doc("CSV of (step, sim_time, controller, flags, tau) (empty: none) (launcher)"));
+    a->Visit(NTVARM_FIELD(save_state)
+                 .doc("save the active controller's adaptive state here at the end (launcher)"));
+    a->Visit(NTVARM_FIELD(load_state)
+                 .doc("start the active controller from this saved adaptive state (launcher)"));
+    a->Visit(NTVARM_FIELD(summary).doc("write the summary JSON here (empty: printed only) (launcher)"));
+    a->Visit(NTVARM_FIELD(state_writers)
+                 .doc("take states only from these nodes (by name; empty: any) (launcher)"));
+    a->Visit(NTVARM_FIELD(estimate_writers)
+                 .doc("take estimates only from these nodes (by name; empty: any) (launcher)"));
     a->Visit(
         NTVARM_FIELD(command_readers)
             .doc("before the first command, wait for the command readers of these nodes (by name; empty: "
-                 "the reader of the node whose state it answers)"));
+                 "the reader of the node whose state it answers) (launcher)"));
     a->Visit(
         NTVARM_FIELD(estimate_give_up_after)
             .doc("lockstep: go on without a late estimate, and stop waiting after this many in a row (0: "
-                 "never; the run is then timing-dependent)"));
-    a->Visit(NTVARM_FIELD(realtime_priority)
-                 .doc("SCHED_FIFO priority of the node's threads, with memory locked; 0: time-shared")
-                 .max(99));
-    a->Visit(NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any").min(-1));
+                 "never; the run is then timing-dependent) (launcher)"));
+    a->Visit(
+        NTVARM_FIELD(realtime_priority)
+            .doc("SCHED_FIFO priority of the node's threads, with memory locked; 0: time-shared (launcher)")
+            .max(99));
+    a->Visit(
+        NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any (launcher)").min(-1));
   }
 };
 

@@ -58,6 +58,7 @@ YAML::Node estimator_file(const Scenario& scenario, const RunFiles& files);
 YAML::Node plant_file(const Scenario& scenario, const RunFiles& files, const std::vector<int>& cpus = {});
 YAML::Node recorder_file(const Scenario& scenario, const RunFiles& files);
 YAML::Node wire_file(const Scenario& scenario, const RunFiles& files, const std::vector<int>& cpus = {});
+YAML::Node viz_file(const Scenario& scenario, const RunFiles& files);
 
 const char* role_name(NodeRole role);
 

@@ -67,6 +67,7 @@
 #include "ntvarm/node/yaml_fields.hpp"
 #include "ntvarm/plant/plant_config.hpp"
 #include "ntvarm/recorder/record_config.hpp"
+#include "ntvarm/viz/viz_config.hpp"
 
 namespace ntvarm::launch {
 
@@ -76,11 +77,7 @@ struct EstimatorSpec {
   estimator::EstimatorSettings settings;  // the section, as estimator_node's configuration declares it
 };
 
-struct VizSpec {
-  int port = 8765;
-  std::string bind = "127.0.0.1";
-  double tf_rate = 50.0;
-};
+using VizSpec = viz::VizSettings;  // the section, as viz_node's configuration declares it
 
 struct WireSpec {
   YAML::Node config;  // passed to wire_node as its configuration file

@@ -72,8 +72,9 @@ struct ScenarioSettings {
                  .doc("records the run to recording.mcap (`ntv describe node recorder`)"));
     a->Visit(config::field("wire", &wire)
                  .doc("wire_node between the plant and the nodes behind it (`ntv describe node wire`)"));
-    a->Visit(config::field("viz", &viz)
-                 .doc("viz_node: the live view over the Foxglove WebSocket protocol {port, bind, tf_rate}"));
+    a->Visit(
+        config::field("viz", &viz)
+            .doc("viz_node: the live view over the Foxglove WebSocket protocol (`ntv describe node viz`)"));
     a->Visit(config::field("supervise", &supervise)
                  .doc("the launcher restarts these nodes when they die, or goes on without them"));
     a->Visit(config::field("faults", &faults).doc("for fault tests: signal a node at a simulated time"));
