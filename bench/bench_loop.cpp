@@ -39,6 +39,8 @@
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -266,6 +268,11 @@ int main(int argc, char** argv) {
                "also the full node set in lockstep: steps/s, CPU time per step per node");
   app.add_option("--build", build_dirs,
                  "--full-lockstep: LABEL=BIN_DIR of a build to compare (repeatable; default: this one's)");
+  std::vector<std::string> build_cpus;
+  app.add_option(
+      "--build-cpus", build_cpus,
+      "--full-lockstep: LABEL=CPU[,CPU...]: the CPUs that build's nodes start on (repeatable; default: "
+      "any); the same BIN_DIR under two labels compares placements");
   app.add_option("--full-steps", lockstep_options.steps, "--full-lockstep: steps per run")
       ->capture_default_str();
   app.add_option("--full-reps", lockstep_options.reps, "--full-lockstep: runs per build")
@@ -345,6 +352,28 @@ int main(int argc, char** argv) {
         lockstep_options.builds.emplace_back(b.substr(0, eq), b.substr(eq + 1));
       }
       if (lockstep_options.builds.empty()) lockstep_options.builds.emplace_back("this", bin);
+      for (const std::string& b : build_cpus) {
+        const auto eq = b.find('=');
+        const std::string label = eq == std::string::npos ? "" : b.substr(0, eq);
+        const bool known = std::any_of(lockstep_options.builds.begin(), lockstep_options.builds.end(),
+                                       [&](const auto& build) { return build.first == label; });
+        if (!known) throw std::invalid_argument("--build-cpus wants LABEL=CPU[,CPU...] of a --build: " + b);
+        std::vector<int>& cpus = lockstep_options.build_cpus[label];
+        std::stringstream list(b.substr(eq + 1));
+        for (std::string cpu; std::getline(list, cpu, ',');) {
+          std::size_t used = 0;
+          int n = -1;
+          try {
+            n = std::stoi(cpu, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used != cpu.size() || n < 0)
+            throw std::invalid_argument("--build-cpus: not a CPU number: " + cpu);
+          cpus.push_back(n);
+        }
+        if (cpus.empty()) throw std::invalid_argument("--build-cpus: no CPU given: " + b);
+      }
       lockstep_options.dir = dir + "/full_lockstep";
       lockstep_options.domain = domain;
       out["full_lockstep"] = ntvarm::bench::run_full_lockstep(lockstep_options);

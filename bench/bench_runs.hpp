@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -40,6 +41,9 @@ nlohmann::json run_full_node_set(const FullNodeSetOptions& options);
 struct FullLockstepOptions {
   // The builds to compare, as (label, bin folder), run interleaved A B B A ...
   std::vector<std::pair<std::string, std::string>> builds;
+  // The CPUs a build's nodes start on (by label; none: the CPUs this process may use), so that a placement
+  // is compared side by side like a build.
+  std::map<std::string, std::vector<int>> build_cpus;
   std::string dir;
   std::uint32_t domain = 0;
   std::uint64_t steps = 5000;  // per timed run

@@ -106,8 +106,8 @@ struct RunResult {
   std::string plant_csv;
 };
 
-RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, const std::string& dir,
-                   bool callgrind) {
+RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, const std::vector<int>& cpus,
+                   const std::string& dir, bool callgrind) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::uint64_t steps = callgrind ? o.callgrind_steps : o.steps;
@@ -155,10 +155,10 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
             node.exit)
           fail("node '" + name + "' was not ready");
       }
-      procs.start(spec.name, program, args);
+      procs.start(spec.name, program, args, cpus);
       break;
     }
-    procs.start(spec.name, program, args);
+    procs.start(spec.name, program, args, cpus);
     started.push_back(spec.name);
   }
   NodeProcesses::Node& plant = procs.node("plant");
@@ -267,6 +267,11 @@ bool same_file(const std::string& a, const std::string& b) {
   return x && y && !sx.empty() && sx == sy;
 }
 
+std::vector<int> cpus_of(const FullLockstepOptions& o, const std::string& label) {
+  const auto it = o.build_cpus.find(label);
+  return it == o.build_cpus.end() ? std::vector<int>{} : it->second;
+}
+
 }  // namespace
 
 json run_full_lockstep(const FullLockstepOptions& o) {
@@ -277,7 +282,8 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     for (std::size_t i = 0; i < builds; ++i) {
       const std::size_t b = rep % 2 == 0 ? i : builds - 1 - i;
       const auto& [label, bin] = o.builds[b];
-      runs[b].push_back(run_once(o, bin, o.dir + "/" + label + "_" + std::to_string(rep), false));
+      runs[b].push_back(
+          run_once(o, bin, cpus_of(o, label), o.dir + "/" + label + "_" + std::to_string(rep), false));
     }
   }
   json out{{"steps_per_run", o.steps}, {"repetitions", o.reps}, {"builds", json::object()}};
@@ -315,6 +321,7 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     json switches_median = json::object();
     for (const auto& [name, v] : switches) switches_median[name] = round_to(median(v), 0.01);
     out["builds"][label] = {{"bin_dir", bin},
+                            {"cpus", cpus_of(o, label)},
                             {"steps_per_s_median", round_to(median(rates), 0.1)},
                             {"cpu_us_per_step_median", cpu_median},
                             {"cpu_us_per_step_total", round_to(cpu_total, 0.1)},
@@ -341,7 +348,7 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     json cg = json::object();
     for (std::size_t b = 0; b < builds; ++b) {
       const auto& [label, bin] = o.builds[b];
-      const RunResult r = run_once(o, bin, o.dir + "/" + label + "_callgrind", true);
+      const RunResult r = run_once(o, bin, cpus_of(o, label), o.dir + "/" + label + "_callgrind", true);
       json per_node = json::object();
       double total = 0.0;
       for (const auto& [name, n] : r.instructions_per_step) {
