@@ -81,8 +81,8 @@ void FilteredRegressor::update(const VectorRef& q, const VectorRef& qd, const Ve
   detail::link_velocities(model_, data_, q, qd);
   yp_now_.setZero();  // the rows outboard of each unknown link stay zero
   yb_now_.setZero();
-  detail::momentum_regressor_blocks(model_, data_, unknown_.data(), unknown_.size(), yp_now_.data(),
-                                    yb_now_.data());
+  detail::momentum_regressor_blocks(model_, data_, qd.data(), unknown_.data(), unknown_.size(),
+                                    yp_now_.data(), yb_now_.data());
   detail::momentum_and_remainder(model_, data_, known_parameters_.data(), p_now_.data(), b_now_.data());
   if (samples_ > 0) {
     advance(lp_yp_, yp_prev_, yp_now_, decay_, ramp_previous_, ramp_now_);

@@ -70,9 +70,9 @@ inline FixedRotation fixed_rotation(const Link& link, JointKind kind) {
 
 /// R^T v for R = P Rz(q) with P of kind F (not General), c = cos q, s = sin q: a vector of the parent's
 /// frame in the link's. P^T v is a signed permutation, Rz^T (x, y, z) = (c x + s y, c y - s x, z).
-template <FixedRotation F>
-NTVARM_HOT_INLINE void to_child(double c, double s, double x, double y, double z, double& ox, double& oy,
-                                double& oz) {
+/// (T: double, or a vector of doubles.)
+template <FixedRotation F, class T>
+NTVARM_HOT_INLINE void to_child(T c, T s, T x, T y, T z, T& ox, T& oy, T& oz) {
   if constexpr (F == FixedRotation::Identity) {
     ox = c * x + s * y;
     oy = c * y - s * x;

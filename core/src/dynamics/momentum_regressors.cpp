@@ -106,13 +106,15 @@ void link_velocities(const Model& model, Data& data, const VectorRef& q, const V
   }
 }
 
-void momentum_regressor_blocks(const Model& model, Data& data, const int* links, std::size_t count,
-                               double* yp, double* yb) {
+void momentum_regressor_blocks(const Model& model, Data& data, const double* qd, const int* links,
+                               std::size_t count, double* yp, double* yb) {
   // As in regressor(), with s = X_(k<-j) S_j and r = X_(k<-j) (v_j x S_j),
   //   Y_momentum(j, k) = s^T Yb(v_k),  Y_remainder(j, k) = r^T Yb(v_k) - s^T Yb([0; -g_k])
   // (using -S^T (v x* F) = (v x S)^T F), contracted in closed form by momentum_block / remainder_block.
-  // The axes are carried outwards through every link up to the last one asked for; blocks are formed only
-  // for the links asked for.
+  // The axes s are carried outwards through every link up to the last one asked for; blocks are formed
+  // only for the links asked for, and r only there: a Plücker transform keeps cross products, so
+  // r = (X_(k<-j) v_j) x s, and X_(k<-j) v_j = v_k - sum of s_i qd_i over the joints i after j on the way
+  // to k (the arrays hold zeros for the joints that do not support k).
   const std::size_t n = model.dof();
   const std::size_t blocks = links == nullptr ? n : count;
   if (blocks == 0) return;
@@ -120,25 +122,32 @@ void momentum_regressor_blocks(const Model& model, Data& data, const int* links,
   const auto rows = static_cast<Eigen::Index>(n);
   const Eigen::Index ld = data.axis_scratch.rows();
   const bool chain = model.is_chain();
-  std::size_t next = 0;  // index into links of the next block to form
+  double* const r = data.axis_scratch.data() + 6 * ld;  // columns 6-11 (ancestor_axes uses 0-5 or tree_axes)
+  std::size_t next = 0;                                 // index into links of the next block to form
   for (std::size_t k = 0; k <= last; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
-    double* const s = ancestor_axes(model, data, chain, k, 12);  // columns 0-5: s_j, 6-11: r_j
-    double* const r = s + 6 * ld;
+    double* const s = ancestor_axes(model, data, chain, k, 6);
     Vec3 s_w, s_v;
     joint_axis(model.links[k], s_w, s_v);
-    const Vec3& wk = data.angular_velocity[k];
-    const Vec3& vk = data.origin_velocity[k];
-    const Vec3 r_w = wk.cross(s_w);  // v_k x S_k (motion cross product)
-    const Vec3 r_v = wk.cross(s_v) + vk.cross(s_w);
     for (Eigen::Index c = 0; c < 3; ++c) {
       s[c * ld + kk] = s_w(c);
       s[(3 + c) * ld + kk] = s_v(c);
-      r[c * ld + kk] = r_w(c);
-      r[(3 + c) * ld + kk] = r_v(c);
     }
     // Entry k is set above for every link: the links after it carry it outwards.
     if (links != nullptr && static_cast<std::size_t>(links[next]) != k) continue;
+    const Vec3& wk = data.angular_velocity[k];
+    const Vec3& vk = data.origin_velocity[k];
+    Vec3 uw = wk, uv = vk;  // X_(k<-j) v_j, from j = k down
+    for (Eigen::Index j = kk; j >= 0; --j) {
+      const Vec3 aw(s[j], s[ld + j], s[2 * ld + j]), av(s[3 * ld + j], s[4 * ld + j], s[5 * ld + j]);
+      const Vec3 rw = uw.cross(aw), rv = uw.cross(av) + uv.cross(aw);
+      for (Eigen::Index c = 0; c < 3; ++c) {
+        r[c * ld + j] = rw(c);
+        r[(3 + c) * ld + j] = rv(c);
+      }
+      uw -= qd[j] * aw;
+      uv -= qd[j] * av;
+    }
     const auto block = static_cast<Eigen::Index>(links == nullptr ? k : next);
     double* const p = yp + 10 * block * rows;
     double* const b = yb + 10 * block * rows;
@@ -217,7 +226,8 @@ void momentum_regressors(const Model& model, Data& data, const VectorRef& q, con
   detail::link_velocities(model, data, q, qd);
   data.Y_momentum.setZero();  // rows j > k of block k stay zero
   data.Y_remainder.setZero();
-  detail::momentum_regressor_blocks(model, data, nullptr, 0, data.Y_momentum.data(), data.Y_remainder.data());
+  detail::momentum_regressor_blocks(model, data, qd.data(), nullptr, 0, data.Y_momentum.data(),
+                                    data.Y_remainder.data());
 }
 
 }  // namespace ntvarm

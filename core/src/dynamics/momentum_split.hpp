@@ -14,12 +14,13 @@ namespace ntvarm::detail {
 /// q, qd: n (sizes are the caller's to check).
 void link_velocities(const Model& model, Data& data, const VectorRef& q, const VectorRef& qd);
 
-/// Column blocks k of Y_momentum and Y_remainder (momentum_regressors) for the `count` links in `links`
+/// Column blocks k of Y_momentum and Y_remainder (momentum_regressors) at joint velocities qd (n, those
+/// given to link_velocities) for the `count` links in `links`
 /// (ascending, distinct; nullptr = every link, count ignored), each an n x 10 column-major block: the i-th
 /// at yp + 10 i n and yb + 10 i n. Rows j > k, zero, are not written: the caller zeroes the outputs once
 /// (a single fill costs less than many short ones). Needs link_velocities.
-void momentum_regressor_blocks(const Model& model, Data& data, const int* links, std::size_t count,
-                               double* yp, double* yb);
+void momentum_regressor_blocks(const Model& model, Data& data, const double* qd, const int* links,
+                               std::size_t count, double* yp, double* yb);
 
 /// p = Y_momentum zeta = M(q) qd and b = Y_remainder zeta = dK/dq - G(q) (both n) for the parameters zeta
 /// (10 n, inertial_parameters() order) in O(n), without forming the regressors:

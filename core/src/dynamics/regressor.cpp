@@ -181,43 +181,41 @@ constexpr int kAcc = 27;     // a
 constexpr int kOffset = 30;  // the placement translation t
 constexpr int kTurn = 33;    // placement rotation entries P(1,1), P(2,1), P(1,2), P(2,2)
 constexpr int kCos = 37, kSin = 38;
+constexpr int kRotation = 39;  // detail::fixed_rotation of the link, as a number
 constexpr int kSize = 40;
 }  // namespace row_layout
 
 Pair both(double x) { return Pair{x, x}; }
 
-void x_turn_row_coefficients(const Model& model, Data& data) {
+// Link k's coefficients from its motion (w, dw, a, each number in both lanes: the forward pass runs on
+// Pairs for this, so that nothing needs to be broadcast here).
+NTVARM_HOT_INLINE void x_turn_row_coefficients(const Model& model, Data& data, std::size_t k, Pair w0,
+                                               Pair w1, Pair w2, Pair d0, Pair d1, Pair d2, Pair a0, Pair a1,
+                                               Pair a2) {
   using namespace row_layout;
-  const std::size_t n = model.dof();
-  Pair* const all = reinterpret_cast<Pair*>(data.row_coefficients.data());
-  for (std::size_t k = 0; k < n; ++k) {
-    Pair* const e = all + kSize * k;
-    const Vec3& w = data.angular_velocity[k];
-    const Vec3& d = data.angular_acceleration[k];
-    const Vec3& a = data.origin_acceleration[k];
-    const double w0 = w.x(), w1 = w.y(), w2 = w.z(), d0 = d.x(), d1 = d.y(), d2 = d.z();
-    const double p00 = w0 * w0, p11 = w1 * w1, p22 = w2 * w2, p01 = w0 * w1, p02 = w0 * w2, p12 = w1 * w2;
-    // A
-    e[0] = both(-(p11 + p22)), e[1] = both(p01 + d2), e[2] = both(p02 - d1);
-    e[3] = both(p01 - d2), e[4] = both(-(p00 + p22)), e[5] = both(p12 + d0);
-    e[6] = both(p02 + d1), e[7] = both(p12 - d0), e[8] = both(-(p00 + p11));
-    // B
-    Pair* const b = e + kB;
-    b[0] = both(d0), b[1] = both(p02), b[2] = both(-p01);
-    b[3] = both(d1 - p02), b[4] = both(d0 + p12), b[5] = both(p00 - p11);
-    b[6] = both(-p12), b[7] = both(d1), b[8] = both(p01);
-    b[9] = both(d2 + p01), b[10] = both(p22 - p00), b[11] = both(d0 - p12);
-    b[12] = both(p11 - p22), b[13] = both(d2 - p01), b[14] = both(d1 + p02);
-    b[15] = both(p12), b[16] = both(-p02), b[17] = both(d2);
-    e[kAcc] = both(a.x()), e[kAcc + 1] = both(a.y()), e[kAcc + 2] = both(a.z());
-    const Link& link = model.links[k];
-    const Vec3& t = link.placement.translation;
-    e[kOffset] = both(t.x()), e[kOffset + 1] = both(t.y()), e[kOffset + 2] = both(t.z());
-    const double* r = link.placement.rotation.data();
-    e[kTurn] = both(r[4]), e[kTurn + 1] = both(r[5]), e[kTurn + 2] = both(r[7]), e[kTurn + 3] = both(r[8]);
-    e[kCos] = both(data.joint_cos(static_cast<Eigen::Index>(k)));
-    e[kSin] = both(data.joint_sin(static_cast<Eigen::Index>(k)));
-  }
+  Pair* const e = reinterpret_cast<Pair*>(data.row_coefficients.data()) + kSize * k;
+  const Pair p00 = w0 * w0, p11 = w1 * w1, p22 = w2 * w2, p01 = w0 * w1, p02 = w0 * w2, p12 = w1 * w2;
+  // A
+  e[0] = -(p11 + p22), e[1] = p01 + d2, e[2] = p02 - d1;
+  e[3] = p01 - d2, e[4] = -(p00 + p22), e[5] = p12 + d0;
+  e[6] = p02 + d1, e[7] = p12 - d0, e[8] = -(p00 + p11);
+  // B
+  Pair* const b = e + kB;
+  b[0] = d0, b[1] = p02, b[2] = -p01;
+  b[3] = d1 - p02, b[4] = d0 + p12, b[5] = p00 - p11;
+  b[6] = -p12, b[7] = d1, b[8] = p01;
+  b[9] = d2 + p01, b[10] = p22 - p00, b[11] = d0 - p12;
+  b[12] = p11 - p22, b[13] = d2 - p01, b[14] = d1 + p02;
+  b[15] = p12, b[16] = -p02, b[17] = d2;
+  e[kAcc] = a0, e[kAcc + 1] = a1, e[kAcc + 2] = a2;
+  const Link& link = model.links[k];
+  const Vec3& t = link.placement.translation;
+  e[kOffset] = both(t.x()), e[kOffset + 1] = both(t.y()), e[kOffset + 2] = both(t.z());
+  const double* r = link.placement.rotation.data();
+  e[kTurn] = both(r[4]), e[kTurn + 1] = both(r[5]), e[kTurn + 2] = both(r[7]), e[kTurn + 3] = both(r[8]);
+  e[kCos] = both(data.joint_cos(static_cast<Eigen::Index>(k)));
+  e[kSin] = both(data.joint_sin(static_cast<Eigen::Index>(k)));
+  e[kRotation] = both(static_cast<double>(detail::fixed_rotation(link, detail::JointKind::RevoluteZ)));
 }
 
 // Two axes u = (p, q, r; x, y, z), one per lane.
@@ -239,24 +237,47 @@ NTVARM_HOT_INLINE void first_lane_only(AxisPair& u) {
 #endif
 }
 
-// u <- X^-1 u through link k (coefficients e): the lever v - t x w, then both parts rotated by R^T.
+// u <- X^-1 u through link k (coefficients e): the lever v - t x w, then both parts rotated by R^T, as a
+// signed permutation and a plane rotation where P is the identity or a quarter turn (F, as in block_rows).
+template <FixedRotation F>
 NTVARM_HOT_INLINE void carry(const Pair* e, AxisPair& u) {
   using namespace row_layout;
   const Pair tx = e[kOffset], ty = e[kOffset + 1], tz = e[kOffset + 2];
   const Pair lx = u.x - (ty * u.r - tz * u.q), ly = u.y - (tz * u.p - tx * u.r),
              lz = u.z - (tx * u.q - ty * u.p);
-  const Pair p11 = e[kTurn], p21 = e[kTurn + 1], p12 = e[kTurn + 2], p22 = e[kTurn + 3], c = e[kCos],
-             s = e[kSin];
-  // R^T = Rz^T P^T (x_turn_to_child).
-  const Pair wy = p11 * u.q + p21 * u.r, wz = p12 * u.q + p22 * u.r;
-  const Pair vy = p11 * ly + p21 * lz, vz = p12 * ly + p22 * lz;
-  const Pair wx = u.p, vx = lx;
-  u.p = c * wx + s * wy;
-  u.q = c * wy - s * wx;
-  u.r = wz;
-  u.x = c * vx + s * vy;
-  u.y = c * vy - s * vx;
-  u.z = vz;
+  const Pair c = e[kCos], s = e[kSin];
+  if constexpr (F == FixedRotation::General) {
+    // R^T = Rz^T P^T (x_turn_to_child).
+    const Pair p11 = e[kTurn], p21 = e[kTurn + 1], p12 = e[kTurn + 2], p22 = e[kTurn + 3];
+    const Pair wy = p11 * u.q + p21 * u.r, wz = p12 * u.q + p22 * u.r;
+    const Pair vy = p11 * ly + p21 * lz, vz = p12 * ly + p22 * lz;
+    const Pair wx = u.p, vx = lx;
+    u.p = c * wx + s * wy;
+    u.q = c * wy - s * wx;
+    u.r = wz;
+    u.x = c * vx + s * vy;
+    u.y = c * vy - s * vx;
+    u.z = vz;
+  } else {
+    const Pair wx = u.p, wy = u.q, wz = u.r;
+    detail::to_child<F>(c, s, wx, wy, wz, u.p, u.q, u.r);
+    detail::to_child<F>(c, s, lx, ly, lz, u.x, u.y, u.z);
+  }
+}
+
+// carry<F> for link k's fixed rotation (one well-predicted branch per step: a model's links are the same
+// every call).
+NTVARM_HOT_INLINE void carry_through(const Pair* e, AxisPair& u) {
+  switch (static_cast<FixedRotation>(static_cast<int>(e[row_layout::kRotation][0]))) {
+    case FixedRotation::Identity:
+      return carry<FixedRotation::Identity>(e, u);
+    case FixedRotation::QuarterTurnX:
+      return carry<FixedRotation::QuarterTurnX>(e, u);
+    case FixedRotation::MinusQuarterTurnX:
+      return carry<FixedRotation::MinusQuarterTurnX>(e, u);
+    case FixedRotation::General:
+      return carry<FixedRotation::General>(e, u);
+  }
 }
 
 // The ten entries of u^T Yb_k for both lanes, handed to store(column, value).
@@ -273,9 +294,9 @@ NTVARM_HOT_INLINE void rows_of(const Pair* e, const AxisPair& u, Store store) {
   for (int c = 0; c < 6; ++c) store(4 + c, b[3 * c] * u.p + b[3 * c + 1] * u.q + b[3 * c + 2] * u.r);
 }
 
+// Y from the coefficients of every link (x_turn_row_coefficients).
 void x_turn_regressor(const Model& model, Data& data) {
   using namespace row_layout;
-  x_turn_row_coefficients(model, data);
   const std::size_t n = model.dof();
   const Eigen::Index rows = data.Y.rows();
   const Pair* const coefficients = reinterpret_cast<const Pair*>(data.row_coefficients.data());
@@ -311,12 +332,12 @@ void x_turn_regressor(const Model& model, Data& data) {
     // Lane 0: joint j's axis; lane 1: joint j + 1's, which starts in link j + 1.
     AxisPair u{zero, zero, both(1.0), zero, zero, zero};
     e = coefficients + kSize * (j + 1);
-    carry(e, u);
+    carry_through(e, u);
     first_lane_only(u);
     rows_of(e, u, [&](int, Pair v) { store(v); });
     for (std::size_t k = j + 2; k < n; ++k) {
       e = coefficients + kSize * k;
-      carry(e, u);
+      carry_through(e, u);
       rows_of(e, u, [&](int, Pair v) { store(v); });
     }
   }
@@ -360,7 +381,11 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
   detail::check_size(model, qdd, "qdd");
   detail::joint_sin_cos(model, data, q);
   if (detail::x_turn_chain(model)) {
-    detail::x_turn_link_accelerations<true>(model, data, qd.data(), qdd.data());
+    detail::x_turn_link_accelerations<true, Pair>(
+        model, data, qd.data(), qdd.data(),
+        [&](std::size_t k, Pair w0, Pair w1, Pair w2, Pair d0, Pair d1, Pair d2, Pair a0, Pair a1, Pair a2) {
+          x_turn_row_coefficients(model, data, k, w0, w1, w2, d0, d1, d2, a0, a1, a2);
+        });
     x_turn_regressor(model, data);
     return data.Y;
   }

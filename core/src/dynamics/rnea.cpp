@@ -22,7 +22,8 @@ void newton_euler(const Model& model, Data& data, const VectorRef& q, const Vect
   const std::size_t n = model.dof();
   detail::joint_sin_cos(model, data, q);
   if (detail::x_turn_chain(model)) {
-    detail::x_turn_link_accelerations<kMoving>(model, data, qd.data(), qdd.data());
+    detail::x_turn_link_accelerations<kMoving>(model, data, qd.data(), qdd.data(),
+                                               detail::StoreLinkMotion{data});
     detail::x_turn_forces<kMoving>(model, data);
     return;
   }

@@ -9,6 +9,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 #include "joint_step.hpp"
 #include "ntvarm/dynamics/data.hpp"
@@ -40,12 +41,13 @@ inline bool x_turn_chain(const Model& model) {
 }
 
 /// v <- R^T v = Rz(q)^T P^T v for the placement rotation P with y-z block [[p11, p12], [p21, p22]] and
-/// c = cos q, s = sin q: a vector of the parent's frame in the link's.
-NTVARM_HOT_INLINE void x_turn_to_child(double p11, double p21, double p12, double p22, double c, double s,
-                                       double& x, double& y, double& z) {
-  const double py = p11 * y + p21 * z;
-  const double pz = p12 * y + p22 * z;
-  const double px = x;
+/// c = cos q, s = sin q: a vector of the parent's frame in the link's (T: double, or a vector of doubles
+/// that holds several such vectors).
+template <class T>
+NTVARM_HOT_INLINE void x_turn_to_child(T p11, T p21, T p12, T p22, T c, T s, T& x, T& y, T& z) {
+  const T py = p11 * y + p21 * z;
+  const T pz = p12 * y + p22 * z;
+  const T px = x;
   x = c * px + s * py;
   y = c * py - s * px;
   z = pz;
@@ -72,59 +74,73 @@ inline bool zero_translation(const Vec3& t) {
   return ((bits(t.x()) | bits(t.y()) | bits(t.z())) << 1) == 0;
 }
 
-/// The forward pass of link_accelerations for an x_turn_chain (the same quantities: data.angular_velocity,
-/// data.angular_acceleration, data.origin_acceleration), without forming data.parent_to_link. Needs
-/// data.joint_sin/cos. kMoving = false is the static case qd = qdd = 0.
-template <bool kMoving>
+/// Where x_turn_link_accelerations puts link i's motion by default: data.angular_velocity[i],
+/// data.angular_acceleration[i], data.origin_acceleration[i], as link_accelerations does.
+struct StoreLinkMotion {
+  Data& data;
+  NTVARM_HOT_INLINE void operator()(std::size_t i, double w0, double w1, double w2, double d0, double d1,
+                                    double d2, double a0, double a1, double a2) const {
+    double* const w = data.angular_velocity[i].data();
+    double* const dw = data.angular_acceleration[i].data();
+    double* const a = data.origin_acceleration[i].data();
+    w[0] = w0, w[1] = w1, w[2] = w2;
+    dw[0] = d0, dw[1] = d1, dw[2] = d2;
+    a[0] = a0, a[1] = a1, a[2] = a2;
+  }
+};
+
+/// The forward pass of link_accelerations for an x_turn_chain: per link i, in its frame, the angular
+/// velocity w, angular acceleration dw and origin acceleration a (gravity included) handed to
+/// sink(i, w0, w1, w2, dw0, dw1, dw2, a0, a1, a2), without forming data.parent_to_link. Needs
+/// data.joint_sin/cos. kMoving = false is the static case qd = qdd = 0 (w = dw = 0). T: double, or a
+/// vector of doubles with every number in all lanes (for a caller that goes on in vectors).
+template <bool kMoving, class T = double, class Sink>
 NTVARM_HOT_INLINE void x_turn_link_accelerations(const Model& model, Data& data, const double* qd,
-                                                 const double* qdd) {
+                                                 const double* qdd, Sink sink) {
   const std::size_t n = model.dof();
   const double* const sn = data.joint_sin.data();
   const double* const cs = data.joint_cos.data();
+  const auto splat = [](double x) -> T {
+    if constexpr (std::is_same_v<T, double>) {
+      return x;
+    } else {
+      return T{x, x};
+    }
+  };
   // The parent's motion in its frame; the base is at rest, accelerating upwards against gravity (3.2.2).
-  double w0 = 0.0, w1 = 0.0, w2 = 0.0, d0 = 0.0, d1 = 0.0, d2 = 0.0;
-  double a0 = -model.gravity.x(), a1 = -model.gravity.y(), a2 = -model.gravity.z();
+  T w0 = splat(0.0), w1 = w0, w2 = w0, d0 = w0, d1 = w0, d2 = w0;
+  T a0 = splat(-model.gravity.x()), a1 = splat(-model.gravity.y()), a2 = splat(-model.gravity.z());
   for (std::size_t i = 0; i < n; ++i) {
     const Link& link = model.links[i];
     const double* p = link.placement.rotation.data();
     const Vec3& t = link.placement.translation;
-    const double c = cs[i], s = sn[i];
+    const T c = splat(cs[i]), s = splat(sn[i]);
     // Origin acceleration carried from the parent: a + dw x t + w x (w x t), parent frame.
     if (kMoving && !zero_translation(t)) {
-      const double tx = t.x(), ty = t.y(), tz = t.z();
-      const double ex = w1 * tz - w2 * ty, ey = w2 * tx - w0 * tz, ez = w0 * ty - w1 * tx;
+      const T tx = splat(t.x()), ty = splat(t.y()), tz = splat(t.z());
+      const T ex = w1 * tz - w2 * ty, ey = w2 * tx - w0 * tz, ez = w0 * ty - w1 * tx;
       a0 = (a0 + (d1 * tz - d2 * ty)) + (w1 * ez - w2 * ey);
       a1 = (a1 + (d2 * tx - d0 * tz)) + (w2 * ex - w0 * ez);
       a2 = (a2 + (d0 * ty - d1 * tx)) + (w0 * ey - w1 * ex);
     }
-    x_turn_to_child(p, c, s, a0, a1, a2);
+    const T p11 = splat(p[4]), p21 = splat(p[5]), p12 = splat(p[7]), p22 = splat(p[8]);
+    x_turn_to_child(p11, p21, p12, p22, c, s, a0, a1, a2);
     if (kMoving) {
-      x_turn_to_child(p, c, s, w0, w1, w2);
-      x_turn_to_child(p, c, s, d0, d1, d2);
-      const double v = qd[i];
+      x_turn_to_child(p11, p21, p12, p22, c, s, w0, w1, w2);
+      x_turn_to_child(p11, p21, p12, p22, c, s, d0, d1, d2);
+      const T v = splat(qd[i]);
       // dw += w x e_z v + e_z qdd, w += e_z v
-      d0 += w1 * v;
-      d1 -= w0 * v;
-      d2 += qdd[i];
-      w2 += v;
-      double* const w = data.angular_velocity[i].data();
-      double* const dw = data.angular_acceleration[i].data();
-      w[0] = w0;
-      w[1] = w1;
-      w[2] = w2;
-      dw[0] = d0;
-      dw[1] = d1;
-      dw[2] = d2;
+      d0 = d0 + w1 * v;
+      d1 = d1 - w0 * v;
+      d2 = d2 + splat(qdd[i]);
+      w2 = w2 + v;
     }
-    double* const a = data.origin_acceleration[i].data();
-    a[0] = a0;
-    a[1] = a1;
-    a[2] = a2;
+    sink(i, w0, w1, w2, d0, d1, d2, a0, a1, a2);
   }
 }
 
-/// The backward pass of Newton-Euler for an x_turn_chain after x_turn_link_accelerations: each link's
-/// force and moment about its origin (3.10-3.12),
+/// The backward pass of Newton-Euler for an x_turn_chain after x_turn_link_accelerations (StoreLinkMotion):
+/// each link's force and moment about its origin (3.10-3.12),
 ///   F = m (a + dw x c + w x (w x c)),  N = Ic dw + w x (Ic w) + c x F,
 /// plus what its child's joint transmits (3.13-3.14), carried along the chain in registers; tau_k is the z
 /// component of the moment (S = e_z). Fills data.tau and data.force.
