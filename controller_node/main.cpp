@@ -148,6 +148,8 @@ int main(int argc, char** argv) {
     o.estimate_timeout = c.estimate_timeout;
     o.estimate_wait_limit = c.estimate_wait_limit;
     o.estimate_give_up_after = r.estimate_give_up_after;
+    o.observers = r.observers;
+    o.restarted = file.restart > 0;
     if (file.restart > 0) {
       o.command_log = ntvarm::restart_output_path(o.command_log, file.restart);
       summary_path = ntvarm::restart_output_path(summary_path, file.restart);

@@ -47,6 +47,7 @@ e::NodeOptions estimator_options(const e::EstimatorNodeConfig& c) {
   o.command_writers = c.command_writers;
   o.estimate_readers = c.estimate_readers;
   o.max_step_gap = c.max_step_gap;
+  o.observers = c.observers;
   return o;
 }
 
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
     if (app.count("--name")) c.name = common.name;
     ntvarm::setup_node_logging(c.name, common.log_level);
     e::NodeOptions o = estimator_options(c);
+    o.restarted = file.restart > 0;
     o.domain_id = common.domain_id(app);
     o.loopback = common.loopback();
     o.topic_remap = common.topic_remap();

@@ -13,5 +13,6 @@ add_library(ntvarm_node_bus STATIC src/common_node_options.cpp src/node_status_w
 target_link_libraries(ntvarm_node_bus PUBLIC ntvarm_node_common ntvarm_transport ntvarm_io CLI11::CLI11)
 
 # ntvarm_node_identity: which node wrote a sample (discovery's announced names), for the nodes' input filters.
-add_library(ntvarm_node_identity STATIC src/writer_names.cpp src/peer_directory.cpp src/peer_matches.cpp)
+add_library(ntvarm_node_identity STATIC src/writer_names.cpp src/peer_directory.cpp src/peer_matches.cpp
+                                        src/observers.cpp)
 target_link_libraries(ntvarm_node_identity PUBLIC ntvarm_node_common ntvarm_transport)

@@ -40,6 +40,7 @@ p::PlantOptions plant_options(const p::PlantNodeConfig& c) {
   o.peers = c.peers;
   o.state_readers = c.state_readers;
   o.command_writers = c.command_writers;
+  o.observers = c.observers;
   o.status_every = static_cast<int>(c.status_every);
   o.realtime_priority = static_cast<int>(c.realtime_priority);
   o.state_write_priority = static_cast<int>(c.state_write_priority);

@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     for (const auto& i : impair_options) w::apply_impair_option(c, i);
     c.resolve();
     o.summary_path = ntvarm::restart_output_path(c.summary, file.restart);
+    o.restarted = file.restart > 0;
     ntvarm::setup_node_logging(c.name, common.log_level);
     o.domain_id = common.domain_id(app);
     o.loopback = common.loopback();

@@ -24,6 +24,7 @@
 #include "ntvarm/dynamics/algorithms.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/observers.hpp"
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
@@ -89,7 +90,8 @@ class Node {
         hold_data_(o.model),
         state_filter_(participant_, o.state_writers),
         estimate_filter_(participant_, o.estimate_writers),
-        reader_names_(participant_) {
+        reader_names_(participant_),
+        observers_(node::parse_observers(o.observers)) {
     if (o.node_name.empty() || o.node_name.size() > 31) {
       throw std::invalid_argument("node name '" + o.node_name + "' must have 1 to 31 characters");
     }
@@ -575,12 +577,23 @@ class Node {
   // READY once this side matched the estimator (its estimate writer, and its command reader): the peer that,
   // like this node, starts before the plant. What goes to the plant or the wire is checked by its writer
   // before the first write (wait_for_command_readers here), so READY never waits for a node started after
-  // it.
+  // it. The named observers (the recorder, started with this node) have matched every writer they read,
+  // so they get the READY status and all that follows.
   void wait_for_peers(const StopFlag& stop) {
     node::PeerMatches matches(participant_);
     matches.need(command_writer_, node::among(o_.command_readers, o_.estimate_writers));
     matches.need(estimate_reader_, node::without(o_.estimate_writers, o_.state_writers));
     matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
+    try {
+      node::wait_for_observers(participant_,
+                               {&status_writer_, &node_status_.writer(), &command_writer_, &shadow_writer_},
+                               observers_, o_.node_name, node::observer_wait(o_.start_timeout, o_.restarted),
+                               [&] { return stop.requested(); });
+    } catch (const std::runtime_error& e) {
+      publish_node(ntvarm_msg_NODE_FAILED, fit(e.what(), 128));
+      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+      throw;
+    }
   }
 
   // The state's writer can see us before our command writer has discovered the plant's reader; a command
@@ -802,6 +815,7 @@ class Node {
   bool timing_dependent_ = false;
   node::WriterFilter state_filter_, estimate_filter_;
   node::WriterNames reader_names_;
+  std::vector<node::Observer> observers_;
   node::RequestLedger<Verdict> requests_;
   std::uint64_t requests_seen_ = 0;
   std::map<std::string, std::uint64_t> dropped_;

@@ -36,6 +36,14 @@ bool recorded(const Scenario& s, const std::string& topic) {
          (s.recorder->topics.empty() || std::regex_match(topic, std::regex(s.recorder->topics)));
 }
 
+// The nodes that must get whole what every node writes on the topics they read, by name: the recorder (on
+// the topics it records). Each node's READY waits for their readers (node::Observer). The viewer is not
+// one: it reads best-effort and shows the newest, by design.
+std::vector<std::string> observers(const Scenario& s) {
+  if (!s.recorder) return {};
+  return {s.recorder->topics.empty() ? std::string("recorder") : "recorder@" + s.recorder->topics};
+}
+
 }  // namespace
 
 const char* role_name(NodeRole role) {
@@ -134,6 +142,7 @@ YAML::Node controller_file(const Scenario& s, const RunFiles& files, const std::
   const auto& tolerated = s.supervise.tolerate;
   if (s.estimator && std::find(tolerated.begin(), tolerated.end(), "estimator") != tolerated.end())
     run.estimate_give_up_after = 3;
+  run.observers = observers(s);
   if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::controller))
     apply_placement(run, *p);
   for (const auto& kv : write_yaml(run)) controller[kv.first.as<std::string>()] = kv.second;
@@ -155,6 +164,7 @@ YAML::Node estimator_file(const Scenario& s, const RunFiles& files) {
   c.state_writers = {s.wire ? "wire" : "plant"};
   c.command_writers = {"controller"};
   c.estimate_readers = {"controller"};
+  c.observers = observers(s);
   return write_yaml(c);
 }
 
@@ -191,6 +201,7 @@ YAML::Node plant_file(const Scenario& s, const RunFiles& files, const std::vecto
   }
   if (recorded(s, "ntvarm/joint_state")) c.state_readers.push_back("recorder");
   c.command_writers = {s.wire ? "wire" : "controller"};
+  c.observers = observers(s);
   // Lockstep: the plant pauses at every fault's step for the launcher to act there (fault_steps.hpp).
   if (s.lockstep) c.pauses = lockstep_pauses(s);
   c.log = files.path("plant.csv");
@@ -225,6 +236,7 @@ YAML::Node wire_file(const Scenario& s, const RunFiles& files, const std::vector
     if (s.estimator) w.far_readers.push_back("estimator");
     w.far_writers = {"controller"};
     w.plant = "plant";
+    w.observers = observers(s);
     if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::wire))
       apply_placement(w, *p);
   });

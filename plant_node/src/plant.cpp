@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ntvarm/node/observers.hpp"
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/publish_or_count.hpp"
@@ -51,6 +52,7 @@ PlantSummary Plant::run(const StopFlag& stop) {
   bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_STARTING}, step_, "waiting for its peers",
                            failed_writes_);
   wait_for_peers(stop);
+  wait_for_observers(stop);
   bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_READY}, step_, "peers matched", failed_writes_);
   intake_.rogues().watch();
   bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_RUNNING}, step_, "running", failed_writes_);
@@ -112,6 +114,21 @@ void Plant::wait_for_peers(const StopFlag& stop) {
     return;
   }
   controllers_seen_ = true;
+}
+
+// The named observers (the run's recorder) get everything from READY on, by identity: the loop does not
+// start without them, since the recording would then be silently incomplete.
+void Plant::wait_for_observers(const StopFlag& stop) {
+  try {
+    node::wait_for_observers(
+        bus_.participant, {&bus_.state_writer, &bus_.status_writer, &bus_.node_status.writer()},
+        node::parse_observers(o_.observers), o_.node_name, node::observer_wait(o_.start_timeout, false),
+        [&] { return stop.requested() || stop_requested_; });
+  } catch (const std::runtime_error& e) {
+    bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_FAILED}, step_, e.what(), failed_writes_);
+    bus_.node_status.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+    throw;
+  }
 }
 
 // Returns whether the state went out (see write_state).

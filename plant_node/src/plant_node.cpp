@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "ntvarm/node/observers.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/node/summary_file.hpp"
@@ -35,6 +36,7 @@ void check_loop_peers(const PlantOptions& o) {
 
 PlantSummary run_plant(const PlantOptions& options) {
   check_loop_peers(options);
+  node::parse_observers(options.observers);  // a malformed one fails here, before anything is on the bus
   RealtimeGrant grant;
   if (options.mode == ClockMode::realtime) {
     // Before the participant exists, so DDS's receive threads inherit the scheduling class.

@@ -10,17 +10,17 @@ namespace ntvarm::recorder {
 namespace {
 
 template <msg::Message T>
-constexpr KnownType entry() {
+constexpr KnownType entry(bool latched = false, bool across_runs = false) {
   return {msg::MessageTraits<T>::type_name, msg::MessageTraits<T>::default_topic,
-          &msg::MessageTraits<T>::descriptor()};
+          &msg::MessageTraits<T>::descriptor(), latched, across_runs};
 }
 
 const std::array<KnownType, 12>& table() {
   static const std::array<KnownType, 12> types = {
       entry<msg::JointState>(),        entry<msg::JointCommand>(),     entry<msg::Reference>(),
-      entry<msg::ParameterEstimate>(), entry<msg::ControllerSelect>(), entry<msg::ControllerStatus>(),
-      entry<msg::PlantEvent>(),        entry<msg::PlantStatus>(),      entry<msg::NodeStatus>(),
-      entry<msg::SimControl>(),        entry<msg::WireControl>(),      entry<msg::WireStatus>(),
+      entry<msg::ParameterEstimate>(), entry<msg::ControllerSelect>(), entry<msg::ControllerStatus>(true),
+      entry<msg::PlantEvent>(),        entry<msg::PlantStatus>(true),  entry<msg::NodeStatus>(true, true),
+      entry<msg::SimControl>(),        entry<msg::WireControl>(),      entry<msg::WireStatus>(true),
   };
   return types;
 }

@@ -163,10 +163,16 @@ class Recorder {
       // In a run, the loop's topics are in the run's partition.
       std::vector<std::string> run;
       if (!participant_.run_partition().empty()) run.push_back(participant_.run_partition());
-      const QosClass reliable_volatile{tp::Reliability::reliable, tp::Durability::volatile_data, run};
+      // Each in the class the nodes write it with, so that a node's writer matches the one reader that
+      // records it: a node that waits for this recorder's reader by identity (node::Observer) waits for
+      // that one, not for a reader of another class whose samples of this writer would not be recorded.
       for (const KnownType& t : known_types()) {
         const std::string topic(t.default_topic);
-        if (wanted(topic)) ensure_reader(topic, &t, reliable_volatile);
+        if (!wanted(topic)) continue;
+        const QosClass c{tp::Reliability::reliable,
+                         t.latched ? tp::Durability::transient_local : tp::Durability::volatile_data,
+                         t.across_runs ? std::vector<std::string>{} : run};
+        ensure_reader(topic, &t, c);
       }
     }
     if (o.start_paused) control_.pause();

@@ -15,3 +15,14 @@ add_dependencies(test_identity ntv plant_node controller_node estimator_node rec
 ntvarm_add_test(test_peer_directory identity
   SOURCES test_peer_directory.cpp
   LIBS ntvarm_node_identity ntvarm_node_bus)
+
+# Named observers (node::Observer): READY waits for their readers by name, so a late, volatile observer
+# still gets the controller's READY status; the recorder's reader a node's writer waits for records it.
+ntvarm_add_test(test_named_observers identity
+  SOURCES test_named_observers.cpp
+  LIBS ntvarm_node_identity ntvarm_node_bus nlohmann_json::nlohmann_json
+  TIMEOUT 120)
+target_compile_definitions(test_named_observers PRIVATE
+  NTVARM_CONTROLLER_NODE_BIN="$<TARGET_FILE:controller_node>"
+  NTVARM_RECORDER_BIN="$<TARGET_FILE:recorder>")
+add_dependencies(test_named_observers controller_node recorder)

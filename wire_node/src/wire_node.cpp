@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "ntvarm/node/node_status_writer.hpp"
+#include "ntvarm/node/observers.hpp"
 #include "ntvarm/node/peer_directory.hpp"
 #include "ntvarm/node/peer_matches.hpp"
 #include "ntvarm/node/realtime_setup.hpp"
@@ -102,7 +103,8 @@ class WireNode {
         status_writer_(participant_, status_topic_, tp::QosProfile::latched()),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
         node_status_(participant_, node_topic_, o.config.name, "wire"),
-        waitset_(participant_) {
+        waitset_(participant_),
+        observers_(node::parse_observers(o.config.observers)) {
     for (const RelaySpec& spec : c_.relays) relays_.push_back(make_relay(participant_, c_, spec));
     for (std::size_t i = 0; i < relays_.size(); ++i) {
       relays_[i]->set_status_hook([this](const Relay& r) { publish_status(r); });
@@ -115,6 +117,7 @@ class WireNode {
   WireSummary run(const StopFlag& stop) {
     const auto started = Clock::now();
     publish_node(ntvarm_msg_NODE_STARTING, "waiting for the nodes behind the wire");
+    wait_for_observers(stop);  // before the first status: the named observers get every one
     for (const auto& r : relays_) publish_status(*r);
     for (const auto& r : relays_) {
       spdlog::info("{}: {} {} -> {} ({}, {}): {}", c_.name, to_string(r->spec().direction), r->input_topic(),
@@ -125,6 +128,7 @@ class WireNode {
     if (!c_.plant.empty()) directory.emplace(participant_);
     far_side_ready_ = wait_for_far_side(stop);
     for (const auto& r : relays_) r->open_plant_side();
+    wait_for_observers(stop);  // the outputs just opened
     publish_node(ntvarm_msg_NODE_READY, "waiting for the plant");
     wait_for_plant(stop, directory);
     relay_in_receive_thread();
@@ -214,6 +218,23 @@ class WireNode {
           spdlog::error("{}: relaying {}: {}", c_.name, relay->input_topic(), e.what());
         }
       });
+    }
+  }
+
+  // The named observers (the run's recorder) matched every writer that exists now and whose topic they read.
+  void wait_for_observers(const StopFlag& stop) {
+    std::vector<const tp::WriterBase*> writers{&status_writer_, &node_status_.writer()};
+    for (const auto& r : relays_) {
+      if (r->output() != nullptr) writers.push_back(r->output());
+    }
+    try {
+      node::wait_for_observers(participant_, writers, observers_, c_.name,
+                               node::observer_wait(c_.start_timeout, o_.restarted),
+                               [&] { return stop.requested(); });
+    } catch (const std::runtime_error& e) {
+      publish_node(ntvarm_msg_NODE_FAILED, e.what());
+      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+      throw;
     }
   }
 
@@ -456,6 +477,7 @@ class WireNode {
   std::uint64_t failed_node_status_writes_ =
       0;  // counted and logged, not thrown: the wire outlives its readers
   tp::WaitSet waitset_;
+  std::vector<node::Observer> observers_;
   std::mutex relays_mutex_;  // between this thread and the receive thread's relaying
   std::vector<std::unique_ptr<Relay>> relays_;
   bool far_side_ready_ = false, plant_finished_ = false;

@@ -59,6 +59,11 @@ struct NodeOptions {
   // taken only from `state_writers`, estimates only from `estimate_writers`, and the first command waits
   // until a reader of each of `command_readers` is matched.
   std::vector<std::string> state_writers, estimate_writers, command_readers;
+  // Named observers, "NAME" or "NAME@TOPIC_REGEX" (node::Observer): READY waits, up to start_timeout, until
+  // each writer (commands, shadows, status, node status) matched a reader of every observer that reads its
+  // topic, so the run's recorder gets them whole from the first; then the node fails naming who is missing.
+  std::vector<std::string> observers;
+  bool restarted = false;  // started again by the launcher (--restart): observers are not required
   // A state or estimate whose step lies more than this beyond the last state's is dropped (a corrupted or
   // forged step must not decide which later samples are taken).
   std::uint64_t max_step_gap = 100000;

@@ -67,6 +67,7 @@ struct ControllerRunConfig {
   std::uint64_t estimate_give_up_after = 0;
   std::uint64_t realtime_priority = 0;
   std::int64_t realtime_cpu = -1;
+  std::vector<std::string> observers;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -104,6 +105,9 @@ struct ControllerRunConfig {
             .max(99));
     a->Visit(
         NTVARM_FIELD(realtime_cpu).doc("bind the node's threads to this CPU; -1: any (launcher)").min(-1));
+    a->Visit(NTVARM_FIELD(observers).doc(
+        "nodes (NAME or NAME@TOPIC_REGEX) that must get whole what this node writes: READY "
+        "waits for their readers on each writer (launcher: the recorder)"));
   }
 };
 

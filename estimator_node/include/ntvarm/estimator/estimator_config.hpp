@@ -63,6 +63,7 @@ struct EstimatorNodeConfig {
   bool best_effort = false;
   std::vector<std::string> state_writers, command_writers, estimate_readers;
   std::uint64_t max_step_gap = 100000;
+  std::vector<std::string> observers;
   std::string log;
   std::string summary;
 
@@ -88,6 +89,9 @@ struct EstimatorNodeConfig {
                  .doc("drop a state or command whose step lies further beyond the last pair's")
                  .unit("steps")
                  .min(1));
+    a->Visit(NTVARM_FIELD(observers).doc(
+        "nodes (NAME or NAME@TOPIC_REGEX) that must get whole what this node writes: READY "
+        "waits for their readers on each writer (launcher: the recorder)"));
     a->Visit(NTVARM_FIELD(log).doc("CSV of every published estimate (empty: none)"));
     a->Visit(NTVARM_FIELD(summary).doc("summary JSON (empty: printed only)"));
   }

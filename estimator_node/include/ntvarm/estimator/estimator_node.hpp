@@ -66,6 +66,11 @@ struct NodeOptions {
   // Before the first estimate, wait (up to start_timeout) for the estimate readers of these nodes: an
   // estimate lost to a reader that matched late would leave a lockstep controller waiting for it.
   std::vector<std::string> estimate_readers;
+  // Named observers, "NAME" or "NAME@TOPIC_REGEX" (node::Observer): READY waits, up to start_timeout, until
+  // the estimate and node-status writers matched a reader of every observer that reads their topic, so the
+  // run's recorder gets every estimate; else the node fails naming who is missing on which topic.
+  std::vector<std::string> observers;
+  bool restarted = false;  // started again by the launcher (--restart): observers are not required
   double start_timeout = 30.0;
   // A state or command whose step lies more than this beyond the last pair's is dropped: a corrupted or
   // forged step must neither skip the steps before it nor make the node publish an estimate per step up to

@@ -41,6 +41,7 @@ class Plant {
 
   // plant.cpp
   void wait_for_peers(const StopFlag& stop);
+  void wait_for_observers(const StopFlag& stop);
   bool publish_state();  // prepare_state and write_state
   void prepare_state();
   bool write_state();

@@ -100,6 +100,7 @@ struct PlantNodeConfig {
   double lockstep_timeout = 0.2;
   double start_timeout = 30.0;
   std::vector<std::string> peers, state_readers, command_writers;
+  std::vector<std::string> observers;
   std::uint64_t status_every = 100;
   std::uint64_t realtime_priority = 70;
   std::uint64_t state_write_priority = 0;
@@ -133,6 +134,10 @@ struct PlantNodeConfig {
     a->Visit(NTVARM_FIELD(command_writers)
                  .doc("required: before step 0, wait until the command reader matched these nodes' writers "
                       "(by name)"));
+    a->Visit(NTVARM_FIELD(observers).doc(
+        "nodes (NAME or NAME@TOPIC_REGEX) that must get whole what the plant writes: READY "
+        "waits for their readers on each writer, then fails naming who is missing (launcher: "
+        "the recorder)"));
     a->Visit(NTVARM_FIELD(status_every).doc("steps between status samples").unit("steps").min(1));
     a->Visit(
         NTVARM_FIELD(realtime_priority)

@@ -52,6 +52,10 @@ struct PlantOptions {
   // command reader must have matched (both checked on this side: see PeerMatches). All three are required
   // (check_loop_peers): there is no count-based start.
   std::vector<std::string> peers, state_readers, command_writers;
+  // Named observers, "NAME" or "NAME@TOPIC_REGEX" (node::Observer): READY waits, up to start_timeout, until
+  // the state, status and node-status writers matched a reader of every observer that reads their topic,
+  // so the run's recorder gets them whole; else the plant fails naming who is missing on which topic.
+  std::vector<std::string> observers;
   int status_every = 100;  // steps between PlantStatus samples
   // Realtime mode only: SCHED_FIFO priority for the node's threads (0: stay time-shared) and mlockall; each
   // is skipped quietly when the OS refuses it, and the summary says what was granted.

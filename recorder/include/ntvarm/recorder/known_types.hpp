@@ -15,6 +15,10 @@ struct KnownType {
   std::string_view name;           // DDS type name = MCAP schema name
   std::string_view default_topic;  // where the ntvarm nodes publish it
   const dds_topic_descriptor_t* descriptor;
+  // How the ntvarm nodes write it: latched (transient-local: the statuses), and in the default partition,
+  // seen by every run (NodeStatus), rather than in the run's.
+  bool latched = false;
+  bool across_runs = false;
 };
 
 std::span<const KnownType> known_types();

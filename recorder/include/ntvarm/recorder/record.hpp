@@ -7,9 +7,11 @@
 // partitions) the recorder creates one reader of that class with history keep-all, so a reliable writer never
 // loses a sample to the recorder's history. Each writer is recorded through the reader of its own class only
 // (a reliable volatile reader also matches a transient-local writer; that would record the writer twice).
-// Readers for the default topics of the known types can be created before any writer appears (reliable,
-// volatile), so a node that starts publishing right after discovery loses nothing to the time it takes to
-// create a reader. A topic whose type is not an ntvarm::msg type is reported once and skipped.
+// Readers for the default topics of the known types can be created before any writer appears, each in the
+// class the ntvarm nodes write it with (reliable; transient-local for the statuses; NodeStatus in the default
+// partition), so a node that starts publishing right after discovery loses nothing to the time it takes to
+// create a reader, and the reader a node waits for by name (node::Observer) is the one that records it. A
+// topic whose type is not an ntvarm::msg type is reported once and skipped.
 //
 // MCAP layout: one schema per type (name = DDS type name, encoding omgidl, data = the whole ntvarm.idl), one
 // channel per topic (message encoding cdr, metadata = the writer's QoS, see channel_qos.hpp), log time =

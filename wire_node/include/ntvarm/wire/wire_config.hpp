@@ -103,6 +103,11 @@ struct WireConfig {
   // waits for, and whose endpoints the plant side must have matched, before it relays.
   std::vector<std::string> far_readers, far_writers;
   std::string plant;
+  // Named observers, "NAME" or "NAME@TOPIC_REGEX" (node::Observer): each writer (status, node status, every
+  // relay's output) must have matched a reader of every observer that reads its topic before the node
+  // writes its first status and READY (an output opened later: before the first relayed sample), up to
+  // start_timeout; then the node fails naming who is missing on which topic.
+  std::vector<std::string> observers;
   double duration = 0.0;
   int realtime_priority = 0;
   std::vector<RelaySpec> relays;  // empty after parsing: default_relays() are used by resolve()
@@ -139,6 +144,10 @@ struct WireConfig {
     a->Visit(
         NTVARM_FIELD(plant).doc("the plant (by name): wait for its READY before relaying (empty: the "
                                 "node that writes the plant-side states)"));
+    a->Visit(NTVARM_FIELD(observers).doc(
+        "nodes (NAME or NAME@TOPIC_REGEX) that must get whole what the wire writes: it waits "
+        "for their readers on each writer, then fails naming who is missing (launcher: the "
+        "recorder)"));
     a->Visit(NTVARM_FIELD(duration)
                  .doc("wall time to run; 0: until the plant reports FINISHED (or SIGINT/SIGTERM)")
                  .unit("s")

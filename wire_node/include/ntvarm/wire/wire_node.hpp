@@ -24,6 +24,7 @@ struct WireNodeOptions {
   bool loopback = true;
   transport::ParticipantSettings participant;  // node name announced in discovery, DDS Security (--security)
   std::string summary_path;                    // write the summary JSON here as well (empty: stdout only)
+  bool restarted = false;  // started again by the launcher (--restart): observers are not required
 };
 
 struct RelayReport {
