@@ -53,8 +53,9 @@ struct Data {
   Eigen::MatrixXd tree_axes;             // n x 12n: per link, its ancestors' axes in its frame (regressors)
   Eigen::VectorXd joint_sin, joint_cos;  // sin q_i, cos q_i of the last call
   Eigen::MatrixXd axis_scratch;  // n x 12: joint axes (regressors) or forces (CRBA) as arrays over links
-  Eigen::MatrixXd
-      row_coefficients;  // 80 x n: per link, the coefficients of its regressor rows (x-turn chains)
+  // 80 x n: per link, the coefficients of its regressor rows on x-turn chains, read as pairs of doubles
+  // (Eigen aligns the storage to 16 bytes).
+  Eigen::MatrixXd row_coefficients;
   std::vector<Vec6> reference_velocity;
   Eigen::LLT<Eigen::MatrixXd> llt;
   std::vector<Vec6> world_motion;   // S_i in the base frame
