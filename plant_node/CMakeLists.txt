@@ -25,6 +25,8 @@ add_library(ntvarm_plant STATIC
   src/state_write_priority.cpp
   src/plant.cpp
   src/lockstep_loop.cpp
+  src/lockstep_wait.cpp
+  src/command_source_watch.cpp
   src/step_pause.cpp
   src/realtime_loop.cpp
   src/plant_node.cpp)

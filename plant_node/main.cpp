@@ -36,6 +36,7 @@ p::PlantOptions plant_options(const p::PlantNodeConfig& c) {
   o.hold_mode = p::parse_hold_mode(s.hold_mode);
   o.hold_damping = s.hold_damping;
   o.lockstep_timeout = c.lockstep_timeout;
+  o.lockstep_wait_limit = c.lockstep_wait_limit;
   o.start_timeout = c.start_timeout;
   o.peers = c.peers;
   o.state_readers = c.state_readers;

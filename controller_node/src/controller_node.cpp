@@ -327,6 +327,8 @@ class Node {
       }
       if (beyond_gap(e.step)) return drop("estimate_step_jump");
       if (arrived_stamp_ && e.step <= *arrived_stamp_) return drop("estimate_old_step");
+      // Whether such an estimate reached this node before the estimator was stopped is timing: none is used.
+      if (after_estimator_stop(e.step)) return drop("estimate_after_estimator_stop");
       ++estimates_;
       arrived_stamp_ = e.step;  // arrived, so a lockstep run does not wait for it again, used or not
       const Eigen::VectorXd p = tp::view(e.parameters);
@@ -336,6 +338,25 @@ class Node {
                      tp::to_string_view(e.estimator), p.size());
       }
     });
+  }
+
+  // Lockstep: an estimate that would apply at or after the step before which the launcher stops the
+  // estimator for good (a scenario fault): the run goes on with the estimate it has, at exactly that step.
+  bool after_estimator_stop(std::uint64_t stamp) const {
+    const std::uint64_t stop = o_.config.run.estimator_stop_step;
+    return o_.lockstep && stop > 0 && stamp + host_.estimate_latency_steps() >= stop;
+  }
+
+  // Says once that the estimator's scheduled stop came: no estimate is awaited from here on.
+  void note_estimator_stopped(std::uint64_t k) {
+    if (estimator_stop_noted_) return;
+    estimator_stop_noted_ = true;
+    spdlog::info(
+        "{}: step {}: the estimator is stopped before step {} (a scenario fault): going on with the "
+        "last estimate without waiting for new ones",
+        o_.node_name, k, o_.config.run.estimator_stop_step);
+    latest_event_ = "estimator stopped before step " + std::to_string(o_.config.run.estimator_stop_step);
+    publish_status(last_step_.value_or(0));
   }
 
   // The stamp the estimate for step k comes from: the newest multiple of E with k_e + L <= k.
@@ -381,6 +402,10 @@ class Node {
   bool wait_for_estimate(std::uint64_t k, const StopFlag& stop) {
     const auto stamp = awaited_stamp(k);
     if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
+    if (after_estimator_stop(*stamp)) {
+      note_estimator_stopped(k);
+      return false;
+    }
     const auto have = [&] { return arrived_stamp_ && *arrived_stamp_ >= *stamp; };
     if (estimates_silent_) {
       handle_estimates();
@@ -445,7 +470,8 @@ class Node {
   bool estimate_at_hand(std::uint64_t k) {
     const auto stamp = awaited_stamp(k);
     if (!o_.lockstep || !stamp || (given_up_stamp_ && *given_up_stamp_ >= *stamp)) return true;
-    if (estimates_silent_) return false;  // wait_for_estimate decides what that means
+    if (after_estimator_stop(*stamp)) return true;  // not awaited
+    if (estimates_silent_) return false;            // wait_for_estimate decides what that means
     const auto have = [&] { return arrived_stamp_ && *arrived_stamp_ >= *stamp; };
     // The host applies an estimate by its stamp, so a newer one may as well be taken later (this thread is
     // woken by every estimate anyway).
@@ -813,6 +839,7 @@ class Node {
   std::uint64_t slow_estimates_ = 0;
   std::uint64_t consecutive_timeouts_ = 0;  // lockstep: estimates waited for longer than estimate_timeout
   bool timing_dependent_ = false;
+  bool estimator_stop_noted_ = false;
   node::WriterFilter state_filter_, estimate_filter_;
   node::WriterNames reader_names_;
   std::vector<node::Observer> observers_;

@@ -23,16 +23,20 @@ std::uint64_t restart_step(const Scenario& s, const FaultSpec& f) {
 }
 
 std::vector<plant::StepPause> lockstep_pauses(const Scenario& s) {
-  std::map<std::uint64_t, std::vector<std::string>> rejoin;
+  std::map<std::uint64_t, plant::StepPause> pauses;
+  const auto add = [](std::vector<std::string>& names, const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
   for (const FaultSpec& f : s.faults) {
-    rejoin[fault_step(f.at, s.dt, s.steps())];
-    if (restarted(s, f.node)) {
-      std::vector<std::string>& names = rejoin[restart_step(s, f)];
-      if (std::find(names.begin(), names.end(), f.node) == names.end()) names.push_back(f.node);
-    }
+    const std::uint64_t step = fault_step(f.at, s.dt, s.steps());
+    add(pauses[step].stops, f.node);
+    if (restarted(s, f.node)) add(pauses[restart_step(s, f)].rejoin, f.node);
   }
   std::vector<plant::StepPause> out;
-  for (auto& [step, names] : rejoin) out.push_back({step, names});
+  for (auto& [step, pause] : pauses) {
+    pause.step = step;
+    out.push_back(pause);
+  }
   return out;
 }
 

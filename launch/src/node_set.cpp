@@ -137,14 +137,18 @@ YAML::Node controller_file(const Scenario& s, const RunFiles& files, const std::
   if (recorded(s, s.wire ? std::string(kWirePrefix) + "ntvarm/joint_command" : "ntvarm/joint_command"))
     run.command_readers.push_back("recorder");
   if (s.estimator) run.estimate_writers = {"estimator"};
-  // A scenario that goes on without a dead estimator (supervise.tolerate) lets the controller go on with
-  // its last estimate after three awaited estimates did not come; the run then says it is timing-dependent.
-  const auto& tolerated = s.supervise.tolerate;
-  if (s.estimator && std::find(tolerated.begin(), tolerated.end(), "estimator") != tolerated.end())
-    run.estimate_give_up_after = 3;
   run.observers = observers(s);
   if (const Placement* p = placement_of(scenario_placement(s, cpus), NodeRole::controller))
     apply_placement(run, *p);
+  // Lockstep: an estimator a fault stops for good stops before its fault step, and the controller goes on
+  // from exactly there with the estimate it has (not after estimates it waited for in vain).
+  if (s.lockstep && s.estimator && !restarted(s, "estimator")) {
+    for (const FaultSpec& f : s.faults) {
+      if (f.node != "estimator") continue;
+      const std::uint64_t step = fault_step(f.at, s.dt, s.steps());
+      if (run.estimator_stop_step == 0 || step < run.estimator_stop_step) run.estimator_stop_step = step;
+    }
+  }
   for (const auto& kv : write_yaml(run)) controller[kv.first.as<std::string>()] = kv.second;
   return controller;
 }

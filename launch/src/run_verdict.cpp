@@ -46,17 +46,22 @@ std::string run_failure(const Scenario& s, const std::optional<TrackingMetrics>&
       reasons.push_back("the simulation diverged: the arm's state was not finite after step " +
                         std::to_string(it->get<std::uint64_t>()));
     }
+    // Lockstep: a step's command did not come and the plant stopped (its source gone, or the wait limit).
+    if (const auto it = plant.find("lockstep_failure");
+        it != plant.end() && it->is_string() && !it->get<std::string>().empty()) {
+      reasons.push_back("lockstep: " + it->get<std::string>());
+    }
     const std::uint64_t steps = count(plant, "steps");
     if (steps != expected) {
       reasons.push_back("the run did not complete: the plant ran " + std::to_string(steps) + " of " +
                         std::to_string(expected) + " steps");
     }
-    // Lockstep waits for each step's command; a step that went on without it (the lockstep timeout passed,
-    // or the active source's answer was refused) computed something its inputs do not determine.
+    // Lockstep waits for each step's command while its source lives; a step that went on without it (the
+    // source was gone, or its answer was refused) is not the run the scenario describes.
     if (const std::uint64_t missed = count(plant, "missed_periods"); s.lockstep && missed > 0) {
       reasons.push_back("lockstep: the plant stepped " + std::to_string(missed) + " time" +
                         (missed == 1 ? "" : "s") +
-                        " without the step's command (lockstep_timeout or a refused command)");
+                        " without the step's command (its source was gone, or its command was refused)");
     }
     if (const std::uint64_t holds = count(plant, "hold_engagements"); holds > 0) {
       reasons.push_back("the plant's safe hold engaged " + std::to_string(holds) + " time" +

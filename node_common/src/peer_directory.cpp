@@ -34,6 +34,14 @@ std::vector<Peer> PeerDirectory::update() {
       continue;
     }
     if (names_ && names_->node_of(info.publication_handle) != name) {
+      // A node's last status (FINISHED, say) may be taken only once its participant has gone: its writer
+      // can no longer be checked, and DDS reports the instance's end on this sample, not on one of its own.
+      const auto it = peers_.find({run_id, name});
+      if (!info.instance_alive && it != peers_.end() && names_->node_of(info.publication_handle).empty()) {
+        it->second.alive = false;
+        changed.push_back(it->second);
+        continue;
+      }
       ++spoofed_;
       continue;
     }
@@ -45,6 +53,7 @@ std::vector<Peer> PeerDirectory::update() {
     p.robot_id = s.robot_id;
     p.state = s.state;
     p.step = s.step;
+    p.alive = info.instance_alive;  // the last sample carries the instance's end when no later one exists
     peers_[{run_id, name}] = p;
     changed.push_back(p);
   }

@@ -71,6 +71,7 @@ CommandIntake::Taken CommandIntake::take(tp::Reader<msg::JointCommand>& reader, 
     if (!exact_step && c.step + 1 < step) ++late_;
     tau = saturated_;
     ++applied_;
+    if (source != last_source_) last_source_.assign(source);  // allocates only when the source changes
     taken.accepted = true;
     taken.answers_current = taken.answers_current || c.step == step;
   };

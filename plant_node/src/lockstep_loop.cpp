@@ -1,6 +1,7 @@
 // Lockstep: the plant steps only once it holds the command answering the current state, so a run is
-// deterministic under any load; a step whose command does not come within the lockstep timeout is a missed
-// period (the safe hold counts them).
+// deterministic under any load. A step whose command has not come within the lockstep timeout is waited for
+// on while its source lives, and is a missed period (the safe hold counts them) only when the source is gone
+// and comes back or another may answer; otherwise the run fails (lockstep_wait.cpp).
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -120,7 +121,7 @@ void Plant::run_lockstep_steps(const StopFlag& stop) {
         finish_step(false);
         continue;
       }
-      command_deadline_ = deadline;
+      await_from(deadline - to_ns(o_.lockstep_timeout));
       receive_steps_ = true;
       // Commands that came while this thread had the step: the listener left them to it.
       take_current_command();
@@ -132,10 +133,14 @@ void Plant::run_lockstep_steps(const StopFlag& stop) {
     take_events();
     if (!receive_steps_) continue;
     // The receive thread still waits for the step's command (command_deadline_ moves with each step it
-    // starts): a stop, or the timeout of the awaited step, makes it a missed period here.
-    if (stop.requested() || Clock::now() >= command_deadline_) {
+    // starts): a stop makes it a missed period here; at the lockstep timeout the source is asked after.
+    if (stop.requested()) {
       receive_steps_ = false;
       finish_step(false);
+    } else if (Clock::now() >= command_deadline_) {
+      const Overdue overdue = judge_overdue_step();
+      if (overdue == Overdue::missed || overdue == Overdue::failed) receive_steps_ = false;
+      if (overdue == Overdue::missed) finish_step(false);
     }
   }
   receive_steps_ = false;
@@ -178,8 +183,14 @@ bool Plant::take_current_command() {
     bus_.waitset.wake();
     return true;
   }
-  command_deadline_ = Clock::now() + to_ns(o_.lockstep_timeout);
+  await_from(Clock::now());
   return true;
+}
+
+// The awaited step's state went out at `written`: its command is due within the lockstep timeout.
+void Plant::await_from(Clock::time_point written) {
+  awaited_since_ = written;
+  command_deadline_ = written + to_ns(o_.lockstep_timeout);
 }
 
 }  // namespace ntvarm::plant

@@ -32,6 +32,7 @@ Plant::Plant(const PlantOptions& o, const RealtimeGrant& grant)
       hold_(o.model, o.hold_mode, o.hold_damping),
       bus_(o),
       intake_(o, bus_.participant, bus_.command_topic.name()),
+      sources_(bus_.participant, o.participant.run_id, o.source, o.command_writers, o.command_relays),
       state_(o.robot_id, static_cast<Eigen::Index>(o.model.dof()), o.events.noise),
       hold_supervisor_(o.hold_after, o.node_name),
       log_(o.log_path, static_cast<Eigen::Index>(o.model.dof())),
@@ -301,6 +302,9 @@ PlantSummary Plant::summary() const {
   s.repeated_sim_requests = sim_requests_.repeats();
   s.step_pauses = step_pauses_;
   s.rejoin_timeouts = rejoin_timeouts_;
+  s.long_waits = long_waits_;
+  s.longest_wait_s = longest_wait_s_;
+  s.lockstep_failure = lockstep_failure_;
   s.rogue_writers = intake_.rogues().rogue_writers();
   s.rogue_commands = intake_.rogues().rogue_commands();
   const sim::JointState st = arm_.state();

@@ -54,6 +54,9 @@ std::string PlantSummary::to_json() const {
   j["repeated_sim_requests"] = repeated_sim_requests;
   j["step_pauses"] = step_pauses;
   j["rejoin_timeouts"] = rejoin_timeouts;
+  j["long_waits"] = long_waits;
+  j["longest_wait_s"] = longest_wait_s;
+  j["lockstep_failure"] = lockstep_failure;
   if (diverged_at_step) {
     j["diverged_at_step"] = *diverged_at_step;
   } else {

@@ -32,7 +32,9 @@ bool Plant::pause_due() {
 
 void Plant::take_pause(const StopFlag& stop) {
   ++step_pauses_;
-  pause_before_step(o_.pauses[next_pause_++], stop);
+  const StepPause& pause = o_.pauses[next_pause_++];
+  pause_before_step(pause, stop);
+  sources_.pause_taken(pause);
 }
 
 void Plant::pause_before_step(const StepPause& pause, const StopFlag& stop) {

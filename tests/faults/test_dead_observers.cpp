@@ -143,8 +143,9 @@ TEST(DeadObservers, KilledEstimatorCostsTheRealtimeLoopNoStall) {
 }
 
 // In lockstep the controller waits for each estimate it is due (every 10 steps): killed, the estimator costs
-// three estimate timeouts (the controller then goes on with its last estimate), never a lockstep timeout of
-// the plant. A wait on the dead reader until discovery dropped it would add the lease, 10 s.
+// no wait (the launcher tells the controller its fault step, from which it goes on with its last estimate),
+// never a lockstep timeout of the plant. A wait on the dead reader until discovery dropped it would add the
+// lease, 10 s.
 TEST(DeadObservers, KilledEstimatorCostsTheLockstepLoopNoStall) {
   if (!ntvarm::testing::fifo_allowed(kLockstepFifo)) GTEST_SKIP() << "SCHED_FIFO refused here (chrt -f)";
   const Launched l = launch("ls_estimator", scenario("ls_estimator", "lockstep", kStct, kKillEstimator), 74,
@@ -152,7 +153,7 @@ TEST(DeadObservers, KilledEstimatorCostsTheLockstepLoopNoStall) {
   report("lockstep, estimator killed at 1 s", l);
   expect_no_stall(l, "estimator");
   EXPECT_EQ(l.summary["plant"]["missed_periods"], 0);
-  // Lockstep keeps at least real time, the three estimate timeouts (0.3 s) included.
+  // Lockstep keeps at least real time.
   EXPECT_LE(l.summary["plant"]["wall_time_s"].get<double>(), 6.0 + kWallSlackS);
 }
 

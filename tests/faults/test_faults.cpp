@@ -136,7 +136,7 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   EXPECT_GE(missed, 1u);  // hold_after (1 here) periods before the hold
   EXPECT_EQ(s["failure"],
             "lockstep: the plant stepped " + std::to_string(missed) + " time" + (missed == 1 ? "" : "s") +
-                " without the step's command (lockstep_timeout or a refused command); "
+                " without the step's command (its source was gone, or its command was refused); "
                 "the plant's safe hold engaged 1 time (no valid command for hold_after periods)");
   ASSERT_EQ(s["faults"].size(), 1u);
   ASSERT_EQ(s["restarts"].size(), 1u) << s.dump(1);
@@ -159,7 +159,8 @@ TEST(Faults, KilledControllerHoldsThenTheRestartedOneTakesOverBumplessly) {
   // No stall after the take-over: every lockstep timeout of the run lies between the last command of the
   // killed controller and the first of the restarted one (none before the kill, none after the release), and
   // the run never waited for discovery to drop the dead controller: that wait alone is the 10 s lease, and
-  // the whole run takes about 0.5 s here (5.3 s beside a loaded build), the restart of a new process included.
+  // the whole run takes about 0.5 s here (5.3 s beside a loaded build), the restart of a new process
+  // included.
   EXPECT_EQ(s["plant"]["missed_periods"].get<std::uint64_t>(), h.released - h.last_commanded - 1)
       << s["plant"]["hold_episodes"].dump();
   EXPECT_EQ(s["plant"]["failed_writes"], 0);
@@ -260,20 +261,30 @@ faults:
   EXPECT_TRUE(s["tracking"]["finite"].get<bool>());
   ASSERT_EQ(s["lost"].size(), 1u) << s.dump(1);
   EXPECT_EQ(s["lost"][0]["node"], "estimator");
-  // The controller waited for three estimates that did not come, then went on with the last one it had
-  // (stamped before the kill at 1.5 s) to the end without waiting again.
+  // The kill lands at step 751 exactly (the plant paused there, state 751 not yet out). The launcher told
+  // the controller so (controller.yaml estimator_stop_step: 751): from step 751 on it neither waits for nor
+  // applies an estimate, and goes on with the one it has, in every run. (Before, it waited 0.1 s of wall
+  // time for each missing estimate and gave up after three: one run in ten counted a fourth "timeout" for
+  // an estimate that was only late under load, and one lost the estimate stamped 750, which it would apply
+  // at step 751, to the kill: two results from one scenario.)
+  EXPECT_EQ(s["faults"][0]["step"], 751);
   const std::string log = read_text(l.dir + "/logs/controller.log");
-  EXPECT_NE(log.find("going on with the last estimate without waiting for new ones"), std::string::npos)
+  EXPECT_NE(log.find("step 751: the estimator is stopped before step 751 (a scenario fault): going on with "
+                     "the last estimate without waiting for new ones"),
+            std::string::npos)
       << log.substr(0, 4000);
   const json controller = json::parse(log.substr(log.rfind("\n{") + 1), nullptr, false);
   ASSERT_TRUE(controller.is_object()) << log;
-  EXPECT_EQ(controller["estimate_timeouts"], 3);
-  // The kill lands at step 751 exactly (the plant paused there, state 751 not yet out), once the estimator
-  // published the estimate stamped 750 (stamp s once it holds the state and command of step s, which the
-  // plant had before it paused): estimates stamped 0, 10, ..., 750, none after. So 76, in every run; without
-  // the launcher's wait for stamp 750 the count would be 75 or 76 as the kill raced the estimate.
-  EXPECT_EQ(s["faults"][0]["step"], 751);
-  EXPECT_EQ(controller["estimates"], 76);
+  EXPECT_EQ(controller["estimate_timeouts"], 0);
+  EXPECT_EQ(controller["slow_estimates"], 0);
+  EXPECT_FALSE(controller["timing_dependent"].get<bool>());
+  EXPECT_FALSE(s["timing_dependent"].get<bool>()) << s.dump(1);
+  // The estimates applied at steps 1 ... 741: stamped 0, 10, ..., 740 (a stamp k_e applies from k_e + 1 on).
+  // Stamp 750 would apply from step 751: the estimator published it before the kill (the launcher waits for
+  // it), but whether it reached the controller then is timing, so it is dropped if it did.
+  EXPECT_EQ(controller["estimates"], 75);
+  const std::uint64_t late = controller["dropped"].value("estimate_after_estimator_stop", 0);
+  EXPECT_LE(late, 1u) << controller.dump(1);
 }
 
 // Without the launcher (which stops the others at once), the controller notices by itself: the plant's state

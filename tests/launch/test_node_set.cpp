@@ -156,9 +156,15 @@ TEST(NodeSet, FullSetStartsInOrderAndPutsControllerAndEstimatorBehindTheWire) {
   EXPECT_EQ(names(controller["estimate_writers"]), Names{"estimator"});
   EXPECT_EQ(names(controller["command_readers"]), (Names{"wire", "estimator", "recorder"}));
   EXPECT_EQ(controller["estimate_give_up_after"].as<int>(), 0);
-  const YAML::Node tolerant =
-      controller_file(parse("estimator: {every: 5}\nsupervise: {tolerate: [estimator]}\n"), kRun);
-  EXPECT_EQ(tolerant["estimate_give_up_after"].as<int>(), 3);
+  EXPECT_EQ(controller["estimator_stop_step"].as<int>(), 0);
+  // A tolerated estimator a fault kills: the controller is told the fault's step (no timing-based give-up).
+  const Scenario tolerated = parse(
+      "estimator: {every: 5}\nsupervise: {tolerate: [estimator]}\nfaults: [{kill: estimator, at: 0.5}]\n");
+  const YAML::Node tolerant = controller_file(tolerated, kRun);
+  EXPECT_EQ(tolerant["estimate_give_up_after"].as<int>(), 0);
+  EXPECT_EQ(tolerant["estimator_stop_step"].as<std::uint64_t>(),
+            fault_step(0.5, tolerated.dt, tolerated.steps()));
+  EXPECT_GT(tolerant["estimator_stop_step"].as<std::uint64_t>(), 0u);
   EXPECT_EQ(names(tolerant["state_writers"]), Names{"plant"});
   EXPECT_EQ(names(tolerant["command_readers"]), (Names{"plant", "estimator"}));
   const YAML::Node plant = plant_file(parse("plant: {noise: {type: uniform, q: 0.01}}\n"), kRun);
@@ -239,7 +245,8 @@ TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
 }
 
 // Lockstep faults: the plant is told to pause at each fault's step (the first step k with k dt >= at) and at
-// each restart's (at + down), naming the node that rejoins there; a realtime plant is told none.
+// each restart's (at + down), naming the node stopped at the first and the node that rejoins at the second;
+// a realtime plant is told none.
 TEST(NodeSet, LockstepFaultStepsArePlantPauses) {
   EXPECT_EQ(fault_step(1.0, 0.002, 2000), 500u);
   EXPECT_EQ(fault_step(0.0, 0.002, 2000), 0u);
@@ -255,12 +262,16 @@ TEST(NodeSet, LockstepFaultStepsArePlantPauses) {
   ASSERT_EQ(c.pauses.size(), 4u) << file;
   EXPECT_EQ(c.pauses[0].step, 250u);
   EXPECT_TRUE(c.pauses[0].rejoin.empty());  // the recorder is tolerated, not restarted
+  EXPECT_EQ(c.pauses[0].stops, std::vector<std::string>{"recorder"});
   EXPECT_EQ(c.pauses[1].step, 500u);
   EXPECT_TRUE(c.pauses[1].rejoin.empty());  // down 0.01 s: dead for 10 steps
+  EXPECT_EQ(c.pauses[1].stops, std::vector<std::string>{"controller"});
   EXPECT_EQ(c.pauses[2].step, 510u);
   EXPECT_EQ(c.pauses[2].rejoin, std::vector<std::string>{"controller"});
+  EXPECT_TRUE(c.pauses[2].stops.empty());
   EXPECT_EQ(c.pauses[3].step, 1500u);  // down 0: restarted within the same pause
   EXPECT_EQ(c.pauses[3].rejoin, std::vector<std::string>{"controller"});
+  EXPECT_EQ(c.pauses[3].stops, std::vector<std::string>{"controller"});
   EXPECT_FALSE(plant_file(parse("mode: realtime\n" + faults), kRun)["pauses"]);
 }
 

@@ -60,8 +60,15 @@ TEST(RunVerdict, EachWayOfGoingWrongIsNamed) {
   json missed = plant();
   missed["missed_periods"] = 3;
   EXPECT_EQ(run_failure(scenario(), metrics(), "", missed),
-            "lockstep: the plant stepped 3 times without the step's command (lockstep_timeout or a refused "
-            "command)");
+            "lockstep: the plant stepped 3 times without the step's command (its source was gone, or its "
+            "command was refused)");
+  json stopped = plant(500);
+  stopped["lockstep_failure"] =
+      "no command for step 500: its source 'controller' is gone: it announced FAILED";
+  EXPECT_EQ(
+      run_failure(scenario(), metrics(), "", stopped),
+      "lockstep: no command for step 500: its source 'controller' is gone: it announced FAILED; the run "
+      "did not complete: the plant ran 500 of 1000 steps");
   Scenario realtime = scenario();
   realtime.lockstep = false;
   EXPECT_EQ(run_failure(realtime, metrics(), "", missed), "");  // realtime: a missed period is the timing's

@@ -243,7 +243,11 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
                       "warn"},
                      dir + "/plant.out");
   // The first controller answers steps 0..499 and dies by SIGKILL; the second one answers from step 520 on,
-  // so the plant runs 20 periods without a valid command in between. The lockstep timeout (one such period
+  // so the plant runs 20 periods without a valid command in between. It waits for step 500's command until
+  // discovery drops the first's participant (its lease, 10 s: it is gone by identity); then, with no source
+  // configured and the second alive (it must not leave while the plant waits: --idle-exit), each step
+  // without a command is a missed period after one lockstep timeout, as the second may answer it. The
+  // lockstep timeout (one such period
   // in wall time) is 0.3 s so that a peer time-shared on a loaded machine does not miss step 499 or 520 as
   // well (at 0.1 s one run in nine here had step 499's command arrive after it, with the CPUs busy). The
   // plant waits for both by name (a count of matched endpoints would let state 0 go out before a peer's
@@ -254,7 +258,7 @@ TEST(PlantNode, SafeHoldEngagesAfterControllerLossAndReleasesOnReturn) {
                      dir + "/first.out");
   ChildProcess second("bin/ntvarm_pd_peer",
                       {"--domain", domain, "--source", "second", "--setpoint", "0.4,0.3", "--start-at", "520",
-                       "--command-readers", "plant"},
+                       "--command-readers", "plant", "--idle-exit", "60"},
                       dir + "/second.out");
   ASSERT_EQ(plant.wait_for(kRunTimeout), 0);
   second.kill(SIGTERM);

@@ -9,7 +9,9 @@
 // before computing step k the node waits for the newest stamp k_e with k_e + L <= k, so a run does not
 // depend on how fast the estimator is: it says so every estimate_timeout and fails the run after
 // estimate_wait_limit. Only an estimator that announced its end or failure (NodeStatus) is not waited for;
-// the commands are then flagged stale and the summary says the run was timing-dependent. Realtime: it never
+// the commands are then flagged stale and the summary says the run was timing-dependent. An estimator the
+// launcher stops for good at a fault step (controller.yaml estimator_stop_step) is not waited for from that
+// step on, and no estimate that would apply from there is used: the run goes on at exactly that step. Realtime: it never
 // waits; each step uses the newest estimate that has arrived, and the summary marks the run timing-dependent.
 // Requests (ControllerSelect) are idempotent by request id: the first copy is acted on, every repeat is
 // answered with the first verdict. Scheduled switches of the configuration (at_step, or at: a simulated

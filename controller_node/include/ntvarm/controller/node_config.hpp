@@ -68,6 +68,7 @@ struct ControllerRunConfig {
   std::uint64_t realtime_priority = 0;
   std::int64_t realtime_cpu = -1;
   std::vector<std::string> observers;
+  std::uint64_t estimator_stop_step = 0;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -108,6 +109,12 @@ struct ControllerRunConfig {
     a->Visit(NTVARM_FIELD(observers).doc(
         "nodes (NAME or NAME@TOPIC_REGEX) that must get whole what this node writes: READY "
         "waits for their readers on each writer (launcher: the recorder)"));
+    a->Visit(
+        NTVARM_FIELD(estimator_stop_step)
+            .doc("lockstep: the estimator is stopped for good before this step (a scenario fault); an "
+                 "estimate that would apply from it on (stamp + estimate_latency_steps >= it) is neither "
+                 "awaited nor applied; 0: never (launcher)")
+            .unit("steps"));
   }
 };
 

@@ -23,7 +23,7 @@ bool restarted(const Scenario& s, const std::string& node);
 std::uint64_t restart_step(const Scenario& s, const FaultSpec& f);
 
 /// The plant's pauses for the scenario's faults (lockstep), in step order: one before each fault's step,
-/// and one before each restart's, naming the node that rejoins there.
+/// naming the node stopped there, and one before each restart's, naming the node that rejoins there.
 std::vector<plant::StepPause> lockstep_pauses(const Scenario& s);
 
 }  // namespace ntvarm::launch

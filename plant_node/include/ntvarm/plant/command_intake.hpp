@@ -46,6 +46,8 @@ class CommandIntake {
   std::uint64_t applied() const { return applied_; }
   std::uint64_t rejected(Verdict v) const { return rejected_[static_cast<int>(v)]; }
   std::uint64_t late() const { return late_; }
+  /// The source named by the last accepted command (empty: none yet).
+  const std::string& last_source() const { return last_source_; }
   std::uint64_t saturated() const { return gate_.saturated_count(); }
   const LatencyHistogram& latencies_us() const { return latencies_us_; }
 
@@ -53,7 +55,7 @@ class CommandIntake {
   static CommandGateConfig gate_config(const PlantOptions& o);
 
   std::uint32_t robot_id_;
-  std::string source_, node_name_;
+  std::string source_, node_name_, last_source_;
   CommandGate gate_;
   RogueWriterMonitor rogues_;
   Eigen::VectorXd saturated_;

@@ -15,6 +15,7 @@
 #include "ntvarm/node/request_ledger.hpp"
 #include "ntvarm/node/stop_flag.hpp"
 #include "ntvarm/plant/command_intake.hpp"
+#include "ntvarm/plant/command_source_watch.hpp"
 #include "ntvarm/plant/event_schedule.hpp"
 #include "ntvarm/plant/hold_supervisor.hpp"
 #include "ntvarm/plant/measured_state.hpp"
@@ -64,6 +65,12 @@ class Plant {
   void run_lockstep_steps(const StopFlag& stop);
   void lockstep_command_in_receive_thread();
   bool take_current_command();
+  void await_from(Clock::time_point written);
+
+  // lockstep_wait.cpp
+  enum class Overdue { answered, wait, missed, failed };
+  Overdue judge_overdue_step();
+  void fail_lockstep(const std::string& why);
 
   // step_pause.cpp
   bool pause_due();  // a configured pause comes before step_ (not taken yet)
@@ -84,6 +91,7 @@ class Plant {
   SafeHold hold_;
   PlantBus bus_;
   CommandIntake intake_;
+  CommandSourceWatch sources_;
   MeasuredState state_;
   HoldSupervisor hold_supervisor_;
   PlantLog log_;
@@ -117,6 +125,12 @@ class Plant {
   // receive thread started could not be written (the stepping thread retries); the run's stop flag.
   bool receive_steps_ = false, state_write_failed_ = false;
   Clock::time_point command_deadline_{};
+  // Lockstep: when the awaited step's state went out; the steps waited for past lockstep_timeout, the
+  // longest wait, the next progress message; why the run failed (see PlantSummary).
+  Clock::time_point awaited_since_{}, next_wait_note_{};
+  std::uint64_t long_waits_ = 0, long_wait_step_ = ~std::uint64_t{0};
+  double longest_wait_s_ = 0.0;
+  std::string lockstep_failure_, gone_reported_;
   const StopFlag* stop_ = nullptr;
 };
 

@@ -98,6 +98,7 @@ struct PlantNodeConfig {
   std::string source;
   std::vector<std::string> command_relays{"wire"};
   double lockstep_timeout = 0.2;
+  double lockstep_wait_limit = 90.0;
   double start_timeout = 30.0;
   std::vector<std::string> peers, state_readers, command_writers;
   std::vector<std::string> observers;
@@ -124,7 +125,15 @@ struct PlantNodeConfig {
     a->Visit(NTVARM_FIELD(seed).doc("measurement noise seed"));
     a->Visit(NTVARM_FIELD(source).doc("accept commands only from this source (empty: any)"));
     a->Visit(NTVARM_FIELD(command_relays).doc("node names that may relay the selected source's commands"));
-    a->Visit(NTVARM_FIELD(lockstep_timeout).doc("wall time to wait for one command").unit("s").positive());
+    a->Visit(NTVARM_FIELD(lockstep_timeout)
+                 .doc("wall time to wait for one command before asking whether its source still lives")
+                 .unit("s")
+                 .positive());
+    a->Visit(NTVARM_FIELD(lockstep_wait_limit)
+                 .doc("lockstep: fail the run when a step's command has not come after this long although "
+                      "its source lives (announced, not FAILED)")
+                 .unit("s")
+                 .positive());
     a->Visit(NTVARM_FIELD(start_timeout).doc("wall time to wait for the peers").unit("s").non_negative());
     a->Visit(
         NTVARM_FIELD(peers).doc("required: before step 0, wait for these nodes' NodeStatus READY (by name)"));

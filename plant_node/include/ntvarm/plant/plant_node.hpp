@@ -45,8 +45,11 @@ struct PlantOptions {
   int hold_after = 20;  // consecutive periods without a valid command before the safe hold engages
   HoldMode hold_mode = HoldMode::gravity_damping;
   double hold_damping = 5.0;
-  double lockstep_timeout = 0.2;  // s of wall time to wait for the command of one step in lockstep
-  double start_timeout = 30.0;    // s to wait for the peers before step 0
+  // Lockstep: a step's command not there after lockstep_timeout is waited for on while its source lives
+  // (CommandSourceWatch); after lockstep_wait_limit in all, or once the source is gone, the run fails.
+  double lockstep_timeout = 0.2;      // s of wall time
+  double lockstep_wait_limit = 90.0;  // s of wall time for one step
+  double start_timeout = 30.0;        // s to wait for the peers before step 0
   // Before step 0, by identity (node names): the peers whose NodeStatus must say READY in this run, the
   // nodes whose state readers the state writer must have matched, and those whose command writers the
   // command reader must have matched (both checked on this side: see PeerMatches). All three are required

@@ -45,6 +45,12 @@ struct PlantSummary {
   // Lockstep: the configured pauses taken (step_pause.hpp), and those after which a restarted node's
   // endpoints did not match within the start timeout (the run went on without it: not a clean run).
   std::uint64_t step_pauses = 0, rejoin_timeouts = 0;
+  // Lockstep: steps whose command came later than lockstep_timeout while its source lived (waited for, not
+  // skipped), the longest such wait, and why the run failed when a command did not come (its source gone,
+  // or lockstep_wait_limit passed; empty: it did not).
+  std::uint64_t long_waits = 0;
+  double longest_wait_s = 0.0;
+  std::string lockstep_failure;
   // Rogue publishers of commands (see PlantOptions::command_relays): writers not from an expected node, or
   // that sent commands of a source other than the selected one; and the commands they sent that way.
   std::uint64_t rogue_writers = 0, rogue_commands = 0;

@@ -16,6 +16,7 @@ namespace ntvarm::plant {
 struct StepPause {
   std::uint64_t step = 0;
   std::vector<std::string> rejoin;
+  std::vector<std::string> stops;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -27,6 +28,10 @@ struct StepPause {
         "nodes started anew during the pause: before the step the state writer matched their new reader "
         "and the command reader their new writer (those of them named in state_readers, command_writers), "
         "told apart from the dead incarnation by participant"));
+    a->Visit(NTVARM_FIELD(stops).doc(
+        "nodes the launcher stops at this pause: until a pause's rejoin names them again, a step whose "
+        "command they would send is not waited for past lockstep_timeout (a missed period), and if none "
+        "does, the run fails there"));
   }
 };
 
