@@ -4,7 +4,8 @@
 //  - in lockstep the kill lands at exactly its step (the plant pauses there for the launcher), so the same
 //    run repeats bit for bit, also beside a busy machine;
 //  - the estimator killed (lockstep): control goes on with the last estimate, no step goes unanswered;
-//  - the plant killed: the controller notices and says so, the launcher reports the plant's failure.
+//  - the plant killed: the controller notices and says so, the launcher reports the plant's failure;
+//  - the controller stopped (SIGSTOP) for a second: the plant waits for it, the run is the undisturbed one.
 // (Killing the recorder and recovering its file: tests/recorder_dds, RecoverAfterKillNine.)
 #include <gtest/gtest.h>
 
@@ -285,6 +286,79 @@ faults:
   EXPECT_EQ(controller["estimates"], 75);
   const std::uint64_t late = controller["dropped"].value("estimate_after_estimator_stop", 0);
   EXPECT_LE(late, 1u) << controller.dump(1);
+}
+
+// The pid of the launched node whose command line names `needle` (its run folder's file), or -1.
+pid_t launched_node_pid(const std::string& program, const std::string& needle) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string pid = entry.path().filename();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read_text(entry.path().string() + "/cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(program) != std::string::npos && cmdline.find(needle) != std::string::npos)
+      return static_cast<pid_t>(std::stol(pid));
+  }
+  return -1;
+}
+
+// A launched lockstep run whose controller is stopped (SIGSTOP) for a second, five lockstep timeouts, once
+// the plant is well into the run, then continued: the plant waits for the same step while the controller
+// is announced and running, so the run succeeds and is the undisturbed run, plant.csv byte for byte.
+TEST(Faults, StoppedControllerInALaunchedLockstepRunIsWaitedFor) {
+  const std::string text = R"(name: controller_stop
+robot: thesis2link
+dt: 0.002
+duration: 20
+mode: lockstep
+seed: 9
+plant: {noise: {type: uniform, q: 0.001, qd: 0.01}}
+controller:
+  controllers:
+    - {name: pd, type: pd_gravity, params: {kp: 400, kv: 40}}
+  trajectory: {type: sine, frequency: 0.25, amplitude: 0.5, offset: 0.5}
+)";
+  const Launched clean = launch("controller_stop_clean", text, 68);
+  ASSERT_EQ(clean.exit, 0) << read_text(clean.dir + "_in/launch.out");
+
+  const std::string dir = "test_scratch/faults_controller_stop_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir + "_in");
+  std::ofstream(dir + "_in/s.yaml") << text;
+  ChildProcess ntv(
+      "bin/ntv",
+      {"launch", dir + "_in/s.yaml", "--run-dir", dir, "--domain", domain(69), "--no-plot", "--quiet"},
+      dir + "_in/launch.out");
+  // Well into the run: plant.csv (about 150 bytes a step, written in buffered blocks) past 1000 steps.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  pid_t controller = -1;
+  while (std::chrono::steady_clock::now() < until && ntv.running()) {
+    if (controller < 0) controller = launched_node_pid("controller_node", dir + "/controller.yaml");
+    std::error_code ec;
+    if (controller > 0 && fs::file_size(dir + "/plant.csv", ec) > 150000 && !ec) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_GT(controller, 0) << "no controller process found";
+  ASSERT_EQ(::kill(controller, SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(::kill(controller, SIGCONT), 0);
+  const int exit = ntv.wait_for(std::chrono::seconds(120));
+  ASSERT_EQ(exit, 0) << read_text(dir + "_in/launch.out");
+  const json s = read_json(dir + "/summary.json");
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(1);
+  EXPECT_FALSE(s["timing_dependent"].get<bool>());
+  const json& p = s["plant"];
+  EXPECT_EQ(p["missed_periods"], 0);
+  EXPECT_EQ(p["commands_applied"], 10000);
+  EXPECT_GE(p["longest_wait_s"].get<double>(), 0.5) << "the stop did not fall into the run: " << p.dump();
+  const std::string a = read_text(clean.dir + "/plant.csv"), b = read_text(dir + "/plant.csv");
+  EXPECT_GT(a.size(), 10000u * 10);
+  EXPECT_TRUE(a == b) << "plant.csv differs from the undisturbed run's";
+  std::printf(
+      "[ faults   ] controller stopped 1 s mid-run: the plant waited %.2f s at one step (%llu such "
+      "steps); plant.csv %s\n",
+      p["longest_wait_s"].get<double>(),
+      static_cast<unsigned long long>(p["long_waits"].get<std::uint64_t>()),
+      a == b ? "identical" : "DIFFERENT");
 }
 
 // Without the launcher (which stops the others at once), the controller notices by itself: the plant's state
