@@ -11,8 +11,9 @@
 // estimate_wait_limit. Only an estimator that announced its end or failure (NodeStatus) is not waited for;
 // the commands are then flagged stale and the summary says the run was timing-dependent. An estimator the
 // launcher stops for good at a fault step (controller.yaml estimator_stop_step) is not waited for from that
-// step on, and no estimate that would apply from there is used: the run goes on at exactly that step. Realtime: it never
-// waits; each step uses the newest estimate that has arrived, and the summary marks the run timing-dependent.
+// step on, and no estimate that would apply from there is used: the run goes on at exactly that step.
+// Realtime: it never waits; each step uses the newest estimate that has arrived, and the summary marks the
+// run timing-dependent.
 // Requests (ControllerSelect) are idempotent by request id: the first copy is acted on, every repeat is
 // answered with the first verdict. Scheduled switches of the configuration (at_step, or at: a simulated
 // time) go through the same path with ids of their own, at exactly their step.
