@@ -113,7 +113,7 @@ class Node {
         state_reader_(participant_, state_topic_, input_qos(o)),
         command_reader_(participant_, command_topic_, input_qos(o)),
         node_reader_(participant_, node_topic_, tp::QosProfile::latched(8).across_runs()),
-        estimate_writer_(participant_, estimate_topic_, tp::QosProfile::never_blocking()),
+        estimate_writer_(participant_, estimate_topic_, participant_.never_blocking()),
         node_status_(participant_, node_topic_, o.node_name, "estimator", o.robot_id),
         waitset_(participant_),
         state_filter_(participant_, o.state_writers),

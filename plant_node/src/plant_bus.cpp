@@ -14,7 +14,7 @@ PlantBus::PlantBus(const PlantOptions& o)
       event_topic(participant),
       control_topic(participant),
       node_topic(participant),
-      state_writer(participant, state_topic, tp::QosProfile::never_blocking()),
+      state_writer(participant, state_topic, participant.never_blocking()),
       command_reader(participant, command_topic, tp::QosProfile::keep_all()),
       status_writer(participant, status_topic, tp::QosProfile::status_log()),
       event_reader(participant, event_topic, tp::QosProfile::keep_all()),

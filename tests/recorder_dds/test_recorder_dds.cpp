@@ -69,9 +69,10 @@ TEST(RecorderDds, LockstepRunIsRecordedWithoutAGap) {
       saw_state_channel = true;
       EXPECT_EQ(schema.name, "ntvarm::msg::JointState");
       EXPECT_EQ(ch.metadata.at("reliability"), "reliable");
-      // The plant's state writer is never-blocking (reliable keep-last): a dead reader cannot stall it.
+      // The plant's state writer is never-blocking (reliable keep-last, as deep as the loopback domain
+      // allows): a dead reader cannot stall it, a starved live one may fall that far behind.
       EXPECT_EQ(ch.metadata.at("history"), "keep_last");
-      EXPECT_EQ(ch.metadata.at("depth"), std::to_string(tp::QosProfile::never_blocking().depth));
+      EXPECT_EQ(ch.metadata.at("depth"), std::to_string(tp::kLoopbackNeverBlockingDepth));
       EXPECT_EQ(ch.metadata.at("durability"), "volatile");
     }
     if (ch.topic == "ntvarm/node_status") {

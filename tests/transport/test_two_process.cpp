@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 #include <thread>
 
 #include "../support/matched_endpoints.hpp"
@@ -160,6 +161,58 @@ TEST(TwoProcess, TryWriteCountsWhatAStoppedReaderHoldsUp) {
   EXPECT_EQ(writer.failed(), 1u);
   EXPECT_EQ(writer.written(), accepted);
   EXPECT_EQ(writer.last_failure(), "Timeout");
+}
+
+// A live reader that is starved of CPU (here: its process stopped) while a never-blocking loop writer goes
+// on must still get every sample once it runs again, as a recorder on a loaded machine must: the datagrams
+// it could not take are dropped by its socket and re-sent on its request from the writer's history, which
+// on node_participant's loopback domain holds kLoopbackNeverBlockingDepth samples (64 lost hundreds here)
+// and never makes the writer wait.
+TEST(TwoProcess, AStoppedReaderThatResumesGetsEverySampleOfTheNeverBlockingWriter) {
+  constexpr int kSamples = 1500;  // well past a default socket buffer of small datagrams, within the depth
+  static_assert(kSamples < kLoopbackNeverBlockingDepth);
+  const std::uint32_t domain_id = static_cast<std::uint32_t>(test_domain_id());
+  const std::string state_topic = testing::unique_topic("starved_reader_state");
+  const std::string command_topic = testing::unique_topic("starved_reader_command");
+  Participant participant = node_participant(domain_id, true);
+  Topic<msg::JointState> states(participant, state_topic);
+  Topic<msg::JointCommand> commands(participant, command_topic);
+  Writer<msg::JointState> writer(participant, states, participant.never_blocking());
+  Reader<msg::JointCommand> command_reader(participant, commands, QosProfile::keep_all());
+  const pid_t pid =
+      start_echo_peer(std::to_string(domain_id), state_topic, command_topic, std::to_string(kSamples));
+  ASSERT_GE(pid, 0);
+  if (!ntvarm::testing::wait_for_matched_readers(writer, 1, std::chrono::seconds(4)) ||
+      !ntvarm::testing::wait_for_matched_writers(command_reader, 1, std::chrono::seconds(4))) {
+    reap(pid, milliseconds(0));
+    FAIL() << "the peer process was not discovered within 4 s";
+  }
+  kill(pid, SIGSTOP);
+  Sample<msg::JointState> state;
+  assign_joints(state->q, testing::pattern(7, 0.1), "q");
+  double longest_write_s = 0.0;
+  for (int k = 0; k < kSamples; ++k) {
+    state->step = static_cast<std::uint64_t>(k);
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_TRUE(writer.try_write(state)) << "write " << k << " gave up on the stopped reader";
+    longest_write_s = std::max(
+        longest_write_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::this_thread::sleep_for(milliseconds(300));
+  kill(pid, SIGCONT);
+  std::set<std::uint64_t> answered;
+  testing::eventually(
+      [&] {
+        for (auto& r : command_reader.take(4096)) answered.insert(r.data->step);
+        return answered.size() == static_cast<std::size_t>(kSamples);
+      },
+      milliseconds(10000));
+  EXPECT_EQ(reap(pid, milliseconds(4000)), 0);
+  EXPECT_EQ(writer.failed(), 0u);
+  // Not one write waited out the max_blocking_time (100 ms) of a writer that Cyclone holds back.
+  EXPECT_LT(longest_write_s, 0.1);
+  EXPECT_EQ(answered.size(), static_cast<std::size_t>(kSamples))
+      << "the resumed reader answered " << answered.size() << " of " << kSamples << " states";
 }
 
 }  // namespace

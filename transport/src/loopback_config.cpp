@@ -40,6 +40,10 @@ std::string loopback_config(int max_participants, std::optional<int> participant
          "</MaxAutoParticipantIndex>"
          "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
          "<SharedMemory><Enable>false</Enable></SharedMemory>"
+         "<Internal><Watermarks><WhcHigh>" +
+         std::to_string(kLoopbackWriterHighWaterBytes) + "B</WhcHigh><WhcHighInit>" +
+         std::to_string(kLoopbackWriterHighWaterBytes) +
+         "B</WhcHighInit></Watermarks></Internal>"
          "</Domain></CycloneDDS>";
 }
 

@@ -110,6 +110,7 @@ Participant node_participant(std::uint32_t domain_id, bool loopback, TopicRemap 
                             : settings.observer ? Participant(observer_domain(domain_id), settings)
                                                 : Participant(Domain(domain_id, loopback_config()), settings);
   participant.set_topic_remap(std::move(remap));
+  if (loopback) participant.set_never_blocking_depth(kLoopbackNeverBlockingDepth);
   return participant;
 }
 

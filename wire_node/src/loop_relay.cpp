@@ -60,8 +60,8 @@ tp::QosProfile qos_for(RelayQos q);
 
 // A link never pushes back on its sender, and a dead observer of its output (the recorder) must not stall
 // the loop, in realtime or lockstep: the wire's writers never block (QosProfile::never_blocking).
-tp::QosProfile writer_qos(RelayQos q, Mode) {
-  if (q == RelayQos::keep_all) return tp::QosProfile::never_blocking();
+tp::QosProfile writer_qos(const tp::Participant& participant, RelayQos q) {
+  if (q == RelayQos::keep_all) return participant.never_blocking();
   return qos_for(q);
 }
 
@@ -86,7 +86,7 @@ class LoopRelay final : public Relay {
       : Relay(config, spec),
         participant_(participant),
         qos_(qos_for(spec.qos)),
-        writer_qos_(writer_qos(spec.qos, config.mode)),
+        writer_qos_(writer_qos(participant, spec.qos)),
         input_topic_handle_(participant, input_topic_),
         output_topic_handle_(participant, output_topic_),
         reader_(participant, input_topic_handle_, qos_) {

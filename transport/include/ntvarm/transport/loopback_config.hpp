@@ -8,8 +8,21 @@ namespace ntvarm::transport {
 
 inline constexpr int kLoopbackParticipants = 24;
 
+// A reliable writer's history on the loopback configuration may hold this many unacknowledged bytes before
+// Cyclone makes a write wait (its high-water mark, WhcHigh, from the first write on: WhcHighInit). Cyclone's
+// own default starts at 30 kB.
+inline constexpr std::int64_t kLoopbackWriterHighWaterBytes = 4 * 1024 * 1024;
+// The history of a never-blocking loop writer on the loopback configuration
+// (Participant::never_blocking): a live reader, a recorder say, that is starved of CPU may fall this many
+// samples behind and still get every one. The largest loop sample (a ParameterEstimate of 160 parameters,
+// about 1.4 kB of CDR) times this stays below the high-water mark, so such a writer never waits even for a
+// dead reader.
+inline constexpr std::int32_t kLoopbackNeverBlockingDepth = 2048;
+static_assert(kLoopbackNeverBlockingDepth * 1500LL < kLoopbackWriterHighWaterBytes);
+
 // Cyclone DDS XML configuration that keeps all traffic on the loopback interface: interface lo, no multicast
-// (lo has no multicast flag), unicast discovery of 127.0.0.1, shared memory off. The participant index is
+// (lo has no multicast flag), unicast discovery of 127.0.0.1, shared memory off, writers' high-water mark
+// kLoopbackWriterHighWaterBytes. The participant index is
 // the lowest free one, or `participant_index` (0 .. max_participants - 1; domain creation fails when its
 // ports are taken). Cyclone sends a new participant's announcements to the ports of indices 0 ..
 // max_participants - 2: a participant at the top index is found late by those that start after it.

@@ -93,6 +93,11 @@ class Participant {
   const std::string& run_partition() const noexcept { return run_partition_; }
   // The endpoint QoS with the run's partition applied (see QosProfile::all_runs).
   QosProfile in_run(const QosProfile& qos) const;
+  // QosProfile::never_blocking with the deepest history this participant's domain lets a writer keep
+  // without ever waiting: kLoopbackNeverBlockingDepth on node_participant's loopback configuration (whose
+  // high-water mark is raised for it), 64 on Cyclone's default one.
+  QosProfile never_blocking() const { return QosProfile::never_blocking(never_blocking_depth_); }
+  void set_never_blocking_depth(std::int32_t depth) { never_blocking_depth_ = depth; }
   // For the library's own use (creating child entities).
   const detail::HandlePtr& handle() const noexcept { return handle_; }
 
@@ -101,6 +106,7 @@ class Participant {
   std::uint32_t domain_id_;
   TopicRemap remap_;
   std::string run_partition_;
+  std::int32_t never_blocking_depth_ = 64;
 };
 
 /// The participant every node makes: on the loopback-only configuration (loopback_config(); an observer's

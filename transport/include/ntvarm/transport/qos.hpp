@@ -33,9 +33,10 @@ struct QosProfile {
   static QosProfile keep_all();
   // Reliable, the last `depth` samples kept for retransmission, for a loop topic (states, commands,
   // estimates) that observers read too: a write never waits for a reader that lags or died. (Cyclone blocks
-  // a reliable writer only while its unacknowledged bytes exceed the high-water mark, 30 kB at first; a
-  // keep-all history lets a dead reader's unacknowledged samples grow past it, keep-last bounds them.) A
-  // live reader loses a sample only when it falls `depth` samples behind and the sample was lost on the way.
+  // a reliable writer only while its unacknowledged bytes exceed the high-water mark, 30 kB at first by
+  // default; a keep-all history lets a dead reader's unacknowledged samples grow past it, keep-last bounds
+  // them.) A live reader loses a sample only when it falls `depth` samples behind and the sample was lost
+  // on the way. Nodes take the depth their domain allows: Participant::never_blocking().
   static QosProfile never_blocking(std::int32_t depth = 64);
   // Reliable, transient-local, last `depth` samples per instance delivered to late joiners: status/config.
   static QosProfile latched(std::int32_t depth = 1);
