@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "ntvarm/mcap/reader.hpp"
+#include "ntvarm/node/observers.hpp"
 #include "ntvarm/node/writer_names.hpp"
 #include "ntvarm/recorder/channel_qos.hpp"
 #include "ntvarm/recorder/known_types.hpp"
@@ -134,27 +135,15 @@ struct Output {
   std::unique_ptr<tp::SerializedWriter> writer;
 };
 
-// One --wait-for NAME[@REGEX]: the node, and the played channels (topics matching REGEX as a whole; every
-// one without it) whose writers must have matched a reader of it.
-struct NamedReader {
-  std::string node, spec;
-  std::optional<std::regex> topics;
-};
-
-NamedReader parse_named_reader(const std::string& spec) {
-  NamedReader r;
-  r.spec = spec;
-  const auto at = spec.find('@');
-  r.node = spec.substr(0, at);
-  if (r.node.empty()) throw std::invalid_argument("--wait-for '" + spec + "': no node name");
-  if (at != std::string::npos) {
-    try {
-      r.topics.emplace(spec.substr(at + 1), std::regex::ECMAScript);
-    } catch (const std::regex_error& e) {
-      throw std::invalid_argument("--wait-for '" + spec + "': invalid regular expression (" + e.what() + ")");
-    }
+// One --wait-for NAME[@REGEX] names a node and the played channels (topics matching REGEX as a whole; every
+// one without it) whose writers must have matched a reader of it: a named observer
+// (ntvarm/node/observers.hpp).
+node::Observer parse_named_reader(const std::string& spec) {
+  try {
+    return node::parse_observer(spec);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--wait-for: " + std::string(e.what()));
   }
-  return r;
 }
 
 // Before the first message, by identity: the writer of each played channel has matched a reader of every
@@ -163,18 +152,18 @@ NamedReader parse_named_reader(const std::string& spec) {
 // one channel matched says nothing of the next. Fails naming what is missing at the timeout.
 template <class Outputs>
 void wait_for_named_readers(const PlayOptions& o, const tp::Participant& participant, Outputs& outputs) {
-  std::vector<NamedReader> wanted;
+  std::vector<node::Observer> wanted;
   for (const std::string& spec : o.wait_for) wanted.push_back(parse_named_reader(spec));
   node::WriterNames names(participant);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(o.wait_for_timeout_s));
   for (;;) {
     std::string missing;
-    for (const NamedReader& w : wanted) {
+    for (const node::Observer& w : wanted) {
       bool selected = false;
       for (auto& [id, out] : outputs) {
         const std::string& topic = out.writer->topic_name();
-        if (w.topics && !std::regex_match(topic, *w.topics)) continue;
+        if (!w.reads(topic)) continue;
         selected = true;
         if (node::unreached_nodes(*out.writer, names, {w.node}).empty()) continue;
         missing += (missing.empty() ? "" : ", ") + ("'" + w.node + "' on '" + topic + "'");
