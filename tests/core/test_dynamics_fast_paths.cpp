@@ -451,9 +451,9 @@ Model quarter_turn_chain(std::mt19937& rng) {
   return model;
 }
 
-TEST(DynamicsFastPaths, QuarterTurnPlacementsAgreeWithSpatialReferenceAndKdl) {
-  std::mt19937 rng(17);
-  const Model model = quarter_turn_chain(rng);
+// rnea, regressor (and Y zeta = tau) and gravity_torque at 20 random states of `model` (a chain) against the
+// textbook 6-D recursion and KDL's ChainIdSolver_RNE.
+void expect_agreement_with_reference_and_kdl(const Model& model, std::mt19937& rng) {
   const auto n = static_cast<Eigen::Index>(model.dof());
   Data data(model);
   const KDL::Chain chain = testing::kdl_chain(model);
@@ -477,6 +477,12 @@ TEST(DynamicsFastPaths, QuarterTurnPlacementsAgreeWithSpatialReferenceAndKdl) {
     const VectorXd g = Reference(model, q, zero, zero).rnea();
     EXPECT_LT((gravity_torque(model, data, q) - g).cwiseAbs().maxCoeff(), kTol * scale_of(g));
   }
+}
+
+TEST(DynamicsFastPaths, QuarterTurnPlacementsAgreeWithSpatialReferenceAndKdl) {
+  std::mt19937 rng(17);
+  const Model model = quarter_turn_chain(rng);
+  expect_agreement_with_reference_and_kdl(model, rng);
   // The fast path was taken where it should be (and only there).
   using detail::FixedRotation;
   const std::vector<FixedRotation> expected = {FixedRotation::Identity,          FixedRotation::QuarterTurnX,
@@ -552,30 +558,7 @@ TEST(DynamicsFastPaths, XTurnChainsAgreeWithSpatialReferenceAndKdl) {
   for (std::size_t links : {1, 2, 7, 11}) {
     const Model model = x_turn_chain_model(rng, links);
     ASSERT_TRUE(detail::x_turn_chain(model));
-    const auto n = static_cast<Eigen::Index>(model.dof());
-    Data data(model);
-    const KDL::Chain chain = testing::kdl_chain(model);
-    KDL::ChainIdSolver_RNE id(chain, testing::to_kdl(model.gravity));
-    const KDL::Wrenches no_external(chain.getNrOfSegments(), KDL::Wrench::Zero());
-    const VectorXd zeta = inertial_parameters(model);
-    for (int trial = 0; trial < 20; ++trial) {
-      const VectorXd q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2.0),
-                     qdd = random_vector(rng, n, 5.0);
-      const Reference ref(model, q, qd, qdd);
-      const VectorXd tau = ref.rnea();
-      EXPECT_LT((rnea(model, data, q, qd, qdd) - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
-      KDL::JntArray tau_kdl(static_cast<unsigned>(n));
-      ASSERT_GE(
-          id.CartToJnt(testing::to_kdl(q), testing::to_kdl(qd), testing::to_kdl(qdd), no_external, tau_kdl),
-          0);
-      EXPECT_LT((data.tau - tau_kdl.data).cwiseAbs().maxCoeff(), kTol * scale_of(tau_kdl.data));
-      const MatrixXd y = ref.regressor();
-      EXPECT_LT((regressor(model, data, q, qd, qdd) - y).cwiseAbs().maxCoeff(), kTol * scale_of(y));
-      EXPECT_LT((data.Y * zeta - tau).cwiseAbs().maxCoeff(), kTol * scale_of(tau));
-      const VectorXd zero = VectorXd::Zero(n);
-      const VectorXd g = Reference(model, q, zero, zero).rnea();
-      EXPECT_LT((gravity_torque(model, data, q) - g).cwiseAbs().maxCoeff(), kTol * scale_of(g));
-    }
+    expect_agreement_with_reference_and_kdl(model, rng);
   }
 }
 
