@@ -136,8 +136,7 @@ class Node {
     state_listener_.reset();  // waits for a call in progress
     publish_status(last_step_.value_or(0));
     if (!plant_lost_.empty()) {
-      publish_node(ntvarm_msg_NODE_FAILED, plant_lost_);
-      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+      failure_announcement().announce(plant_lost_);
       if (!o_.save_state.empty()) save_state();
       throw std::runtime_error(plant_lost_);
     }
@@ -441,8 +440,7 @@ class Node {
         const std::string why = "no estimate stamped " + std::to_string(*stamp) + " for step " +
                                 std::to_string(k) + " after " + std::to_string(o_.estimate_wait_limit) +
                                 " s (lockstep does not go on without it)";
-        publish_node(ntvarm_msg_NODE_FAILED, why);
-        node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
+        failure_announcement().announce(why);
         throw std::runtime_error(why);
       }
       if (o_.estimate_give_up_after > 0 && waited >= o_.estimate_timeout) {
@@ -610,16 +608,15 @@ class Node {
     matches.need(command_writer_, node::among(o_.command_readers, o_.estimate_writers));
     matches.need(estimate_reader_, node::without(o_.estimate_writers, o_.state_writers));
     matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
-    try {
-      node::wait_for_observers(participant_,
-                               {&status_writer_, &node_status_.writer(), &command_writer_, &shadow_writer_},
-                               observers_, o_.node_name, node::observer_wait(o_.start_timeout, o_.restarted),
-                               [&] { return stop.requested(); });
-    } catch (const std::runtime_error& e) {
-      publish_node(ntvarm_msg_NODE_FAILED, fit(e.what(), 128));
-      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
-      throw;
-    }
+    node::wait_for_observers(
+        participant_, {&status_writer_, &node_status_.writer(), &command_writer_, &shadow_writer_},
+        observers_, o_.node_name, node::observer_wait(o_.start_timeout, o_.restarted),
+        [&] { return stop.requested(); }, failure_announcement());
+  }
+
+  node::FailureAnnouncement failure_announcement() {
+    return {[this](const std::string& why) { publish_node(ntvarm_msg_NODE_FAILED, why); },
+            node_status_.writer()};
   }
 
   // The state's writer can see us before our command writer has discovered the plant's reader; a command

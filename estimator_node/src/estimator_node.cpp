@@ -287,16 +287,11 @@ class Node {
     matches.need(command_reader_, node::among(o_.command_writers, o_.estimate_readers));
     matches.need(estimate_writer_, node::without(o_.estimate_readers, o_.state_writers));
     matches.wait(o_.node_name, std::chrono::nanoseconds(-1), [&] { return stop.requested(); });
-    try {
-      node::wait_for_observers(participant_, {&estimate_writer_, &node_status_.writer()},
-                               node::parse_observers(o_.observers), o_.node_name,
-                               node::observer_wait(o_.start_timeout, o_.restarted),
-                               [&] { return stop.requested(); });
-    } catch (const std::runtime_error& e) {
-      publish_node(ntvarm_msg_NODE_FAILED, e.what());
-      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
-      throw;
-    }
+    node::wait_for_observers(
+        participant_, {&estimate_writer_, &node_status_.writer()}, node::parse_observers(o_.observers),
+        o_.node_name, node::observer_wait(o_.start_timeout, o_.restarted), [&] { return stop.requested(); },
+        {[this](const std::string& why) { publish_node(ntvarm_msg_NODE_FAILED, why); },
+         node_status_.writer()});
   }
 
   // The estimate readers of nodes that may start after this one's READY (the state writers among them): a

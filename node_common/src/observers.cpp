@@ -52,11 +52,17 @@ ObserverWait observer_wait(double start_timeout_s, bool restarted) {
   return {std::min<std::chrono::nanoseconds>(timeout, std::chrono::seconds(2)), false};
 }
 
-void wait_for_observers(const transport::Participant& participant,
-                        const std::vector<const transport::WriterBase*>& writers,
-                        const std::vector<Observer>& observers, const std::string& who, ObserverWait wait,
-                        const std::function<bool()>& stop) {
-  if (observers.empty()) return;
+void FailureAnnouncement::announce(const std::string& why) const {
+  publish(why);
+  status.wait_for_acknowledgments(std::chrono::milliseconds(500));
+}
+
+namespace {
+
+void wait_or_throw(const transport::Participant& participant,
+                   const std::vector<const transport::WriterBase*>& writers,
+                   const std::vector<Observer>& observers, const std::string& who, ObserverWait wait,
+                   const std::function<bool()>& stop) {
   PeerMatches matches(participant);
   need_observers(matches, writers, observers);
   const std::vector<std::string> missing = matches.wait(who, wait.timeout, stop);
@@ -72,6 +78,21 @@ void wait_for_observers(const transport::Participant& participant,
     return;
   }
   throw std::runtime_error(what + ": what they read would not reach them whole (observers)");
+}
+
+}  // namespace
+
+void wait_for_observers(const transport::Participant& participant,
+                        const std::vector<const transport::WriterBase*>& writers,
+                        const std::vector<Observer>& observers, const std::string& who, ObserverWait wait,
+                        const std::function<bool()>& stop, const FailureAnnouncement& failed) {
+  if (observers.empty()) return;
+  try {
+    wait_or_throw(participant, writers, observers, who, wait, stop);
+  } catch (const std::runtime_error& e) {
+    failed.announce(e.what());
+    throw;
+  }
 }
 
 }  // namespace ntvarm::node

@@ -120,16 +120,14 @@ void Plant::wait_for_peers(const StopFlag& stop) {
 // The named observers (the run's recorder) get everything from READY on, by identity: the loop does not
 // start without them, since the recording would then be silently incomplete.
 void Plant::wait_for_observers(const StopFlag& stop) {
-  try {
-    node::wait_for_observers(
-        bus_.participant, {&bus_.state_writer, &bus_.status_writer, &bus_.node_status.writer()},
-        node::parse_observers(o_.observers), o_.node_name, node::observer_wait(o_.start_timeout, false),
-        [&] { return stop.requested() || stop_requested_; });
-  } catch (const std::runtime_error& e) {
-    bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_FAILED}, step_, e.what(), failed_writes_);
-    bus_.node_status.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
-    throw;
-  }
+  node::wait_for_observers(
+      bus_.participant, {&bus_.state_writer, &bus_.status_writer, &bus_.node_status.writer()},
+      node::parse_observers(o_.observers), o_.node_name, node::observer_wait(o_.start_timeout, false),
+      [&] { return stop.requested() || stop_requested_; },
+      {[this](const std::string& why) {
+         bus_.node_status.publish(msg::NodeState{ntvarm_msg_NODE_FAILED}, step_, why, failed_writes_);
+       },
+       bus_.node_status.writer()});
 }
 
 // Returns whether the state went out (see write_state).

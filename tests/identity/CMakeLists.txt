@@ -26,3 +26,13 @@ target_compile_definitions(test_named_observers PRIVATE
   NTVARM_CONTROLLER_NODE_BIN="$<TARGET_FILE:controller_node>"
   NTVARM_RECORDER_BIN="$<TARGET_FILE:recorder>")
 add_dependencies(test_named_observers controller_node recorder)
+
+# Each loop node whose named observers never come announces FAILED, naming them, before it stops.
+ntvarm_add_test(test_observer_failure identity
+  SOURCES test_observer_failure.cpp
+  LIBS ntvarm_controller_node ntvarm_estimator_node ntvarm_io ntvarm_transport
+  TIMEOUT 120)
+target_compile_definitions(test_observer_failure PRIVATE
+  NTVARM_PLANT_NODE_BIN="$<TARGET_FILE:plant_node>"
+  NTVARM_WIRE_NODE_BIN="$<TARGET_FILE:wire_node>")
+add_dependencies(test_observer_failure plant_node wire_node)

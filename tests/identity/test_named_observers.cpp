@@ -64,7 +64,8 @@ TEST(ReadyWaitsForNamedObservers, ParsesNameAndTopicPattern) {
 
 // Another node's readers on every topic do not stand for the observer; the observer's reader on the topics
 // it reads does, and a topic it does not read is not waited for. On timeout the error names the observer
-// and the topic.
+// and the topic, and is announced (the node's FAILED status) before it is thrown; a wait that goes on
+// announces nothing.
 TEST(ReadyWaitsForNamedObservers, WaitsForTheObserverByNameOnTheTopicsItReads) {
   tp::Domain domain(tp::test_domain_id(), tp::loopback_config());
   tp::Participant node(domain, named("node"));
@@ -74,6 +75,8 @@ TEST(ReadyWaitsForNamedObservers, WaitsForTheObserverByNameOnTheTopicsItReads) {
   tp::Writer<msg::ControllerStatus> other(node, other_topic, tp::QosProfile::latched());
   const std::vector<const tp::WriterBase*> writers{&status, &other};
   const std::vector<Observer> observers{parse_observer("obs@obs_test/status")};
+  std::vector<std::string> announced;  // the node's FAILED announcements, each with the error it throws
+  const FailureAnnouncement failed{[&](const std::string& why) { announced.push_back(why); }, status};
 
   tp::Participant stranger(domain, named("stranger"));
   tp::Topic<msg::ControllerStatus> s1(stranger, "obs_test/status"), s2(stranger, "obs_test/other");
@@ -81,26 +84,32 @@ TEST(ReadyWaitsForNamedObservers, WaitsForTheObserverByNameOnTheTopicsItReads) {
       r2(stranger, s2, tp::QosProfile::reliable());
   ASSERT_TRUE(eventually([&] { return status.matched_readers() >= 1 && other.matched_readers() >= 1; }, 10s));
   try {
-    wait_for_observers(node, writers, observers, "node", {300ms, true}, [] { return false; });
+    wait_for_observers(
+        node, writers, observers, "node", {300ms, true}, [] { return false; }, failed);
     FAIL() << "a stranger's readers stood for the observer";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("'obs' (reader of 'obs_test/status')"), std::string::npos) << what;
     EXPECT_EQ(what.find("obs_test/other"), std::string::npos) << what;
+    ASSERT_EQ(announced.size(), 1u);
+    EXPECT_EQ(announced.front(), what);
   }
 
   // A restarted node's wait is not required: it goes on, after a shorter wait.
-  EXPECT_NO_THROW(
-      wait_for_observers(node, writers, observers, "node", observer_wait(30.0, true), [] { return false; }));
+  EXPECT_NO_THROW(wait_for_observers(
+      node, writers, observers, "node", observer_wait(30.0, true), [] { return false; }, failed));
   EXPECT_EQ(observer_wait(30.0, true).timeout, 2s);
   EXPECT_EQ(observer_wait(30.0, false).timeout, 30s);
+  EXPECT_EQ(announced.size(), 1u) << "a restarted node's wait that goes on announced a failure";
 
   tp::Participant obs(domain, named("obs"));
   tp::Topic<msg::ControllerStatus> o1(obs, "obs_test/status");
   tp::Reader<msg::ControllerStatus> reader(obs, o1, tp::QosProfile::reliable());
   const auto started = Clock::now();
-  EXPECT_NO_THROW(wait_for_observers(node, writers, observers, "node", {10s, true}, [] { return false; }));
+  EXPECT_NO_THROW(wait_for_observers(
+      node, writers, observers, "node", {10s, true}, [] { return false; }, failed));
   EXPECT_LT(Clock::now() - started, 10s);
+  EXPECT_EQ(announced.size(), 1u) << "a wait that succeeded announced a failure";
 }
 
 // The controller's READY waits for the observer its configuration names. The observer here starts seconds
@@ -171,7 +180,7 @@ TEST(ReadyWaitsForNamedObservers, RecorderRecordsEveryStatusOfAWriterThatWaitedF
   tp::Writer<msg::ControllerStatus> status(node, status_topic, tp::QosProfile::latched());
   NodeStatusWriter node_status(node, node_topic, "ctrl", "controller");
   wait_for_observers(node, {&status, &node_status.writer()}, {parse_observer("recorder")}, "ctrl",
-                     {30s, true}, [] { return false; });
+                     {30s, true}, [] { return false; }, {[](const std::string&) {}, node_status.writer()});
   constexpr std::uint64_t kStatuses = 5;
   tp::Sample<msg::ControllerStatus> s;
   tp::assign_string(s->active, "pd", "active");

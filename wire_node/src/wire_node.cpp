@@ -227,15 +227,11 @@ class WireNode {
     for (const auto& r : relays_) {
       if (r->output() != nullptr) writers.push_back(r->output());
     }
-    try {
-      node::wait_for_observers(participant_, writers, observers_, c_.name,
-                               node::observer_wait(c_.start_timeout, o_.restarted),
-                               [&] { return stop.requested(); });
-    } catch (const std::runtime_error& e) {
-      publish_node(ntvarm_msg_NODE_FAILED, e.what());
-      node_status_.writer().wait_for_acknowledgments(std::chrono::milliseconds(500));
-      throw;
-    }
+    node::wait_for_observers(participant_, writers, observers_, c_.name,
+                             node::observer_wait(c_.start_timeout, o_.restarted),
+                             [&] { return stop.requested(); },
+                             {[this](const std::string& why) { publish_node(ntvarm_msg_NODE_FAILED, why); },
+                              node_status_.writer()});
   }
 
   // Before the plant side opens: the named nodes behind the wire matched on this side (none named: a

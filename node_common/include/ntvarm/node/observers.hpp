@@ -43,13 +43,22 @@ struct ObserverWait {
 };
 ObserverWait observer_wait(double start_timeout_s, bool restarted);
 
+/// How a node says it failed: `publish(why)` writes its FAILED NodeStatus on `status`, which then has up to
+/// 500 ms to reach its readers (the launcher reads why from it) before the node goes on to stop.
+struct FailureAnnouncement {
+  std::function<void(const std::string& why)> publish;
+  const transport::WriterBase& status;
+  void announce(const std::string& why) const;
+};
+
 /// Waits until each of `writers` matched a reader of every observer that reads its topic, `stop()` holds, or
 /// the wait's timeout ends; then, if the wait is required, throws std::runtime_error naming every observer
 /// still missing and on which topic ("WHO: no match with the named observers 'recorder' (reader of
-/// 'ntvarm/controller_status') after 30 s ..."), else warns so. Says what it waits for every 2 s.
+/// 'ntvarm/controller_status') after 30 s ..."), else warns so. Says what it waits for every 2 s. Whatever
+/// std::runtime_error it throws is announced through `failed` first.
 void wait_for_observers(const transport::Participant& participant,
                         const std::vector<const transport::WriterBase*>& writers,
                         const std::vector<Observer>& observers, const std::string& who, ObserverWait wait,
-                        const std::function<bool()>& stop);
+                        const std::function<bool()>& stop, const FailureAnnouncement& failed);
 
 }  // namespace ntvarm::node
