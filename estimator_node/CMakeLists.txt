@@ -5,7 +5,7 @@ target_include_directories(ntvarm_estimator_pairing PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(ntvarm_estimator_pairing PUBLIC ntvarm_core)
 
 find_package(nlohmann_json REQUIRED)
-add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp src/node_summary.cpp)
+add_library(ntvarm_estimator_node STATIC src/estimator_node.cpp src/estimate_log.cpp src/node_summary.cpp)
 target_link_libraries(ntvarm_estimator_node PUBLIC ntvarm_estimator_pairing ntvarm_transport ntvarm_node_common ntvarm_node_identity
                                             PRIVATE ntvarm_node_bus spdlog::spdlog nlohmann_json::nlohmann_json)
 

@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -17,6 +16,7 @@
 #include "ntvarm/estimation/recursive_least_squares.hpp"
 #include "ntvarm/estimation/recursive_qr_estimator.hpp"
 #include "ntvarm/estimation/self_tuning_estimator.hpp"
+#include "ntvarm/estimator/estimate_log.hpp"
 #include "ntvarm/estimator/sample_pairing.hpp"
 #include "ntvarm/node/node_status_writer.hpp"
 #include "ntvarm/node/observers.hpp"
@@ -124,14 +124,7 @@ class Node {
     if (o.source.empty() || o.source.size() > 31)
       throw std::invalid_argument("source '" + o.source + "' must have 1 to 31 characters");
     waitset_.attach(node_reader_, 3);
-    if (!o.log_path.empty()) {
-      log_.open(o.log_path);
-      if (!log_) throw std::invalid_argument("cannot write the estimate log '" + o.log_path + "'");
-      log_ << "step,sim_time,valid,rank,residual,condition";
-      for (Eigen::Index i = 0; i < estimator_.selection().size(); ++i) log_ << ",zeta" << i + 1;
-      log_ << '\n';
-      log_.precision(12);
-    }
+    if (!o.log_path.empty()) log_.emplace(o.log_path, estimator_.selection().size());
   }
 
   NodeSummary run(const StopFlag& stop) {
@@ -331,12 +324,9 @@ class Node {
     if (!publish_or_count(estimate_writer_, s, o_.node_name, failed_writes_)) return;
     ++estimates_;
     if (s->valid) ++valid_estimates_;
-    if (log_.is_open()) {
-      log_ << stamp << ',' << s->sim_time << ',' << (s->valid ? 1 : 0) << ',' << s->rank << ',' << s->residual
-           << ',' << s->condition_number;
-      for (Eigen::Index i = 0; i < estimator_.estimate().size(); ++i) log_ << ',' << estimator_.estimate()(i);
-      log_ << '\n';
-    }
+    if (log_)
+      log_->write(stamp, s->sim_time, s->valid, s->rank, s->residual, s->condition_number,
+                  estimator_.estimate());
   }
 
   NodeSummary summary() const {
@@ -376,7 +366,7 @@ class Node {
   tp::Writer<msg::ParameterEstimate> estimate_writer_;
   NodeStatusWriter node_status_;
   tp::WaitSet waitset_;
-  std::ofstream log_;
+  std::optional<EstimateLog> log_;
   // What the receive thread (taking states and commands) and the node's thread share: all that follows.
   std::mutex mutex_;
 
