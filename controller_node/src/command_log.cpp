@@ -17,7 +17,8 @@ CommandLog::CommandLog(const std::string& path, std::size_t dof) : out_(path), d
 // Numbers as an ostream with precision 17 writes them (%.17g), through to_chars: one line per step, so
 // the stream's locale-aware formatting was most of the controller's own time.
 void CommandLog::write(std::uint64_t step, double sim_time, const std::string& controller,
-                       std::uint32_t flags, const Eigen::VectorXd& tau, const Eigen::VectorXd& q) {
+                       std::uint32_t flags, const Eigen::VectorXd& tau,
+                       const Eigen::Ref<const Eigen::VectorXd>& q) {
   line_.clear();
   const auto number = [&](auto v) {
     char buf[32];

@@ -480,9 +480,13 @@ class Node {
   // may_wait false (the receive thread): a state that would wait for its estimate, and those after it, are
   // kept for this thread, which is woken to answer them.
   void handle_states(const StopFlag& stop, bool may_wait = true) {
-    // keep_all may hand over several states; answer them in step order.
-    std::vector<tp::Sample<msg::JointState>> states = std::move(deferred_states_);
+    // keep_all may hand over several states; answer them in step order. Each is answered where it lies (the
+    // reader's buffer, valid until its next take, or the states deferred before): only a state deferred to
+    // the other thread is copied.
+    const std::vector<tp::Sample<msg::JointState>> deferred = std::move(deferred_states_);
     deferred_states_.clear();
+    states_at_hand_.clear();
+    for (const auto& d : deferred) states_at_hand_.push_back(&d.get());
     state_reader_.take_each([&](const msg::JointState& s, const tp::SampleInfo& info) {
       if (s.robot_id != o_.robot_id) {
         ++other_robot_;
@@ -504,15 +508,15 @@ class Node {
       // Checked before anything is kept: a step far beyond the last one would make every later state look
       // old.
       if (beyond_gap(s.step)) return drop("state_step_jump");
-      states.emplace_back(s);
+      states_at_hand_.push_back(&s);
     });
+    std::vector<const msg::JointState*>& states = states_at_hand_;
     std::stable_sort(states.begin(), states.end(),
-                     [](const auto& a, const auto& b) { return a->step < b->step; });
+                     [](const auto* a, const auto* b) { return a->step < b->step; });
     for (std::size_t i = 0; i < states.size(); ++i) {
       if (stop.requested() || finished_) return;
       if (!may_wait && !estimate_at_hand(states[i]->step)) {
-        deferred_states_.assign(std::make_move_iterator(states.begin() + static_cast<std::ptrdiff_t>(i)),
-                                std::make_move_iterator(states.end()));
+        for (std::size_t j = i; j < states.size(); ++j) deferred_states_.emplace_back(*states[j]);
         waitset_.wake();
         return;
       }
@@ -788,6 +792,7 @@ class Node {
   std::mutex mutex_;
   bool answering_in_receive_thread_ = false;
   std::vector<tp::Sample<msg::JointState>> deferred_states_;  // taken by the receive thread, left to this one
+  std::vector<const msg::JointState*> states_at_hand_;  // handle_states' (reused: no allocation per step)
   ControllerHost host_;
   JointwiseTrajectory trajectory_;
   tp::Participant participant_;

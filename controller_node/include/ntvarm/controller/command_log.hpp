@@ -14,8 +14,9 @@ class CommandLog {
   /// Writes the header "step,sim_time,controller,flags,tau0..tau{n-1},q0..q{n-1}"; throws
   /// std::runtime_error when the file cannot be created.
   CommandLog(const std::string& path, std::size_t dof);
+  /// `q`: the state's positions where they lie (no copy per line).
   void write(std::uint64_t step, double sim_time, const std::string& controller, std::uint32_t flags,
-             const Eigen::VectorXd& tau, const Eigen::VectorXd& q);
+             const Eigen::VectorXd& tau, const Eigen::Ref<const Eigen::VectorXd>& q);
 
  private:
   std::ofstream out_;
