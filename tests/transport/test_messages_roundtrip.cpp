@@ -119,5 +119,55 @@ TEST(MessageRoundTrip, TakeEachVisitsValidSamplesOnce) {
   EXPECT_EQ(steps, expected);
 }
 
+// A sample swapped out of the reader's slot is the one taken, and the sample swapped in is what the next
+// take fills: with the same sizes its buffers are reused, so neither take allocates nor copies.
+TEST(MessageRoundTrip, TakeEachInPlaceHandsOverTheTakenSampleAndRefillsWhatWasSwappedIn) {
+  testing::SelfLoop<msg::JointState> loop("take_in_place");
+  ASSERT_TRUE(loop.matched());
+  auto& [participant, topic, writer, reader, waitset] = loop;
+  const auto send = [&](std::uint64_t step, double base) {
+    Sample<msg::JointState> s;
+    s->step = step;
+    for (auto* seq : {&s->q, &s->qd, &s->q_true, &s->qd_true})
+      assign_joints(*seq, testing::pattern(3, base), "joints");
+    writer.write(s);
+  };
+  const auto take_one = [&](Sample<msg::JointState>& mine) {
+    std::size_t taken = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (taken == 0 && std::chrono::steady_clock::now() < deadline) {
+      waitset.wait(std::chrono::milliseconds(100));
+      taken += reader.take_each_in_place(
+          [&](Sample<msg::JointState>& slot, const SampleInfo&) {
+            using std::swap;
+            swap(slot, mine);
+          },
+          1);
+    }
+    return taken;
+  };
+
+  Sample<msg::JointState> mine;
+  send(1, 1.0);
+  ASSERT_EQ(take_one(mine), 1u);  // the slot gets the empty sample
+  EXPECT_EQ(mine->step, 1u);
+  EXPECT_EQ(view(mine->qd_true), testing::pattern(3, 1.0));
+  const double* first_buffer = mine->q._buffer;
+
+  send(2, 7.0);
+  ASSERT_EQ(take_one(mine), 1u);  // the slot gets step 1's sample
+  EXPECT_EQ(mine->step, 2u);
+  EXPECT_EQ(view(mine->q), testing::pattern(3, 7.0));
+
+  send(3, 11.0);
+  Sample<msg::JointState> third;
+  ASSERT_EQ(take_one(third), 1u);
+  EXPECT_EQ(third->step, 3u);
+  EXPECT_EQ(view(third->q), testing::pattern(3, 11.0));
+  EXPECT_EQ(view(third->qd_true), testing::pattern(3, 11.0));
+  EXPECT_EQ(third->q._buffer, first_buffer) << "the take allocated instead of filling the slot's buffers";
+  EXPECT_EQ(view(mine->q), testing::pattern(3, 7.0)) << "a sample handed over changed with a later take";
+}
+
 }  // namespace
 }  // namespace ntvarm::transport

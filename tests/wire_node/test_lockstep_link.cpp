@@ -137,6 +137,30 @@ TEST(LockstepLink, JumpsInTheInputStepsDeliverTheLastArrival) {
 // The link's rule written out by brute force: at input step k every delivered input not yet taken whose
 // arrival step a_j = j + round(delay_j / dt) is <= k arrives; the newest by (a_j, j) is delivered, the others
 // are superseded; none arriving: the last delivered one again (stale), or the first input (initial).
+// The wire hands its reader's slot to the link: an input that replaces the content delivered before gets
+// that content back in the slot (to reuse its buffers), and what the link delivers is unaffected by what
+// the caller then does with the slot.
+TEST(LockstepLink, StepSwappingHandsBackTheReplacedContent) {
+  LockstepLink<std::vector<int>> link(1e-3);
+  std::vector<int> slot{1, 1};
+  EXPECT_EQ(*link.step_swapping(0, slot, arrives(0.0)).content, (std::vector<int>{1, 1}));
+  slot = {2, 2};
+  const auto d1 = link.step_swapping(1, slot, arrives(0.0));
+  EXPECT_EQ(*d1.content, (std::vector<int>{2, 2}));
+  EXPECT_EQ(slot, (std::vector<int>{1, 1})) << "the content it replaced";
+  slot = {3, 3};
+  const auto d2 = link.step_swapping(2, slot, lost());  // held: the content of step 1 again
+  EXPECT_TRUE(d2.stale);
+  EXPECT_EQ(*d2.content, (std::vector<int>{2, 2}));
+  slot.assign({9, 9});  // the caller reuses the slot: nothing the link holds changes
+  const auto d3 = link.step_swapping(3, slot, arrives(0.001));  // arrives at 4: step 1's content held
+  EXPECT_EQ(*d3.content, (std::vector<int>{2, 2}));
+  slot = {4, 4};
+  const auto d4 = link.step_swapping(4, slot, arrives(0.0));  // 3 and 4 arrive: 4 is delivered
+  EXPECT_EQ(*d4.content, (std::vector<int>{4, 4}));
+  EXPECT_EQ(d4.superseded, 1u);
+}
+
 struct OracleInput {
   std::uint64_t step = 0, arrival = 0;
   int value = 0, copies = 1;
@@ -153,6 +177,7 @@ TEST(LockstepLink, MixedFatesMatchTheRuleComputedByBruteForce) {
     std::optional<std::size_t> last;
     std::optional<std::uint64_t> newest;
     std::uint64_t k = 0;
+    int slot = -1;  // the caller's payload, refilled for every input as the wire's reader slot is
     for (int n = 0; n < 3000; ++n) {
       k += u(rng) < 0.9 ? 1 : 3;  // occasional jumps in the input steps
       // Mostly on time (the transparent wire), with runs of delays, losses and duplicates between.
@@ -163,7 +188,8 @@ TEST(LockstepLink, MixedFatesMatchTheRuleComputedByBruteForce) {
                                   : arrives(0.0, 2);
       OracleInput in{k, k + link.delay_steps(fate.delay), n, fate.copies, fate.delivered(), false};
       inputs.push_back(in);
-      const auto d = link.step(k, n, fate);
+      slot = n;
+      const auto d = link.step_swapping(k, slot, fate);
 
       std::optional<std::size_t> arrived;
       std::size_t count = 0;

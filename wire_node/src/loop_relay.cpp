@@ -34,7 +34,12 @@ struct LoopMessage<msg::JointState> {
                                  initial = ntvarm_msg_STATE_INITIAL;
   // The output answers the current step: the step and its simulated time (the controller's clock), the
   // content (q, qd, q_true, qd_true, source_wall_time_ns: when it was measured) of an older one.
-  static void restamp(msg::JointState& out, const msg::JointState& current) {
+  struct Stamp {
+    std::uint64_t step;
+    double sim_time;
+  };
+  static Stamp stamp(const msg::JointState& current) { return {current.step, current.sim_time}; }
+  static void restamp(msg::JointState& out, const Stamp& current) {
     out.step = current.step;
     out.sim_time = current.sim_time;
   }
@@ -52,7 +57,11 @@ struct LoopMessage<msg::JointCommand> {
                                  initial = ntvarm_msg_COMMAND_INITIAL;
   // The plant takes only the command of its current step: re-stamped, the torque (and sequence number,
   // source, controller) of the command delivered.
-  static void restamp(msg::JointCommand& out, const msg::JointCommand& current) { out.step = current.step; }
+  struct Stamp {
+    std::uint64_t step;
+  };
+  static Stamp stamp(const msg::JointCommand& current) { return {current.step}; }
+  static void restamp(msg::JointCommand& out, const Stamp& current) { out.step = current.step; }
   static bool add_noise(msg::JointCommand&, ImpairmentChain&) { return false; }
 };
 
@@ -109,7 +118,8 @@ class LoopRelay final : public Relay {
   }
 
   void take(std::int64_t now_ns) override {
-    reader_.take_each([&](const T& sample, const tp::SampleInfo& info) { handle(sample, info, now_ns); });
+    reader_.take_each_in_place(
+        [&](tp::Sample<T>& sample, const tp::SampleInfo& info) { handle(sample, info, now_ns); });
     release(now_ns);
   }
 
@@ -199,35 +209,38 @@ class LoopRelay final : public Relay {
     return age < 0 || age > 1'000'000'000 ? 0 : age;
   }
 
-  void handle(const T& in, const tp::SampleInfo& info, std::int64_t now_ns) {
-    apply_due_changes(in.step);
-    Channel& c = channel(in.robot_id);
-    if (config_.mode == Mode::lockstep && c.last_input && in.step <= *c.last_input) {
+  // `content`: the reader's slot, passed on without a copy: the lockstep link swaps it with the content it
+  // replaces (whose buffers the reader's next take fills), the realtime queue takes it.
+  void handle(tp::Sample<T>& content, const tp::SampleInfo& info, std::int64_t now_ns) {
+    const std::uint64_t step = content->step;
+    apply_due_changes(step);
+    Channel& c = channel(content->robot_id);
+    if (config_.mode == Mode::lockstep && c.last_input && step <= *c.last_input) {
       ++counters_.ignored;  // a repeated or old step: the far side already has its answer
       return;
     }
     ++counters_.received;
-    c.last_input = in.step;
-    tp::Sample<T> content(in);
+    c.last_input = step;
+    const auto stamp = LoopMessage<T>::stamp(*content);
     if (LoopMessage<T>::add_noise(content.get(), c.chain)) ++counters_.noised;
-    const double t = config_.mode == Mode::lockstep ? static_cast<double>(in.step) * config_.dt
+    const double t = config_.mode == Mode::lockstep ? static_cast<double>(step) * config_.dt
                                                     : static_cast<double>(now_ns) * 1e-9;
     const InputFate fate = c.chain.decide(t);
     if (fate.rate_limited) ++counters_.rate_limited;
     if (fate.lost) ++counters_.dropped;
     if (config_.mode == Mode::lockstep) {
-      const auto d = c.link.step(in.step, std::move(content), fate);
+      const auto d = c.link.step_swapping(step, content, fate);
       counters_.delayed += d.delayed ? 1 : 0;
       counters_.reordered += d.reordered ? 1 : 0;
       counters_.held += (d.stale || d.initial) ? 1 : 0;
       counters_.superseded += d.superseded;
       counters_.duplicated += static_cast<std::uint64_t>(d.copies - 1);
-      if (d.content_step == in.step && !d.stale && !d.initial && !d.delayed) {
+      if (d.content_step == step && !d.stale && !d.initial && !d.delayed) {
         // This step's own input, delivered on time: already stamped for it and flagged as it came.
         for (int i = 0; i < d.copies; ++i) write(*d.content);
       } else {
         tp::Sample<T> out(*d.content);
-        LoopMessage<T>::restamp(out.get(), in);
+        LoopMessage<T>::restamp(out.get(), stamp);
         if (d.stale) out->flags |= LoopMessage<T>::stale;
         if (d.initial) out->flags |= LoopMessage<T>::initial;
         if (d.delayed) out->flags |= LoopMessage<T>::delayed;
@@ -248,7 +261,7 @@ class LoopRelay final : public Relay {
       for (int i = 1; i < fate.copies; ++i) c.queue.push(due, Pending{content, ideal});
       c.queue.push(due, Pending{std::move(content), ideal});
     }
-    input_done(in.step);
+    input_done(step);
   }
 
   const tp::Participant& participant_;

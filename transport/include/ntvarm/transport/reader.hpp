@@ -91,6 +91,22 @@ class Reader : public ReaderBase {
     return valid;
   }
 
+  // take_each with each sample given as the reader's own buffer slot, fn(Sample<T>&, const SampleInfo&):
+  // fn may move the contents out or swap them with a sample of its own instead of copying them. What it
+  // leaves in the slot is overwritten by the next take, which fills sequence buffers it finds there in place
+  // when they are large enough (a swapped-in sample of the same sizes costs no allocation either).
+  template <class Fn>
+  std::size_t take_each_in_place(Fn&& fn, std::size_t max = kDefaultBatch) {
+    const std::size_t n = fetch_into_buffer(max, true);
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!infos_[i].valid_data) continue;
+      fn(buffer_[i], std::as_const(infos_[i]));
+      ++valid;
+    }
+    return valid;
+  }
+
  private:
   std::size_t fetch_into_buffer(std::size_t max, bool take) {
     if (buffer_.size() < max) {

@@ -52,6 +52,12 @@ class LockstepLink {
   /// The input of step k (greater than every earlier input step; throws std::invalid_argument otherwise)
   /// and its fate; returns the output for step k.
   Delivery step(std::uint64_t k, Payload payload, const InputFate& fate) {
+    return step_swapping(k, payload, fate);
+  }
+
+  /// step() for a payload the caller keeps: it is moved from, or, when it arrives at once and replaces the
+  /// content delivered before, swapped with that content, which the caller gets back to reuse its buffers.
+  Delivery step_swapping(std::uint64_t k, Payload& payload, const InputFate& fate) {
     if (last_input_ && k <= *last_input_) {
       throw std::invalid_argument("LockstepLink: input step " + std::to_string(k) + " is not after " +
                                   std::to_string(*last_input_));
@@ -64,7 +70,8 @@ class LockstepLink {
       d.copies = fate.copies;
       if (last_) {
         last_->first = k;
-        last_->second = std::move(payload);
+        using std::swap;
+        swap(last_->second, payload);
       } else {
         last_.emplace(k, std::move(payload));
       }
