@@ -7,16 +7,10 @@
 #include <bit>
 #include <cstdint>
 
+#include "hot_inline.hpp"
 #include "ntvarm/dynamics/data.hpp"
 #include "ntvarm/model/model.hpp"
 #include "sin_cos.hpp"
-
-// The helpers below are the bodies of the hot loops; out-of-line calls would cost more than they do.
-#if defined(__GNUC__)
-#define NTVARM_HOT_INLINE [[gnu::always_inline]] inline
-#else
-#define NTVARM_HOT_INLINE inline
-#endif
 
 namespace ntvarm::detail {
 
@@ -46,7 +40,7 @@ inline constexpr double kRotationSnap = 1e-15;
 /// A turn about x built from a DH twist, rpy angles or a quaternion has exact zeros and a one outside its
 /// y-z block; only the block is compared with a tolerance (on positive doubles the bit patterns are ordered
 /// like the values, so |x - v| <= kRotationSnap is an unsigned range check).
-inline FixedRotation fixed_rotation(const Link& link, JointKind kind) {
+NTVARM_HOT_INLINE FixedRotation fixed_rotation(const Link& link, JointKind kind) {
   const double* p = link.placement.rotation.data();  // column-major
   if (kind != JointKind::RevoluteZ ||
       ((bits(p[0]) ^ bits(1.0)) | ((bits(p[1]) | bits(p[2]) | bits(p[3]) | bits(p[6])) << 1)) != 0)
@@ -91,7 +85,7 @@ NTVARM_HOT_INLINE void to_child(T c, T s, T x, T y, T z, T& ox, T& oy, T& oz) {
 /// sin q_i and cos q_i of every joint into data.joint_sin / joint_cos, ahead of the recursion (q is
 /// contiguous: VectorRef has unit inner stride).
 template <class Q>
-inline void joint_sin_cos(const Model& model, Data& data, const Q& q) {
+NTVARM_HOT_INLINE void joint_sin_cos(const Model& model, Data& data, const Q& q) {
   sin_cos(q.data(), model.dof(), data.joint_sin.data(), data.joint_cos.data());
 }
 

@@ -188,34 +188,50 @@ constexpr int kSize = 40;
 Pair both(double x) { return Pair{x, x}; }
 
 // Link k's coefficients from its motion (w, dw, a, each number in both lanes: the forward pass runs on
-// Pairs for this, so that nothing needs to be broadcast here).
+// Pairs for this, so that nothing needs to be broadcast here). A's diagonal is stored negated and B's
+// entries that are the negatives of others (b2 = -b8, b6 = -b15, b16 = -b1) not at all: rows_of subtracts
+// instead. kFull = false (link 0, which no joint before it carries an axis through) keeps only what
+// joint k's own row needs. Every load comes before the first store, which as far as the compiler knows
+// might alias them, so that the forward pass's broadcasts of the same numbers serve here too.
+template <bool kFull>
 NTVARM_HOT_INLINE void x_turn_row_coefficients(const Model& model, Data& data, std::size_t k, Pair w0,
                                                Pair w1, Pair w2, Pair d0, Pair d1, Pair d2, Pair a0, Pair a1,
                                                Pair a2) {
   using namespace row_layout;
   Pair* const e = reinterpret_cast<Pair*>(data.row_coefficients.data()) + kSize * k;
   const Pair p00 = w0 * w0, p11 = w1 * w1, p22 = w2 * w2, p01 = w0 * w1, p02 = w0 * w2, p12 = w1 * w2;
-  // A
-  e[0] = -(p11 + p22), e[1] = p01 + d2, e[2] = p02 - d1;
-  e[3] = p01 - d2, e[4] = -(p00 + p22), e[5] = p12 + d0;
-  e[6] = p02 + d1, e[7] = p12 - d0, e[8] = -(p00 + p11);
-  // B
   Pair* const b = e + kB;
-  b[0] = d0, b[1] = p02, b[2] = -p01;
-  b[3] = d1 - p02, b[4] = d0 + p12, b[5] = p00 - p11;
-  b[6] = -p12, b[7] = d1, b[8] = p01;
-  b[9] = d2 + p01, b[10] = p22 - p00, b[11] = d0 - p12;
-  b[12] = p11 - p22, b[13] = d2 - p01, b[14] = d1 + p02;
-  b[15] = p12, b[16] = -p02, b[17] = d2;
-  e[kAcc] = a0, e[kAcc + 1] = a1, e[kAcc + 2] = a2;
-  const Link& link = model.links[k];
-  const Vec3& t = link.placement.translation;
-  e[kOffset] = both(t.x()), e[kOffset + 1] = both(t.y()), e[kOffset + 2] = both(t.z());
-  const double* r = link.placement.rotation.data();
-  e[kTurn] = both(r[4]), e[kTurn + 1] = both(r[5]), e[kTurn + 2] = both(r[7]), e[kTurn + 3] = both(r[8]);
-  e[kCos] = both(data.joint_cos(static_cast<Eigen::Index>(k)));
-  e[kSin] = both(data.joint_sin(static_cast<Eigen::Index>(k)));
-  e[kRotation] = both(static_cast<double>(detail::fixed_rotation(link, detail::JointKind::RevoluteZ)));
+  if constexpr (!kFull) {
+    e[kAcc] = a0, e[kAcc + 1] = a1;
+    b[5] = p00 - p11, b[8] = p01, b[11] = d0 - p12, b[14] = d1 + p02, b[17] = d2;
+    return;
+  } else {
+    const Link& link = model.links[k];
+    const Vec3& t = link.placement.translation;
+    const double* r = link.placement.rotation.data();
+    const auto kk = static_cast<Eigen::Index>(k);
+    const Pair tx = both(t.x()), ty = both(t.y()), tz = both(t.z());
+    const Pair r4 = both(r[4]), r5 = both(r[5]), r7 = both(r[7]), r8 = both(r[8]);
+    const Pair c = both(data.joint_cos(kk)), s = both(data.joint_sin(kk));
+    const Pair rotation =
+        both(static_cast<double>(detail::fixed_rotation(link, detail::JointKind::RevoluteZ)));
+    // A (diagonal negated)
+    e[0] = p11 + p22, e[1] = p01 + d2, e[2] = p02 - d1;
+    e[3] = p01 - d2, e[4] = p00 + p22, e[5] = p12 + d0;
+    e[6] = p02 + d1, e[7] = p12 - d0, e[8] = p00 + p11;
+    // B
+    b[0] = d0, b[1] = p02;
+    b[3] = d1 - p02, b[4] = d0 + p12, b[5] = p00 - p11;
+    b[7] = d1, b[8] = p01;
+    b[9] = d2 + p01, b[10] = p22 - p00, b[11] = d0 - p12;
+    b[12] = p11 - p22, b[13] = d2 - p01, b[14] = d1 + p02;
+    b[15] = p12, b[17] = d2;
+    e[kAcc] = a0, e[kAcc + 1] = a1, e[kAcc + 2] = a2;
+    e[kOffset] = tx, e[kOffset + 1] = ty, e[kOffset + 2] = tz;
+    e[kTurn] = r4, e[kTurn + 1] = r5, e[kTurn + 2] = r7, e[kTurn + 3] = r8;
+    e[kCos] = c, e[kSin] = s;
+    e[kRotation] = rotation;
+  }
 }
 
 // Two axes u = (p, q, r; x, y, z), one per lane.
@@ -288,13 +304,22 @@ NTVARM_HOT_INLINE void rows_of(const Pair* e, const AxisPair& u, Store store) {
   const Pair* b = e + kB;
   const Pair a0 = e[kAcc], a1 = e[kAcc + 1], a2 = e[kAcc + 2];
   store(0, a0 * u.x + a1 * u.y + a2 * u.z);
-  store(1, (am[0] * u.x + am[1] * u.y + am[2] * u.z) + (a1 * u.r - a2 * u.q));
-  store(2, (am[3] * u.x + am[4] * u.y + am[5] * u.z) + (a2 * u.p - a0 * u.r));
-  store(3, (am[6] * u.x + am[7] * u.y + am[8] * u.z) + (a0 * u.q - a1 * u.p));
-  for (int c = 0; c < 6; ++c) store(4 + c, b[3 * c] * u.p + b[3 * c + 1] * u.q + b[3 * c + 2] * u.r);
+  store(1, (am[1] * u.y + am[2] * u.z - am[0] * u.x) + (a1 * u.r - a2 * u.q));
+  store(2, (am[3] * u.x + am[5] * u.z - am[4] * u.y) + (a2 * u.p - a0 * u.r));
+  store(3, (am[6] * u.x + am[7] * u.y - am[8] * u.z) + (a0 * u.q - a1 * u.p));
+  store(4, b[0] * u.p + b[1] * u.q - b[8] * u.r);
+  store(5, b[3] * u.p + b[4] * u.q + b[5] * u.r);
+  store(6, b[7] * u.q + b[8] * u.r - b[15] * u.p);
+  store(7, b[9] * u.p + b[10] * u.q + b[11] * u.r);
+  store(8, b[12] * u.p + b[13] * u.q + b[14] * u.r);
+  store(9, b[15] * u.p - b[1] * u.q + b[17] * u.r);
 }
 
-// Y from the coefficients of every link (x_turn_row_coefficients).
+// Y from the coefficients of every link (x_turn_row_coefficients). Kept out of line: inlined, it would
+// make GCC stop inlining the forward pass's helpers into regressor.
+#if defined(__GNUC__)
+[[gnu::noinline]]
+#endif
 void x_turn_regressor(const Model& model, Data& data) {
   using namespace row_layout;
   const std::size_t n = model.dof();
@@ -311,43 +336,54 @@ void x_turn_regressor(const Model& model, Data& data) {
         return e[kAcc + 1][0];
       case 2:
         return -e[kAcc][0];
+      case 4:
+        return -e[kB + 8][0];
       default:
         return e[kB + 3 * (c - 4) + 2][0];
     }
   };
+  // Rows j and j + 1, column by column: zeros in the blocks k < j (joints j and j + 1 do not support link
+  // k), then block j (joint j's own row; zero for joint j + 1), then the carried axes. With kLastRow (n odd,
+  // j + 2 = n - 1) the last row too, one entry per column beside each pair: it has no carried axes, only
+  // zeros and its own row in the last block.
+  const auto row_pair = [&]<bool kLastRow>(std::size_t j, std::bool_constant<kLastRow>)
+                            NTVARM_HOT_INLINE_LAMBDA {
+                              double* out = data.Y.data() + static_cast<Eigen::Index>(j);
+                              const auto store = [&](Pair v, double last) {
+                                std::memcpy(out, &v, sizeof v);
+                                if constexpr (kLastRow) out[2] = last;
+                                out += rows;
+                              };
+                              for (std::size_t k = 0; k < j; ++k) {
+                                for (int c = 0; c < 10; ++c) store(zero, 0.0);
+                              }
+                              const Pair* e = coefficients + kSize * j;
+                              for (int c = 0; c < 10; ++c) store(Pair{own_row(e, c), 0.0}, 0.0);
+                              // Lane 0: joint j's axis; lane 1: joint j + 1's, which starts in link j + 1.
+                              AxisPair u{zero, zero, both(1.0), zero, zero, zero};
+                              e = coefficients + kSize * (j + 1);
+                              carry_through(e, u);
+                              first_lane_only(u);
+                              rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
+                              for (std::size_t k = j + 2; k < n; ++k) {
+                                e = coefficients + kSize * k;
+                                carry_through(e, u);
+                                if (kLastRow && k + 1 == n) {
+                                  rows_of(e, u, [&](int c, Pair v) { store(v, own_row(e, c)); });
+                                } else {
+                                  rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
+                                }
+                              }
+                            };
   std::size_t j = 0;
-  for (; j + 1 < n; j += 2) {
-    // Rows j and j + 1, column by column: zeros in the blocks k < j (joints j and j + 1 do not support
-    // link k), then block j (joint j's own row; zero for joint j + 1), then the carried axes.
-    double* out = data.Y.data() + static_cast<Eigen::Index>(j);
-    const auto store = [&](Pair v) {
-      std::memcpy(out, &v, sizeof v);
-      out += rows;
-    };
-    for (std::size_t k = 0; k < j; ++k) {
-      for (int c = 0; c < 10; ++c) store(zero);
-    }
-    const Pair* e = coefficients + kSize * j;
-    for (int c = 0; c < 10; ++c) store(Pair{own_row(e, c), 0.0});
-    // Lane 0: joint j's axis; lane 1: joint j + 1's, which starts in link j + 1.
-    AxisPair u{zero, zero, both(1.0), zero, zero, zero};
-    e = coefficients + kSize * (j + 1);
-    carry_through(e, u);
-    first_lane_only(u);
-    rows_of(e, u, [&](int, Pair v) { store(v); });
-    for (std::size_t k = j + 2; k < n; ++k) {
-      e = coefficients + kSize * k;
-      carry_through(e, u);
-      rows_of(e, u, [&](int, Pair v) { store(v); });
-    }
-  }
-  if (j < n) {  // n odd: the last joint alone, with no links after it
-    double* out = data.Y.data() + static_cast<Eigen::Index>(j);
-    for (std::size_t k = 0; k < j; ++k) {
-      for (int c = 0; c < 10; ++c, out += rows) *out = 0.0;
-    }
-    const Pair* e = coefficients + kSize * j;
-    for (int c = 0; c < 10; ++c, out += rows) *out = own_row(e, c);
+  for (; j + 3 < n; j += 2) row_pair(j, std::false_type{});
+  if (j + 3 == n) {
+    row_pair(j, std::true_type{});
+  } else if (j + 2 == n) {
+    row_pair(j, std::false_type{});
+  } else if (n == 1) {
+    double* out = data.Y.data();
+    for (int c = 0; c < 10; ++c, out += rows) *out = own_row(coefficients, c);
   }
 }
 
@@ -384,7 +420,11 @@ const Eigen::MatrixXd& regressor(const Model& model, Data& data, const VectorRef
     detail::x_turn_link_accelerations<true, Pair>(
         model, data, qd.data(), qdd.data(),
         [&](std::size_t k, Pair w0, Pair w1, Pair w2, Pair d0, Pair d1, Pair d2, Pair a0, Pair a1, Pair a2) {
-          x_turn_row_coefficients(model, data, k, w0, w1, w2, d0, d1, d2, a0, a1, a2);
+          if (k == 0) {
+            x_turn_row_coefficients<false>(model, data, k, w0, w1, w2, d0, d1, d2, a0, a1, a2);
+          } else {
+            x_turn_row_coefficients<true>(model, data, k, w0, w1, w2, d0, d1, d2, a0, a1, a2);
+          }
         });
     x_turn_regressor(model, data);
     return data.Y;

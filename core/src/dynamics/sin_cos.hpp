@@ -19,6 +19,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "hot_inline.hpp"
+
 namespace ntvarm::detail {
 
 namespace sin_cos_constants {
@@ -114,7 +116,7 @@ inline void sin_cos(double x, double& s, double& c) {
 
 /// s[i], c[i] = sin(x[i]), cos(x[i]) for i < count: the same operations as sin_cos, so the same results
 /// bit for bit, two at a time where the compiler has vectors of two doubles (SSE2 on x86-64).
-inline void sin_cos(const double* x, std::size_t count, double* s, double* c) {
+NTVARM_HOT_INLINE void sin_cos(const double* x, std::size_t count, double* s, double* c) {
   std::size_t i = 0;
 #if defined(__GNUC__)
   using namespace sin_cos_constants;
