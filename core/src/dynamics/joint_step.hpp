@@ -37,14 +37,10 @@ enum class FixedRotation : unsigned char { General, Identity, QuarterTurnX, Minu
 /// vector's length, the size of the recursion's own rounding and far inside the 1e-12 the tests hold it to.
 inline constexpr double kRotationSnap = 1e-15;
 
-/// A turn about x built from a DH twist, rpy angles or a quaternion has exact zeros and a one outside its
-/// y-z block; only the block is compared with a tolerance (on positive doubles the bit patterns are ordered
-/// like the values, so |x - v| <= kRotationSnap is an unsigned range check).
-NTVARM_HOT_INLINE FixedRotation fixed_rotation(const Link& link, JointKind kind) {
-  const double* p = link.placement.rotation.data();  // column-major
-  if (kind != JointKind::RevoluteZ ||
-      ((bits(p[0]) ^ bits(1.0)) | ((bits(p[1]) | bits(p[2]) | bits(p[3]) | bits(p[6])) << 1)) != 0)
-    return FixedRotation::General;
+/// fixed_rotation's test of the y-z block alone, for a placement whose x row and column are already known to
+/// be exact (x_turn_chain). On positive doubles the bit patterns are ordered like the values, so
+/// |x - v| <= kRotationSnap is an unsigned range check.
+NTVARM_HOT_INLINE FixedRotation quarter_turn_kind(const double* p) {  // p: column-major
   const auto small = [](double x) { return (bits(x) << 1) <= (bits(kRotationSnap) << 1); };
   const auto near_one = [](double x) {  // x in [1 - snap, 1 + snap]
     return bits(x) - bits(1.0 - kRotationSnap) <= bits(1.0 + kRotationSnap) - bits(1.0 - kRotationSnap);
@@ -60,6 +56,16 @@ NTVARM_HOT_INLINE FixedRotation fixed_rotation(const Link& link, JointKind kind)
   }
   return near_one(c1) & near_one(c2) & small(s1) & small(minus_s2) ? FixedRotation::Identity
                                                                    : FixedRotation::General;
+}
+
+/// A turn about x built from a DH twist, rpy angles or a quaternion has exact zeros and a one outside its
+/// y-z block; only the block is compared with a tolerance.
+NTVARM_HOT_INLINE FixedRotation fixed_rotation(const Link& link, JointKind kind) {
+  const double* p = link.placement.rotation.data();  // column-major
+  if (kind != JointKind::RevoluteZ ||
+      ((bits(p[0]) ^ bits(1.0)) | ((bits(p[1]) | bits(p[2]) | bits(p[3]) | bits(p[6])) << 1)) != 0)
+    return FixedRotation::General;
+  return quarter_turn_kind(p);
 }
 
 /// R^T v for R = P Rz(q) with P of kind F (not General), c = cos q, s = sin q: a vector of the parent's

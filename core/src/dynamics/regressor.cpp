@@ -213,8 +213,8 @@ NTVARM_HOT_INLINE void x_turn_row_coefficients(const Model& model, Data& data, s
     const Pair tx = both(t.x()), ty = both(t.y()), tz = both(t.z());
     const Pair r4 = both(r[4]), r5 = both(r[5]), r7 = both(r[7]), r8 = both(r[8]);
     const Pair c = both(data.joint_cos(kk)), s = both(data.joint_sin(kk));
-    const Pair rotation =
-        both(static_cast<double>(detail::fixed_rotation(link, detail::JointKind::RevoluteZ)));
+    // x_turn_chain has checked the rest of fixed_rotation's conditions.
+    const Pair rotation = both(static_cast<double>(detail::quarter_turn_kind(r)));
     // A (diagonal negated)
     e[0] = p11 + p22, e[1] = p01 + d2, e[2] = p02 - d1;
     e[3] = p01 - d2, e[4] = p00 + p22, e[5] = p12 + d0;
