@@ -537,7 +537,7 @@ Mat3 x_turn(double angle) {
   return r;
 }
 
-Model x_turn_chain_model(std::mt19937& rng, std::size_t links) {
+Model x_turn_chain_model(std::mt19937& rng, std::size_t links, std::size_t fixed_parity = 0) {
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   const double h = M_PI / 2;
   Mat3 exact_plus = Mat3::Zero();
@@ -548,17 +548,22 @@ Model x_turn_chain_model(std::mt19937& rng, std::size_t links) {
       Eigen::Quaterniond(Eigen::AngleAxisd(-h, Vec3::UnitX())).toRotationMatrix(), x_turn(M_PI), x_turn(h)};
   Model model = random_chain(rng, std::vector<Kind>(links, Kind::RevoluteZ));
   for (std::size_t i = 0; i < links; ++i)
-    model.links[i].placement.rotation = i % 2 == 0 ? fixed[(i / 2) % fixed.size()] : x_turn(angle(rng));
+    model.links[i].placement.rotation =
+        i % 2 == fixed_parity ? fixed[(i / 2) % fixed.size()] : x_turn(angle(rng));
   validate(model, "x-turn chain");
   return model;
 }
 
 TEST(DynamicsFastPaths, XTurnChainsAgreeWithSpatialReferenceAndKdl) {
   std::mt19937 rng(19);
-  for (std::size_t links : {1, 2, 7, 11}) {
-    const Model model = x_turn_chain_model(rng, links);
-    ASSERT_TRUE(detail::x_turn_chain(model));
-    expect_agreement_with_reference_and_kdl(model, rng);
+  // The fixed rotations on the even links, then on the odd ones: the regressor starts each pair of rows
+  // (j, j + 1) with a closed form of the carry through link j + 1, one per kind of rotation.
+  for (std::size_t parity : {0, 1}) {
+    for (std::size_t links : {1, 2, 7, 11}) {
+      const Model model = x_turn_chain_model(rng, links, parity);
+      ASSERT_TRUE(detail::x_turn_chain(model));
+      expect_agreement_with_reference_and_kdl(model, rng);
+    }
   }
 }
 

@@ -4,8 +4,6 @@
 
 #if defined(__GNUC__)
 #define NTVARM_HOT_INLINE [[gnu::always_inline]] inline
-#define NTVARM_HOT_INLINE_LAMBDA __attribute__((always_inline))
 #else
 #define NTVARM_HOT_INLINE inline
-#define NTVARM_HOT_INLINE_LAMBDA
 #endif

@@ -179,9 +179,10 @@ constexpr int kA = 0;        // A, row-major
 constexpr int kB = 9;        // B, row-major (6 x 3)
 constexpr int kAcc = 27;     // a
 constexpr int kOffset = 30;  // the placement translation t
-constexpr int kTurn = 33;    // placement rotation entries P(1,1), P(2,1), P(1,2), P(2,2)
+constexpr int kTurn =
+    33;  // placement rotation entries P(1,1), P(2,1), P(1,2), P(2,2), if kRotation is General
 constexpr int kCos = 37, kSin = 38;
-constexpr int kRotation = 39;  // detail::fixed_rotation of the link, as a number
+constexpr int kRotation = 39;  // detail::fixed_rotation of the link, in the first bytes
 constexpr int kSize = 40;
 }  // namespace row_layout
 
@@ -214,7 +215,7 @@ NTVARM_HOT_INLINE void x_turn_row_coefficients(const Model& model, Data& data, s
     const Pair r4 = both(r[4]), r5 = both(r[5]), r7 = both(r[7]), r8 = both(r[8]);
     const Pair c = both(data.joint_cos(kk)), s = both(data.joint_sin(kk));
     // x_turn_chain has checked the rest of fixed_rotation's conditions.
-    const Pair rotation = both(static_cast<double>(detail::quarter_turn_kind(r)));
+    const FixedRotation rotation = detail::quarter_turn_kind(r);
     // A (diagonal negated)
     e[0] = p11 + p22, e[1] = p01 + d2, e[2] = p02 - d1;
     e[3] = p01 - d2, e[4] = p00 + p22, e[5] = p12 + d0;
@@ -228,9 +229,11 @@ NTVARM_HOT_INLINE void x_turn_row_coefficients(const Model& model, Data& data, s
     b[15] = p12, b[17] = d2;
     e[kAcc] = a0, e[kAcc + 1] = a1, e[kAcc + 2] = a2;
     e[kOffset] = tx, e[kOffset + 1] = ty, e[kOffset + 2] = tz;
-    e[kTurn] = r4, e[kTurn + 1] = r5, e[kTurn + 2] = r7, e[kTurn + 3] = r8;
+    if (rotation == FixedRotation::General) {  // the only carry that reads them
+      e[kTurn] = r4, e[kTurn + 1] = r5, e[kTurn + 2] = r7, e[kTurn + 3] = r8;
+    }
     e[kCos] = c, e[kSin] = s;
-    e[kRotation] = rotation;
+    std::memcpy(e + kRotation, &rotation, sizeof rotation);
   }
 }
 
@@ -284,7 +287,9 @@ NTVARM_HOT_INLINE void carry(const Pair* e, AxisPair& u) {
 // carry<F> for link k's fixed rotation (one well-predicted branch per step: a model's links are the same
 // every call).
 NTVARM_HOT_INLINE void carry_through(const Pair* e, AxisPair& u) {
-  switch (static_cast<FixedRotation>(static_cast<int>(e[row_layout::kRotation][0]))) {
+  FixedRotation rotation;
+  std::memcpy(&rotation, e + row_layout::kRotation, sizeof rotation);
+  switch (rotation) {
     case FixedRotation::Identity:
       return carry<FixedRotation::Identity>(e, u);
     case FixedRotation::QuarterTurnX:
@@ -315,74 +320,107 @@ NTVARM_HOT_INLINE void rows_of(const Pair* e, const AxisPair& u, Store store) {
   store(9, b[15] * u.p - b[1] * u.q + b[17] * u.r);
 }
 
+// Entry c of joint k's own row in block k from link k's coefficients e: u = e_z, u_v = 0.
+NTVARM_HOT_INLINE double own_row(const Pair* e, int c) {
+  using namespace row_layout;
+  switch (c) {
+    case 0:
+    case 3:
+      return 0.0;
+    case 1:
+      return e[kAcc + 1][0];
+    case 2:
+      return -e[kAcc][0];
+    case 4:
+      return -e[kB + 8][0];
+    default:
+      return e[kB + 3 * (c - 4) + 2][0];
+  }
+}
+
+// The axes of the first step of a pair of rows (j, j + 1) in link j + 1's frame (coefficients e): lane 0 is
+// joint j's axis e_z carried through link j + 1, lane 1 joint j + 1's own axis e_z. carry<F> with
+// u = (e_z, 0), its zero terms dropped: the lever is -t x e_z = (-t_y, t_x, 0).
+NTVARM_HOT_INLINE AxisPair first_axes(const Pair* e) {
+  using namespace row_layout;
+  const Pair zero = both(0.0), one = both(1.0);
+  const Pair lx = -e[kOffset + 1], ly = e[kOffset], c = e[kCos], s = e[kSin];
+  AxisPair u;
+  FixedRotation rotation;
+  std::memcpy(&rotation, e + kRotation, sizeof rotation);
+  switch (rotation) {
+    case FixedRotation::Identity:  // R^T e_z = e_z
+      u = {zero, zero, one, c * lx + s * ly, c * ly - s * lx, zero};
+      break;
+    case FixedRotation::QuarterTurnX:  // P^T (x, y, z) = (x, z, -y)
+      u = {s, c, zero, c * lx, -(s * lx), -ly};
+      break;
+    case FixedRotation::MinusQuarterTurnX:  // P^T (x, y, z) = (x, -z, y)
+      u = {-s, -c, zero, c * lx, -(s * lx), ly};
+      break;
+    case FixedRotation::General: {  // x_turn_to_child
+      const Pair p11 = e[kTurn], p21 = e[kTurn + 1], p12 = e[kTurn + 2], p22 = e[kTurn + 3];
+      const Pair vy = p11 * ly;
+      u = {s * p21, c * p21, p22, c * lx + s * vy, c * vy - s * lx, p12 * ly};
+      break;
+    }
+  }
+  first_lane_only(u);
+  return u;
+}
+
+// Rows j and j + 1 of Y, column by column: zeros in the blocks k < j (joints j and j + 1 do not support link
+// k), then block j (joint j's own row; zero for joint j + 1), then the carried axes. With kLastRow (n odd,
+// j + 2 = n - 1) the last row too, one entry per column beside each pair: it has no carried axes, only
+// zeros and its own row in the last block.
+template <bool kLastRow>
+NTVARM_HOT_INLINE void x_turn_row_pair(const Pair* coefficients, std::size_t j, std::size_t n, double* y,
+                                       Eigen::Index rows) {
+  using namespace row_layout;
+  const Pair zero = both(0.0);
+  double* out = y + static_cast<Eigen::Index>(j);
+  const auto store = [&](Pair v, double last) {
+    std::memcpy(out, &v, sizeof v);
+    if constexpr (kLastRow) out[2] = last;
+    out += rows;
+  };
+  for (std::size_t k = 0; k < j; ++k) {
+    for (int c = 0; c < 10; ++c) store(zero, 0.0);
+  }
+  const Pair* e = coefficients + kSize * j;
+  for (int c = 0; c < 10; ++c) store(Pair{own_row(e, c), 0.0}, 0.0);
+  e = coefficients + kSize * (j + 1);
+  AxisPair u = first_axes(e);
+  rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
+  for (std::size_t k = j + 2; k < n; ++k) {
+    e = coefficients + kSize * k;
+    carry_through(e, u);
+    if (kLastRow && k + 1 == n) {
+      rows_of(e, u, [&](int c, Pair v) { store(v, own_row(e, c)); });
+    } else {
+      rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
+    }
+  }
+}
+
 // Y from the coefficients of every link (x_turn_row_coefficients). Kept out of line: inlined, it would
 // make GCC stop inlining the forward pass's helpers into regressor.
 #if defined(__GNUC__)
 [[gnu::noinline]]
 #endif
 void x_turn_regressor(const Model& model, Data& data) {
-  using namespace row_layout;
   const std::size_t n = model.dof();
   const Eigen::Index rows = data.Y.rows();
   const Pair* const coefficients = reinterpret_cast<const Pair*>(data.row_coefficients.data());
-  const Pair zero = both(0.0);
-  // The joint's own row in block j: u = e_z, u_v = 0.
-  const auto own_row = [&](const Pair* e, int c) {
-    switch (c) {
-      case 0:
-      case 3:
-        return 0.0;
-      case 1:
-        return e[kAcc + 1][0];
-      case 2:
-        return -e[kAcc][0];
-      case 4:
-        return -e[kB + 8][0];
-      default:
-        return e[kB + 3 * (c - 4) + 2][0];
-    }
-  };
-  // Rows j and j + 1, column by column: zeros in the blocks k < j (joints j and j + 1 do not support link
-  // k), then block j (joint j's own row; zero for joint j + 1), then the carried axes. With kLastRow (n odd,
-  // j + 2 = n - 1) the last row too, one entry per column beside each pair: it has no carried axes, only
-  // zeros and its own row in the last block.
-  const auto row_pair = [&]<bool kLastRow>(std::size_t j, std::bool_constant<kLastRow>)
-                            NTVARM_HOT_INLINE_LAMBDA {
-                              double* out = data.Y.data() + static_cast<Eigen::Index>(j);
-                              const auto store = [&](Pair v, double last) {
-                                std::memcpy(out, &v, sizeof v);
-                                if constexpr (kLastRow) out[2] = last;
-                                out += rows;
-                              };
-                              for (std::size_t k = 0; k < j; ++k) {
-                                for (int c = 0; c < 10; ++c) store(zero, 0.0);
-                              }
-                              const Pair* e = coefficients + kSize * j;
-                              for (int c = 0; c < 10; ++c) store(Pair{own_row(e, c), 0.0}, 0.0);
-                              // Lane 0: joint j's axis; lane 1: joint j + 1's, which starts in link j + 1.
-                              AxisPair u{zero, zero, both(1.0), zero, zero, zero};
-                              e = coefficients + kSize * (j + 1);
-                              carry_through(e, u);
-                              first_lane_only(u);
-                              rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
-                              for (std::size_t k = j + 2; k < n; ++k) {
-                                e = coefficients + kSize * k;
-                                carry_through(e, u);
-                                if (kLastRow && k + 1 == n) {
-                                  rows_of(e, u, [&](int c, Pair v) { store(v, own_row(e, c)); });
-                                } else {
-                                  rows_of(e, u, [&](int, Pair v) { store(v, 0.0); });
-                                }
-                              }
-                            };
+  double* const y = data.Y.data();
   std::size_t j = 0;
-  for (; j + 3 < n; j += 2) row_pair(j, std::false_type{});
+  for (; j + 3 < n; j += 2) x_turn_row_pair<false>(coefficients, j, n, y, rows);
   if (j + 3 == n) {
-    row_pair(j, std::true_type{});
+    x_turn_row_pair<true>(coefficients, j, n, y, rows);
   } else if (j + 2 == n) {
-    row_pair(j, std::false_type{});
+    x_turn_row_pair<false>(coefficients, j, n, y, rows);
   } else if (n == 1) {
-    double* out = data.Y.data();
+    double* out = y;
     for (int c = 0; c < 10; ++c, out += rows) *out = own_row(coefficients, c);
   }
 }
