@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <thread>
@@ -53,16 +54,25 @@ double median(std::vector<double> v) {
 
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
 
-// Runs `callgrind_control ARG PID` and waits for it: zeroing or dumping a node's counters.
-void callgrind_control(const std::string& arg, pid_t pid, const std::string& log) {
+// Runs `callgrind_control ARG PID` and waits for it: zeroing or dumping a node's counters. Returns false when
+// the node ended first (`ended`): a controller or an estimator stops by itself at the run's end, maybe while
+// it is asked for its dump, and then answers nothing; its exit dump is all there is.
+bool callgrind_control(const std::string& arg, pid_t pid, const std::string& log,
+                       const std::function<bool()>& ended) {
   launch::ChildProcess c("/usr/bin/callgrind_control", {arg, std::to_string(pid)});
   const auto give_up = Clock::now() + std::chrono::seconds(60);
   std::ofstream out(log, std::ios::app);
   while (Clock::now() < give_up) {
     for (const std::string& line : c.read_lines()) out << line << '\n';
     if (const auto e = c.poll_exit()) {
-      if (!e->success()) throw std::runtime_error("callgrind_control " + arg + " failed: " + e->describe());
-      return;
+      if (e->success()) return true;
+      if (ended()) return false;
+      throw std::runtime_error("callgrind_control " + arg + " failed: " + e->describe());
+    }
+    if (ended()) {
+      c.send(SIGKILL);
+      out << "callgrind_control " << arg << ' ' << pid << ": the node ended first\n";
+      return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -101,7 +111,9 @@ struct RunResult {
   std::map<std::string, double> cpu_us_per_step;
   std::map<std::string, double> voluntary_switches_per_step;  // its threads blocked (waited) this often
   std::map<std::string, double> instructions_per_step;        // --callgrind only
-  json plant;                                                 // the plant's summary
+  std::vector<std::string>
+      instructions_include_exit;  // nodes that ended before their dump: theirs is the exit's
+  json plant;                     // the plant's summary
   json delivery;
   std::string plant_csv;
 };
@@ -179,7 +191,9 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
   };
   if (callgrind) {
     for (auto& n : procs.nodes())
-      callgrind_control("-z", n->process.pid(), dir + "/logs/callgrind_control.log");
+      if (!callgrind_control("-z", n->process.pid(), dir + "/logs/callgrind_control.log",
+                             [&] { return n->process.poll_exit().has_value(); }))
+        fail("node '" + n->name + "' ended before its run");
   }
   const auto switches_now = [&] {
     std::map<std::string, double> t;
@@ -204,7 +218,8 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
           if (callgrind) {
             for (auto& n : procs.nodes())
               if (n->name != "plant")
-                callgrind_control("-d", n->process.pid(), dir + "/logs/callgrind_control.log");
+                callgrind_control("-d", n->process.pid(), dir + "/logs/callgrind_control.log",
+                                  [&] { return n->process.poll_exit().has_value(); });
           }
         }
         return plant.exit.has_value();
@@ -244,9 +259,13 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
   }
   if (callgrind) {
     // The dump made at FINISHED is the file's first part ("<file>.1"); the one at the exit ("<file>") is the
-    // rest, and for the plant all of it (its run's end and its exit: DDS's teardown, the summary).
+    // rest, and for the plant, or a node that ended before it was dumped, all of it (its run's end and its
+    // exit: DDS's teardown, the summary).
     for (auto& n : procs.nodes()) {
-      const std::string part = files.path("callgrind." + n->name + (n->name == "plant" ? "" : ".1"));
+      const std::string whole = files.path("callgrind." + n->name);
+      const bool at_exit = n->name == "plant" || !fs::exists(whole + ".1");
+      const std::string part = at_exit ? whole : whole + ".1";
+      if (at_exit && n->name != "plant") r.instructions_include_exit.push_back(n->name);
       r.instructions_per_step[n->name] = callgrind_total(part) / static_cast<double>(r.steps);
     }
   }
@@ -358,6 +377,8 @@ json run_full_lockstep(const FullLockstepOptions& o) {
       cg[label] = {{"steps", r.steps},
                    {"instructions_per_step", per_node},
                    {"instructions_per_step_total", std::round(total)},
+                   // These nodes ended before their dump at FINISHED: their count includes their exit.
+                   {"instructions_include_exit", r.instructions_include_exit},
                    {"missed_periods", r.plant.value("missed_periods", -1)},
                    {"recorded_equals_published", r.delivery.value("complete", false)}};
     }

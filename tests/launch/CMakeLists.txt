@@ -23,3 +23,14 @@ ntvarm_add_test(test_launch_run launch
 target_compile_definitions(test_launch_run PRIVATE NTVARM_SCENARIOS_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 target_include_directories(test_launch_run PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 add_dependencies(test_launch_run ntv plant_node controller_node estimator_node recorder wire_node)
+
+# bench/launch_ab.py (each build's own `ntv launch`, interleaved), on one build under two labels.
+# Debian's interpreter, whose pytest install-deps installs (python/CMakeLists.txt picks the same).
+set(NTVARM_LAUNCH_AB_PYTHON ${NTVARM_PYTHON_EXECUTABLE})
+if(NOT NTVARM_LAUNCH_AB_PYTHON)
+  set(NTVARM_LAUNCH_AB_PYTHON /usr/bin/python3)
+endif()
+add_test(NAME launch_ab COMMAND ${NTVARM_LAUNCH_AB_PYTHON} -m pytest -q -p no:cacheprovider
+                                ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_ab.py)
+set_tests_properties(launch_ab PROPERTIES LABELS launch TIMEOUT 300
+                     ENVIRONMENT "NTVARM_BUILD_DIR=${CMAKE_BINARY_DIR}")
