@@ -273,6 +273,11 @@ int main(int argc, char** argv) {
       "--build-cpus", build_cpus,
       "--full-lockstep: LABEL=CPU[,CPU...]: the CPUs that build's nodes start on (repeatable; default: "
       "any); the same BIN_DIR under two labels compares placements");
+  std::vector<std::string> build_nice;
+  app.add_option(
+      "--build-nice", build_nice,
+      "--full-lockstep: LABEL=N: that build's scenario sets background_nice N (repeatable; default: "
+      "the scenario's default); N=0 starts every node as a launcher without the setting did");
   app.add_option("--full-steps", lockstep_options.steps, "--full-lockstep: steps per run")
       ->capture_default_str();
   app.add_option("--full-reps", lockstep_options.reps, "--full-lockstep: runs per build")
@@ -373,6 +378,23 @@ int main(int argc, char** argv) {
           cpus.push_back(n);
         }
         if (cpus.empty()) throw std::invalid_argument("--build-cpus: no CPU given: " + b);
+      }
+      for (const std::string& b : build_nice) {
+        const auto eq = b.find('=');
+        const std::string label = eq == std::string::npos ? "" : b.substr(0, eq);
+        const bool known = std::any_of(lockstep_options.builds.begin(), lockstep_options.builds.end(),
+                                       [&](const auto& build) { return build.first == label; });
+        if (!known) throw std::invalid_argument("--build-nice wants LABEL=N of a --build: " + b);
+        std::size_t used = 0;
+        int n = -1;
+        try {
+          n = std::stoi(b.substr(eq + 1), &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != b.size() - eq - 1 || n < 0 || n > 19)
+          throw std::invalid_argument("--build-nice: N must be 0..19: " + b);
+        lockstep_options.build_nice[label] = n;
       }
       lockstep_options.dir = dir + "/full_lockstep";
       lockstep_options.domain = domain;

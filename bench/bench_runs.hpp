@@ -44,6 +44,8 @@ struct FullLockstepOptions {
   // The CPUs a build's nodes start on (by label; none: the CPUs this process may use), so that a placement
   // is compared side by side like a build.
   std::map<std::string, std::vector<int>> build_cpus;
+  // The background_nice of a build's scenario (by label; none: the scenario's default).
+  std::map<std::string, int> build_nice;
   std::string dir;
   std::uint32_t domain = 0;
   std::uint64_t steps = 5000;  // per timed run

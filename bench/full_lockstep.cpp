@@ -35,7 +35,8 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kDt = 0.001;
 
-std::string scenario_text(std::uint64_t steps) {
+// `nice`: the scenario's background_nice (none: its default).
+std::string scenario_text(std::uint64_t steps, std::optional<int> nice) {
   return "name: bench_full_lockstep\n"
          "robot: thesis2link\n"
          "dt: " +
@@ -43,7 +44,8 @@ std::string scenario_text(std::uint64_t steps) {
          "\n"
          "mode: lockstep\n"
          "seed: 1\n" +
-         full_loop_sections() + "wire: {}\n";
+         (nice ? "background_nice: " + std::to_string(*nice) + "\n" : std::string()) + full_loop_sections() +
+         "wire: {}\n";
 }
 
 double median(std::vector<double> v) {
@@ -119,12 +121,12 @@ struct RunResult {
 };
 
 RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, const std::vector<int>& cpus,
-                   const std::string& dir, bool callgrind) {
+                   std::optional<int> nice, const std::string& dir, bool callgrind) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::uint64_t steps = callgrind ? o.callgrind_steps : o.steps;
   const launch::Scenario scenario =
-      launch::parse_scenario(YAML::Load(scenario_text(steps)), "<bench_loop --full-lockstep>", dir);
+      launch::parse_scenario(YAML::Load(scenario_text(steps, nice)), "<bench_loop --full-lockstep>", dir);
   const launch::RunFiles files{fs::absolute(dir).string(), "bench-" + std::to_string(getpid())};
   launch::write_node_files(scenario, files);
   std::vector<launch::NodeSpec> specs = launch::node_set(scenario, files, bin_dir, o.domain);
@@ -167,10 +169,10 @@ RunResult run_once(const FullLockstepOptions& o, const std::string& bin_dir, con
             node.exit)
           fail("node '" + name + "' was not ready");
       }
-      procs.start(spec.name, program, args, cpus);
+      procs.start(spec.name, program, args, cpus, spec.nice);
       break;
     }
-    procs.start(spec.name, program, args, cpus);
+    procs.start(spec.name, program, args, cpus, spec.nice);
     started.push_back(spec.name);
   }
   NodeProcesses::Node& plant = procs.node("plant");
@@ -286,6 +288,11 @@ bool same_file(const std::string& a, const std::string& b) {
   return x && y && !sx.empty() && sx == sy;
 }
 
+std::optional<int> nice_of(const FullLockstepOptions& o, const std::string& label) {
+  const auto it = o.build_nice.find(label);
+  return it == o.build_nice.end() ? std::nullopt : std::optional<int>(it->second);
+}
+
 std::vector<int> cpus_of(const FullLockstepOptions& o, const std::string& label) {
   const auto it = o.build_cpus.find(label);
   return it == o.build_cpus.end() ? std::vector<int>{} : it->second;
@@ -301,8 +308,8 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     for (std::size_t i = 0; i < builds; ++i) {
       const std::size_t b = rep % 2 == 0 ? i : builds - 1 - i;
       const auto& [label, bin] = o.builds[b];
-      runs[b].push_back(
-          run_once(o, bin, cpus_of(o, label), o.dir + "/" + label + "_" + std::to_string(rep), false));
+      runs[b].push_back(run_once(o, bin, cpus_of(o, label), nice_of(o, label),
+                                 o.dir + "/" + label + "_" + std::to_string(rep), false));
     }
   }
   json out{{"steps_per_run", o.steps}, {"repetitions", o.reps}, {"builds", json::object()}};
@@ -339,14 +346,16 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     }
     json switches_median = json::object();
     for (const auto& [name, v] : switches) switches_median[name] = round_to(median(v), 0.01);
-    out["builds"][label] = {{"bin_dir", bin},
-                            {"cpus", cpus_of(o, label)},
-                            {"steps_per_s_median", round_to(median(rates), 0.1)},
-                            {"cpu_us_per_step_median", cpu_median},
-                            {"cpu_us_per_step_total", round_to(cpu_total, 0.1)},
-                            {"voluntary_switches_per_step_median", switches_median},
-                            {"recorded_equals_published", delivered},
-                            {"runs", per_run}};
+    out["builds"][label] = {
+        {"bin_dir", bin},
+        {"cpus", cpus_of(o, label)},
+        {"background_nice", nice_of(o, label) ? json(*nice_of(o, label)) : json("default")},
+        {"steps_per_s_median", round_to(median(rates), 0.1)},
+        {"cpu_us_per_step_median", cpu_median},
+        {"cpu_us_per_step_total", round_to(cpu_total, 0.1)},
+        {"voluntary_switches_per_step_median", switches_median},
+        {"recorded_equals_published", delivered},
+        {"runs", per_run}};
   }
   // Lockstep is a function of the scenario: every run of every build writes the same plant.csv.
   bool identical = true;
@@ -367,7 +376,8 @@ json run_full_lockstep(const FullLockstepOptions& o) {
     json cg = json::object();
     for (std::size_t b = 0; b < builds; ++b) {
       const auto& [label, bin] = o.builds[b];
-      const RunResult r = run_once(o, bin, cpus_of(o, label), o.dir + "/" + label + "_callgrind", true);
+      const RunResult r =
+          run_once(o, bin, cpus_of(o, label), nice_of(o, label), o.dir + "/" + label + "_callgrind", true);
       json per_node = json::object();
       double total = 0.0;
       for (const auto& [name, n] : r.instructions_per_step) {

@@ -208,10 +208,10 @@ json run_full_node_set(const FullNodeSetOptions& o) {
         if (!ready) fail("node '" + s->name + "' was not ready after 30 s");
         if (const std::string e = ended_early(); !e.empty()) fail(e);
       }
-      procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
+      procs.start(spec.name, spec.program, spec.args, spec.start_cpus, spec.nice);
       break;
     }
-    NodeProcesses::Node& node = procs.start(spec.name, spec.program, spec.args, spec.start_cpus);
+    NodeProcesses::Node& node = procs.start(spec.name, spec.program, spec.args, spec.start_cpus, spec.nice);
     started.push_back(&spec);
     if (spec.role == launch::NodeRole::viz) {
       if (!procs.pump_until([&] { return node.lines > 0 || node.exit.has_value(); },

@@ -41,11 +41,11 @@ class NodeProcesses {
   }
 
   /// Starts a node. `cpus` (empty: the CPUs this process may use) is the affinity it starts with, which a
-  /// node without a --cpu option of its own keeps.
+  /// node without a --cpu option of its own keeps; `nice` the levels it starts below this process.
   Node& start(const std::string& name, const std::string& program, const std::vector<std::string>& args,
-              const std::vector<int>& cpus = {}) {
-    auto node =
-        std::make_unique<Node>(Node{name, launch::ChildProcess(program, args, {}, cpus), {}, 0, {}, {}});
+              const std::vector<int>& cpus = {}, int nice = 0) {
+    auto node = std::make_unique<Node>(
+        Node{name, launch::ChildProcess(program, args, {}, cpus, nice), {}, 0, {}, {}});
     node->log.open(log_dir_ + "/" + name + ".log");
     nodes_.push_back(std::move(node));
     return *nodes_.back();

@@ -22,7 +22,11 @@ std::string ExitStatus::describe() const {
 }
 
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
-                           const std::vector<std::string>& extra_env, const std::vector<int>& cpus) {
+                           const std::vector<std::string>& extra_env, const std::vector<int>& cpus,
+                           int nice) {
+  if (nice < 0 || nice > 19)
+    throw std::invalid_argument("cannot start " + program + " at nice +" + std::to_string(nice) +
+                                ": a child's nice increment is 0..19");
   if (::access(program.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + program + ": " + std::strerror(errno));
   cpu_set_t allowed, affinity;
@@ -71,6 +75,9 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
     ::dup2(pipe_fds[1], 1);
     ::dup2(pipe_fds[1], 2);
     if (!cpus.empty() && ::sched_setaffinity(0, sizeof affinity, &affinity) != 0) ::_exit(126);
+    // nice() returns the new value, which may be -1: only errno tells a failure.
+    errno = 0;
+    if (nice != 0 && ::nice(nice) == -1 && errno != 0) ::_exit(126);
     ::execve(program.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }

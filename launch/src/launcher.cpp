@@ -234,7 +234,7 @@ class NodeSetRun {
         running_.push_back(
             RunningNode{spec,
                         std::make_unique<ChildProcess>(spec.program, spec.args, std::vector<std::string>{},
-                                                       spec.start_cpus),
+                                                       spec.start_cpus, spec.nice),
                         std::ofstream(), std::nullopt, false, spec.name, 0, std::nullopt, std::nullopt});
       } catch (const std::exception& e) {
         return "node '" + spec.name + "' could not start: " + e.what();
@@ -373,8 +373,8 @@ class NodeSetRun {
     print("launch: " + died + " at t = " + number(sim_time_) + " s; restarting it (restart " +
           std::to_string(n.restarts) + " of " + std::to_string(s_.supervise.max_restarts) + ")");
     try {
-      n.process =
-          std::make_unique<ChildProcess>(n.spec.program, args, std::vector<std::string>{}, n.spec.start_cpus);
+      n.process = std::make_unique<ChildProcess>(n.spec.program, args, std::vector<std::string>{},
+                                                 n.spec.start_cpus, n.spec.nice);
     } catch (const std::exception& e) {
       return died + " and could not be restarted: " + e.what();
     }

@@ -64,6 +64,14 @@ const char* role_name(NodeRole role) {
   return "?";
 }
 
+// Measured on the 2-vCPU testbed (docs/results/perf-loop-2026-12-22.md): at the loop's level each of
+// their samples wakes them and preempts the next hop (about 3 switches per step for the recorder); a few
+// levels lower they wait for a gap in the loop and take what arrived in one go (0.1-0.4 per step), and the
+// whole set needs a third less CPU per step. They still get their CPU share when the loop waits for them.
+bool is_background(NodeRole role) {
+  return role == NodeRole::estimator || role == NodeRole::recorder || role == NodeRole::viz;
+}
+
 std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const std::string& bin_dir,
                                std::uint32_t domain, const std::vector<int>& cpus) {
   std::vector<NodeSpec> nodes;
@@ -105,6 +113,7 @@ std::vector<NodeSpec> node_set(const Scenario& s, const RunFiles& files, const s
   const std::map<NodeRole, Placement> plan = scenario_placement(s, cpus);
   for (NodeSpec& n : nodes) {
     if (const Placement* p = placement_of(plan, n.role)) n.start_cpus = p->start_cpus;
+    if (is_background(n.role)) n.nice = s.background_nice;
   }
   return nodes;
 }

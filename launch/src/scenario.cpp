@@ -227,6 +227,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source, const
   s.seed = settings.seed;
   if (settings.domain >= 0) s.domain = static_cast<std::uint32_t>(settings.domain);
   s.loopback = settings.loopback;
+  s.background_nice = static_cast<int>(settings.background_nice);
   s.transient = settings.transient;
   if (s.transient >= s.duration) f.fail(root["transient"], "transient", "must be in [0, duration)");
   if (const YAML::Node security = root["security"]) {

@@ -3,6 +3,7 @@ find_package(nlohmann_json REQUIRED)
 ntvarm_add_test(test_launch_config launch
   SOURCES test_scenario.cpp test_scenario_overrides.cpp test_node_set.cpp test_run_metrics.cpp
           test_delivery.cpp test_placement.cpp test_recording_contents.cpp test_scenario_checks.cpp
+          test_child_process.cpp
           test_run_verdict.cpp
   LIBS ntvarm_launch ntvarm_mcap ntvarm_transport
   TIMEOUT 60)

@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
 
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -180,6 +184,48 @@ TEST(Launch, InterruptStopsEveryNode) {
   // The recorder was stopped, not killed: its file is complete and readable.
   EXPECT_NE(s["nodes"]["recorder"]["exit"].get<std::string>().find("exit status 0"), std::string::npos)
       << s.dump(1);
+}
+
+// The nice value of every process on the domain, by its program's name ("plant_node", "recorder", ...).
+std::map<std::string, int> nice_by_program(const std::string& d) {
+  std::map<std::string, int> nice;
+  FILE* p = ::popen("ps -eo ni=,args=", "r");
+  if (p == nullptr) return nice;
+  char line[4096];
+  const std::string tag = "--domain " + d;
+  while (std::fgets(line, sizeof line, p) != nullptr) {
+    const std::string l(line);
+    const auto at = l.find(tag);
+    if (at == std::string::npos || (l.size() > at + tag.size() && std::isdigit(l[at + tag.size()]))) continue;
+    int ni = 0;
+    char program[1024] = {};
+    if (std::sscanf(line, "%d %1023s", &ni, program) != 2) continue;
+    nice[fs::path(program).filename().string()] = ni;
+  }
+  ::pclose(p);
+  return nice;
+}
+
+// The launcher starts the estimator and the recorder background_nice (default 10) levels below itself and
+// the loop's nodes at its own level (docs/results/perf-loop-2026-12-22.md: the set needs less CPU per step).
+TEST(Launch, TheNodesOutsideTheLoopRunBelowIt) {
+  const std::string dir = run_dir("nice"), d = domain(45);
+  ChildProcess launch(
+      "bin/ntv", {"launch", kScenario, "--set", "duration=600", "--set", "estimator={}", "--set", "wire={}",
+                  "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
+  ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
+  const std::map<std::string, int> nice = nice_by_program(d);
+  launch.kill(SIGINT);
+  EXPECT_EQ(launch.wait_for(std::chrono::seconds(30)), 1);
+  errno = 0;
+  const int own = ::getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  const int below = std::min(own + 10, 19);  // the kernel caps a nice value at 19
+  const std::map<std::string, int> expected{
+      {"ntv", own},       {"plant_node", own},       {"controller_node", own},
+      {"wire_node", own}, {"estimator_node", below}, {"recorder", below}};
+  EXPECT_EQ(nice, expected) << "own nice " << own;
+  EXPECT_EQ(processes_on_domain(d), 0);
 }
 
 }  // namespace

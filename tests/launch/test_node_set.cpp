@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "ntvarm/launch/fault_steps.hpp"
 #include "ntvarm/launch/node_set.hpp"
@@ -242,6 +243,24 @@ TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
   EXPECT_EQ(wire_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
   EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_priority"].as<int>(), 0);
   EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_cpu"].as<int>(), -1);
+}
+
+// The nodes outside the loop start background_nice levels below the launcher (default 10), the loop's
+// nodes at its level; 0 starts every node at the launcher's level.
+TEST(NodeSet, TheNodesOutsideTheLoopStartBelowIt) {
+  const std::string full = "estimator: {}\nrecorder: {}\nwire: {}\nviz: {port: 0}\n";
+  const std::map<NodeRole, int> expected{{NodeRole::estimator, 10}, {NodeRole::recorder, 10},
+                                         {NodeRole::viz, 10},       {NodeRole::wire, 0},
+                                         {NodeRole::controller, 0}, {NodeRole::plant, 0}};
+  const auto by_default = node_set(parse(full), kRun, "/b", 3);
+  ASSERT_EQ(by_default.size(), expected.size());
+  for (const NodeSpec& n : by_default) EXPECT_EQ(n.nice, expected.at(n.role)) << n.name;
+  for (const NodeSpec& n : node_set(parse(full + "background_nice: 19\n"), kRun, "/b", 3))
+    EXPECT_EQ(n.nice, expected.at(n.role) == 0 ? 0 : 19) << n.name;
+  for (const NodeSpec& n : node_set(parse(full + "background_nice: 0\n"), kRun, "/b", 3))
+    EXPECT_EQ(n.nice, 0) << n.name;
+  EXPECT_THROW(parse(full + "background_nice: 20\n"), std::invalid_argument);
+  EXPECT_THROW(parse(full + "background_nice: -1\n"), std::invalid_argument);
 }
 
 // Lockstep faults: the plant is told to pause at each fault's step (the first step k with k dt >= at) and at

@@ -22,9 +22,10 @@ class ChildProcess {
   /// Starts `program` with `args`; throws std::runtime_error when it cannot be started. The child gets its
   /// own process group, so a Ctrl-C at the terminal reaches only the launcher, which stops the children in
   /// order. `cpus` (empty: the launcher's) is the CPU affinity it starts with; a CPU this process may not
-  /// use is an error.
+  /// use is an error. `nice` (0..19) is added to the launcher's nice value for the child.
   ChildProcess(const std::string& program, const std::vector<std::string>& args,
-               const std::vector<std::string>& extra_env = {}, const std::vector<int>& cpus = {});
+               const std::vector<std::string>& extra_env = {}, const std::vector<int>& cpus = {},
+               int nice = 0);
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   ChildProcess(ChildProcess&& other) noexcept;

@@ -26,6 +26,8 @@ struct NodeSpec {
   // the node takes everything on its command line). A restart starts it again on the same file with
   // --restart N.
   std::string config_file;
+  // Nice levels it starts below the launcher: the scenario's background_nice for the nodes outside the loop.
+  int nice = 0;
 };
 
 // Where a run's files go (all inside one folder).
@@ -61,5 +63,8 @@ YAML::Node wire_file(const Scenario& scenario, const RunFiles& files, const std:
 YAML::Node viz_file(const Scenario& scenario, const RunFiles& files);
 
 const char* role_name(NodeRole role);
+/// Whether a role is outside the loop's path: the estimator (its estimates are awaited only every
+/// `estimator.every` steps), the recorder and the viewer. These start background_nice levels lower.
+bool is_background(NodeRole role);
 
 }  // namespace ntvarm::launch
