@@ -357,43 +357,41 @@ int main(int argc, char** argv) {
         lockstep_options.builds.emplace_back(b.substr(0, eq), b.substr(eq + 1));
       }
       if (lockstep_options.builds.empty()) lockstep_options.builds.emplace_back("this", bin);
-      for (const std::string& b : build_cpus) {
+      // LABEL=VALUE of a --build: the label and the value, or an error naming the option and its form.
+      const auto split_known = [&](const std::string& b, const std::string& option, const std::string& form) {
         const auto eq = b.find('=');
         const std::string label = eq == std::string::npos ? "" : b.substr(0, eq);
         const bool known = std::any_of(lockstep_options.builds.begin(), lockstep_options.builds.end(),
                                        [&](const auto& build) { return build.first == label; });
-        if (!known) throw std::invalid_argument("--build-cpus wants LABEL=CPU[,CPU...] of a --build: " + b);
+        if (!known) throw std::invalid_argument(option + " wants LABEL=" + form + " of a --build: " + b);
+        return std::pair<std::string, std::string>(label, b.substr(eq + 1));
+      };
+      // A whole non-negative integer, or -1.
+      const auto whole_number = [](const std::string& text) {
+        std::size_t used = 0;
+        int n = -1;
+        try {
+          n = std::stoi(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        return used == 0 || used != text.size() || n < 0 ? -1 : n;
+      };
+      for (const std::string& b : build_cpus) {
+        const auto [label, list_text] = split_known(b, "--build-cpus", "CPU[,CPU...]");
         std::vector<int>& cpus = lockstep_options.build_cpus[label];
-        std::stringstream list(b.substr(eq + 1));
+        std::stringstream list(list_text);
         for (std::string cpu; std::getline(list, cpu, ',');) {
-          std::size_t used = 0;
-          int n = -1;
-          try {
-            n = std::stoi(cpu, &used);
-          } catch (const std::exception&) {
-            used = 0;
-          }
-          if (used != cpu.size() || n < 0)
-            throw std::invalid_argument("--build-cpus: not a CPU number: " + cpu);
+          const int n = whole_number(cpu);
+          if (n < 0) throw std::invalid_argument("--build-cpus: not a CPU number: " + cpu);
           cpus.push_back(n);
         }
         if (cpus.empty()) throw std::invalid_argument("--build-cpus: no CPU given: " + b);
       }
       for (const std::string& b : build_nice) {
-        const auto eq = b.find('=');
-        const std::string label = eq == std::string::npos ? "" : b.substr(0, eq);
-        const bool known = std::any_of(lockstep_options.builds.begin(), lockstep_options.builds.end(),
-                                       [&](const auto& build) { return build.first == label; });
-        if (!known) throw std::invalid_argument("--build-nice wants LABEL=N of a --build: " + b);
-        std::size_t used = 0;
-        int n = -1;
-        try {
-          n = std::stoi(b.substr(eq + 1), &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != b.size() - eq - 1 || n < 0 || n > 19)
-          throw std::invalid_argument("--build-nice: N must be 0..19: " + b);
+        const auto [label, value] = split_known(b, "--build-nice", "N");
+        const int n = whole_number(value);
+        if (n < 0 || n > 19) throw std::invalid_argument("--build-nice: N must be 0..19: " + b);
         lockstep_options.build_nice[label] = n;
       }
       lockstep_options.dir = dir + "/full_lockstep";
