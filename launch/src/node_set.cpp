@@ -64,10 +64,10 @@ const char* role_name(NodeRole role) {
   return "?";
 }
 
-// Measured on the 2-vCPU testbed (docs/results/perf-loop-2026-12-22.md): at the loop's level each of
-// their samples wakes them and preempts the next hop (about 3 switches per step for the recorder); a few
-// levels lower they wait for a gap in the loop and take what arrived in one go (0.1-0.4 per step), and the
-// whole set needs a third less CPU per step. They still get their CPU share when the loop waits for them.
+// At the loop's level each of their samples wakes them and preempts the next hop (about 3 switches per step
+// for the recorder); some levels lower they take what arrived in one go. That wins only while the machine
+// has CPU to spare: beside CPU-bound work at the launcher's level they get little, and the estimator, which
+// the controller awaits every `every` steps, stalls the loop (docs/results/perf-loop-2026-12-22.md).
 bool is_background(NodeRole role) {
   return role == NodeRole::estimator || role == NodeRole::recorder || role == NodeRole::viz;
 }

@@ -206,13 +206,13 @@ std::map<std::string, int> nice_by_program(const std::string& d) {
   return nice;
 }
 
-// The launcher starts the estimator and the recorder background_nice (default 10) levels below itself and
-// the loop's nodes at its own level (docs/results/perf-loop-2026-12-22.md: the set needs less CPU per step).
+// With background_nice the launcher starts the estimator and the recorder that many levels below itself and
+// the loop's nodes at its own level.
 TEST(Launch, TheNodesOutsideTheLoopRunBelowIt) {
   const std::string dir = run_dir("nice"), d = domain(45);
   ChildProcess launch(
       "bin/ntv", {"launch", kScenario, "--set", "duration=600", "--set", "estimator={}", "--set", "wire={}",
-                  "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
+                  "--set", "background_nice=10", "--run-dir", dir, "--domain", d, "--no-plot", "--quiet"});
   ASSERT_TRUE(wait_for_file_text(dir + "/logs/plant.log", "mode", std::chrono::seconds(30)));
   const std::map<std::string, int> nice = nice_by_program(d);
   launch.kill(SIGINT);

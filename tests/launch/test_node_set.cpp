@@ -245,20 +245,21 @@ TEST(NodeSet, SchedulingPlacesTheRealtimeNodeSet) {
   EXPECT_EQ(controller_file(unscheduled, kRun, cpus)["realtime_cpu"].as<int>(), -1);
 }
 
-// The nodes outside the loop start background_nice levels below the launcher (default 10), the loop's
-// nodes at its level; 0 starts every node at the launcher's level.
+// With background_nice the nodes outside the loop start that many levels below the launcher, the loop's
+// nodes at its level; by default (0) every node starts at the launcher's level.
 TEST(NodeSet, TheNodesOutsideTheLoopStartBelowIt) {
   const std::string full = "estimator: {}\nrecorder: {}\nwire: {}\nviz: {port: 0}\n";
-  const std::map<NodeRole, int> expected{{NodeRole::estimator, 10}, {NodeRole::recorder, 10},
-                                         {NodeRole::viz, 10},       {NodeRole::wire, 0},
-                                         {NodeRole::controller, 0}, {NodeRole::plant, 0}};
+  const std::map<NodeRole, bool> background{{NodeRole::estimator, true},   {NodeRole::recorder, true},
+                                            {NodeRole::viz, true},         {NodeRole::wire, false},
+                                            {NodeRole::controller, false}, {NodeRole::plant, false}};
   const auto by_default = node_set(parse(full), kRun, "/b", 3);
-  ASSERT_EQ(by_default.size(), expected.size());
-  for (const NodeSpec& n : by_default) EXPECT_EQ(n.nice, expected.at(n.role)) << n.name;
-  for (const NodeSpec& n : node_set(parse(full + "background_nice: 19\n"), kRun, "/b", 3))
-    EXPECT_EQ(n.nice, expected.at(n.role) == 0 ? 0 : 19) << n.name;
-  for (const NodeSpec& n : node_set(parse(full + "background_nice: 0\n"), kRun, "/b", 3))
-    EXPECT_EQ(n.nice, 0) << n.name;
+  ASSERT_EQ(by_default.size(), background.size());
+  for (const NodeSpec& n : by_default) EXPECT_EQ(n.nice, 0) << n.name;
+  for (const int level : {10, 19}) {
+    for (const NodeSpec& n :
+         node_set(parse(full + "background_nice: " + std::to_string(level) + "\n"), kRun, "/b", 3))
+      EXPECT_EQ(n.nice, background.at(n.role) ? level : 0) << n.name;
+  }
   EXPECT_THROW(parse(full + "background_nice: 20\n"), std::invalid_argument);
   EXPECT_THROW(parse(full + "background_nice: -1\n"), std::invalid_argument);
 }

@@ -116,7 +116,7 @@ struct Scenario {
   std::uint64_t seed = 1;
   std::optional<std::uint32_t> domain;
   bool loopback = true;
-  int background_nice = 10;  // added to the launcher's nice for the estimator, the recorder and the viewer
+  int background_nice = 0;  // added to the launcher's nice for the estimator, the recorder and the viewer
   double transient = 0.0;
   std::string initial_controller_state;  // absolute path, empty: none
   std::string security_dir;              // absolute path of the DDS Security folder, empty: off

@@ -19,7 +19,7 @@ struct ScenarioSettings {
   std::uint64_t seed = 1;
   std::int64_t domain = -1;
   bool loopback = true;
-  std::uint64_t background_nice = 10;
+  std::uint64_t background_nice = 0;
   double transient = 0.0;
   std::string security;
   std::string initial_controller_state;
@@ -55,9 +55,9 @@ struct ScenarioSettings {
     a->Visit(
         NTVARM_FIELD(loopback).doc("loopback-only DDS (false: Cyclone's defaults, for runs across hosts)"));
     a->Visit(NTVARM_FIELD(background_nice)
-                 .doc("nice levels the nodes outside the loop (estimator, recorder, viewer) run below the "
-                      "loop's: they take their samples in batches instead of preempting the loop on each "
-                      "one (docs/results/perf-loop-2026-12-22.md); 0: at the loop's level")
+                 .doc("nice levels the nodes outside the loop (estimator, recorder, viewer) start below the "
+                      "launcher and the loop's nodes: faster on a machine with CPU to spare, much slower "
+                      "beside other CPU-bound work (docs/results/perf-loop-2026-12-22.md)")
                  .max(19));
     a->Visit(NTVARM_FIELD(transient)
                  .doc("the metrics skip t < transient; must be < duration")
