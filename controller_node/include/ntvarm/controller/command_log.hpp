@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "ntvarm/node/csv_line.hpp"
+
 namespace ntvarm::controller {
 
 class CommandLog {
@@ -21,7 +23,7 @@ class CommandLog {
  private:
   std::ofstream out_;
   std::size_t dof_;
-  std::string line_;  // reused: no allocation per line
+  node::CsvLine line_{17};  // %.17g: every double read back exactly
 };
 
 }  // namespace ntvarm::controller

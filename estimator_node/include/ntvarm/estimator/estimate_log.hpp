@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "ntvarm/node/csv_line.hpp"
+
 namespace ntvarm::estimator {
 
 class EstimateLog {
@@ -20,7 +22,7 @@ class EstimateLog {
 
  private:
   std::ofstream out_;
-  std::string line_;  // reused: no allocation per line
+  node::CsvLine line_{12};  // reused: no allocation per line
 };
 
 }  // namespace ntvarm::estimator

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "ntvarm/plant/csv_line.hpp"
+#include "ntvarm/node/csv_line.hpp"
 
 namespace ntvarm::plant {
 
@@ -40,7 +40,7 @@ class PlantLog {
     bool hold = false;
   };
   std::ofstream file_;
-  CsvLine line_;
+  node::CsvLine line_{12};  // printf "%.12g", as plant.csv always had
   Staged staged_;
   bool has_staged_ = false;
 };
