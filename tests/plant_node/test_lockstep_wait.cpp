@@ -22,7 +22,9 @@ using testing::ChildProcess;
 namespace tp = transport;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::uint64_t kDisturbAt = 1000;  // the step after which the peer is stopped or killed
+// The peer is stopped or killed once the plant's status says it reached this step. The plant may by then
+// hold the step's state without its command, so a run that fails for that reason ends at this step or later.
+constexpr std::uint64_t kDisturbAt = 1000;
 
 // The plant's PlantStatus (every 100 steps), read in this process to know when to disturb the peer.
 class PlantSteps {
@@ -156,7 +158,7 @@ TEST(LockstepWait, KilledControllerFailsTheRunByItsLossNamingIt) {
             std::string::npos)
       << failure;
   const std::uint64_t steps = r.summary["steps"].get<std::uint64_t>();
-  EXPECT_GT(steps, kDisturbAt);
+  EXPECT_GE(steps, kDisturbAt);
   EXPECT_LT(steps, 30000u);
   EXPECT_NE(failure.find("no command for step " + std::to_string(steps)), std::string::npos) << failure;
   EXPECT_EQ(r.summary["missed_periods"], 0);  // it waited, then stopped: no step went on without a command
@@ -177,7 +179,7 @@ TEST(LockstepWait, SourceThatNeverAnswersFailsTheRunAfterTheWaitLimit) {
   EXPECT_NE(failure.find("(lockstep_wait_limit) although its source 'pd_peer' (ready) lives"),
             std::string::npos)
       << failure;
-  EXPECT_GT(steps, kDisturbAt);
+  EXPECT_GE(steps, kDisturbAt);
   EXPECT_LT(steps, 6000u);
   EXPECT_GE(r.summary["longest_wait_s"].get<double>(), 1.0);
   EXPECT_GE(r.wall_s, 1.5);
