@@ -1,12 +1,15 @@
 // Bad input against a running viz_node: a client that subscribes to everything and never reads, malformed
 // JSON, unknown ops, invalid WebSocket frames, an oversized message, and 100 connects/disconnects, while a
-// well-behaved FoxgloveClient keeps receiving the joint state. The server must answer each bad message
-// (status) or close only that connection, count what it dropped for the slow client, and keep serving.
+// well-behaved FoxgloveClient (another process) keeps receiving the arm's frames. The server must answer
+// each bad message (status) or close only that connection, count what it dropped for the slow client, and
+// keep serving.
 // Writes what it saw to <out.json> for the driver (which also checks the loop).
 // usage: node check_hostile_clients.mjs <node_modules parent dir> <ws url> <out.json> <seconds>
 import { createRequire } from "node:module";
+import { spawn } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
+import { fileURLToPath } from "node:url";
 
 const [jsDir, url, outFile, seconds] = process.argv.slice(2);
 const require = createRequire(path.join(path.resolve(jsDir), "package.json"));
@@ -26,24 +29,37 @@ const open = (maxPayload) => new Promise((resolve, reject) => {
 });
 const closed = (ws) => new Promise((resolve) => ws.once("close", (code) => resolve(code)));
 
-// The healthy client.
-const good = new FoxgloveClient({ ws: new WebSocket(url, [SUB]) });
+// The healthy client, in a process of its own (healthy_client.mjs): it reports its count of frame messages.
+const good = spawn(process.execPath, [path.join(path.dirname(fileURLToPath(import.meta.url)), "healthy_client.mjs"),
+                                      jsDir, url], { stdio: ["pipe", "pipe", "inherit"] });
 let goodStates = 0;
-good.on("advertise", (chs) => { for (const c of chs) if (c.topic === "ntvarm/joint_state") good.subscribe(c.id); });
-good.on("message", () => { goodStates++; });
+let goodOut = "";
+good.stdout.on("data", (d) => {
+  goodOut += d;
+  const lines = goodOut.split("\n");
+  goodOut = lines.pop();
+  if (lines.length) goodStates = Number(lines[lines.length - 1]);
+});
+good.on("exit", (code) => { if (code !== 0 && code !== null) fail(`the healthy client exited with ${code}`); });
 
-// The client that never reads: subscribes to every channel, then stops reading its socket.
+// The client that never reads: subscribes to every channel it is told of, then stops reading its socket
+// once it has the joint state's (channels are advertised as the viewer discovers the run's topics: a pause
+// after the first advertisement could leave it without the one that fills its queue).
 const slow = await open();
+let slowPaused = false;
 slow.on("message", (data, isBinary) => {
-  if (isBinary) return;
+  if (isBinary || slowPaused) return;
   const m = JSON.parse(data.toString());
   if (m.op !== "advertise") return;
   slow.send(JSON.stringify({ op: "subscribe", subscriptions: m.channels.map((c) => ({ id: c.id, channelId: c.id })) }));
-  setTimeout(() => slow._socket.pause(), 50);
+  if (m.channels.some((c) => c.topic === "ntvarm/joint_state")) {
+    slowPaused = true;
+    setTimeout(() => slow._socket.pause(), 50);
+  }
 });
 
 // The attack starts once the run is under way.
-while (goodStates < 100) await sleep(50);
+while (goodStates < 20) await sleep(50);
 
 // Malformed and unknown messages on one connection: each is answered with a status, the connection stays.
 const bad = await open();

@@ -97,10 +97,13 @@ npm_client|live_page)
   python3 -c "import json,sys; s=json.load(open('$work/run/viz_summary.json')); print('viz summary:', json.dumps(s['bridge']))"
   ;;
 hostile)
-  scenario "$work/s.yaml" lockstep 0.001 60 none none adaptive performance_adaptive
-  # A send queue of 256 KiB: the client that never reads fills it within seconds, the healthy one (in the
-  # attacker's node process, whose event loop the attack keeps busy) has about a second of its joint state
-  # as headroom.
+  # 180 s of simulated time: the attack, the slow client's filling and the healthy client's last window take
+  # about 6 s of wall time, which the run must outlast; plant + controller + viewer run 10 000-20 000 lockstep
+  # steps/s here, so the run lasts 9-18 s.
+  scenario "$work/s.yaml" lockstep 0.001 180 none none adaptive performance_adaptive
+  # A send queue of 256 KiB: the client that never reads fills it (after its kernel socket buffers) within
+  # seconds. The healthy one (a node process of its own) reads the frames, which the server sends at most
+  # tf_rate (50) times a second whatever the run's rate, so the queue is seconds of headroom for it.
   "$bindir/viz_node" --domain "$domain" --port 0 --client-queue-bytes 262144 --summary "$work/viz_summary.json" \
     >"$work/viz.log" 2>&1 &
   viz=$!
