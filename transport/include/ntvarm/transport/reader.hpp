@@ -81,14 +81,8 @@ class Reader : public ReaderBase {
   // how many it called fn for.
   template <class Fn>
   std::size_t take_each(Fn&& fn, std::size_t max = kDefaultBatch) {
-    const std::size_t n = fetch_into_buffer(max, true);
-    std::size_t valid = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!infos_[i].valid_data) continue;
-      fn(std::as_const(buffer_[i].get()), std::as_const(infos_[i]));
-      ++valid;
-    }
-    return valid;
+    return take_each_in_place(
+        [&](Sample<T>& sample, const SampleInfo& info) { fn(std::as_const(sample.get()), info); }, max);
   }
 
   // take_each with each sample given as the reader's own buffer slot, fn(Sample<T>&, const SampleInfo&):
